@@ -2,6 +2,7 @@
 add_library(mw_cli STATIC
   app.cpp
   context.cpp
+  output_file.cpp
   json_records.cpp
   manifest.cpp
   progress.cpp

@@ -1,7 +1,9 @@
 // The `motionwave` command: global options, the subcommands, `help`, and the mapping of errors to exit status.
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "cli/commands.h"
 #include "cli/context.h"
@@ -96,6 +98,14 @@ int run(int argc, char** argv) {
     if (command.app->parsed()) {
       try {
         return command.run();
+      } catch (const std::bad_alloc&) {
+        // A reader's limits should make this unreachable; if it is not, it is still one clear line.
+        context.error(command.app->get_name() + ": out of memory (an input is too large for this machine)");
+        return kExitFailure;
+      } catch (const std::filesystem::filesystem_error& e) {
+        const std::string path = e.path1().empty() ? std::string() : e.path1().string() + ": ";
+        context.error(path + e.code().message());
+        return kExitFailure;
       } catch (const std::exception& e) {
         context.error(std::string("internal error: ") + e.what());
         return kExitFailure;

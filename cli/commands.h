@@ -35,7 +35,7 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands);
 
 // Re-composes a stored composition from its pinned recipe and writes the motion (and score) as compose does.
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out);
+                       const std::filesystem::path& score_out, bool force);
 
 // Runs the command line; returns the exit status.
 int run(int argc, char** argv);

@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/output_file.h"
 #include "compose/composition.h"
 #include "compose/recipe.h"
 #include "compose/seam_quality.h"
@@ -36,6 +37,7 @@ struct ComposeOptions {
   std::string stored_recipe;  // a composition's recipe from the library (export composition), instead of a file
   std::string stored_name;    // its label in error messages
   bool report = false;
+  bool force = false;  // --force: replace existing --out and --score-out files
 };
 
 struct NextOptions {
@@ -181,7 +183,7 @@ int run_compose(const Context& context, const ComposeOptions& options) {
       context.error("compose: give either REF_A REF_B or --recipe FILE, not both");
       return kExitUsage;
     }
-    auto text = read_file_bytes(options.recipe);
+    auto text = read_file_bytes(options.recipe, kMaxTextFileBytes);
     if (!text) {
       context.error(text.error().message);
       return kExitFailure;
@@ -231,6 +233,34 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     context.error(composition.error().message);
     return kExitFailure;
   }
+  // Outputs are opened and written before the library changes, and published after: a refused path or a
+  // missing folder fails with the library as it was (cli/output_file.h).
+  if (!options.score_out.empty() && !composition->score) {
+    context.error("compose: no score could be made (see the warnings); --score-out not written");
+    return kExitFailure;
+  }
+  if (options.out == "-" && options.score_out == "-") {
+    context.error("compose: --out - and --score-out - cannot both be standard output");
+    return kExitUsage;
+  }
+  std::vector<OutputFile> outputs;
+  auto prepare = [&](const std::filesystem::path& path, const std::string& bytes) -> bool {
+    auto output = OutputFile::open(context, path, options.force);
+    Status written = output ? output->write(bytes) : Status(output.error());
+    if (!written) {
+      context.error(written.error().message);
+      return false;
+    }
+    outputs.push_back(std::move(*output));
+    return true;
+  };
+  if (!options.out.empty() && !prepare(options.out, write_bvh(composition->skeleton, composition->motion))) {
+    return kExitFailure;
+  }
+  if (!options.score_out.empty() && !prepare(options.score_out, write_native_json(*composition->score))) {
+    return kExitFailure;
+  }
+  const bool data_on_stdout = options.out == "-" || options.score_out == "-";
   std::optional<int64_t> saved;
   if (!options.save.empty()) {
     // Only library references can be reproduced later: a file may change or vanish.
@@ -251,20 +281,10 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     }
     saved = *id;
   }
-  if (!options.out.empty()) {
-    if (Status written = write_file_atomically(options.out, write_bvh(composition->skeleton, composition->motion));
-        !written) {
-      context.error(written.error().message);
-      return kExitFailure;
-    }
-  }
-  if (!options.score_out.empty()) {
-    if (!composition->score) {
-      context.error("compose: no score could be made (see the warnings); --score-out not written");
-      return kExitFailure;
-    }
-    if (Status written = write_file_atomically(options.score_out, write_native_json(*composition->score)); !written) {
-      context.error(written.error().message);
+  for (OutputFile& output : outputs) {
+    if (Status committed = output.commit(); !committed) {
+      context.error((saved ? "saved as composition " + std::to_string(*saved) + ", but " : std::string()) +
+                    committed.error().message);
       return kExitFailure;
     }
   }
@@ -309,7 +329,7 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     context.print_json(document);
     return kExitOk;
   }
-  std::ostream& out = *context.out;
+  std::ostream& out = data_on_stdout ? *context.err : *context.out;
   for (size_t k = 0; k < composition->joins.size(); ++k) {
     const JoinReport& join = composition->joins[k];
     char line[512];
@@ -420,7 +440,7 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
 }  // namespace
 
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out) {
+                       const std::filesystem::path& score_out, bool force) {
   std::string recipe_json;
   std::string name;
   {
@@ -439,6 +459,7 @@ int export_composition(const Context& context, int64_t composition_id, const std
   options.stored_name = name;
   options.out = out;
   options.score_out = score_out;
+  options.force = force;
   return run_compose(context, options);
 }
 
@@ -463,7 +484,9 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
   composer->add_option("--root-motion", options->root_motion, "hold (the paper) or carry the root's travel")
       ->check(CLI::IsMember({"hold", "carry"}))
       ->capture_default_str();
-  composer->add_option("--out,-o", options->out, "Write the composed motion as BVH")->type_name("FILE.bvh");
+  composer->add_option("--out,-o", options->out, "Write the composed motion as BVH (- for standard output)")
+      ->type_name("FILE.bvh");
+  add_force_flag(composer, options->force);
   composer->add_option("--score-out", options->score_out, "Write the spliced score (native JSON)")
       ->type_name("FILE.json");
   composer

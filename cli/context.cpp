@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <charconv>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -46,23 +45,6 @@ std::optional<std::pair<int, int>> parse_frame_range(const std::string& text, in
   const auto end = number(std::string_view(text).substr(colon + 1), frame_count);
   if (!begin || !end) return std::nullopt;
   return std::make_pair(*begin, *end);
-}
-
-Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
-  const std::filesystem::path temporary = path.string() + ".part";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{path.string() + ": cannot open for writing"};
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) return Error{path.string() + ": write failed"};
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary, ec);
-    return Error{path.string() + ": cannot write it"};
-  }
-  return {};
 }
 
 }  // namespace mw::cli

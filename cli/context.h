@@ -40,7 +40,4 @@ std::optional<int64_t> parse_id(const std::string& text);
 // "BEGIN:END" in frames, half-open; either side may be left out ("100:" is frame 100 to frame_count).
 std::optional<std::pair<int, int>> parse_frame_range(const std::string& text, int frame_count);
 
-// Writes next to the target and renames, so a failed write never leaves half a file.
-Status write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
-
 }  // namespace mw::cli

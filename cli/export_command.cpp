@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/output_file.h"
 #include "motion/bvh.h"
 #include "motion/motion_ops.h"
 
@@ -20,6 +21,7 @@ struct ExportOptions {
   std::filesystem::path score_out;
   std::string format = "bvh";
   std::string range;
+  bool force = false;
 };
 
 int run_export(const Context& context, const ExportOptions& options) {
@@ -33,7 +35,7 @@ int run_export(const Context& context, const ExportOptions& options) {
       context.error("export composition: writes BVH (and --score-out); --range and --format do not apply");
       return kExitUsage;
     }
-    return export_composition(context, *composition_id, options.out, options.score_out);
+    return export_composition(context, *composition_id, options.out, options.score_out, options.force);
   }
   if (!options.score_out.empty()) {
     context.error("export take: --score-out applies to compositions; use 'motionwave laban export take ID'");
@@ -43,6 +45,12 @@ int run_export(const Context& context, const ExportOptions& options) {
   if (!take_id) {
     context.error("export take: '" + options.id + "' is not a take id (a positive whole number)");
     return kExitUsage;
+  }
+  // The output is checked (and its temporary made) before any work.
+  auto output = OutputFile::open(context, options.out, options.force);
+  if (!output) {
+    context.error(output.error().message);
+    return kExitFailure;
   }
   auto library = context.open_library(OpenMode::must_exist);
   if (!library) return kExitFailure;
@@ -87,7 +95,7 @@ int run_export(const Context& context, const ExportOptions& options) {
     frames = motion.frame_count;
     bytes = write_bvh(parsed->skeleton, motion);
   }
-  if (auto status = write_file_atomically(options.out, bytes); !status) {
+  if (Status status = output->write(bytes); !status || !(status = output->commit())) {
     context.error(status.error().message);
     return kExitFailure;
   }
@@ -98,8 +106,9 @@ int run_export(const Context& context, const ExportOptions& options) {
                         {"frames", frames},
                         {"bytes", bytes.size()}});
   } else {
-    *context.out << "Wrote take " << *take_id << " (" << options.format << ", " << frames << " frames, " << bytes.size()
-                 << " bytes) to " << options.out.string() << '\n';
+    (output->to_stdout() ? *context.err : *context.out)
+        << "Wrote take " << *take_id << " (" << options.format << ", " << frames << " frames, " << bytes.size()
+        << " bytes) to " << output->name() << '\n';
   }
   return kExitOk;
 }
@@ -116,7 +125,10 @@ void add_export_command(CLI::App& app, Context& context, Commands& commands) {
   exporter->add_option("id", options->id, "The take's or composition's id")->required();
   exporter->add_option("--score-out", options->score_out, "A composition's spliced score (native JSON)")
       ->type_name("FILE.json");
-  exporter->add_option("--out,-o", options->out, "The file to write")->required()->type_name("FILE");
+  exporter->add_option("--out,-o", options->out, "The file to write (- for standard output)")
+      ->required()
+      ->type_name("FILE");
+  add_force_flag(exporter, options->force);
   exporter->add_option("--format", options->format, "bvh (decoded motion, any source format) or original")
       ->check(CLI::IsMember({"bvh", "original"}))
       ->capture_default_str();
@@ -126,7 +138,9 @@ void add_export_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave export take 3 --out take3.bvh\n"
       "  motionwave export take 3 --out phrase.bvh --range 120:480\n"
       "  motionwave export take 7 --out 86_01.amc --format original\n"
-      "  motionwave export composition 1 --out duet.bvh --score-out duet.json");
+      "  motionwave export composition 1 --out duet.bvh --score-out duet.json\n"
+      "  motionwave export take 3 --out take3.bvh --force\n"
+      "  motionwave export take 3 --out - | head");
   commands.push_back({exporter, [&context, options] { return run_export(context, *options); }});
 }
 

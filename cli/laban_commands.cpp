@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/output_file.h"
 #include "laban/generate.h"
 #include "laban/kinect_csv.h"
 #include "laban/query.h"
@@ -126,6 +127,7 @@ struct GenerateCommand {
   bool save = false;
   int every_n_frames = 0;
   bool arms_only = false;
+  bool force = false;
 };
 
 void print_warnings(const Context& context, const std::vector<std::string>& warnings) {
@@ -147,6 +149,16 @@ int run_generate(const Context& context, const GenerateCommand& command) {
   if (!format || *format == ScoreFormat::Lbn) {
     context.error("laban generate: --format must be native or labanotationsuite");
     return kExitUsage;
+  }
+  // The output is opened before the work and published after the save (cli/output_file.h).
+  std::optional<OutputFile> output;
+  if (!command.out.empty()) {
+    auto opened = OutputFile::open(context, command.out, command.force);
+    if (!opened) {
+      context.error(opened.error().message);
+      return kExitFailure;
+    }
+    output = std::move(*opened);
   }
   GenerateOptions options;
   if (command.every_n_frames > 0) {
@@ -173,6 +185,12 @@ int run_generate(const Context& context, const GenerateCommand& command) {
     context.error(text.error().message);
     return kExitFailure;
   }
+  if (output) {
+    if (Status written = output->write(*text); !written) {
+      context.error(written.error().message);
+      return kExitFailure;
+    }
+  }
   std::optional<int64_t> saved;
   if (command.save) {
     auto id = library->save_score(*resolved.owner, *score, "generated");
@@ -182,12 +200,14 @@ int run_generate(const Context& context, const GenerateCommand& command) {
     }
     saved = *id;
   }
-  if (!command.out.empty()) {
-    if (auto status = write_file_atomically(command.out, *text); !status) {
-      context.error(status.error().message);
+  if (output) {
+    if (Status committed = output->commit(); !committed) {
+      context.error((saved ? "saved as score " + std::to_string(*saved) + ", but " : std::string()) +
+                    committed.error().message);
       return kExitFailure;
     }
   }
+  std::ostream& report = output && output->to_stdout() ? *context.err : *context.out;
   print_warnings(context, warnings);
   if (context.json) {
     context.print_json(
@@ -200,11 +220,11 @@ int run_generate(const Context& context, const GenerateCommand& command) {
   } else if (command.out.empty() && !command.save) {
     *context.out << *text;
   } else {
-    *context.out << "Generated " << score->symbols.size() << " symbols and " << score->turns.size() << " turns over "
-                 << score->duration_s() << " s";
-    if (!command.out.empty()) *context.out << ", written to " << command.out;
-    if (saved) *context.out << ", saved with " << command.target.kind << " " << command.target.id;
-    *context.out << '\n';
+    report << "Generated " << score->symbols.size() << " symbols and " << score->turns.size() << " turns over "
+           << score->duration_s() << " s";
+    if (output) report << ", written to " << output->name();
+    if (saved) report << ", saved with " << command.target.kind << " " << command.target.id;
+    report << '\n';
   }
   return kExitOk;
 }
@@ -263,6 +283,7 @@ struct ExportScoreCommand {
   Target target;
   std::string out;
   std::string format = "native";
+  bool force = false;
 };
 
 Result<Score> stored_score(const Library& library, const ResolvedTarget& resolved, const Target& target) {
@@ -304,15 +325,16 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
     context.error(text.error().message);
     return kExitFailure;
   }
-  if (auto status = write_file_atomically(command.out, *text); !status) {
+  if (auto status = write_output(context, command.out, command.force, *text); !status) {
     context.error(status.error().message);
     return kExitFailure;
   }
   if (context.json) {
     context.print_json({{"out", command.out}, {"format", command.format}, {"symbols", score->symbols.size()}});
   } else {
-    *context.out << "Wrote the score of " << command.target.kind << ' ' << command.target.id << " ("
-                 << score->symbols.size() << " symbols) to " << command.out << '\n';
+    (command.out == "-" ? *context.err : *context.out)
+        << "Wrote the score of " << command.target.kind << ' ' << command.target.id << " (" << score->symbols.size()
+        << " symbols) to " << command.out << '\n';
   }
   return kExitOk;
 }
@@ -320,6 +342,7 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
 struct RenderCommand {
   Target target;
   std::string out;
+  bool force = false;
   double from_s = 0.0;
   double to_s = -1.0;
 };
@@ -332,6 +355,11 @@ int run_render(const Context& context, const RenderCommand& command) {
   if (command.from_s < 0 || (command.to_s >= 0 && command.to_s <= command.from_s)) {
     context.error("laban render: --from must be >= 0 and --to after it");
     return kExitUsage;
+  }
+  auto output = OutputFile::open(context, command.out, command.force);
+  if (!output) {
+    context.error(output.error().message);
+    return kExitFailure;
   }
   Result<Score> score = Error{};
   if (!command.target.file.empty()) {
@@ -354,14 +382,15 @@ int run_render(const Context& context, const RenderCommand& command) {
   options.from_s = command.from_s;
   options.to_s = command.to_s;
   const std::string svg = render_svg(*score, options);
-  if (auto status = write_file_atomically(command.out, svg); !status) {
+  if (Status status = output->write(svg); !status || !(status = output->commit())) {
     context.error(status.error().message);
     return kExitFailure;
   }
   if (context.json) {
     context.print_json({{"out", command.out}, {"symbols", score->symbols.size()}, {"bytes", svg.size()}});
   } else {
-    *context.out << "Rendered " << score->symbols.size() << " symbols to " << command.out << '\n';
+    (output->to_stdout() ? *context.err : *context.out)
+        << "Rendered " << score->symbols.size() << " symbols to " << command.out << '\n';
   }
   return kExitOk;
 }
@@ -442,7 +471,8 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto generate = std::make_shared<GenerateCommand>();
   CLI::App* gen = laban->add_subcommand("generate", "Generate a score from a take, a clip or a file's motion");
   add_target(gen, generate->target, true);
-  gen->add_option("--out,-o", generate->out, "Write the score to this file (default: standard output)");
+  gen->add_option("--out,-o", generate->out, "Write the score to this file (default, or -: standard output)");
+  add_force_flag(gen, generate->force);
   gen->add_option("--format", generate->format, "native or labanotationsuite")->capture_default_str();
   gen->add_flag("--save", generate->save, "Store the score with the take or clip");
   gen->add_option("--every", generate->every_n_frames, "Key poses every N frames instead of at limb rests");
@@ -469,7 +499,8 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto export_score = std::make_shared<ExportScoreCommand>();
   CLI::App* exp = laban->add_subcommand("export", "Write a take's or clip's score to a file");
   add_target(exp, export_score->target, false);
-  exp->add_option("--out,-o", export_score->out, "The file to write")->required();
+  exp->add_option("--out,-o", export_score->out, "The file to write (- for standard output)")->required();
+  add_force_flag(exp, export_score->force);
   exp->add_option("--format", export_score->format, "native or labanotationsuite")->capture_default_str();
   exp->footer(
       "Examples:\n"
@@ -480,13 +511,15 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto render = std::make_shared<RenderCommand>();
   CLI::App* ren = laban->add_subcommand("render", "Draw a score as a Labanotation staff (SVG)");
   add_target(ren, render->target, true);
-  ren->add_option("--out,-o", render->out, "The SVG file to write")->required();
+  ren->add_option("--out,-o", render->out, "The SVG file to write (- for standard output)")->required();
+  add_force_flag(ren, render->force);
   ren->add_option("--from", render->from_s, "Start time in seconds");
   ren->add_option("--to", render->to_s, "End time in seconds (default: the end)");
   ren->footer(
       "Examples:\n"
       "  motionwave laban render take 1 --out take1.svg\n"
-      "  motionwave laban render --file score.json --out staff.svg --from 2 --to 6");
+      "  motionwave laban render --file score.json --out staff.svg --from 2 --to 6\n"
+      "  motionwave laban render take 1 --out take1.svg --force");
   commands.push_back({ren, [&context, render] { return run_render(context, *render); }});
 
   // `query` may already hold the pose and clip queries.

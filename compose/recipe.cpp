@@ -78,7 +78,7 @@ Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
   Json document;
   try {
     document = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e309
     return Error{std::string(file_name) + ": not JSON: " + e.what()};
   }
   if (!document.is_object()) return Error{std::string(file_name) + ": a recipe is a JSON object"};

@@ -1,5 +1,7 @@
 #include "db/library.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -55,7 +57,7 @@ struct Library::Impl {
   }
 
   Status require_writable() const {
-    if (read_only) return Error{"opened read-only"};
+    if (read_only) return Error{"the library is read-only (opened for reading only); this command would change it"};
     return {};
   }
 };
@@ -63,6 +65,42 @@ struct Library::Impl {
 namespace {
 
 using nlohmann::json;
+
+// ---- read-only archives ------------------------------------------------------------------------------------
+
+struct ReadOnlyAccess {
+  bool file_read_only = false;    // the user cannot write the file
+  bool folder_read_only = false;  // nor create the -wal and -shm beside it
+  bool has_wal = false;           // a -wal is there (a library not closed cleanly, or open elsewhere)
+};
+
+ReadOnlyAccess read_only_access(const std::filesystem::path& path) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  ReadOnlyAccess access;
+  access.file_read_only = ::access(path.c_str(), W_OK) != 0;
+  access.folder_read_only = ::access(folder.c_str(), W_OK) != 0;
+  std::error_code ec;
+  access.has_wal = std::filesystem::exists(path.string() + "-wal", ec);
+  return access;
+}
+
+// "file:/abs/path?immutable=1", percent-encoding what a URI path may not hold (docs: sqlite.org/uri.html).
+std::string immutable_uri(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::string absolute = std::filesystem::absolute(path, ec).string();
+  std::string uri = "file:";
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  for (const unsigned char c : absolute) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x21 || c >= 0x7f) {
+      uri += '%';
+      uri += kHex[c >> 4];
+      uri += kHex[c & 15];
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
+}
 
 // ---- text checks -------------------------------------------------------------------------------------------
 
@@ -209,6 +247,8 @@ Status check_parsed(const ParsedMotion& parsed) {
                  std::to_string(skeleton.joint_count())};
   }
   if (motion.frame_count < 1) return Error{"motion: no frames"};
+  if (const auto problem = frame_rate_problem(motion.frame_rate)) return Error{"motion: " + *problem};
+  if (const auto problem = skeleton_limits_problem(skeleton)) return Error{"skeleton: " + *problem};
   if (!(std::isfinite(skeleton.unit_scale) && skeleton.unit_scale > 0)) {
     return Error{"skeleton: unit scale is not a positive number"};
   }
@@ -657,15 +697,28 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
   auto opened = view.run([&]() -> Status {
     std::error_code error;
     const bool exists = std::filesystem::exists(path, error);
+    // A symbolic link loop, a folder we may not enter: say so, rather than "no such file".
+    if (error && error != std::errc::no_such_file_or_directory) return Error{"cannot reach it: " + error.message()};
     if (!exists && mode != OpenMode::create_if_missing) return Error{"no such library file"};
     if (exists && std::filesystem::is_directory(path, error)) return Error{"is a directory, not a library file"};
     if (!exists && !path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), error)) {
       return Error{"cannot create the library: the directory " + path.parent_path().string() + " does not exist"};
     }
+    const ReadOnlyAccess access = exists ? read_only_access(path) : ReadOnlyAccess{};
+    // An archive on read-only media or a file the user cannot write is opened read-only: reading commands work
+    // and every write is refused by require_writable with one line.
+    if (access.file_read_only || access.folder_read_only) impl->read_only = true;
     int flags = SQLITE_OPEN_EXRESCODE;
-    flags |= mode == OpenMode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
-    if (mode == OpenMode::create_if_missing) flags |= SQLITE_OPEN_CREATE;
-    if (sqlite3_open_v2(impl->label.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
+    flags |= impl->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+    if (mode == OpenMode::create_if_missing && !impl->read_only) flags |= SQLITE_OPEN_CREATE;
+    std::string name = impl->label;
+    if (impl->read_only && access.folder_read_only && !access.has_wal) {
+      // WAL mode needs a -shm beside the file; in a folder nobody can write, a cleanly closed library (no -wal)
+      // is opened immutable, which needs none.
+      name = immutable_uri(path);
+      flags |= SQLITE_OPEN_URI;
+    }
+    if (sqlite3_open_v2(name.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
       return db_internal::sqlite_error(impl->db, "cannot open");
     }
     sqlite3* db = impl->db;
@@ -691,7 +744,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
                    " is newer than this MotionWave supports (" + std::to_string(kLibrarySchemaVersion) +
                    "); open it with a newer motionwave"};
     }
-    if (mode == OpenMode::read_only) {
+    if (impl->read_only) {
       if (*version < kLibrarySchemaVersion) {
         return Error{"schema version " + std::to_string(*version) + " needs migrating to " +
                      std::to_string(kLibrarySchemaVersion) + "; open it once for writing"};

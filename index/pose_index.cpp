@@ -3,8 +3,6 @@
 // FLANN's headers are included here only, so that nothing else is rebuilt with them (docs/pose-index.md).
 #include <flann/flann.hpp>
 
-#include <unistd.h>
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -14,6 +12,8 @@
 #include <ctime>
 #include <map>
 #include <nlohmann/json.hpp>
+
+#include "motion/file_io.h"
 
 namespace mw {
 
@@ -415,7 +415,6 @@ Result<PoseIndex> PoseIndex::build(PoseFeatureMatrix raw_features, PoseIndexSour
 
 Status PoseIndex::save(const std::filesystem::path& path) const {
   const std::string label = path.string();
-  const std::filesystem::path temporary = path.string() + ".part-" + std::to_string(::getpid());
   const Impl& d = *impl_;
   json header = info_to_json(d.info);
   header["has_flann"] = d.flann != nullptr;
@@ -425,28 +424,30 @@ Status PoseIndex::save(const std::filesystem::path& path) const {
   const size_t columns = static_cast<size_t>(d.features.feature_count);
   const SectionLayout layout = section_layout(rows, columns);
   {
-    File file(std::fopen(temporary.c_str(), "wb"));
-    if (!file) return Error{label + ": cannot open for writing"};
+    // A fresh PATH.part-PID-XXXXXX (O_EXCL, O_NOFOLLOW): a planted link is never followed, two builds never share.
+    auto temporary = TemporaryFile::create(path);
+    if (!temporary) return temporary.error();
+    std::FILE* const out = temporary->stream();
     char prefix[kPrefixBytes];
     const uint64_t header_bytes = text.size();
     std::memcpy(prefix, kMagic, sizeof kMagic);
     std::memcpy(prefix + 8, &kFormatVersion, 4);
     std::memcpy(prefix + 12, &kEndianMarker, 4);
     std::memcpy(prefix + 16, &header_bytes, 8);
-    bool ok = std::fwrite(prefix, 1, kPrefixBytes, file.get()) == kPrefixBytes &&
-              std::fwrite(text.data(), 1, text.size(), file.get()) == text.size();
+    bool ok = std::fwrite(prefix, 1, kPrefixBytes, out) == kPrefixBytes &&
+              std::fwrite(text.data(), 1, text.size(), out) == text.size();
     auto write_at = [&](size_t offset, const void* data, size_t bytes) {
       if (!ok) return;
       // Zero padding up to the section's aligned start.
-      const long here = std::ftell(file.get());
+      const long here = std::ftell(out);
       const size_t target = data_start + offset;
       if (here < 0 || static_cast<size_t>(here) > target) {
         ok = false;
         return;
       }
       static const char zeros[kAlignment] = {};
-      ok = std::fwrite(zeros, 1, target - static_cast<size_t>(here), file.get()) == target - static_cast<size_t>(here);
-      if (ok && bytes > 0) ok = std::fwrite(data, 1, bytes, file.get()) == bytes;
+      ok = std::fwrite(zeros, 1, target - static_cast<size_t>(here), out) == target - static_cast<size_t>(here);
+      if (ok && bytes > 0) ok = std::fwrite(data, 1, bytes, out) == bytes;
     };
     write_at(layout.features, d.features.values.data(), rows * columns * sizeof(float));
     write_at(layout.row_take_ids, d.features.row_take_ids.data(), rows * sizeof(int64_t));
@@ -456,25 +457,15 @@ Status PoseIndex::save(const std::filesystem::path& path) const {
     write_at(layout.flann, nullptr, 0);
     if (ok && d.flann) {
       try {
-        d.flann->saveIndex(file.get());
+        d.flann->saveIndex(out);
       } catch (const std::exception&) {
         ok = false;
       }
     }
-    ok = ok && std::fflush(file.get()) == 0 && !std::ferror(file.get());
-    if (!ok) {
-      file.reset();
-      std::filesystem::remove(temporary);
-      return Error{label + ": write failed"};
-    }
+    ok = ok && std::fflush(out) == 0 && !std::ferror(out);
+    if (!ok) return Error{label + ": write failed"};  // the temporary is removed with it
+    return temporary->publish();
   }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary, error);
-    return Error{label + ": " + error.message()};
-  }
-  return {};
 }
 
 Result<PoseIndexInfo> pose_index_read_info(const std::filesystem::path& path) {

@@ -27,6 +27,12 @@ Result<nlohmann::ordered_json> parse_json(std::string_view text, std::string_vie
     const auto colon = what.find(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
     return parse_error(file_name, line, column, what);
+  } catch (const nlohmann::json::exception& e) {
+    // A number past what a double holds (1e309) is out_of_range, which carries no position.
+    std::string what = e.what();
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    return parse_error(file_name, 0, 0, what);
   }
 }
 

@@ -8,7 +8,9 @@ namespace mw {
 std::vector<float> gaussian_smooth(std::span<const float> signal, double sigma_frames) {
   const int n = static_cast<int>(signal.size());
   if (sigma_frames <= 0 || n == 0) return {signal.begin(), signal.end()};
-  const int radius = static_cast<int>(std::ceil(3 * sigma_frames));
+  // Past the signal's length a wider kernel only repeats the end samples; bounding it here also keeps a huge
+  // sigma (an absurd frame rate) from overflowing the int (issue 16).
+  const int radius = static_cast<int>(std::min<double>(std::ceil(3 * sigma_frames), n));
   std::vector<double> kernel(2 * radius + 1);
   for (int k = -radius; k <= radius; ++k) kernel[k + radius] = std::exp(-0.5 * k * k / (sigma_frames * sigma_frames));
   std::vector<float> out(n);

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "motion/file_io.h"
 #include "motion/joint_roles.h"
+#include "motion/motion.h"
 
 namespace mw {
 namespace {
@@ -86,15 +87,20 @@ Result<PositionCapture> read_kinect_csv(std::string_view text, std::string_view 
     }
   }
   if (capture.frame_times_s.empty()) return parse_error(file_name, 0, 0, "no frames");
+  // The mean rate of the timestamps (100 ns ticks) must be one the project handles, as every reader's must.
+  if (capture.frame_times_s.size() > 1) {
+    const double rate = static_cast<double>(capture.frame_times_s.size() - 1) / capture.frame_times_s.back();
+    if (const auto problem = frame_rate_problem(rate)) {
+      return parse_error(file_name, 0, 0, "timestamps give a mean " + *problem);
+    }
+  }
   return capture;
 }
 
 Result<PositionCapture> read_kinect_csv_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open"};
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return read_kinect_csv(buffer.str(), path.string());
+  auto text = read_regular_file(path, kMaxTextFileBytes);
+  if (!text) return text.error();
+  return read_kinect_csv(*text, path.string());
 }
 
 std::vector<float> resample_positions(const PositionCapture& capture, double frame_rate, int& frame_count) {

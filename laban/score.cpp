@@ -156,6 +156,7 @@ Status validate_score(const Score& score) {
   if (score.beats_per_bar < 1) {
     return Error{"score beats_per_bar must be >= 1, got " + std::to_string(score.beats_per_bar)};
   }
+  if (Status bounded = validate_score_bounds(score); !bounded) return bounded;
   for (const Symbol& symbol : score.symbols) {
     if (!std::isfinite(symbol.start_s) || symbol.start_s < 0) {
       return Error{"symbol " + describe(symbol) + ": start must be finite and >= 0"};
@@ -178,6 +179,46 @@ Status validate_score(const Score& score) {
     if (!std::isfinite(turn.start_s) || turn.start_s < 0) return Error{name + ": start must be finite and >= 0"};
     if (!std::isfinite(turn.duration_s) || !(turn.duration_s > 0)) return Error{name + ": duration must be > 0"};
     if (!std::isfinite(turn.angle_rad) || !(turn.angle_rad > 0)) return Error{name + ": angle must be > 0"};
+  }
+  return {};
+}
+
+// ---- bounds (issue 16) -----------------------------------------------------------------------------------------
+// One function, apart from the checks of the notation above: a span, a tempo or a bar count out of these bounds
+// is not a dance but a file crafted to make render or storage run for minutes.
+Status validate_score_bounds(const Score& score) {
+  char text[160];
+  if (!(score.tempo_bpm >= kMinTempoBpm && score.tempo_bpm <= kMaxTempoBpm)) {
+    std::snprintf(text, sizeof text, "score tempo_bpm %.6g is outside %g-%g", score.tempo_bpm, kMinTempoBpm,
+                  kMaxTempoBpm);
+    return Error{text};
+  }
+  if (score.beats_per_bar > kMaxBeatsPerBar) {
+    return Error{"score beats_per_bar " + std::to_string(score.beats_per_bar) + " is over " +
+                 std::to_string(kMaxBeatsPerBar)};
+  }
+  auto past_span = [&](double start_s, double duration_s) { return !(start_s + duration_s <= kMaxScoreSpanS); };
+  for (const Symbol& symbol : score.symbols) {
+    if (past_span(symbol.start_s, symbol.duration_s)) {
+      return Error{"symbol " + describe(symbol) + ": ends after 24 hours, the longest score this build keeps"};
+    }
+  }
+  for (const Turn& turn : score.turns) {
+    if (past_span(turn.start_s, turn.duration_s)) {
+      return Error{"turn at " + seconds(turn.start_s) + ": ends after 24 hours, the longest score this build keeps"};
+    }
+  }
+  for (const UnsupportedSymbol& symbol : score.unsupported) {
+    if (past_span(symbol.start_s, symbol.duration_s)) {
+      return Error{symbol.kind + " at " + seconds(symbol.start_s) + " (" + symbol.source +
+                   "): ends after 24 hours, the longest score this build keeps"};
+    }
+  }
+  const double bars = score.duration_s() / score.bar_duration_s();
+  if (bars > kMaxBarCount) {
+    std::snprintf(text, sizeof text, "score spans %.0f bars at %g bpm, %d beats a bar; at most %.0f", bars,
+                  score.tempo_bpm, score.beats_per_bar, kMaxBarCount);
+    return Error{text};
   }
   return {};
 }

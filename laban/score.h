@@ -131,8 +131,18 @@ struct Score {
 };
 
 // Checks durations (> 0), start times (finite, >= 0), no two symbols of one column overlapping, turn angles,
-// tempo and meter. The message names the offending symbol ("arm.upper.left symbol at 1.250 s overlaps ...").
+// tempo and meter, and the bounds below (validate_score_bounds). The message names the offending symbol
+// ("arm.upper.left symbol at 1.250 s overlaps ...").
 Status validate_score(const Score& score);
+
+// The bounds of a score (docs/formats.md, "Limits"), so that what one reader accepts every command can render and
+// store: nothing ends after kMaxScoreSpanS, tempo and meter are in range, and the span has at most kMaxBarCount bars.
+inline constexpr double kMaxScoreSpanS = 24 * 3600.0;  // 24 hours
+inline constexpr double kMinTempoBpm = 1.0;
+inline constexpr double kMaxTempoBpm = 1000.0;
+inline constexpr int kMaxBeatsPerBar = 64;
+inline constexpr double kMaxBarCount = 100000;
+Status validate_score_bounds(const Score& score);
 
 // "arm.upper.left forward high 1.250 s + 0.500 s": how errors and reports name a symbol.
 std::string describe(const Symbol& symbol);

@@ -1,11 +1,11 @@
 #include "laban/score_file.h"
 
-#include <fstream>
 #include <sstream>
 
 #include "laban/labanotationsuite_json.h"
 #include "laban/lbn.h"
 #include "laban/native_json.h"
+#include "motion/file_io.h"
 
 namespace mw {
 
@@ -62,11 +62,9 @@ Result<Score> read_score(std::string_view text, std::string_view file_name, std:
 }
 
 Result<Score> read_score_file(const std::filesystem::path& path, std::vector<std::string>* warnings) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open"};
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return read_score(buffer.str(), path.string(), warnings);
+  auto text = read_regular_file(path, kMaxTextFileBytes);
+  if (!text) return text.error();
+  return read_score(*text, path.string(), warnings);
 }
 
 Result<std::string> write_score(const Score& score, ScoreFormat format) {

@@ -6,6 +6,7 @@ add_library(mw_motion STATIC
   kinematics.cpp
   motion_ops.cpp
   units.cpp
+  file_io.cpp
   motion_file.cpp
   bvh_reader.cpp
   bvh_writer.cpp

@@ -819,6 +819,8 @@ class AmcParser {
         return fail(line.number, column,
                     "expected a positive sampling rate in frames per second, got " + in_quotes(*rate));
       }
+      if (const auto problem = frame_rate_problem(value))
+        return fail(line.number, column, "sampling rate: " + *problem);
       frame_rate_ = value;
     } else if (const auto frames = comment_value(line.comment, "number of frames")) {
       const int column = static_cast<int>(line.comment.data() - line.text.data()) + 1;
@@ -868,9 +870,10 @@ class AmcParser {
     }
     if (frame_count_ > 0) {
       if (Status s = finish_frame(line.number, false); !s) return s;
-      if (number != frame_number_ + 1) {
-        return fail(line, token,
-                    "frame number " + std::string(token.text) + "; expected " + std::to_string(frame_number_ + 1));
+      // In long: frame_number_ + 1 overflows an int at the last frame number an int holds.
+      const long expected = static_cast<long>(frame_number_) + 1;
+      if (number != expected) {
+        return fail(line, token, "frame number " + std::string(token.text) + "; expected " + std::to_string(expected));
       }
     } else {
       angle_scale_ = degrees_ ? kRadiansPerDegree : 1.0;
@@ -1041,6 +1044,7 @@ Result<ParsedMotion> read_asf_amc(std::string_view asf_text, std::string_view as
   // File lengths are inches times the `length` factor (Acclaim), unless the caller names the unit.
   const double scale_m = options.unit ? metres_per_unit(*options.unit) : kMetresPerInch / asf->length_factor;
   const Layout layout = build_layout(*asf, scale_m);
+  if (const auto problem = skeleton_limits_problem(layout.skeleton)) return parse_error(asf_name, 0, 0, *problem);
   Result<Motion> motion = AmcParser(amc_text, amc_name, layout, asf->degrees).parse();
   if (!motion) return motion.error();
 

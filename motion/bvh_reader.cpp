@@ -273,7 +273,12 @@ Status Parser::parse_channels(Joint& joint) {
 }
 
 Status Parser::parse_joint(int parent, bool is_root, int depth) {
-  if (depth > 256) return error_here("joints nested deeper than 256 levels");
+  if (depth > kMaxSkeletonDepth) {
+    return error_here("joints nested deeper than " + std::to_string(kMaxSkeletonDepth) + " levels");
+  }
+  if (skeleton_.joint_count() >= kMaxJointCount) {
+    return error_here("more than " + std::to_string(kMaxJointCount) + " joints, the most this build reads");
+  }
   Joint joint;
   joint.parent = parent;
   const size_t name_at = pos_;
@@ -326,6 +331,10 @@ Status Parser::parse_motion_header() {
   auto frame_time = parse_number("Frame Time:");
   if (!frame_time) return frame_time.error();
   if (!(*frame_time > 0.0)) return error_at(time_at, "expected a positive frame time in seconds");
+  if (const auto problem = frame_rate_problem(1.0 / *frame_time)) {
+    return error_at(time_at,
+                    "'Frame Time: " + std::string(text_.substr(time_at, pos_ - time_at)) + "' is a " + *problem);
+  }
   frame_time_s_ = *frame_time;
   // Exporters print 1/60 as 0.016667: when a whole frame rate explains the printed digits, it is that rate.
   const std::string_view printed = text_.substr(time_at, pos_ - time_at);
@@ -349,6 +358,15 @@ Status Parser::parse_frames() {
     if (plans_[j].position_count > 0) translated.push_back(j);
   }
   motion_.frame_rate = frame_rate_ > 0.0 ? frame_rate_ : 1.0 / frame_time_s_;
+  // 'Frames:' is a claim: a frame line holds at least one character and one separator per channel, so what the
+  // rest of the file can hold bounds the allocation (a 260 KB file claiming 10 million frames is refused here).
+  const size_t bytes_left = text_.size() - std::min(pos_, text_.size());
+  const size_t min_frame_bytes = 2 * static_cast<size_t>(std::max(channels, 1));
+  if (static_cast<size_t>(frame_count_) > bytes_left / min_frame_bytes + 1) {
+    return error_here("'Frames: " + std::to_string(frame_count_) + "' cannot fit in the " + std::to_string(bytes_left) +
+                      " bytes left in the file (a frame of " + std::to_string(channels) + " channels takes at least " +
+                      std::to_string(min_frame_bytes) + ")");
+  }
   motion_.allocate(frame_count_, joints, translated);
   std::vector<double> values(static_cast<size_t>(channels));
   const char* const begin = text_.data();

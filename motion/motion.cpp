@@ -1,6 +1,19 @@
 #include "motion/motion.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace mw {
+
+std::optional<std::string> frame_rate_problem(double frames_per_second) {
+  if (std::isfinite(frames_per_second) && frames_per_second >= kMinFrameRate && frames_per_second <= kMaxFrameRate) {
+    return std::nullopt;
+  }
+  char text[96];
+  std::snprintf(text, sizeof text, "frame rate %.6g fps is outside %g-%g fps", frames_per_second, kMinFrameRate,
+                kMaxFrameRate);
+  return std::string(text);
+}
 
 void Motion::allocate(int frames, int joints, std::vector<int> translated) {
   frame_count = frames;

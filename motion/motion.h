@@ -3,9 +3,18 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace mw {
+
+// The frame rates every reader accepts and the library stores (docs/formats.md, "Limits"): 1 to 10,000 fps.
+inline constexpr double kMinFrameRate = 1.0;
+inline constexpr double kMaxFrameRate = 10000.0;
+
+// Why `frames_per_second` is not a rate this project handles ("2.8e-07 fps is outside 1-10,000 fps"), or nullopt.
+std::optional<std::string> frame_rate_problem(double frames_per_second);
 
 struct Motion {
   double frame_rate = 0.0;  // frames per second; frame f is at time f / frame_rate

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <system_error>
 #include <vector>
 
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
+#include "motion/file_io.h"
 
 namespace mw {
 namespace {
@@ -20,14 +20,8 @@ std::string lower_extension(const std::filesystem::path& path) {
 
 }  // namespace
 
-Result<std::string> read_file_bytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return Error{path.string() + ": is a directory, expected a file"};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open for reading"};
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return Error{path.string() + ": read error"};
-  return bytes;
+Result<std::string> read_file_bytes(const std::filesystem::path& path, uint64_t max_bytes) {
+  return read_regular_file(path, max_bytes);
 }
 
 Result<std::filesystem::path> find_asf_for(const std::filesystem::path& amc_path) {

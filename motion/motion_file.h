@@ -1,6 +1,7 @@
 // Reading any supported motion file into the one motion model.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -23,8 +24,9 @@ struct ParsedMotion {
   std::string unit_source;  // "inferred from height 1.71 m", "given", "ASF units"
 };
 
-// Reads the whole file into memory; error messages name the path.
-Result<std::string> read_file_bytes(const std::filesystem::path& path);
+// Reads the whole file into memory; error messages name the path. Only a regular file of at most `max_bytes`
+// (kMaxMotionFileBytes in motion/file_io.h, 1 GiB, unless given) is read: see read_regular_file.
+Result<std::string> read_file_bytes(const std::filesystem::path& path, uint64_t max_bytes = uint64_t{1} << 30);
 
 // Dispatches on the extension: .bvh, or .amc with an ASF (`asf_path`, else the only .asf beside it, else the
 // .asf whose name prefixes the AMC's, as CMU names them: 86.asf for 86_01.amc).

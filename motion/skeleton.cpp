@@ -16,6 +16,23 @@ bool is_position_channel(Channel channel) { return static_cast<int>(channel) < 3
 
 bool Joint::has_position_channels() const { return std::any_of(channels.begin(), channels.end(), is_position_channel); }
 
+std::optional<std::string> skeleton_limits_problem(const Skeleton& skeleton) {
+  if (skeleton.joint_count() > kMaxJointCount) {
+    return std::to_string(skeleton.joint_count()) + " joints; at most " + std::to_string(kMaxJointCount);
+  }
+  // Parents precede their children, so one pass finds every depth.
+  std::vector<int> depth(skeleton.joints.size(), 0);
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const int parent = skeleton.joints[j].parent;
+    if (parent >= 0 && static_cast<size_t>(parent) < j) depth[j] = depth[parent] + 1;
+    if (depth[j] > kMaxSkeletonDepth) {
+      return "joints nested deeper than " + std::to_string(kMaxSkeletonDepth) + " levels (joint '" +
+             skeleton.joints[j].name + "')";
+    }
+  }
+  return std::nullopt;
+}
+
 int Skeleton::find_joint(std::string_view name) const {
   for (int j = 0; j < joint_count(); ++j) {
     if (joints[j].name == name) return j;

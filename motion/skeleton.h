@@ -27,6 +27,15 @@ struct Joint {
   bool has_position_channels() const;
 };
 
+// One pair of limits for every reader and writer of skeletons (docs/formats.md, "Limits"): what one reader
+// accepts, every writer can write and every reader reads back.
+inline constexpr int kMaxJointCount = 1024;    // joints, the root included (end sites are not joints)
+inline constexpr int kMaxSkeletonDepth = 256;  // joints from the root to the deepest leaf, the root at depth 0
+
+struct Skeleton;
+// Why the skeleton is over kMaxJointCount or kMaxSkeletonDepth ("joints nested 300 deep; at most 256"), or nullopt.
+std::optional<std::string> skeleton_limits_problem(const Skeleton& skeleton);
+
 struct Skeleton {
   std::vector<Joint> joints;  // parents precede their children; joints[0] is the root
   double unit_scale = 1.0;    // metres per unit of the source file (0.01 for centimetres)

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include "motion/file_io.h"
 
 namespace mw {
 namespace {
@@ -179,11 +180,9 @@ Result<BoundaryLabels> parse_boundary_labels(std::string_view text, std::string_
 }
 
 Result<BoundaryLabels> read_boundary_labels(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open the labels file"};
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_boundary_labels(text.str(), path.string());
+  auto text = read_regular_file(path, kMaxTextFileBytes);
+  if (!text) return text.error();
+  return parse_boundary_labels(*text, path.string());
 }
 
 Result<BoundaryEvaluation> evaluate_boundaries(const std::vector<int>& detected, const BoundaryLabels& labels,

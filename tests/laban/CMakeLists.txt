@@ -11,5 +11,6 @@ mw_add_gtest(laban_tests
     svg_render_test.cpp
     splice_test.cpp
     query_test.cpp
+    score_limits_test.cpp
     joint_roles_test.cpp
   LIBS mw_laban)
