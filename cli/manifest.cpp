@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "motion/file_io.h"
 #include "motion/motion_file.h"
 
 namespace mw::cli {
@@ -84,7 +85,7 @@ const std::vector<std::string>& manifest_columns() {
 }
 
 Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file) {
-  auto bytes = read_file_bytes(file);
+  auto bytes = read_file_bytes(file, kMaxTextFileBytes);
   if (!bytes) return bytes.error();
   const std::string name = file.string();
   auto records = parse_csv(*bytes, name);

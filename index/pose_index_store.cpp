@@ -65,6 +65,12 @@ PoseIndexStatus pose_index_status(const PoseLibraryView& library) {
     status.reason = "there is no pose index yet";
     return status;
   }
+  // A FIFO or device planted at the index's path would block or never end a read: it is unreadable.
+  if (!std::filesystem::is_regular_file(status.path, error)) {
+    status.state = PoseIndexState::unreadable;
+    status.reason = status.path.string() + ": not a regular file";
+    return status;
+  }
   status.size_bytes = std::filesystem::file_size(status.path, error);
   auto info = pose_index_read_info(status.path);
   if (!info) {

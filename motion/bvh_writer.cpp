@@ -1,6 +1,7 @@
 // BVH writer. Every joint gets its rotation channels in its skeleton's Euler order; the root and joints whose
 // translation is animated also get position channels. Root positions are written as absolute values with the
 // first frame's position as the root OFFSET, which Blender, three.js and read_bvh all read the same way.
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -143,6 +144,8 @@ class Writer {
 
 std::string write_bvh(const Skeleton& skeleton, const Motion& motion, const BvhWriteOptions& options) {
   if (skeleton.joints.empty()) return {};
+  // Every reader and the library refuse skeletons over the limits, so nothing written here is refused on reading.
+  assert(!skeleton_limits_problem(skeleton).has_value());
   return Writer(skeleton, motion, options).run();
 }
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "motion/file_io.h"
 #include "motion/motion.h"
 #include "motion/result.h"
 #include "motion/skeleton.h"
@@ -24,9 +25,9 @@ struct ParsedMotion {
   std::string unit_source;  // "inferred from height 1.71 m", "given", "ASF units"
 };
 
-// Reads the whole file into memory; error messages name the path. Only a regular file of at most `max_bytes`
-// (kMaxMotionFileBytes in motion/file_io.h, 1 GiB, unless given) is read: see read_regular_file.
-Result<std::string> read_file_bytes(const std::filesystem::path& path, uint64_t max_bytes = uint64_t{1} << 30);
+// Reads the whole file into memory; error messages name the path. Only a regular file of at most `max_bytes` is
+// read: see read_regular_file.
+Result<std::string> read_file_bytes(const std::filesystem::path& path, uint64_t max_bytes = kMaxMotionFileBytes);
 
 // Dispatches on the extension: .bvh, or .amc with an ASF (`asf_path`, else the only .asf beside it, else the
 // .asf whose name prefixes the AMC's, as CMU names them: 86.asf for 86_01.amc).

@@ -29,7 +29,7 @@ lib="$work/lib.db"
 data="$here/data"
 walk="$data/bvh/wspr/walk.bvh"
 
-mw() { "$bin" --library "$lib" "$@"; }
+mw() { "$bin" --library "$lib" "$@"; }  # for the set-up; cases say "mw" and run_case expands it
 lib_dump() { sqlite3 "file:$lib?mode=ro" .dump 2>/dev/null | sha256sum | cut -c1-16; }
 
 # ---- the library and the hostile inputs -----------------------------------------------------------------------
@@ -98,6 +98,11 @@ rows=()
 run_case() {
   local name="$1" expect="$2" input_bytes="$3"
   shift 4
+  # "mw ARGS" is motionwave on the current library.
+  if [[ "$1" == mw ]]; then
+    shift
+    set -- "$bin" --library "$lib" "$@"
+  fi
   local before after status seconds kb=0 verdict="ok" start end
   before="$(lib_dump)"
   start=$(date +%s.%N)
@@ -143,6 +148,8 @@ run_case() {
 
 size() { stat -c %s "$1"; }
 
+# The constant: what the binary takes doing nothing (a sanitizer build's shadow memory is most of it).
+run_case "baseline: --version" ok 0 -- "$bin" --version
 # Outputs that would destroy or leak.
 run_case "export --out the library" fail 0 -- mw export take 1 --out lib.db --force
 run_case "export --out lib.db-wal" fail 0 -- mw export take 1 --out lib.db-wal --force
@@ -205,10 +212,10 @@ run_case "read-only: list takes" ok 0 -- "${as[@]}" "$bin" --library "$lib" list
 run_case "read-only: show take 1" ok 0 -- "${as[@]}" "$bin" --library "$lib" show take 1
 run_case "read-only: search walk" ok 0 -- "${as[@]}" "$bin" --library "$lib" search walk
 run_case "read-only: export take 1" ok 0 -- "${as[@]}" "$bin" --library "$lib" export take 1 --out "$work/ro/out/t.bvh"
-run_case "read-only: query laban" ok 0 -- "${as[@]}" "$bin" --library "$lib" query laban "head forward"
+run_case "read-only: query laban" ok 0 -- "${as[@]}" "$bin" --library "$lib" query laban "arm.right:forward:high"
 run_case "read-only: check" ok 0 -- "${as[@]}" "$bin" --library "$lib" check
 run_case "read-only: laban generate --save" fail 0 -- "${as[@]}" "$bin" --library "$lib" laban generate take 1 --save
-run_case "read-only: import" fail 0 -- "${as[@]}" "$bin" --library "$lib" import "$walk" --unit cm
+run_case "read-only: import" fail 0 -- "${as[@]}" "$bin" --library "$lib" import "$data/bvh/cmu05/005_06.bvh"
 lib="$lib_saved"
 
 # ---- the tables -----------------------------------------------------------------------------------------------

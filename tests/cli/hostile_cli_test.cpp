@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -198,15 +199,31 @@ class ReadOnlyLibrary : public HostileCli {
     return mw::testing::run_motionwave(args, dir_, prefix);
   }
   void make_read_only(bool folder_too) {
-    // A clean close leaves no -wal or -shm. Exports go to a folder anyone may write.
+    // A read-write open and close checkpoints and removes the -wal and -shm the read-only dumps may have left, as a
+    // cleanly closed library has none. Exports go to a folder anyone may write.
+    ASSERT_TRUE(Library::open(library_, OpenMode::must_exist).ok());
+    ASSERT_FALSE(fs::exists(library_ + "-wal"));
     fs::create_directory(dir_ / "out");
     ASSERT_EQ(::chmod((dir_ / "out").c_str(), 0777), 0);
     ASSERT_EQ(::chmod(library_.c_str(), 0444), 0);
     // The folder: writable by the command's user (so SQLite may make its -shm), or by nobody.
     ASSERT_EQ(::chmod(dir_.c_str(), folder_too ? 0555 : 0777), 0);
+    folder_read_only_ = folder_too;
   }
   void TearDown() override { ::chmod(dir_.c_str(), 0755); }
+  bool folder_read_only_ = false;
+  static std::vector<std::string> names_in(const fs::path& folder) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
   void check_reads_work_and_writes_refused() {
+    // Only stderr.txt (written by the test's shell) may appear beside the library.
+    std::vector<std::string> names = names_in(dir_);
+    names.push_back("stderr.txt");
+    std::sort(names.begin(), names.end());
+    names.erase(std::unique(names.begin(), names.end()), names.end());
     const RunResult list = run_unprivileged({"list", "takes"});
     EXPECT_EQ(list.status, 0) << list.err;
     EXPECT_NE(list.out.find("walk.bvh"), std::string::npos) << list.out;
@@ -221,6 +238,9 @@ class ReadOnlyLibrary : public HostileCli {
     EXPECT_EQ(write.status, 1);
     EXPECT_NE(write.err.find("the library is read-only"), std::string::npos) << write.err;
     EXPECT_EQ(std::count(write.err.begin(), write.err.end(), '\n'), 1) << write.err;
+    if (folder_read_only_) {
+      EXPECT_EQ(names_in(dir_), names);  // opened immutable: no -wal, no -shm
+    }
     EXPECT_EQ(dump(), before_);
   }
 };
@@ -239,7 +259,6 @@ TEST_F(ReadOnlyLibrary, AReadOnlyFolderIsReadAndNeverWritten) {
   }
   make_read_only(true);
   check_reads_work_and_writes_refused();
-  EXPECT_FALSE(fs::exists(library_ + "-wal"));
 }
 
 }  // namespace

@@ -204,6 +204,21 @@ TEST_F(ImportTest, InvalidInputIsRefusedBeforeAnyWrite) {
   ParsedMotion bad_scale = good;
   bad_scale.skeleton.unit_scale = 0.0;
   refuse({}, bad_scale, "unit scale");
+  // The readers' limits, applied again by the library (issue 16).
+  for (const double rate : {1e300, 2.8e-7, 0.5, 20000.0}) {
+    ParsedMotion odd_rate = good;
+    odd_rate.motion.frame_rate = rate;
+    refuse({}, odd_rate, "is outside 1-10000 fps");
+  }
+  ParsedMotion too_deep = good;
+  for (int j = 0; j < kMaxSkeletonDepth; ++j) {
+    Joint joint = too_deep.skeleton.joints.back();
+    joint.name = "deep" + std::to_string(j);
+    joint.parent = too_deep.skeleton.joint_count() - 1;
+    too_deep.skeleton.joints.push_back(joint);
+  }
+  too_deep.motion.allocate(too_deep.motion.frame_count, too_deep.skeleton.joint_count());
+  refuse({}, too_deep, "nested deeper than 256");
 }
 
 TEST_F(ImportTest, KilledProcessMidImportLeavesTheLibraryAsItWas) {

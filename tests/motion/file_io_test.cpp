@@ -126,7 +126,7 @@ TEST(TemporaryFile, LeftoversOfDeadWritersAreRemovedOthersKept) {
   const fs::path live = dir / ("lib.db.poseindex.part-" + std::to_string(::getppid()) + "-xyz789");
   write_text(live, "running");
   write_text(dir / "lib.db.poseindex.part-notapid", "not ours");
-  write_text(dir / "other.bvh.part-" + dead + "-abc123", "another target");
+  write_text(dir / ("other.bvh.part-" + dead + "-abc123"), "another target");
   EXPECT_EQ(remove_stale_temporaries(target), 2);
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(dir / "lib.db.poseindex.part-notapid"));

@@ -157,9 +157,11 @@ TEST(AsfAmcLimits, FrameNumbersAtTheEndOfAnIntAreAnErrorNotAnOverflow) {
   ASSERT_FALSE(parsed.ok());
   EXPECT_NE(parsed.error().message.find("one.amc:3:"), std::string::npos) << parsed.error().message;
   auto wrapped =
-      read_asf_amc(chain_asf(1), "one.asf", "2147483647\nroot 0 0 0 0 0 0\n-2147483648\nroot 0 0 0 0 0 0\n", "one.amc");
+      read_asf_amc(chain_asf(1), "one.asf", "2147483647\nroot 0 0 0 0 0 0\n1\nroot 0 0 0 0 0 0\n", "one.amc");
   ASSERT_FALSE(wrapped.ok());
-  EXPECT_NE(wrapped.error().message.find("expected 2147483648"), std::string::npos) << wrapped.error().message;
+  // Before the fix the check computed 2147483647 + 1 in int (undefined; the sanitizer reports it).
+  EXPECT_NE(wrapped.error().message.find("frame number 1; expected 2147483648"), std::string::npos)
+      << wrapped.error().message;
 }
 
 }  // namespace
