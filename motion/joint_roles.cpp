@@ -279,7 +279,10 @@ JointRoleMap map_from_names(std::span<const std::string> names, const std::vecto
     const std::optional<JointRole> role = guess_role(names[i]);
     if (!role || best.has(*role)) continue;
     const bool used = std::find(best.joints.begin(), best.joints.end(), static_cast<int>(i)) != best.joints.end();
-    if (!used) best[*role] = static_cast<int>(i);
+    if (!used) {
+      best[*role] = static_cast<int>(i);
+      best.guessed[static_cast<int>(*role)] = true;
+    }
   }
 
   // With parents, a missing elbow is the wrist's parent, a missing knee the ankle's, and so on up the chain.
@@ -287,7 +290,10 @@ JointRoleMap map_from_names(std::span<const std::string> names, const std::vecto
     auto from_child = [&](JointRole child, JointRole role) {
       if (best.has(role) || !best.has(child)) return;
       const int parent = (*parents)[best[child]];
-      if (parent >= 0) best[role] = parent;
+      if (parent >= 0) {
+        best[role] = parent;
+        best.guessed[static_cast<int>(role)] = true;
+      }
     };
     for (auto [child, role] : std::array<std::pair<JointRole, JointRole>, 8>{{{R::LeftWrist, R::LeftElbow},
                                                                               {R::RightWrist, R::RightElbow},
@@ -299,7 +305,10 @@ JointRoleMap map_from_names(std::span<const std::string> names, const std::vecto
                                                                               {R::RightKnee, R::RightHip}}}) {
       from_child(child, role);
     }
-    if (!best.has(R::Root) && !parents->empty()) best[R::Root] = 0;
+    if (!best.has(R::Root) && !parents->empty()) {
+      best[R::Root] = 0;
+      best.guessed[static_cast<int>(R::Root)] = true;
+    }
   }
   return best;
 }

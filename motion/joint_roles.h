@@ -43,11 +43,13 @@ std::span<const JointRole> all_joint_roles();
 struct JointRoleMap {
   std::array<int, kJointRoleCount> joints;  // joint index per role, -1 when the skeleton has no such joint
   std::string convention;  // the shipped map that matched best ("cmu-bvh", "kinect-v2", ...), or "guessed"
+  std::array<bool, kJointRoleCount> guessed{};  // true where the role came from a name guess or the chain
 
   JointRoleMap() { joints.fill(-1); }
   int operator[](JointRole role) const { return joints[static_cast<int>(role)]; }
   int& operator[](JointRole role) { return joints[static_cast<int>(role)]; }
   bool has(JointRole role) const { return (*this)[role] >= 0; }
+  bool is_guessed(JointRole role) const { return guessed[static_cast<int>(role)]; }
   // The roles of `wanted` this map lacks, in the order given.
   std::vector<JointRole> missing(std::span<const JointRole> wanted) const;
   std::vector<JointRole> missing() const { return missing(all_joint_roles()); }
