@@ -1,7 +1,13 @@
-# Body models: the standard skeleton, retargeting onto it, and glTF export.
+# Body models: the standard skeleton, retargeting onto it, body GLBs and glTF export. tinygltf stays inside the
+# .cpp files (body/gltf_io.h is private to the module).
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 add_library(mw_body STATIC
   standard_skeleton.cpp
   retarget.cpp
+  gltf_io.cpp
+  body_model.cpp
+  glb_export.cpp
 )
-target_include_directories(mw_body PUBLIC ${MW_INCLUDE_ROOT})
-target_link_libraries(mw_body PUBLIC mw_motion)
+target_include_directories(mw_body PUBLIC ${MW_INCLUDE_ROOT} PRIVATE ${TINYGLTF_INCLUDE_DIR})
+target_link_libraries(mw_body PUBLIC mw_motion PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(mw_body PRIVATE MW_BODIES_DIR="${PROJECT_SOURCE_DIR}/data/bodies")
