@@ -7,20 +7,29 @@ packages=(
   libeigen3-dev libsqlite3-dev libfast-float-dev nlohmann-json3-dev libcli11-dev libssl-dev
   libflann-dev liblz4-dev libceres-dev
   libgtest-dev
+  libtinygltf-dev  # body/: reading body GLBs and writing glTF exports (header-only tinygltf 2.7)
+  nodejs           # tests: the Khronos glTF validator (npm, pinned in tools/node/package.json)
 )
+# npm: Debian's package, unless the nodejs installed already brings npm (NodeSource's does, and conflicts with it).
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "Installing: ${missing[*]}" >&2
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "need root (or sudo) to apt-get install ${missing[*]}" >&2; exit 1; }
+    sudo="sudo"
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "Installing: ${missing[*]}" >&2
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "need root (or sudo) to apt-get install ${missing[*]}" >&2; exit 1; }
-  sudo="sudo"
+
+# The pinned gltf-validator (tools/node/package-lock.json) for the body_gltf_validator test, in the project folder.
+tools_node="$(cd "$(dirname "$0")/.." && pwd)/tools/node"
+if [ ! -f "$tools_node/node_modules/gltf-validator/package.json" ]; then
+  (cd "$tools_node" && npm ci --no-audit --no-fund --loglevel=error)
 fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

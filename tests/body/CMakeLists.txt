@@ -4,3 +4,12 @@ mw_add_gtest(body_tests
     retarget_test.cpp
     glb_export_test.cpp
   LIBS mw_body mw_motion nlohmann_json::nlohmann_json)
+
+# glTF-Validator on exported GLBs of every rig and body (skipped when Node or the validator is absent).
+add_executable(export_sample_glbs export_sample_glbs.cpp)
+target_link_libraries(export_sample_glbs PRIVATE mw_body mw_motion)
+target_compile_definitions(export_sample_glbs PRIVATE MW_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_test(NAME body_gltf_validator
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_glbs.sh $<TARGET_FILE:export_sample_glbs>
+          ${CMAKE_BINARY_DIR}/test-tmp/gltf-validator ${PROJECT_SOURCE_DIR}/tools/node)
+set_tests_properties(body_gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
