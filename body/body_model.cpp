@@ -1,6 +1,8 @@
 #include "body/body_model.h"
 
 #include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "body/gltf_io.h"
 #include "body/standard_skeleton.h"
@@ -18,12 +20,6 @@ std::vector<int> node_parents(const tinygltf::Model& model) {
   }
   return parents;
 }
-
-constexpr const char* kOpenSimCredit =
-    "Skeleton bone meshes: OpenSim models (opensim-org/opensim-models, Arm26 and Gait2392), CC BY 3.0: The "
-    "OpenSim Development Team (Reinbolt, J; Seth, A; Habib, A; Hamner, S) adapted from a model originally created by "
-    "Kate Holzbaur; Delp S.L., Loan J.P., Hoy M.G., Zajac F.E., Topp E.L., Rosen J.M., Thelen D.G., Anderson F.C., "
-    "Seth A.";
 
 }  // namespace
 
@@ -75,12 +71,16 @@ Result<BodyCheck> check_body_glb(std::string_view glb, std::string_view file_nam
 }
 
 std::vector<ShippedBody> shipped_bodies() {
-  return {
-      {"female", "female_mh_cmu31_tpose.glb", "CC0 1.0", ""},
-      {"mascot", "mascot_procedural_cmu31_tpose.glb", "CC0 1.0", ""},
-      {"skeleton", "skeleton_opensim_cmu31_tpose.glb", "CC BY 3.0", kOpenSimCredit},
-      {"stick", "stickfigure_cmu31_tpose.glb", "CC0 1.0", ""},
-  };
+  std::vector<ShippedBody> out;
+  std::ifstream file(shipped_bodies_dir() / "bodies.json");
+  if (!file) return out;
+  const auto manifest = nlohmann::json::parse(file, nullptr, false);
+  if (!manifest.is_object() || !manifest.contains("bodies") || !manifest["bodies"].is_array()) return out;
+  for (const auto& body : manifest["bodies"]) {
+    out.push_back(
+        {body.value("name", ""), body.value("file", ""), body.value("licence", ""), body.value("credit", "")});
+  }
+  return out;
 }
 
 std::filesystem::path shipped_bodies_dir() {

@@ -29,6 +29,7 @@ struct ShippedBody {
   std::string credit;   // the line that must be shown wherever the body appears, or empty
 };
 
+// Read from bodies.json in shipped_bodies_dir(); empty when the folder or its manifest is missing.
 std::vector<ShippedBody> shipped_bodies();
 
 // The folder holding the shipped GLBs: $MOTIONWAVE_BODIES_DIR when set, else the source tree's data/bodies.

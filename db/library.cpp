@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "db/library_impl.h"
 #include "db/migrations.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
@@ -30,35 +31,6 @@ using db_internal::exec;
 using db_internal::query_int;
 using db_internal::Statement;
 using db_internal::Transaction;
-
-struct Library::Impl {
-  std::filesystem::path path;
-  std::string label;  // the path as error messages show it
-  sqlite3* db = nullptr;
-  bool read_only = false;
-  int schema_version = 0;
-
-  ~Impl() { sqlite3_close_v2(db); }
-
-  // Runs `body`, turning any exception into an error and naming the file in every error.
-  template <class F>
-  auto run(F&& body) const -> decltype(body()) {
-    try {
-      auto result = body();
-      if (!result) return Error{label + ": " + result.error().message};
-      return result;
-    } catch (const std::exception& e) {
-      return Error{label + ": unexpected failure: " + e.what()};
-    } catch (...) {
-      return Error{label + ": unexpected failure"};
-    }
-  }
-
-  Status require_writable() const {
-    if (read_only) return Error{"opened read-only"};
-    return {};
-  }
-};
 
 namespace {
 

@@ -21,7 +21,7 @@
 namespace mw {
 
 // The schema version this build writes; files of older versions are migrated on open.
-inline constexpr int kLibrarySchemaVersion = 2;
+inline constexpr int kLibrarySchemaVersion = 3;
 
 enum class OpenMode {
   create_if_missing,  // create and initialise the file if it does not exist
@@ -96,6 +96,12 @@ class Library {
   Result<int64_t> save_composition(std::string_view name, std::string_view recipe_json);
   Result<CompositionRecord> get_composition(int64_t composition_id) const;
   Result<std::vector<CompositionRecord>> list_compositions() const;
+
+  // Body models (db/bodies.cpp). Names are unique, case-insensitively; the bytes are stored as given.
+  Result<int64_t> add_body(const BodySpec& body);
+  Result<std::vector<BodyRecord>> list_bodies() const;  // by name
+  Result<BodyRecord> get_body(std::string_view name) const;
+  Result<std::string> body_glb(std::string_view name) const;
 
   // Verifies the whole file: SQLite's integrity and foreign-key checks, every original's SHA-256, every skeleton
   // and motion decoding with sizes matching its take, every clip inside its take, the search index in step with

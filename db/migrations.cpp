@@ -3,6 +3,7 @@
 #include <cassert>
 #include <string>
 
+#include "db/bodies_seed.h"
 #include "db/sqlite_util.h"
 
 #ifndef MW_VERSION
@@ -181,9 +182,32 @@ CREATE TABLE composition (
 
 Status migrate_to_v2(sqlite3* db) { return exec(db, kSchemaV2); }
 
+// Version 3: body models (GLB bytes with their licence, credit line and skin joint names), starting with the
+// shipped ones.
+constexpr std::string_view kSchemaV3 = R"sql(
+CREATE TABLE body (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL COLLATE NOCASE UNIQUE CHECK (name <> ''),
+  licence TEXT NOT NULL CHECK (licence <> ''),
+  credit TEXT NOT NULL DEFAULT '',
+  joint_names TEXT NOT NULL CHECK (json_valid(joint_names) AND json_type(joint_names) = 'array'),
+  size INTEGER NOT NULL CHECK (size > 0),
+  sha256 TEXT NOT NULL CHECK (length(sha256) = 64 AND sha256 NOT GLOB '*[^0-9a-f]*'),
+  glb BLOB NOT NULL,
+  shipped INTEGER NOT NULL DEFAULT 0 CHECK (shipped IN (0, 1)),
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+)sql";
+
+Status migrate_to_v3(sqlite3* db) {
+  if (auto status = exec(db, kSchemaV3); !status) return status;
+  return insert_shipped_bodies(db);
+}
+
 constexpr Migration kMigrations[] = {
     {1, "catalogue, originals, skeletons, motions, clips, search index", &migrate_to_v1},
     {2, "Labanotation scores and their symbols; compositions", &migrate_to_v2},
+    {3, "body models, with the shipped ones", &migrate_to_v3},
 };
 
 }  // namespace

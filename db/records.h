@@ -163,6 +163,27 @@ struct CompositionRecord {
   std::string created_at;
 };
 
+// A body model: a GLB whose skin carries the standard joint names (checked by body/ before it is stored).
+struct BodySpec {
+  std::string name;
+  std::string glb;  // the file's bytes
+  std::string licence;
+  std::string credit;                    // the line to show wherever the body appears; empty when none is needed
+  std::vector<std::string> joint_names;  // the skin's joints, in skin order
+};
+
+struct BodyRecord {
+  int64_t id = 0;
+  std::string name;
+  std::string licence;
+  std::string credit;
+  std::vector<std::string> joint_names;
+  int64_t size = 0;  // bytes of the GLB
+  std::string sha256;
+  bool shipped = false;  // added by init or the schema-3 migration from the shipped bodies
+  std::string created_at;
+};
+
 struct CheckProblem {
   int64_t take_id = 0;  // 0 when the problem is not about one take
   std::string what;

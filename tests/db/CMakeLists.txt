@@ -10,6 +10,7 @@ mw_add_gtest(db_tests
     check_test.cpp
     migration_test.cpp
     score_test.cpp
+    body_store_test.cpp
     db_test_support.cpp
     fixture_source.cpp
   LIBS mw_db SQLite::SQLite3 nlohmann_json::nlohmann_json)
