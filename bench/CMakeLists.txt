@@ -32,3 +32,8 @@ target_compile_definitions(compose_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(segment_bench segment_bench.cpp)
 target_link_libraries(segment_bench PRIVATE mw_segment mw_motion)
 target_compile_definitions(segment_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Body benchmark (issue 10): retargeting and GLB export of one hour of 120 fps capture, as ratios to reading it.
+add_executable(body_bench body_bench.cpp)
+target_link_libraries(body_bench PRIVATE mw_body mw_motion)
+target_compile_definitions(body_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

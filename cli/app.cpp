@@ -55,6 +55,7 @@ int run(int argc, char** argv) {
   add_query_commands(app, context, commands);
   add_laban_commands(app, context, commands);
   add_compose_commands(app, context, commands);
+  add_body_commands(app, context, commands);
 
   std::string help_topic;
   CLI::App* help = app.add_subcommand("help", "Show help for a command, with examples");

@@ -14,6 +14,7 @@ class App;
 namespace mw::cli {
 
 struct Context;
+struct MotionEncoding;
 
 struct Command {
   CLI::App* app = nullptr;
@@ -32,10 +33,12 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands);   
 void add_compose_commands(CLI::App& app, Context& context, Commands& commands);  // compose, compose next
 // laban generate|import|export|render, and query laban (after add_query_commands: it joins `query`)
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands);
+void add_body_commands(CLI::App& app, Context& context, Commands& commands);  // body list|show|import|export
 
 // Re-composes a stored composition from its pinned recipe and writes the motion (and score) as compose does.
+// `encoding` chooses BVH on the composition's skeleton (the default), BVH on the standard skeleton or a GLB.
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out);
+                       const std::filesystem::path& score_out, const MotionEncoding& encoding);
 
 // Runs the command line; returns the exit status.
 int run(int argc, char** argv);

@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "compose/composition.h"
@@ -36,6 +37,7 @@ struct ComposeOptions {
   std::string stored_recipe;  // a composition's recipe from the library (export composition), instead of a file
   std::string stored_name;    // its label in error messages
   bool report = false;
+  MotionEncoding encoding;  // how --out is written (export composition may ask for GLB or the standard skeleton)
 };
 
 struct NextOptions {
@@ -226,6 +228,13 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     clips.push_back(std::move(*clip));
     if (k > 0) joins.push_back(recipe.steps[k].join);
   }
+  // Sources of different rigs are retargeted onto the standard skeleton first, and the user is told.
+  auto retargeted = retarget_mixed_rigs(clips);
+  if (!retargeted) {
+    context.error(retargeted.error().message);
+    return kExitFailure;
+  }
+  if (!retargeted->empty()) *context.err << "motionwave: note: " << *retargeted << '\n';
   auto composition = compose_sequence(clips, joins);
   if (!composition) {
     context.error(composition.error().message);
@@ -252,11 +261,22 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     saved = *id;
   }
   if (!options.out.empty()) {
-    if (Status written = write_file_atomically(options.out, write_bvh(composition->skeleton, composition->motion));
-        !written) {
+    std::optional<Library> body_library;
+    if (options.encoding.format == "glb") {
+      body_library = context.open_library(OpenMode::read_only);
+      if (!body_library) return kExitFailure;
+    }
+    auto encoded = encode_motion(body_library ? &*body_library : nullptr, composition->skeleton, composition->motion,
+                                 options.encoding, options.stored_name.empty() ? "composition" : options.stored_name);
+    if (!encoded) {
+      context.error(encoded.error().message);
+      return kExitFailure;
+    }
+    if (Status written = write_file_atomically(options.out, encoded->bytes); !written) {
       context.error(written.error().message);
       return kExitFailure;
     }
+    if (!encoded->body_credit.empty()) *context.err << "motionwave: credit: " << encoded->body_credit << '\n';
   }
   if (!options.score_out.empty()) {
     if (!composition->score) {
@@ -304,6 +324,7 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     if (composition->score) document["score_symbols"] = composition->score->symbols.size();
     if (!options.out.empty()) document["out"] = options.out.string();
     if (!options.score_out.empty()) document["score_out"] = options.score_out.string();
+    if (!retargeted->empty()) document["retargeted"] = *retargeted;
     document["warnings"] = composition->warnings;
     if (saved) document["composition"] = *saved;
     context.print_json(document);
@@ -420,7 +441,7 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
 }  // namespace
 
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out) {
+                       const std::filesystem::path& score_out, const MotionEncoding& encoding) {
   std::string recipe_json;
   std::string name;
   {
@@ -439,6 +460,7 @@ int export_composition(const Context& context, int64_t composition_id, const std
   options.stored_name = name;
   options.out = out;
   options.score_out = score_out;
+  options.encoding = encoding;
   return run_compose(context, options);
 }
 

@@ -1,0 +1,81 @@
+#include "cli/body_export.h"
+
+#include <iostream>
+
+#include "body/glb_export.h"
+#include "body/retarget.h"
+#include "body/standard_skeleton.h"
+#include "cli/context.h"
+#include "compose/composition.h"
+#include "motion/bvh.h"
+
+namespace mw::cli {
+
+bool same_rig(const Skeleton& a, const Skeleton& b) {
+  if (a.joint_count() != b.joint_count()) return false;
+  for (int j = 0; j < a.joint_count(); ++j) {
+    if (a.joints[j].name != b.joints[j].name || a.joints[j].parent != b.joints[j].parent) return false;
+  }
+  return true;
+}
+
+Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skeleton, const Motion& motion,
+                                    const MotionEncoding& encoding, std::string_view source_name) {
+  EncodedMotion encoded;
+  encoded.frames = motion.frame_count;
+  if (encoding.format == "bvh" && encoding.skeleton != "standard") {
+    encoded.bytes = write_bvh(skeleton, motion);
+    return encoded;
+  }
+  // Onto the standard skeleton, unless the motion is on it already (a composition of retargeted takes).
+  Motion standard_motion;
+  if (same_rig(skeleton, standard_skeleton())) {
+    standard_motion = motion;
+  } else {
+    RetargetOptions options;
+    options.allow_partial = encoding.allow_partial;
+    auto retargeted = retarget_to_standard(skeleton, motion, options, source_name);
+    if (!retargeted) return retargeted.error();
+    encoded.retarget_summary = retargeted->report.summary();
+    standard_motion = std::move(retargeted->motion);
+  }
+  if (encoding.format == "bvh") {
+    encoded.bytes = write_bvh(standard_skeleton(), standard_motion);
+    return encoded;
+  }
+  if (library == nullptr) return Error{"export --format glb: no library to take the body from"};
+  auto body = library->get_body(encoding.body);
+  if (!body) return body.error();
+  auto glb = library->body_glb(encoding.body);
+  if (!glb) return glb.error();
+  GlbExportOptions options;
+  options.animation_name = std::string(source_name);
+  auto bytes = export_glb(*glb, "body " + body->name, standard_motion, options);
+  if (!bytes) return bytes.error();
+  encoded.bytes = std::move(*bytes);
+  encoded.body_credit = body->credit;
+  encoded.body_licence = body->licence;
+  return encoded;
+}
+
+Result<std::string> retarget_mixed_rigs(std::vector<SourceClip>& clips) {
+  bool mixed = false;
+  for (size_t k = 1; k < clips.size(); ++k) mixed = mixed || !same_rig(clips[0].skeleton, clips[k].skeleton);
+  if (!mixed) return std::string();
+  std::string note = "the sources are of different skeletons: retargeted onto the standard skeleton (";
+  for (size_t k = 0; k < clips.size(); ++k) {
+    if (same_rig(clips[k].skeleton, standard_skeleton())) continue;
+    auto retargeted = retarget_to_standard(clips[k].skeleton, clips[k].motion, {}, clips[k].name);
+    if (!retargeted) return retargeted.error();
+    note += (note.back() == '(' ? "" : "; ") + clips[k].name + ": " + retargeted->report.summary();
+    clips[k].skeleton = standard_skeleton();
+    clips[k].motion = std::move(retargeted->motion);
+  }
+  return note + ")";
+}
+
+void print_body_credit(const Context& context, const BodyRecord& body) {
+  if (!body.credit.empty()) *context.out << "credit: " << body.credit << '\n';
+}
+
+}  // namespace mw::cli
