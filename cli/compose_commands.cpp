@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/output_file.h"
@@ -37,7 +38,8 @@ struct ComposeOptions {
   std::string stored_recipe;  // a composition's recipe from the library (export composition), instead of a file
   std::string stored_name;    // its label in error messages
   bool report = false;
-  bool force = false;  // --force: replace existing --out and --score-out files
+  bool force = false;       // --force: replace existing --out and --score-out files
+  MotionEncoding encoding;  // how --out is written (export composition may ask for GLB or the standard skeleton)
 };
 
 struct NextOptions {
@@ -228,6 +230,13 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     clips.push_back(std::move(*clip));
     if (k > 0) joins.push_back(recipe.steps[k].join);
   }
+  // Sources of different rigs are retargeted onto the standard skeleton first, and the user is told.
+  auto retargeted = retarget_mixed_rigs(clips);
+  if (!retargeted) {
+    context.error(retargeted.error().message);
+    return kExitFailure;
+  }
+  if (!retargeted->empty()) *context.err << "motionwave: note: " << *retargeted << '\n';
   auto composition = compose_sequence(clips, joins);
   if (!composition) {
     context.error(composition.error().message);
@@ -254,8 +263,21 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     outputs.push_back(std::move(*output));
     return true;
   };
-  if (!options.out.empty() && !prepare(options.out, write_bvh(composition->skeleton, composition->motion))) {
-    return kExitFailure;
+  std::string body_credit;
+  if (!options.out.empty()) {
+    std::optional<Library> body_library;
+    if (options.encoding.format == "glb") {
+      body_library = context.open_library(OpenMode::read_only);
+      if (!body_library) return kExitFailure;
+    }
+    auto encoded = encode_motion(body_library ? &*body_library : nullptr, composition->skeleton, composition->motion,
+                                 options.encoding, options.stored_name.empty() ? "composition" : options.stored_name);
+    if (!encoded) {
+      context.error(encoded.error().message);
+      return kExitFailure;
+    }
+    if (!prepare(options.out, encoded->bytes)) return kExitFailure;
+    body_credit = encoded->body_credit;
   }
   if (!options.score_out.empty() && !prepare(options.score_out, write_native_json(*composition->score))) {
     return kExitFailure;
@@ -288,6 +310,7 @@ int run_compose(const Context& context, const ComposeOptions& options) {
       return kExitFailure;
     }
   }
+  if (!body_credit.empty()) *context.err << "motionwave: credit: " << body_credit << '\n';
   std::vector<SeamQuality> seams;
   if (options.report) {
     for (size_t k = 0; k < composition->joins.size(); ++k) {
@@ -324,6 +347,7 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     if (composition->score) document["score_symbols"] = composition->score->symbols.size();
     if (!options.out.empty()) document["out"] = options.out.string();
     if (!options.score_out.empty()) document["score_out"] = options.score_out.string();
+    if (!retargeted->empty()) document["retargeted"] = *retargeted;
     document["warnings"] = composition->warnings;
     if (saved) document["composition"] = *saved;
     context.print_json(document);
@@ -440,7 +464,7 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
 }  // namespace
 
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out, bool force) {
+                       const std::filesystem::path& score_out, bool force, const MotionEncoding& encoding) {
   std::string recipe_json;
   std::string name;
   {
@@ -460,6 +484,7 @@ int export_composition(const Context& context, int64_t composition_id, const std
   options.out = out;
   options.score_out = score_out;
   options.force = force;
+  options.encoding = encoding;
   return run_compose(context, options);
 }
 
