@@ -528,6 +528,13 @@ class AsfParser {
     if (asf_.bone_index.count(bone_.name) > 0) {
       return fail(line, line.tokens[0], "a second bone named " + in_quotes(bone_.name) + "; expected unique names");
     }
+    // With the root, the bones are the skeleton's joints: refuse the one past the limit here, before the
+    // hierarchy of a 10,000-bone file is read at all.
+    if (static_cast<int>(asf_.bones.size()) + 1 >= kMaxJointCount) {
+      return fail(line, line.tokens[0],
+                  "more than " + std::to_string(kMaxJointCount - 1) + " bones; at most " +
+                      std::to_string(kMaxJointCount) + " joints with the root");
+    }
     asf_.bone_index.emplace(bone_.name, static_cast<int>(asf_.bones.size()));
     asf_.bones.push_back(std::move(bone_));
     return no_more(line, 1);

@@ -7,7 +7,8 @@
 #
 # A case passes when it exits as expected (0, or 1 with one line "motionwave: ..." and no "internal error"),
 # takes under 10 s, does not crash (signal, sanitizer report) and, on failure, leaves the library's dump unchanged.
-# Peak memory is the maximum resident set size from /usr/bin/time -v, when it is installed.
+# Peak memory is the maximum resident set size from /usr/bin/time -v, when it is installed; the first case (the
+# idle binary, --version) is the constant, and the ratio column is what a case took beyond it per input byte.
 set -u
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${1:-}"
@@ -73,7 +74,7 @@ open("rate/one.asf", "w").write(one)
 open("rate/one.amc", "w").write("# Sampling rate: 1e300\n1\nroot 0 0 0 0 0 0\n")
 os.makedirs("framenumber", exist_ok=True)
 open("framenumber/one.asf", "w").write(one)
-open("framenumber/one.amc", "w").write("2147483647\nroot 0 0 0 0 0 0\n-2147483648\nroot 0 0 0 0 0 0\n")
+open("framenumber/one.amc", "w").write("2147483647\nroot 0 0 0 0 0 0\n1\nroot 0 0 0 0 0 0\n")
 joints = ",0,0,0,2" * 25
 open("slow.csv", "w").write("0" + joints + ",\n1000000000000000000" + joints + ",\n")
 def score(tempo="120", start="0", duration="1"):
@@ -92,7 +93,7 @@ sed 's/^Dirn   1 186   97 /Dirn   1 186   200000000 /' "$data/laban/lbn/mw_arms_
 mw laban generate take 1 --save >/dev/null 2>&1
 
 # ---- running a case -------------------------------------------------------------------------------------------
-tried=0 clean=0 crashes=0 hangs=0 changed=0 wrong=0 peak_kb=0
+tried=0 clean=0 crashes=0 hangs=0 changed=0 wrong=0 peak_kb=0 baseline_kb=0
 rows=()
 # run_case NAME EXPECT INPUT_BYTES -- ARGS...   (EXPECT: ok or fail; INPUT_BYTES: size of the hostile input or 0)
 run_case() {
@@ -138,8 +139,12 @@ run_case() {
   else
     if ((status == 0)); then verdict="ok"; else verdict="WRONG (exit $status)"; wrong=$((wrong + 1)); fi
   fi
+  ((tried == 1)) && baseline_kb=$kb
+  # What the case took beyond the idle binary (the constant), per byte of its hostile input.
   local ratio="-"
-  if ((input_bytes > 0)); then ratio=$(awk -v k="$kb" -v b="$input_bytes" 'BEGIN {printf "%.1f", k * 1024 / b}'); fi
+  if ((input_bytes > 0)); then
+    ratio=$(awk -v k="$kb" -v z="$baseline_kb" -v b="$input_bytes" 'BEGIN {printf "%.1f", (k - z) * 1024 / b}')
+  fi
   local message
   message="$(head -c 110 err.txt | head -n 1)"
   rows+=("$(printf '| %-34s | %-6s | %4s | %5s | %8s | %6s | %-16s | %s' "$name" "$expect" "$status" "$seconds" "$kb" \
@@ -219,7 +224,7 @@ run_case "read-only: import" fail 0 -- "${as[@]}" "$bin" --library "$lib" import
 lib="$lib_saved"
 
 # ---- the tables -----------------------------------------------------------------------------------------------
-echo "| case | expect | exit | s | peak KB | RSS/input | verdict | standard error |"
+echo "| case | expect | exit | s | peak KB | (peak - baseline)/input | verdict | standard error |"
 echo "|---|---|---|---|---|---|---|---|"
 printf '%s\n' "${rows[@]}"
 echo

@@ -129,8 +129,9 @@ TEST(AsfAmcLimits, ADeepBoneChainIsRefusedWithTheReason) {
   auto parsed = read_asf_amc(chain_asf(10000), "chain.asf", "1\nroot 0 0 0 0 0 0\n", "chain.amc");
   ASSERT_FALSE(parsed.ok());
   const std::string& message = parsed.error().message;
-  EXPECT_EQ(message.rfind("chain.asf: ", 0), 0u) << message;
-  EXPECT_NE(message.find("at most 1024"), std::string::npos) << message;
+  // Refused at the bone past the limit, before the hierarchy is read.
+  EXPECT_EQ(message.rfind("chain.asf:", 0), 0u) << message;
+  EXPECT_NE(message.find("more than 1023 bones; at most 1024 joints"), std::string::npos) << message;
   auto deep = read_asf_amc(chain_asf(300), "chain.asf", "1\nroot 0 0 0 0 0 0\n", "chain.amc");
   ASSERT_FALSE(deep.ok());
   EXPECT_NE(deep.error().message.find("nested deeper than 256"), std::string::npos) << deep.error().message;
