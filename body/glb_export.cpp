@@ -76,8 +76,8 @@ int add_accessor(tinygltf::Model& model, const std::vector<float>& floats, int t
   view.buffer = 0;
   view.byteOffset = data.size();
   view.byteLength = floats.size() * sizeof(float);
-  data.resize(data.size() + view.byteLength);
-  std::memcpy(data.data() + view.byteOffset, floats.data(), view.byteLength);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(floats.data());
+  data.insert(data.end(), bytes, bytes + view.byteLength);
   model.bufferViews.push_back(view);
   tinygltf::Accessor accessor;
   accessor.bufferView = static_cast<int>(model.bufferViews.size()) - 1;
@@ -187,6 +187,10 @@ Result<std::string> export_glb(std::string_view body_glb, std::string_view body_
     for (int k = 0; k < 3; ++k) root_translations[3 * size_t(f) + k] = local[k];
   }
 
+  // One allocation for the animation data (times, the root track, a rotation track per joint, padding).
+  if (model.buffers.empty()) model.buffers.emplace_back();
+  model.buffers[0].data.reserve(model.buffers[0].data.size() + sizeof(float) * size_t(frames) * (1 + 3) +
+                                sizeof(float) * 4 * size_t(frames) * standard.joints.size() + 4 * 40);
   tinygltf::Animation animation;
   animation.name = options.animation_name;
   const int input = add_accessor(model, times, TINYGLTF_TYPE_SCALAR, 1, {0.0}, {double(times.back())});
