@@ -7,6 +7,7 @@ add_library(mw_laban STATIC
   body_frame.cpp
   key_poses.cpp
   generate.cpp
+  supports.cpp
   splice.cpp
   query.cpp
   svg_render.cpp

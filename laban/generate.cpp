@@ -113,6 +113,81 @@ std::vector<int> sign_changes(const std::vector<Sign>& signs) {
   return out;
 }
 
+// The support columns (steps, holds, jumps: laban/supports.h), the leg gestures of a foot off the floor long
+// enough to be more than a swing (thigh and lower leg in the pelvis frame), and the pelvis heading for turns.
+void add_leg_columns(const Positions& positions, const JointRoleMap& roles, int frames, double frame_rate,
+                     const std::vector<BodyFrame>& pelvis, const GenerateOptions& options,
+                     std::vector<std::vector<Sign>>& signs, std::vector<bool>& active, Supports& supports,
+                     std::vector<double>& yaw) {
+  auto at = [&](int f, JointRole role) { return positions.at(f, roles[role]); };
+  struct Foot {
+    JointRole hip, knee, ankle, toe;
+    BodyPart upper, lower;
+  };
+  const Foot feet[2] = {{R::LeftHip, R::LeftKnee, R::LeftAnkle, R::LeftToe, P::LegUpperLeft, P::LegLowerLeft},
+                        {R::RightHip, R::RightKnee, R::RightAnkle, R::RightToe, P::LegUpperRight, P::LegLowerRight}};
+  SupportInput input;
+  input.frames = frames;
+  input.frame_rate = frame_rate;
+  input.centre.resize(frames);
+  input.pelvis = pelvis;
+  const double sigma_s = options.supports.contact_smoothing_s;
+  std::vector<float> leg_lengths;
+  for (int f = 0; f < frames; ++f) {
+    input.centre[f] = roles.has(R::Root) ? at(f, R::Root) : 0.5f * (at(f, R::LeftHip) + at(f, R::RightHip));
+    for (const Foot& foot : feet) {
+      leg_lengths.push_back((at(f, foot.knee) - at(f, foot.hip)).norm() +
+                            (at(f, foot.ankle) - at(f, foot.knee)).norm());
+    }
+  }
+  input.leg_length_m = percentile(leg_lengths, 0.5);
+  for (int k = 0; k < 2; ++k) {
+    const Foot& foot = feet[k];
+    FootTrack& track = input.feet[k];
+    track.lowest_y.resize(frames);
+    track.speed_m_s =
+        smoothed_speed(absolute_trajectory(positions, frames, roles[foot.ankle]), frames, frame_rate, sigma_s);
+    std::vector<float> toe_speed;
+    if (roles.has(foot.toe)) {
+      toe_speed = smoothed_speed(absolute_trajectory(positions, frames, roles[foot.toe]), frames, frame_rate, sigma_s);
+    }
+    for (int f = 0; f < frames; ++f) {
+      track.lowest_y[f] = at(f, foot.ankle).y();
+      // On the ball of the foot (a pivot, a releve) the toe stays still while the ankle moves.
+      if (roles.has(foot.toe)) {
+        track.lowest_y[f] = std::min(track.lowest_y[f], at(f, foot.toe).y());
+        track.speed_m_s[f] = std::min(track.speed_m_s[f], toe_speed[f]);
+      }
+    }
+  }
+  supports = notate_supports(input, options.supports);
+
+  const int min_gesture = static_cast<int>(std::lround(options.min_gesture_s * frame_rate));
+  for (int k = 0; k < 2; ++k) {
+    const Foot& foot = feet[k];
+    active[static_cast<int>(foot.upper)] = active[static_cast<int>(foot.lower)] = true;
+    const std::vector<bool>& contact = supports.contact[k];
+    for (int f = 0; f < frames;) {
+      int end = f;
+      while (end < frames && contact[end] == contact[f]) ++end;
+      if (!contact[f] && end - f >= min_gesture) {
+        for (int g = f; g < end; ++g) {
+          signs[static_cast<int>(foot.upper)][g] = quantize(pelvis[g], at(g, foot.knee) - at(g, foot.hip));
+          signs[static_cast<int>(foot.lower)][g] = quantize(pelvis[g], at(g, foot.ankle) - at(g, foot.knee));
+        }
+      }
+      f = end;
+    }
+  }
+
+  // Heading of the pelvis about +Y (counter-clockwise seen from above is positive), unwrapped.
+  yaw.resize(frames);
+  for (int f = 0; f < frames; ++f) {
+    const double a = std::atan2(pelvis[f].forward.x(), pelvis[f].forward.z());
+    yaw[f] = f == 0 ? a : yaw[f - 1] + std::remainder(a - yaw[f - 1], 2 * std::numbers::pi);
+  }
+}
+
 }  // namespace
 
 Result<Score> generate_score(std::span<const float> positions_data, int frame_count, int joint_count, double frame_rate,
@@ -194,6 +269,7 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
   if (head) add_limb(roles[R::Head], roles[R::Neck]);
 
   std::vector<double> yaw;
+  Supports score_supports;
   if (legs) {
     // Torso: root (or the hips' midpoint) to neck (or the shoulders' midpoint), in the pelvis frame.
     active[static_cast<int>(P::BodyLeft)] = active[static_cast<int>(P::BodyRight)] = true;
@@ -207,74 +283,9 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
     }
     if (roles.has(R::Neck)) add_limb(roles[R::Neck], roles.has(R::Root) ? roles[R::Root] : roles[R::LeftHip]);
 
-    // Support: a foot carries weight when its lowest point is near the floor and it is nearly still.
-    struct Foot {
-      JointRole hip, knee, ankle, toe;
-      BodyPart support, upper, lower;
-    };
-    const Foot feet[2] = {
-        {R::LeftHip, R::LeftKnee, R::LeftAnkle, R::LeftToe, P::SupportLeft, P::LegUpperLeft, P::LegLowerLeft},
-        {R::RightHip, R::RightKnee, R::RightAnkle, R::RightToe, P::SupportRight, P::LegUpperRight, P::LegLowerRight}};
-    auto lowest = [&](int f, const Foot& foot) {
-      float y = at(f, foot.ankle).y();
-      if (roles.has(foot.toe)) y = std::min(y, at(f, foot.toe).y());
-      return y;
-    };
-    std::vector<float> lows;
-    for (int f = 0; f < frames; ++f) lows.push_back(std::min(lowest(f, feet[0]), lowest(f, feet[1])));
-    const float floor_y = percentile(lows, 0.05);
-    for (const Foot& foot : feet) {
-      active[static_cast<int>(foot.support)] = active[static_cast<int>(foot.upper)] =
-          active[static_cast<int>(foot.lower)] = true;
-      const std::vector<float> speed =
-          smoothed_speed(absolute_trajectory(positions, frames, roles[foot.ankle]), frames, frame_rate, sigma_s);
-      std::vector<bool> contact(frames);
-      std::vector<float> ankle_heights;
-      for (int f = 0; f < frames; ++f) {
-        contact[f] = lowest(f, foot) - floor_y < options.contact_height_m && speed[f] < options.contact_speed_m_s;
-        if (contact[f]) ankle_heights.push_back(at(f, foot.ankle).y() - floor_y);
-      }
-      // On the ball of the foot: the ankle well above where it is when the foot is flat.
-      const float flat_ankle = percentile(ankle_heights, 0.5);
-      for (int f = 0; f < frames; ++f) {
-        const Eigen::Vector3f hip = at(f, foot.hip), knee = at(f, foot.knee), ankle = at(f, foot.ankle);
-        if (!contact[f]) {
-          signs[static_cast<int>(foot.upper)][f] = quantize(pelvis[f], knee - hip);
-          signs[static_cast<int>(foot.lower)][f] = quantize(pelvis[f], ankle - knee);
-          continue;
-        }
-        const float leg_length = (knee - hip).norm() + (ankle - knee).norm();
-        const float extension = leg_length > 0 ? (ankle - hip).norm() / leg_length : 1.0f;
-        Level level = Level::Middle;
-        if (extension < 0.88f) {
-          level = Level::Low;
-        } else if (roles.has(foot.toe) && ankle.y() - floor_y > flat_ankle + 0.04f) {
-          level = Level::High;
-        }
-        // Where the foot is under the body: place unless it is well away from the pelvis.
-        const Eigen::Vector3f centre =
-            roles.has(R::Root) ? at(f, R::Root) : 0.5f * (at(f, R::LeftHip) + at(f, R::RightHip));
-        Eigen::Vector3f offset = pelvis[f].to_body(ankle - centre);
-        offset.z() = 0;
-        Direction direction = Direction::Place;
-        if (offset.norm() > 0.3f * leg_length) {
-          direction =
-              quantize(SphericalAngles{std::numbers::pi_v<float> / 2, std::atan2(offset.y(), offset.x())}).direction;
-        }
-        signs[static_cast<int>(foot.support)][f] = DirectionSign{direction, level};
-      }
-      add_limb(roles[foot.ankle], roles[foot.hip]);
-    }
-
-    // Heading of the pelvis about +Y (counter-clockwise seen from above is positive), unwrapped.
-    yaw.resize(frames);
-    for (int f = 0; f < frames; ++f) {
-      const double a = std::atan2(pelvis[f].forward.x(), pelvis[f].forward.z());
-      if (f == 0) {
-        yaw[f] = a;
-      } else {
-        yaw[f] = yaw[f - 1] + std::remainder(a - yaw[f - 1], 2 * std::numbers::pi);
-      }
+    add_leg_columns(positions, roles, frames, frame_rate, pelvis, options, signs, active, score_supports, yaw);
+    for (JointRole ankle : {R::LeftAnkle, R::RightAnkle}) {
+      add_limb(roles[ankle], roles[ankle == R::LeftAnkle ? R::LeftHip : R::RightHip]);
     }
   }
 
@@ -302,34 +313,9 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
       assemble_column(part, signs[static_cast<int>(part)], keys, frame_rate, score.symbols);
   }
 
-  if (!yaw.empty()) {
-    // A turn runs from the last key pose before the heading starts to change to the key pose where it stops
-    // changing in that direction; it counts when it reaches the threshold. The last frame closes a turn too.
-    std::vector<int> turn_keys = keys;
-    if (turn_keys.back() != frames - 1) turn_keys.push_back(frames - 1);
-    constexpr double kStill = 2.0 * std::numbers::pi / 180.0;  // less than this between key poses is no turning
-    size_t reference = 0;
-    for (size_t k = 1; k < turn_keys.size(); ++k) {
-      const double change = yaw[turn_keys[k]] - yaw[turn_keys[reference]];
-      if (std::abs(change) < kStill) {
-        reference = k;
-        continue;
-      }
-      if (std::abs(change) < options.turn_threshold_rad) continue;
-      size_t last = k;
-      while (last + 1 < turn_keys.size()) {
-        const double step = yaw[turn_keys[last + 1]] - yaw[turn_keys[last]];
-        if (std::abs(step) < kStill || (step > 0) != (change > 0)) break;
-        ++last;
-      }
-      const double total = yaw[turn_keys[last]] - yaw[turn_keys[reference]];
-      score.turns.push_back(Turn{total > 0 ? TurnDirection::Left : TurnDirection::Right, std::abs(total),
-                                 turn_keys[reference] / frame_rate,
-                                 (turn_keys[last] - turn_keys[reference]) / frame_rate});
-      reference = last;
-      k = last;
-    }
-  }
+  score.symbols.insert(score.symbols.end(), score_supports.steps.begin(), score_supports.steps.end());
+  score.holds = score_supports.holds;
+  if (!yaw.empty()) score.turns = notate_turns(yaw, score_supports.contact, frame_rate, options.supports);
 
   score.normalize();
   if (Status valid = validate_score(score); !valid) return Error{"generate: " + valid.error().message};

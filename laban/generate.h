@@ -8,6 +8,7 @@
 #include "laban/key_poses.h"
 #include "laban/kinect_csv.h"
 #include "laban/score.h"
+#include "laban/supports.h"
 #include "motion/joint_roles.h"
 #include "motion/result.h"
 
@@ -23,12 +24,11 @@ struct GenerateOptions {
   int every_n_frames = 10;
   KeyPoseOptions key_poses;
   bool whole_body = true;  // false: arms and head only, as LabanotationSuite notates
-  // A change of heading of at least this much between key poses is a turn sign.
-  double turn_threshold_rad = 0.5235987755982988;  // 30 degrees
-  // A foot carries weight when its lowest point is within this height of the floor (the capture's lowest foot
-  // heights) and it moves slower than contact_speed_m_s.
-  double contact_height_m = 0.10;  // Kinect foot joints jitter by 5 cm
-  double contact_speed_m_s = 0.40;
+  // Steps, holds, jumps and turns: see laban/supports.h. Kinect foot joints jitter by 5 cm, within the 10 cm
+  // contact height.
+  SupportOptions supports;
+  // A foot off the floor for less than this is a swing between steps, part of the step: no leg gesture is written.
+  double min_gesture_s = 0.6;
   std::string title;
   std::string source;
 };

@@ -1,5 +1,7 @@
 #include "laban/native_json.h"
 
+#include <optional>
+
 #include "laban/json_util.h"
 
 namespace mw {
@@ -60,6 +62,25 @@ Result<Score> score_from_json(const ordered_json& root, std::string_view file_na
     score.beats_per_bar = it->get<int>();
   }
 
+  if (const auto dancers = root.find("dancers"); dancers != root.end()) {
+    if (!dancers->is_array()) return field_error(file_name, "dancers", "must be an array of names");
+    for (const ordered_json& name : *dancers) {
+      if (!name.is_string()) return field_error(file_name, "dancers", "must be an array of names");
+      score.dancers.push_back(name.get<std::string>());
+    }
+  }
+  // "dancer": an index into "dancers", 0 when absent.
+  auto get_dancer = [&](const ordered_json& item, const std::string& field, int& out) -> std::optional<Error> {
+    const auto it = item.find("dancer");
+    if (it == item.end()) return std::nullopt;
+    if (!it->is_number_integer() || it->get<int>() < 0 || it->get<int>() >= score.dancer_count()) {
+      return field_error(file_name, field + ".dancer",
+                         "must be an index into dancers (0 to " + std::to_string(score.dancer_count() - 1) + ")");
+    }
+    out = it->get<int>();
+    return std::nullopt;
+  };
+
   const auto symbols = root.find("symbols");
   if (symbols == root.end() || !symbols->is_array())
     return field_error(file_name, "symbols", "missing or not an array");
@@ -84,6 +105,7 @@ Result<Score> score_from_json(const ordered_json& root, std::string_view file_na
     symbol.level = *l;
     if (auto e = get_number(item, "start_s", symbol.start_s); !e.empty()) return field_error(file_name, field, e);
     if (auto e = get_number(item, "duration_s", symbol.duration_s); !e.empty()) return field_error(file_name, field, e);
+    if (auto e = get_dancer(item, field, symbol.dancer)) return *e;
     score.symbols.push_back(symbol);
   }
 
@@ -106,10 +128,36 @@ Result<Score> score_from_json(const ordered_json& root, std::string_view file_na
       if (auto e = get_number(item, "angle_rad", turn.angle_rad); !e.empty()) return field_error(file_name, field, e);
       if (auto e = get_number(item, "start_s", turn.start_s); !e.empty()) return field_error(file_name, field, e);
       if (auto e = get_number(item, "duration_s", turn.duration_s); !e.empty()) return field_error(file_name, field, e);
+      if (const auto support = item.find("support"); support != item.end()) {
+        const auto parsed = support->is_string() ? parse_turn_support(support->get<std::string>()) : std::nullopt;
+        if (!parsed) return field_error(file_name, field + ".support", "expected 'both', 'left', 'right' or 'air'");
+        turn.support = *parsed;
+      }
+      if (auto e = get_dancer(item, field, turn.dancer)) return *e;
       score.turns.push_back(turn);
     }
   }
 
+  if (const auto holds = root.find("holds"); holds != root.end()) {
+    if (!holds->is_array()) return field_error(file_name, "holds", "must be an array");
+    for (size_t i = 0; i < holds->size(); ++i) {
+      const ordered_json& item = (*holds)[i];
+      const std::string field = "holds[" + std::to_string(i) + "]";
+      if (!item.is_object()) return field_error(file_name, field, "must be an object");
+      Hold hold;
+      std::string part;
+      if (auto e = get_string(item, "part", part); !e.empty()) return field_error(file_name, field, e);
+      const auto p = parse_body_part(part);
+      if (!p || !is_support(*p) || body_part_name(*p) != part) {
+        return field_error(file_name, field + ".part", "expected support.left or support.right, got '" + part + "'");
+      }
+      hold.part = *p;
+      if (auto e = get_number(item, "start_s", hold.start_s); !e.empty()) return field_error(file_name, field, e);
+      if (auto e = get_number(item, "duration_s", hold.duration_s); !e.empty()) return field_error(file_name, field, e);
+      if (auto e = get_dancer(item, field, hold.dancer)) return *e;
+      score.holds.push_back(hold);
+    }
+  }
   if (const auto unsupported = root.find("unsupported"); unsupported != root.end()) {
     if (!unsupported->is_array()) return field_error(file_name, "unsupported", "must be an array");
     for (size_t i = 0; i < unsupported->size(); ++i) {
@@ -143,6 +191,7 @@ std::string write_native_json(const Score& score) {
   root["source"] = score.source;
   root["tempo_bpm"] = score.tempo_bpm;
   root["beats_per_bar"] = score.beats_per_bar;
+  if (!score.dancers.empty()) root["dancers"] = score.dancers;
   ordered_json symbols = ordered_json::array();
   for (const Symbol& symbol : score.symbols) {
     ordered_json item;
@@ -151,6 +200,7 @@ std::string write_native_json(const Score& score) {
     item["level"] = level_name(symbol.level);
     item["start_s"] = symbol.start_s;
     item["duration_s"] = symbol.duration_s;
+    if (symbol.dancer != 0) item["dancer"] = symbol.dancer;
     symbols.push_back(std::move(item));
   }
   root["symbols"] = std::move(symbols);
@@ -161,9 +211,23 @@ std::string write_native_json(const Score& score) {
     item["angle_rad"] = turn.angle_rad;
     item["start_s"] = turn.start_s;
     item["duration_s"] = turn.duration_s;
+    if (turn.support != TurnSupport::Both) item["support"] = turn_support_name(turn.support);
+    if (turn.dancer != 0) item["dancer"] = turn.dancer;
     turns.push_back(std::move(item));
   }
   root["turns"] = std::move(turns);
+  if (!score.holds.empty()) {
+    ordered_json holds = ordered_json::array();
+    for (const Hold& hold : score.holds) {
+      ordered_json item;
+      item["part"] = body_part_name(hold.part);
+      item["start_s"] = hold.start_s;
+      item["duration_s"] = hold.duration_s;
+      if (hold.dancer != 0) item["dancer"] = hold.dancer;
+      holds.push_back(std::move(item));
+    }
+    root["holds"] = std::move(holds);
+  }
   ordered_json unsupported = ordered_json::array();
   for (const UnsupportedSymbol& u : score.unsupported) {
     ordered_json item;

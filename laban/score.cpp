@@ -108,15 +108,46 @@ double Score::duration_s() const {
   double end = 0.0;
   for (const Symbol& symbol : symbols) end = std::max(end, symbol.end_s());
   for (const Turn& turn : turns) end = std::max(end, turn.end_s());
+  for (const Hold& hold : holds) end = std::max(end, hold.end_s());
   return end;
+}
+
+std::string_view turn_support_name(TurnSupport support) {
+  switch (support) {
+    case TurnSupport::Left:
+      return "left";
+    case TurnSupport::Right:
+      return "right";
+    case TurnSupport::Air:
+      return "air";
+    case TurnSupport::Both:
+      break;
+  }
+  return "both";
+}
+
+std::optional<TurnSupport> parse_turn_support(std::string_view name) {
+  for (TurnSupport s : {TurnSupport::Both, TurnSupport::Left, TurnSupport::Right, TurnSupport::Air}) {
+    if (turn_support_name(s) == name) return s;
+  }
+  return std::nullopt;
 }
 
 void Score::normalize() {
   std::stable_sort(symbols.begin(), symbols.end(), [](const Symbol& a, const Symbol& b) {
+    if (a.dancer != b.dancer) return a.dancer < b.dancer;
     if (a.part != b.part) return a.part < b.part;
     return a.start_s < b.start_s;
   });
-  std::stable_sort(turns.begin(), turns.end(), [](const Turn& a, const Turn& b) { return a.start_s < b.start_s; });
+  std::stable_sort(holds.begin(), holds.end(), [](const Hold& a, const Hold& b) {
+    if (a.dancer != b.dancer) return a.dancer < b.dancer;
+    if (a.part != b.part) return a.part < b.part;
+    return a.start_s < b.start_s;
+  });
+  std::stable_sort(turns.begin(), turns.end(), [](const Turn& a, const Turn& b) {
+    if (a.dancer != b.dancer) return a.dancer < b.dancer;
+    return a.start_s < b.start_s;
+  });
 }
 
 const Symbol* Score::symbol_at(BodyPart part, double t_s) const {
@@ -134,10 +165,10 @@ const Symbol* Score::last_symbol_starting_by(BodyPart part, double t_s) const {
   return found;
 }
 
-std::vector<Symbol> Score::symbols_of(BodyPart part) const {
+std::vector<Symbol> Score::symbols_of(BodyPart part, int dancer) const {
   std::vector<Symbol> out;
   for (const Symbol& symbol : symbols) {
-    if (symbol.part == part) out.push_back(symbol);
+    if (symbol.part == part && (dancer < 0 || symbol.dancer == dancer)) out.push_back(symbol);
   }
   std::stable_sort(out.begin(), out.end(), [](const Symbol& a, const Symbol& b) { return a.start_s < b.start_s; });
   return out;
@@ -164,20 +195,36 @@ Status validate_score(const Score& score) {
       return Error{"symbol " + describe(symbol) + ": duration must be > 0"};
     }
   }
-  for (BodyPart part : all_body_parts()) {
-    const std::vector<Symbol> column = score.symbols_of(part);
-    for (size_t i = 1; i < column.size(); ++i) {
-      // A microsecond of slack: times that went through milliseconds in a file may touch with rounding.
-      if (column[i].start_s < column[i - 1].end_s() - 1e-6) {
-        return Error{"symbol " + describe(column[i]) + " overlaps " + describe(column[i - 1])};
+  for (int dancer = 0; dancer < score.dancer_count(); ++dancer) {
+    for (BodyPart part : all_body_parts()) {
+      const std::vector<Symbol> column = score.symbols_of(part, dancer);
+      for (size_t i = 1; i < column.size(); ++i) {
+        // A microsecond of slack: times that went through milliseconds in a file may touch with rounding.
+        if (column[i].start_s < column[i - 1].end_s() - 1e-6) {
+          return Error{"symbol " + describe(column[i]) + " overlaps " + describe(column[i - 1])};
+        }
       }
     }
+  }
+  for (const Symbol& symbol : score.symbols) {
+    if (symbol.dancer < 0 || symbol.dancer >= score.dancer_count()) {
+      return Error{"symbol " + describe(symbol) + ": dancer " + std::to_string(symbol.dancer) + " of " +
+                   std::to_string(score.dancer_count())};
+    }
+  }
+  for (const Hold& hold : score.holds) {
+    const std::string name = "hold in " + std::string(body_part_name(hold.part)) + " at " + seconds(hold.start_s);
+    if (!is_support(hold.part)) return Error{name + ": a hold belongs in a support column"};
+    if (!std::isfinite(hold.start_s) || hold.start_s < 0) return Error{name + ": start must be finite and >= 0"};
+    if (!std::isfinite(hold.duration_s) || !(hold.duration_s > 0)) return Error{name + ": duration must be > 0"};
+    if (hold.dancer < 0 || hold.dancer >= score.dancer_count()) return Error{name + ": no such dancer"};
   }
   for (const Turn& turn : score.turns) {
     const std::string name = "turn at " + seconds(turn.start_s);
     if (!std::isfinite(turn.start_s) || turn.start_s < 0) return Error{name + ": start must be finite and >= 0"};
     if (!std::isfinite(turn.duration_s) || !(turn.duration_s > 0)) return Error{name + ": duration must be > 0"};
     if (!std::isfinite(turn.angle_rad) || !(turn.angle_rad > 0)) return Error{name + ": angle must be > 0"};
+    if (turn.dancer < 0 || turn.dancer >= score.dancer_count()) return Error{name + ": no such dancer"};
   }
   return {};
 }

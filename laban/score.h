@@ -74,15 +74,22 @@ struct Symbol {
   Level level = Level::Middle;
   double start_s = 0.0;
   double duration_s = 0.0;
+  int dancer = 0;  // index into Score::dancers (0 when the score has one dancer)
 
   double end_s() const { return start_s + duration_s; }
   bool same_sign(const Symbol& other) const {
-    return part == other.part && direction == other.direction && level == other.level;
+    return part == other.part && direction == other.direction && level == other.level && dancer == other.dancer;
   }
   bool operator==(const Symbol&) const = default;
 };
 
 enum class TurnDirection : unsigned char { Left, Right };  // counter-clockwise, clockwise seen from above
+
+// What the body turns on: a pivot on one foot is written in that foot's support column, a turn on both feet across
+// both, a turn in the air (during a jump) between them.
+enum class TurnSupport : unsigned char { Both, Left, Right, Air };
+std::string_view turn_support_name(TurnSupport support);  // "both", "left", "right", "air"
+std::optional<TurnSupport> parse_turn_support(std::string_view name);
 
 // A turn sign in the support columns: the whole body turns by angle_rad (> 0) in the given direction.
 struct Turn {
@@ -90,9 +97,23 @@ struct Turn {
   double angle_rad = 0.0;
   double start_s = 0.0;
   double duration_s = 0.0;
+  TurnSupport support = TurnSupport::Both;
+  int dancer = 0;  // index into Score::dancers (0 when the score has one dancer)
 
   double end_s() const { return start_s + duration_s; }
   bool operator==(const Turn&) const = default;
+};
+
+// A hold sign (the retention circle) in a support column: the weight stays on that foot, where the last step put
+// it, while nothing else happens. An empty support column is a jump; a hold is how a notator writes standing.
+struct Hold {
+  BodyPart part = BodyPart::SupportLeft;
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  int dancer = 0;
+
+  double end_s() const { return start_s + duration_s; }
+  bool operator==(const Hold&) const = default;
 };
 
 // A symbol an importer read but the model cannot hold (a path sign, a pin, a key signature...): kept, with where
@@ -115,18 +136,24 @@ struct Score {
   int beats_per_bar = 4;        // meter
   std::vector<Symbol> symbols;  // kept sorted by (part, start_s) by normalize()
   std::vector<Turn> turns;      // sorted by start_s
+  std::vector<Hold> holds;      // sorted by (part, start_s)
+  // The dancers' names when the score notates several (one staff each, drawn side by side); empty for one dancer.
+  // Symbols, turns and holds name their dancer by index.
+  std::vector<std::string> dancers;
   std::vector<UnsupportedSymbol> unsupported;
 
-  // The latest end over symbols and turns (0 for an empty score).
+  int dancer_count() const { return dancers.empty() ? 1 : static_cast<int>(dancers.size()); }
+  // The latest end over symbols, turns and holds (0 for an empty score).
   double duration_s() const;
   double bar_duration_s() const { return beats_per_bar * 60.0 / tempo_bpm; }
-  // Sorts symbols by (part, start) and turns by start.
+  // Sorts symbols and holds by (dancer, part, start) and turns by (dancer, start).
   void normalize();
   // The symbol of `part` that holds at time t (start <= t < end), if any.
   const Symbol* symbol_at(BodyPart part, double t_s) const;
   // The last symbol of `part` starting at or before t, whether or not it still holds.
   const Symbol* last_symbol_starting_by(BodyPart part, double t_s) const;
-  std::vector<Symbol> symbols_of(BodyPart part) const;
+  // The symbols of one column, by start; of every dancer unless one is given.
+  std::vector<Symbol> symbols_of(BodyPart part, int dancer = -1) const;
   bool operator==(const Score&) const = default;
 };
 

@@ -4,12 +4,15 @@
 #include <cmath>
 #include <limits>
 
+#include "laban/supports.h"
+
 namespace mw {
 
 Score trim_score(const Score& score, double from_s, double to_s) {
   Score out = score;
   out.symbols.clear();
   out.turns.clear();
+  out.holds.clear();
   out.unsupported.clear();
   for (const Symbol& symbol : score.symbols) {
     const double begin = std::max(symbol.start_s, from_s), end = std::min(symbol.end_s(), to_s);
@@ -23,10 +26,21 @@ Score trim_score(const Score& score, double from_s, double to_s) {
     const double begin = std::max(turn.start_s, from_s), end = std::min(turn.end_s(), to_s);
     if (end - begin <= 1e-9) continue;
     Turn clipped = turn;
-    clipped.angle_rad = turn.angle_rad * (end - begin) / turn.duration_s;
+    // The part of the turn inside the range, as a notated amount (the nearest eighth of a turn): a sliver of a
+    // turn is no turn.
+    clipped.angle_rad = nearest_eighth_rad(turn.angle_rad * (end - begin) / turn.duration_s);
+    if (clipped.angle_rad <= 0) continue;
     clipped.start_s = begin - from_s;
     clipped.duration_s = end - begin;
     out.turns.push_back(clipped);
+  }
+  for (const Hold& hold : score.holds) {
+    const double begin = std::max(hold.start_s, from_s), end = std::min(hold.end_s(), to_s);
+    if (end - begin <= 1e-9) continue;
+    Hold clipped = hold;
+    clipped.start_s = begin - from_s;
+    clipped.duration_s = end - begin;
+    out.holds.push_back(clipped);
   }
   for (const UnsupportedSymbol& u : score.unsupported) {
     const double begin = std::max(u.start_s, from_s), end = std::min(u.start_s + u.duration_s, to_s);
@@ -50,6 +64,7 @@ Score shift_score(const Score& score, double offset_s) {
     Score out = score;
     for (Symbol& symbol : out.symbols) symbol.start_s += offset_s;
     for (Turn& turn : out.turns) turn.start_s += offset_s;
+    for (Hold& hold : out.holds) hold.start_s += offset_s;
     for (UnsupportedSymbol& u : out.unsupported) u.start_s += offset_s;
     return out;
   }
@@ -75,6 +90,7 @@ Score join_scores(const Score& first, const Score& second, double at_s) {
   const Score moved = shift_score(second, at_s);
   out.symbols.insert(out.symbols.end(), moved.symbols.begin(), moved.symbols.end());
   out.turns.insert(out.turns.end(), moved.turns.begin(), moved.turns.end());
+  out.holds.insert(out.holds.end(), moved.holds.begin(), moved.holds.end());
   out.unsupported.insert(out.unsupported.end(), moved.unsupported.begin(), moved.unsupported.end());
   merge_adjacent_symbols(out);
   return out;

@@ -25,6 +25,11 @@ Take held(const Pose& pose, int frames) {
   return take;
 }
 
+bool holds_at(const Score& score, BodyPart part, double t_s) {
+  return std::any_of(score.holds.begin(), score.holds.end(),
+                     [&](const Hold& h) { return h.part == part && h.start_s <= t_s && t_s < h.end_s(); });
+}
+
 Result<Score> generate(const Take& take, const GenerateOptions& options = {}) {
   return generate_score(take.positions, take.frames, 25, 30.0, map_joint_roles(names()), options);
 }
@@ -149,14 +154,16 @@ TEST(Generate, SupportAndLegGesturesFromTheFeet) {
   take.frames = 90;
   const Result<Score> score = generate(take);
   ASSERT_TRUE(score.ok()) << score.error().message;
-  // Standing on both feet: place middle in both support columns.
-  const Symbol* left = score->symbol_at(BodyPart::SupportLeft, 0.5);
+  // Standing on both feet: the starting position, place middle in both support columns, then holds.
+  const Symbol* left = score->symbol_at(BodyPart::SupportLeft, 0.2);
   ASSERT_NE(left, nullptr);
   EXPECT_EQ(left->direction, Direction::Place);
   EXPECT_EQ(left->level, Level::Middle);
-  ASSERT_NE(score->symbol_at(BodyPart::SupportRight, 1.5), nullptr);
+  EXPECT_LE(left->duration_s, 0.5 + 1e-9);
+  EXPECT_TRUE(holds_at(*score, BodyPart::SupportRight, 1.5));
   // Left foot in the air: no left support; the thigh, 45 degrees forward of hanging, is forward low.
   EXPECT_EQ(score->symbol_at(BodyPart::SupportLeft, 1.5), nullptr);
+  EXPECT_FALSE(holds_at(*score, BodyPart::SupportLeft, 1.5));
   const Symbol* thigh = score->symbol_at(BodyPart::LegUpperLeft, 1.5);
   ASSERT_NE(thigh, nullptr);
   EXPECT_EQ(thigh->direction, Direction::Forward);
@@ -165,7 +172,11 @@ TEST(Generate, SupportAndLegGesturesFromTheFeet) {
   ASSERT_NE(lower, nullptr);
   EXPECT_EQ(lower->direction, Direction::Place);
   EXPECT_EQ(lower->level, Level::Low);
-  ASSERT_NE(score->symbol_at(BodyPart::SupportLeft, 2.7), nullptr);
+  // Put down again: a step in place, then held.
+  const Symbol* step = score->symbol_at(BodyPart::SupportLeft, 2.0);
+  ASSERT_NE(step, nullptr);
+  EXPECT_EQ(step->direction, Direction::Place);
+  EXPECT_TRUE(holds_at(*score, BodyPart::SupportLeft, 2.7));
   EXPECT_EQ(score->symbol_at(BodyPart::LegUpperLeft, 2.7), nullptr);
   // An upright torso and head are place high.
   EXPECT_EQ(score->symbol_at(BodyPart::BodyRight, 1.0)->direction, Direction::Place);
@@ -216,9 +227,9 @@ TEST(Generate, KinectCaptureGivesAWholeBodyScore) {
   const Result<Score> score = generate_score(*capture, {}, &warnings);
   ASSERT_TRUE(score.ok()) << score.error().message;
   EXPECT_TRUE(warnings.empty());
-  // The performer stands on both feet throughout and moves the arms.
-  EXPECT_NE(score->symbol_at(BodyPart::SupportLeft, 2.0), nullptr);
-  EXPECT_NE(score->symbol_at(BodyPart::SupportRight, 2.0), nullptr);
+  // The performer stands on both feet throughout and moves the arms: held supports.
+  EXPECT_TRUE(holds_at(*score, BodyPart::SupportLeft, 2.0));
+  EXPECT_TRUE(holds_at(*score, BodyPart::SupportRight, 2.0));
   EXPECT_GT(score->symbols_of(BodyPart::ArmUpperLeft).size(), 2u);
   EXPECT_GT(score->symbols_of(BodyPart::ArmUpperRight).size(), 2u);
   EXPECT_TRUE(score->turns.empty());

@@ -145,7 +145,8 @@ TEST(LabanotationSuiteJson, MoRteStyleScoreImportsLegsSupportAndBody) {
 }
 
 TEST(LabanotationSuiteJson, SharedMoRteScoreImportsWhenPresent) {
-  const fs::path path = fs::path(MW_DATA_DIR).parent_path().parent_path() / "shared/data/laban/morte/0005_2FeetJump001.json";
+  const fs::path path =
+      fs::path(MW_DATA_DIR).parent_path().parent_path() / "shared/data/laban/morte/0005_2FeetJump001.json";
   if (!fs::exists(path)) GTEST_SKIP() << "shared MoRTE data not present";
   const Result<Score> score = read_score_file(path);
   ASSERT_TRUE(score.ok()) << score.error().message;

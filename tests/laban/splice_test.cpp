@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 namespace mw {
 namespace {
 
@@ -10,7 +12,7 @@ Score two_symbols() {
   score.title = "a";
   score.symbols = {{BodyPart::ArmUpperLeft, Direction::Forward, Level::High, 0.0, 2.0},
                    {BodyPart::ArmUpperLeft, Direction::Left, Level::Low, 2.0, 1.0}};
-  score.turns = {{TurnDirection::Right, 1.0, 1.0, 2.0}};
+  score.turns = {{TurnDirection::Right, std::numbers::pi, 1.0, 2.0}};  // a half turn
   return score;
 }
 
@@ -22,12 +24,22 @@ TEST(Splice, CutSplitsASymbolCrossingTheCut) {
   EXPECT_DOUBLE_EQ(after.symbols[0].start_s, 0.0);
   EXPECT_DOUBLE_EQ(after.symbols[0].duration_s, 0.5);
   EXPECT_DOUBLE_EQ(after.symbols[1].start_s, 0.5);
-  // The turn from 1 to 3 s is shared by its time: a quarter before, three quarters after.
+  // The half turn from 1 to 3 s is shared by its time, as notated amounts: an eighth before, three eighths after.
   ASSERT_EQ(before.turns.size(), 1u);
-  EXPECT_DOUBLE_EQ(before.turns[0].angle_rad, 0.25);
-  EXPECT_DOUBLE_EQ(after.turns[0].angle_rad, 0.75);
+  EXPECT_DOUBLE_EQ(before.turns[0].angle_rad, std::numbers::pi / 4);
+  EXPECT_DOUBLE_EQ(after.turns[0].angle_rad, 3 * std::numbers::pi / 4);
   EXPECT_TRUE(validate_score(before).ok());
   EXPECT_TRUE(validate_score(after).ok());
+}
+
+TEST(Splice, ACutTurnKeepsANotatedAmountOrGoes) {
+  Score score;
+  score.turns = {{TurnDirection::Left, std::numbers::pi / 2, 0.0, 1.0}};  // a quarter turn over 1 s
+  // 0.7 of it is 63 degrees: written as an eighth (45), never as "63.00 degrees"; 0.1 of it (9 degrees) is no turn.
+  const Score most = trim_score(score, 0.0, 0.7);
+  ASSERT_EQ(most.turns.size(), 1u);
+  EXPECT_DOUBLE_EQ(most.turns[0].angle_rad, std::numbers::pi / 4);
+  EXPECT_TRUE(trim_score(score, 0.9, 2.0).turns.empty());
 }
 
 TEST(Splice, JoinMergesTouchingIdenticalSymbols) {
