@@ -18,7 +18,14 @@ struct Item {
   int item = 0, x = 0, y = 0, step = 0, width = 0, height = 0;
   char shading = 'B';
   int line = 0;
-  std::string text;  // the line without its comment
+  std::string words;  // what follows the shading letter (a text item's words)
+  std::string text;   // the line without its comment
+
+  double centre_x() const { return x + width / 2.0; }
+  bool contains(const Item& other) const {
+    return other.centre_x() >= x && other.centre_x() <= x + width && other.y + other.height / 2.0 >= y &&
+           other.y + other.height / 2.0 <= y + height;
+  }
 };
 
 std::optional<Direction> lbn_direction(int item) {
@@ -80,10 +87,151 @@ struct Staff {
   double left = 0, centre = 0, right = 0;
 };
 
+// Staves from the `Stav` lines: each centre line (shading L, shorter) with the nearest outer lines either side;
+// files without a marked centre line are read in threes by x (left, centre, right). Sorted left to right.
+std::vector<Staff> find_staves(const std::vector<Item>& items) {
+  std::vector<double> centres, outer, all;
+  for (const Item& item : items) {
+    if (item.menu != "Stav") continue;
+    (item.shading == 'L' ? centres : outer).push_back(item.x);
+    all.push_back(item.x);
+  }
+  std::sort(all.begin(), all.end());
+  std::sort(centres.begin(), centres.end());
+  std::vector<Staff> staves;
+  if (centres.empty() || outer.size() < 2 * centres.size()) {
+    for (size_t i = 0; i + 2 < all.size(); i += 3) staves.push_back({all[i], all[i + 1], all[i + 2]});
+    return staves;
+  }
+  for (double centre : centres) {
+    double left = -1e18, right = 1e18;
+    for (double x : outer) {
+      if (x < centre) left = std::max(left, x);
+      if (x > centre) right = std::min(right, x);
+    }
+    if (left > -1e18 && right < 1e18) staves.push_back({left, centre, right});
+  }
+  return staves;
+}
+
+// Columns from the distance to the centre line, in units of the staff's half width: support, leg gesture inside
+// the staff; body, arm and head outside it. An arm symbol sets both segments of the arm.
+std::vector<BodyPart> columns_at(const Staff& staff, double centre_x) {
+  const double half = (staff.right - staff.left) / 2;
+  const double d = centre_x - staff.centre;
+  const double u = std::abs(d) / half;
+  const bool left = d < 0;
+  if (u < 1.0 / 3.0) return {left ? P::SupportLeft : P::SupportRight};
+  if (u < 1.0) return {left ? P::LegUpperLeft : P::LegUpperRight};
+  if (u < 1.0 + 9.0 / half) return {left ? P::BodyLeft : P::BodyRight};
+  if (u < 1.0 + 48.0 / half) {
+    return left ? std::vector<BodyPart>{P::ArmUpperLeft, P::ArmLowerLeft}
+                : std::vector<BodyPart>{P::ArmUpperRight, P::ArmLowerRight};
+  }
+  if (!left) return {P::Head};
+  return {};
+}
+
+// The amount of a turn in eighths from the pin inside its sign: the pin points where the front of the body ends
+// up (a pin numbered as the direction items: 1 forward, 3 right, 5 backward, 8 left...), so a pin to the right in a
+// right turn is a quarter, backward a half, forward a whole turn.
+std::optional<int> pin_eighths(int pin_item, TurnDirection turn) {
+  int clockwise = 0;  // eighths clockwise from forward
+  switch (pin_item) {
+    case 1:
+    case 10:
+      clockwise = 0;
+      break;
+    case 2:
+      clockwise = 1;
+      break;
+    case 3:
+      clockwise = 2;
+      break;
+    case 4:
+      clockwise = 3;
+      break;
+    case 5:
+    case 6:
+      clockwise = 4;
+      break;
+    case 7:
+      clockwise = 5;
+      break;
+    case 8:
+      clockwise = 6;
+      break;
+    case 9:
+      clockwise = 7;
+      break;
+    default:
+      return std::nullopt;
+  }
+  const int eighths = turn == TurnDirection::Right ? clockwise : (8 - clockwise) % 8;
+  return eighths == 0 ? 8 : eighths;
+}
+
+// LED menus held as marks, by the model's name for them.
+std::optional<std::string_view> mark_kind(std::string_view menu) {
+  if (menu == "Pins") return "pin";
+  if (menu == "Limb") return "limb";
+  if (menu == "Volm") return "volume";
+  if (menu == "Misc") return "misc";
+  if (menu == "Ways") return "path";
+  return std::nullopt;
+}
+
+// Symbols of one column that overlap (hand-placed symbols drift; two starting together are a starting pose and
+// the movement from it): of two starting together the shorter comes first and the longer follows it; a symbol
+// starting inside another cuts it short. Returns how many were moved or cut.
+int resolve_overlaps(std::vector<Symbol>& symbols) {
+  auto order = [](const Symbol& a, const Symbol& b) {
+    if (a.dancer != b.dancer) return a.dancer < b.dancer;
+    if (a.part != b.part) return a.part < b.part;
+    if (a.start_s != b.start_s) return a.start_s < b.start_s;
+    return a.duration_s < b.duration_s;
+  };
+  int changed = 0;
+  for (bool again = true; again;) {
+    again = false;
+    std::sort(symbols.begin(), symbols.end(), order);
+    for (size_t i = 1; i < symbols.size(); ++i) {
+      Symbol& before = symbols[i - 1];
+      Symbol& after = symbols[i];
+      if (before.part != after.part || before.dancer != after.dancer || after.start_s >= before.end_s() - 1e-9) {
+        continue;
+      }
+      ++changed;
+      again = true;
+      if (std::abs(after.start_s - before.start_s) < 1e-9) {
+        const double end = after.end_s();
+        after.start_s = before.end_s();
+        after.duration_s = end - after.start_s;
+        if (after.duration_s <= 1e-9) symbols.erase(symbols.begin() + static_cast<long>(i));
+      } else {
+        before.duration_s = after.start_s - before.start_s;
+      }
+      break;
+    }
+  }
+  return changed;
+}
+
 }  // namespace
 
 bool looks_like_lbn(std::string_view text) {
-  const auto fields = fields_of(text.substr(0, text.find('\n')));
+  // The first line that is not blank or a comment.
+  std::string_view line;
+  for (size_t pos = 0; pos < text.size();) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    line = text.substr(pos, end - pos);
+    pos = end + 1;
+    line = line.substr(0, line.find('#'));
+    if (line.find_first_not_of(" \t\r") != std::string_view::npos) break;
+    line = {};
+  }
+  const auto fields = fields_of(line);
   if (fields.size() < 8) return false;
   const std::string_view menu = fields[0].first;
   return menu.size() == 4 && std::isupper(static_cast<unsigned char>(menu[0])) &&
@@ -127,20 +275,20 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
                          "expected a shading letter, got '" + std::string(fields[7].first) + "'");
     }
     item.shading = fields[7].first[0];
+    if (fields.size() > 8) item.words = std::string(line.substr(fields[8].second - 1));
+    item.words.erase(item.words.find_last_not_of(" \t\r") + 1);
     items.push_back(std::move(item));
   }
 
-  // Staves: the `Stav` lines sorted by x, in threes (left, centre, right).
-  std::vector<double> lines;
-  for (const Item& item : items) {
-    if (item.menu == "Stav") lines.push_back(item.x);
-  }
-  std::sort(lines.begin(), lines.end());
-  if (lines.size() < 3) return parse_error(file_name, 0, 0, "no staff: expected three Stav lines");
-  std::vector<Staff> staves;
-  for (size_t i = 0; i + 2 < lines.size(); i += 3) staves.push_back({lines[i], lines[i + 1], lines[i + 2]});
-  const Staff& staff = staves.front();
-  const double half = (staff.right - staff.left) / 2;
+  const std::vector<Staff> staves = find_staves(items);
+  if (staves.empty()) return parse_error(file_name, 0, 0, "no staff: expected three Stav lines");
+  auto staff_of = [&](const Item& item) {
+    size_t best = 0;
+    for (size_t i = 1; i < staves.size(); ++i) {
+      if (std::abs(item.centre_x() - staves[i].centre) < std::abs(item.centre_x() - staves[best].centre)) best = i;
+    }
+    return static_cast<int>(best);
+  };
 
   // Time: y runs up the page from the lowest bar line; a count is four steps, measured from the symbols.
   std::vector<int> bars;
@@ -164,6 +312,9 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
   Score score;
   score.tempo_bpm = options.tempo_bpm;
   score.source = "imported from " + std::string(file_name);
+  if (staves.size() > 1) {
+    for (size_t i = 0; i < staves.size(); ++i) score.dancers.push_back("dancer " + std::to_string(i + 1));
+  }
   if (bars.size() >= 2) {
     std::vector<int> spacing;
     for (size_t i = 1; i < bars.size(); ++i) spacing.push_back(bars[i] - bars[i - 1]);
@@ -171,6 +322,7 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
     score.beats_per_bar = std::max(1, static_cast<int>(std::lround(spacing[spacing.size() / 2] / px_per_count)));
   }
   auto time_of = [&](int y) { return std::max(0.0, (y - origin) / px_per_count * seconds_per_count); };
+  auto duration_of = [&](const Item& item) { return std::max(1, item.step) / 4.0 * seconds_per_count; };
 
   std::map<std::string, int> unsupported_counts;
   auto keep_unsupported = [&](const Item& item, const std::string& why) {
@@ -181,103 +333,108 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
     u.duration_s = std::max(0, item.step) / 4.0 * seconds_per_count;
     u.text = item.text + (why.empty() ? "" : " (" + why + ")");
     score.unsupported.push_back(u);
-    ++unsupported_counts[item.menu + (why.empty() ? "" : " (" + why + ")")];
+    ++unsupported_counts[item.menu + (why.empty() ? "" : " (" + why + ")") + " at line " + std::to_string(item.line)];
+  };
+  auto add_mark = [&](const Item& item, const std::string& kind, std::string words) {
+    const int dancer = staff_of(item);
+    const std::vector<BodyPart> parts = columns_at(staves[dancer], item.centre_x());
+    score.marks.push_back(Mark{kind, item.item, parts.empty() ? std::nullopt : std::optional<BodyPart>(parts.front()),
+                               time_of(item.y), std::max(0, item.step) / 4.0 * seconds_per_count, dancer,
+                               std::move(words)});
   };
 
-  int turns_without_amount = 0;
-  for (const Item& item : items) {
+  // Pins inside a turn sign give its amount.
+  std::vector<bool> consumed(items.size(), false);
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Item& item = items[i];
     if (item.menu == "Stav" || item.menu == "Bars") continue;
-    const double centre_x = item.x + item.width / 2.0;
-    const bool on_first_staff =
-        staves.size() == 1 || std::abs(centre_x - staff.centre) <= std::abs(centre_x - staves[1].centre);
-    if ((item.menu == "Dirn" || item.menu == "Rotn") && !on_first_staff) {
-      keep_unsupported(item, "second staff");
-      continue;
-    }
     if (item.menu == "Rotn") {
       if (item.item != 1 && item.item != 2) {
-        keep_unsupported(item, "unknown turn item");
+        keep_unsupported(item, "unknown turn item " + std::to_string(item.item));
         continue;
       }
+      const int dancer = staff_of(item);
+      const Staff& staff = staves[dancer];
       Turn turn;
       turn.direction = item.item == 1 ? TurnDirection::Left : TurnDirection::Right;
       turn.angle_rad = std::numbers::pi / 2;
       turn.start_s = time_of(item.y);
-      turn.duration_s = std::max(1, item.step) / 4.0 * seconds_per_count;
+      turn.duration_s = duration_of(item);
+      turn.dancer = dancer;
+      turn.support = item.x < staff.centre && item.x + item.width > staff.centre ? TurnSupport::Both
+                     : item.centre_x() < staff.centre                            ? TurnSupport::Left
+                                                                                 : TurnSupport::Right;
+      bool amount = false;
+      for (size_t j = 0; j < items.size() && !amount; ++j) {
+        if (items[j].menu != "Pins" || !item.contains(items[j])) continue;
+        if (const auto eighths = pin_eighths(items[j].item, turn.direction)) {
+          turn.angle_rad = *eighths * std::numbers::pi / 4;
+          consumed[j] = amount = true;
+        }
+      }
+      if (!amount && warnings != nullptr) {
+        warnings->push_back(std::string(file_name) + ":" + std::to_string(item.line) +
+                            ": turn sign with no amount pin inside it, read as a quarter turn");
+      }
       score.turns.push_back(turn);
-      ++turns_without_amount;
       continue;
     }
-    if (item.menu != "Dirn") {
-      keep_unsupported(item, "");
+    if (item.menu == "Dirn") {
+      const std::optional<Direction> direction = lbn_direction(item.item);
+      const std::optional<Level> level = lbn_level(item.shading);
+      if (!direction || !level) {
+        keep_unsupported(item, !direction ? "unknown direction item " + std::to_string(item.item)
+                                          : std::string("unknown shading ") + item.shading);
+        continue;
+      }
+      const int dancer = staff_of(item);
+      const std::vector<BodyPart> parts = columns_at(staves[dancer], item.centre_x());
+      if (parts.empty()) {
+        keep_unsupported(item, "no column at this x");
+        continue;
+      }
+      for (BodyPart part : parts) {
+        score.symbols.push_back(Symbol{part, *direction, *level, time_of(item.y), duration_of(item), dancer});
+      }
+    }
+  }
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Item& item = items[i];
+    if (consumed[i] || item.menu == "Stav" || item.menu == "Bars" || item.menu == "Rotn" || item.menu == "Dirn") {
       continue;
     }
-    const std::optional<Direction> direction = lbn_direction(item.item);
-    const std::optional<Level> level = lbn_level(item.shading);
-    if (!direction || !level) {
-      keep_unsupported(item, !direction ? "unknown direction item" : "unknown shading");
+    if (item.menu == "Keys") {
+      const bool number = !item.words.empty() && std::all_of(item.words.begin(), item.words.end(), [](char c) {
+        return std::isdigit(static_cast<unsigned char>(c));
+      });
+      // Bar numbers beside the staff are drawn from the bars; other words are the title (the first), or texts.
+      if (item.item == 1 && number && item.x < staves.front().left) continue;
+      if (item.item == 1 && !item.words.empty() && !number && score.title.empty()) {
+        score.title = item.words;
+        continue;
+      }
+      add_mark(item, item.item == 1 ? "text" : "key", item.words.empty() ? std::string(1, item.shading) : item.words);
       continue;
     }
-    // Column from the distance to the centre line, in units of the staff's half width: support, leg gesture
-    // inside the staff; body, arm and head outside it.
-    const double d = centre_x - staff.centre;
-    const double u = std::abs(d) / half;
-    const bool left = d < 0;
-    std::vector<BodyPart> parts;
-    if (u < 1.0 / 3.0) {
-      parts = {left ? P::SupportLeft : P::SupportRight};
-    } else if (u < 1.0) {
-      parts = {left ? P::LegUpperLeft : P::LegUpperRight};
-    } else if (u < 1.0 + 9.0 / half) {
-      parts = {left ? P::BodyLeft : P::BodyRight};
-    } else if (u < 1.0 + 48.0 / half) {
-      parts = left ? std::vector<BodyPart>{P::ArmUpperLeft, P::ArmLowerLeft}
-                   : std::vector<BodyPart>{P::ArmUpperRight, P::ArmLowerRight};
-    } else if (!left) {
-      parts = {P::Head};
-    } else {
-      keep_unsupported(item, "no column at this x");
+    const std::optional<std::string_view> kind = mark_kind(item.menu);
+    if (!kind) {
+      keep_unsupported(item, "unknown item kind");
       continue;
     }
-    for (BodyPart part : parts) {
-      Symbol symbol;
-      symbol.part = part;
-      symbol.direction = *direction;
-      symbol.level = *level;
-      symbol.start_s = time_of(item.y);
-      symbol.duration_s = std::max(1, item.step) / 4.0 * seconds_per_count;
-      score.symbols.push_back(symbol);
-    }
+    add_mark(item, std::string(*kind), std::string(1, item.shading));
   }
   if (warnings != nullptr) {
     for (const auto& [kind, count] : unsupported_counts) {
-      warnings->push_back(std::string(file_name) + ": " + std::to_string(count) + " unsupported " + kind +
-                          " item(s) kept, not notated");
-    }
-    if (turns_without_amount > 0) {
-      warnings->push_back(std::string(file_name) + ": " + std::to_string(turns_without_amount) +
-                          " turn sign(s) read as a quarter turn: the amount is not read");
+      warnings->push_back(std::string(file_name) + ": unsupported " + kind + " kept, not notated");
     }
   }
-  // A symbol that starts before the previous one of its column ends cannot be held (hand-placed symbols drift
-  // across column bounds): kept as unsupported and reported.
+  const int resolved = resolve_overlaps(score.symbols);
+  if (resolved > 0 && warnings != nullptr) {
+    warnings->push_back(std::string(file_name) + ": " + std::to_string(resolved) +
+                        " direction symbol(s) overlapped another in their column: the later one starts where the "
+                        "earlier ends, or cuts it short");
+  }
   score.normalize();
-  std::vector<Symbol> kept;
-  int overlapping = 0;
-  for (const Symbol& symbol : score.symbols) {
-    if (!kept.empty() && kept.back().part == symbol.part && symbol.start_s < kept.back().end_s() - 1e-9) {
-      score.unsupported.push_back({"Dirn", std::string(file_name), symbol.start_s, symbol.duration_s,
-                                   describe(symbol) + " (overlaps " + describe(kept.back()) + ")"});
-      ++overlapping;
-      continue;
-    }
-    kept.push_back(symbol);
-  }
-  score.symbols = std::move(kept);
-  if (overlapping > 0 && warnings != nullptr) {
-    warnings->push_back(std::string(file_name) + ": " + std::to_string(overlapping) +
-                        " direction symbol(s) overlap an earlier one in their column: kept as unsupported");
-  }
   if (Status valid = validate_score(score); !valid) return parse_error(file_name, 0, 0, valid.error().message);
   return score;
 }

@@ -158,6 +158,31 @@ Result<Score> score_from_json(const ordered_json& root, std::string_view file_na
       score.holds.push_back(hold);
     }
   }
+  if (const auto marks = root.find("marks"); marks != root.end()) {
+    if (!marks->is_array()) return field_error(file_name, "marks", "must be an array");
+    for (size_t i = 0; i < marks->size(); ++i) {
+      const ordered_json& item = (*marks)[i];
+      const std::string field = "marks[" + std::to_string(i) + "]";
+      if (!item.is_object()) return field_error(file_name, field, "must be an object");
+      Mark mark;
+      if (auto e = get_string(item, "kind", mark.kind); !e.empty()) return field_error(file_name, field, e);
+      double code = 0;
+      if (auto e = get_number(item, "code", code); !e.empty()) return field_error(file_name, field, e);
+      mark.code = static_cast<int>(code);
+      if (const auto part = item.find("part"); part != item.end() && !part->is_null()) {
+        const auto p = part->is_string() ? parse_body_part(part->get<std::string>()) : std::nullopt;
+        if (!p || body_part_name(*p) != part->get<std::string>()) {
+          return field_error(file_name, field + ".part", "unknown body part " + part->dump());
+        }
+        mark.part = *p;
+      }
+      if (auto e = get_number(item, "start_s", mark.start_s); !e.empty()) return field_error(file_name, field, e);
+      if (auto e = get_number(item, "duration_s", mark.duration_s); !e.empty()) return field_error(file_name, field, e);
+      if (auto e = get_string(item, "text", mark.text); !e.empty()) return field_error(file_name, field, e);
+      if (auto e = get_dancer(item, field, mark.dancer)) return *e;
+      score.marks.push_back(mark);
+    }
+  }
   if (const auto unsupported = root.find("unsupported"); unsupported != root.end()) {
     if (!unsupported->is_array()) return field_error(file_name, "unsupported", "must be an array");
     for (size_t i = 0; i < unsupported->size(); ++i) {
@@ -227,6 +252,21 @@ std::string write_native_json(const Score& score) {
       holds.push_back(std::move(item));
     }
     root["holds"] = std::move(holds);
+  }
+  if (!score.marks.empty()) {
+    ordered_json marks = ordered_json::array();
+    for (const Mark& mark : score.marks) {
+      ordered_json item;
+      item["kind"] = mark.kind;
+      item["code"] = mark.code;
+      item["part"] = mark.part ? ordered_json(body_part_name(*mark.part)) : ordered_json(nullptr);
+      item["start_s"] = mark.start_s;
+      item["duration_s"] = mark.duration_s;
+      item["text"] = mark.text;
+      if (mark.dancer != 0) item["dancer"] = mark.dancer;
+      marks.push_back(std::move(item));
+    }
+    root["marks"] = std::move(marks);
   }
   ordered_json unsupported = ordered_json::array();
   for (const UnsupportedSymbol& u : score.unsupported) {

@@ -144,6 +144,10 @@ void Score::normalize() {
     if (a.part != b.part) return a.part < b.part;
     return a.start_s < b.start_s;
   });
+  std::stable_sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) {
+    if (a.dancer != b.dancer) return a.dancer < b.dancer;
+    return a.start_s < b.start_s;
+  });
   std::stable_sort(turns.begin(), turns.end(), [](const Turn& a, const Turn& b) {
     if (a.dancer != b.dancer) return a.dancer < b.dancer;
     return a.start_s < b.start_s;
@@ -218,6 +222,12 @@ Status validate_score(const Score& score) {
     if (!std::isfinite(hold.start_s) || hold.start_s < 0) return Error{name + ": start must be finite and >= 0"};
     if (!std::isfinite(hold.duration_s) || !(hold.duration_s > 0)) return Error{name + ": duration must be > 0"};
     if (hold.dancer < 0 || hold.dancer >= score.dancer_count()) return Error{name + ": no such dancer"};
+  }
+  for (const Mark& mark : score.marks) {
+    const std::string name = mark.kind + " mark at " + seconds(mark.start_s);
+    if (!std::isfinite(mark.start_s) || mark.start_s < 0) return Error{name + ": start must be finite and >= 0"};
+    if (!std::isfinite(mark.duration_s) || mark.duration_s < 0) return Error{name + ": duration must be >= 0"};
+    if (mark.dancer < 0 || mark.dancer >= score.dancer_count()) return Error{name + ": no such dancer"};
   }
   for (const Turn& turn : score.turns) {
     const std::string name = "turn at " + seconds(turn.start_s);

@@ -116,6 +116,19 @@ struct Hold {
   bool operator==(const Hold&) const = default;
 };
 
+// A sign held by its place on the staff (a column, a time) for drawing and for converting, without a meaning the
+// model acts on: a pin, a body-part (limb) sign, a space-measurement (volume) sign, a path sign, a key or text.
+struct Mark {
+  std::string kind;              // "pin", "limb", "volume", "misc", "path", "key", "text"
+  int code = 0;                  // the source's item number within its kind
+  std::optional<BodyPart> part;  // the column it stands in; none beside the staff
+  double start_s = 0.0;
+  double duration_s = 0.0;  // may be 0
+  int dancer = 0;
+  std::string text;  // a text's words; else the source's shading letter
+  bool operator==(const Mark&) const = default;
+};
+
 // A symbol an importer read but the model cannot hold (a path sign, a pin, a key signature...): kept, with where
 // it came from, so nothing is dropped silently.
 struct UnsupportedSymbol {
@@ -137,6 +150,7 @@ struct Score {
   std::vector<Symbol> symbols;  // kept sorted by (part, start_s) by normalize()
   std::vector<Turn> turns;      // sorted by start_s
   std::vector<Hold> holds;      // sorted by (part, start_s)
+  std::vector<Mark> marks;      // sorted by (dancer, start_s)
   // The dancers' names when the score notates several (one staff each, drawn side by side); empty for one dancer.
   // Symbols, turns and holds name their dancer by index.
   std::vector<std::string> dancers;

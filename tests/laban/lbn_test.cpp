@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <map>
+#include <numbers>
 
+#include "laban/native_json.h"
 #include "laban/score_file.h"
 
 namespace mw {
@@ -59,13 +63,76 @@ TEST(Lbn, OwnScoreImportsWithTheRightSymbols) {
 
   ASSERT_EQ(score->turns.size(), 1u);
   EXPECT_EQ(score->turns[0].direction, TurnDirection::Right);
-  // The pin is kept, not dropped, and reported.
-  ASSERT_EQ(score->unsupported.size(), 1u);
-  EXPECT_EQ(score->unsupported[0].kind, "Pins");
-  EXPECT_NE(score->unsupported[0].source.find("mw_arms_support.lbn:10"), std::string::npos);
+  EXPECT_EQ(score->turns[0].support, TurnSupport::Right);
+  // No pin inside the turn sign: a quarter, reported with the line.
+  EXPECT_DOUBLE_EQ(score->turns[0].angle_rad, std::numbers::pi / 2);
   bool reported = false;
-  for (const std::string& w : warnings) reported |= w.find("1 unsupported Pins") != std::string::npos;
+  for (const std::string& w : warnings) reported |= w.find("mw_arms_support.lbn:14: turn sign with no amount") != std::string::npos;
   EXPECT_TRUE(reported);
+  // The pin beside it is a mark in the right support column, not dropped.
+  EXPECT_TRUE(score->unsupported.empty());
+  ASSERT_EQ(score->marks.size(), 1u);
+  EXPECT_EQ(score->marks[0].kind, "pin");
+  EXPECT_EQ(score->marks[0].part, BodyPart::SupportRight);
+}
+
+TEST(Lbn, DuetWithCommentsTitleTurnAmountsAndEveryItemKind) {
+  std::vector<std::string> warnings;
+  const Result<Score> score = read_score_file(fs::path(MW_DATA_DIR) / "laban/lbn/mw_duet_turns.lbn", &warnings);
+  ASSERT_TRUE(score.ok()) << score.error().message;
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_TRUE(score->unsupported.empty());
+  EXPECT_EQ(score->title, "Duet with turns");
+  ASSERT_EQ(score->dancers.size(), 2u);
+  // Both dancers' starting positions and steps, each in their own staff.
+  EXPECT_EQ(score->symbols_of(BodyPart::SupportLeft, 0).size(), 2u);
+  EXPECT_EQ(score->symbols_of(BodyPart::SupportRight, 1).size(), 2u);
+  const std::vector<Symbol> back = score->symbols_of(BodyPart::SupportRight, 1);
+  EXPECT_EQ(back[1].direction, Direction::Backward);
+  EXPECT_EQ(back[1].level, Level::Low);
+  EXPECT_EQ(score->symbols_of(BodyPart::ArmUpperLeft, 1).front().direction, Direction::Left);
+  EXPECT_EQ(score->symbols_of(BodyPart::ArmUpperRight, 0).front().level, Level::High);
+  // Turns: amounts from the pins inside the signs, the foot from the column.
+  ASSERT_EQ(score->turns.size(), 2u);
+  EXPECT_EQ(score->turns[0].dancer, 0);
+  EXPECT_EQ(score->turns[0].direction, TurnDirection::Right);
+  EXPECT_EQ(score->turns[0].support, TurnSupport::Right);
+  EXPECT_DOUBLE_EQ(score->turns[0].angle_rad, std::numbers::pi);
+  EXPECT_EQ(score->turns[1].dancer, 1);
+  EXPECT_EQ(score->turns[1].direction, TurnDirection::Left);
+  EXPECT_EQ(score->turns[1].support, TurnSupport::Both);
+  EXPECT_DOUBLE_EQ(score->turns[1].angle_rad, 3 * std::numbers::pi / 4);
+  // Every other kind is a mark; bar numbers are not (they come from the bars).
+  std::map<std::string, int> kinds;
+  for (const Mark& mark : score->marks) ++kinds[mark.kind];
+  EXPECT_EQ(kinds, (std::map<std::string, int>{
+                       {"key", 1}, {"limb", 1}, {"misc", 1}, {"path", 1}, {"pin", 1}, {"text", 1}, {"volume", 1}}));
+  for (const Mark& mark : score->marks) {
+    if (mark.kind == "text") {
+      EXPECT_EQ(mark.text, "slowly");
+    }
+    if (mark.kind == "volume") {
+      EXPECT_EQ(mark.part, BodyPart::SupportLeft);
+    }
+  }
+  // Round trip through the native format keeps dancers, marks and turn feet.
+  const Result<Score> back_again = read_native_json(write_native_json(*score), "x.json");
+  ASSERT_TRUE(back_again.ok()) << back_again.error().message;
+  EXPECT_EQ(*back_again, *score);
+}
+
+TEST(Lbn, UnknownKindsAreReportedByLine) {
+  std::vector<std::string> warnings;
+  const Result<Score> score = read_lbn(
+      "# a comment first\nStav 0 96 12 1 1 200 B\nStav 1 170 12 1 1 200 B\nStav 2 133 48 1 1 164 L\n"
+      "Zzzz 3 120 60 1 10 10 B\n",
+      "odd.lbn", {}, &warnings);
+  ASSERT_TRUE(score.ok()) << score.error().message;
+  ASSERT_EQ(score->unsupported.size(), 1u);
+  EXPECT_EQ(score->unsupported[0].source, "odd.lbn:5");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("Zzzz (unknown item kind) at line 5"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(looks_like_lbn("# title\n\nStav 0 96 12 1 1 200 B\n"));
 }
 
 TEST(Lbn, MalformedLinesGiveLineAndColumn) {
@@ -87,8 +154,15 @@ TEST(Lbn, SharedScoresImportWhenPresent) {
   for (const auto& entry : fs::directory_iterator(folder)) {
     if (entry.path().extension() != ".lbn") continue;
     ++files;
-    const Result<Score> score = read_score_file(entry.path());
-    EXPECT_TRUE(score.ok()) << (score.ok() ? "" : score.error().message);
+    std::vector<std::string> warnings;
+    const Result<Score> score = read_score_file(entry.path(), &warnings);
+    ASSERT_TRUE(score.ok()) << score.error().message;
+    // Read whole: every item kind is held (symbols, turns, marks), none left unsupported.
+    std::printf("[lbn] %s: %zu symbols, %zu turns, %zu marks, %d dancer(s), %zu unsupported\n",
+                entry.path().filename().c_str(), score->symbols.size(), score->turns.size(), score->marks.size(),
+                score->dancer_count(), score->unsupported.size());
+    for (const UnsupportedSymbol& u : score->unsupported) std::printf("    unsupported %s\n", u.text.c_str());
+    EXPECT_TRUE(score->unsupported.empty()) << entry.path();
   }
   EXPECT_GT(files, 0);
 }
