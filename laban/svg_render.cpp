@@ -41,27 +41,27 @@ std::string escape(const std::string& text) {
   return out;
 }
 
-// Short column labels under the staff.
+// Column labels under the staff, written out (drawn turned upright so they fit the column).
 const char* column_label(BodyPart part) {
   switch (part) {
     case P::SupportLeft:
     case P::SupportRight:
-      return "sup";
+      return "support";
     case P::LegUpperLeft:
     case P::LegUpperRight:
-      return "thi";
+      return "thigh";
     case P::LegLowerLeft:
     case P::LegLowerRight:
-      return "leg";
+      return "lower leg";
     case P::BodyLeft:
     case P::BodyRight:
-      return "bod";
+      return "body";
     case P::ArmUpperLeft:
     case P::ArmUpperRight:
-      return "uarm";
+      return "upper arm";
     case P::ArmLowerLeft:
     case P::ArmLowerRight:
-      return "farm";
+      return "forearm";
     case P::Head:
       return "head";
   }
@@ -139,31 +139,182 @@ std::string fraction_of_turn(double angle_rad) {
   return std::to_string(eighths / 8) + (eighths % 8 ? " " + std::string(names[eighths % 8]) : "");
 }
 
+// Page geometry: time columns of a fixed number of bars, side by side; in each, one staff per dancer.
+struct Layout {
+  double from = 0, to = 0, column_s = 0, pps = 0, cw = 0, gap = 6;
+  double staff_margin_left = 30;  // bar numbers, left of the staff
+  double staff_width = 0, group_width = 0, top = 0, column_height = 0;
+  int columns = 0, dancers = 1;
+
+  double staff_x(int column, int dancer) const { return 12 + column * group_width + dancer * staff_width; }
+  double part_x(int column, int dancer, int index) const {
+    return staff_x(column, dancer) + staff_margin_left + index * (cw + gap);
+  }
+  // y of time t inside time column c (which covers [from + c * column_s, from + (c + 1) * column_s)).
+  double y_of(int column, double t) const { return top + column_height - (t - column_begin(column)) * pps; }
+  double column_begin(int column) const { return from + column * column_s; }
+  double column_end(int column) const { return std::min(to, from + (column + 1) * column_s); }
+};
+
+int index_of(BodyPart part) {
+  const auto order = staff_order();
+  return static_cast<int>(std::find(order.begin(), order.end(), part) - order.begin());
+}
+
+// The spans [begin, end) of one time column a thing from `start` to `end` is drawn in, in column order.
+template <typename F>
+void for_each_piece(const Layout& layout, double start, double end, F&& draw) {
+  for (int c = 0; c < layout.columns; ++c) {
+    const double begin = std::max(start, layout.column_begin(c)), stop = std::min(end, layout.column_end(c));
+    if (stop > begin + 1e-9) draw(c, begin, stop);
+  }
+}
+
+void draw_staff(std::ostringstream& svg, const Score& score, const Layout& layout, int column, int dancer) {
+  const double x_left = layout.part_x(column, dancer, index_of(P::LegLowerLeft)) - layout.gap / 2;
+  const double x_centre = layout.part_x(column, dancer, index_of(P::SupportRight)) - layout.gap / 2;
+  const double x_right = layout.part_x(column, dancer, index_of(P::LegLowerRight)) + layout.cw + layout.gap / 2;
+  const double begin = layout.column_begin(column), end = layout.column_end(column);
+  const double y0 = layout.y_of(column, begin), y1 = layout.y_of(column, end);
+  svg << "<g class=\"staff\" data-column=\"" << column << "\" data-dancer=\"" << dancer
+      << "\" stroke=\"black\" stroke-width=\"1.2\">\n";
+  for (double x : {x_left, x_centre, x_right}) {
+    svg << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(y0) << "\" x2=\"" << fmt(x) << "\" y2=\"" << fmt(y1)
+        << "\"/>\n";
+  }
+  // Bar lines across the staff; the start of the score is the double line. Bar numbers stand left of the staff,
+  // clear of its columns.
+  const double bar = score.bar_duration_s();
+  for (int n = static_cast<int>(std::ceil(begin / bar - 1e-9)); n * bar <= end + 1e-9; ++n) {
+    const double y = layout.y_of(column, n * bar);
+    svg << "<line class=\"bar\" x1=\"" << fmt(x_left) << "\" y1=\"" << fmt(y) << "\" x2=\"" << fmt(x_right)
+        << "\" y2=\"" << fmt(y) << "\" stroke-width=\"" << (n == 0 ? "1.2" : "0.8") << "\"/>\n";
+    if (n == 0) {
+      svg << "<line x1=\"" << fmt(x_left) << "\" y1=\"" << fmt(y + 3) << "\" x2=\"" << fmt(x_right) << "\" y2=\""
+          << fmt(y + 3) << "\" stroke-width=\"1.2\"/>\n";
+    } else if (n * bar < end - 1e-9) {
+      svg << "<text class=\"bar-number\" x=\"" << fmt(layout.staff_x(column, dancer) + 8) << "\" y=\"" << fmt(y - 3)
+          << "\" font-size=\"11\" stroke=\"none\">" << n << "</text>\n";
+    }
+  }
+  svg << "</g>\n";
+}
+
+void draw_symbol(std::ostringstream& svg, const Symbol& symbol, const Layout& layout, int column, double begin,
+                 double end) {
+  // A little air between consecutive symbols, as on paper; very short symbols keep a visible minimum.
+  double y_top = layout.y_of(column, end) + 1.0, y_bottom = layout.y_of(column, begin) - 1.0;
+  if (y_bottom - y_top < 6.0) y_top = y_bottom - 6.0;
+  const Box box{layout.part_x(column, symbol.dancer, index_of(symbol.part)) + 1, y_top, layout.cw - 2,
+                y_bottom - y_top};
+  const std::string fill = symbol.level == Level::High ? "url(#hatch)" : symbol.level == Level::Low ? "black" : "white";
+  svg << "<g class=\"symbol\" data-part=\"" << body_part_name(symbol.part) << "\" data-direction=\""
+      << direction_name(symbol.direction) << "\" data-level=\"" << level_name(symbol.level) << "\" data-start-s=\""
+      << symbol.start_s << "\" data-duration-s=\"" << symbol.duration_s << "\">"
+      << "<polygon points=\"" << outline(symbol.direction, box, is_left(symbol.part)) << "\" fill=\"" << fill << "\"/>";
+  if (symbol.level == Level::Middle) {
+    const auto [dx, dy] = dot_position(symbol.direction, box);
+    svg << "<circle cx=\"" << fmt(dx) << "\" cy=\"" << fmt(dy) << "\" r=\"2.2\" fill=\"black\" stroke=\"none\"/>";
+  }
+  svg << "</g>\n";
+}
+
+// The columns a turn sign stands in: the turning foot's support column, or both (on both feet, in the air).
+std::vector<BodyPart> turn_columns(const Turn& turn) {
+  if (turn.support == TurnSupport::Left) return {P::SupportLeft};
+  if (turn.support == TurnSupport::Right) return {P::SupportRight};
+  return {P::SupportLeft, P::SupportRight};
+}
+
+// Where a turn sign can be drawn without covering a step or hold drawn in its columns: the longest free stretch of
+// its span (in seconds); the span after the last blocking symbol when none is free.
+std::pair<double, double> turn_span(const Score& score, const Turn& turn, double min_s) {
+  std::vector<std::pair<double, double>> busy;
+  for (BodyPart part : turn_columns(turn)) {
+    for (const Symbol& s : score.symbols) {
+      if (s.part == part && s.dancer == turn.dancer) busy.push_back({s.start_s, s.end_s()});
+    }
+    for (const Hold& h : score.holds) {
+      if (h.part == part && h.dancer == turn.dancer) busy.push_back({h.start_s, h.start_s + min_s});
+    }
+  }
+  std::sort(busy.begin(), busy.end());
+  std::pair<double, double> best{turn.start_s, turn.start_s};
+  double cursor = turn.start_s;
+  for (const auto& [b, e] : busy) {
+    if (e <= cursor) continue;
+    if (b >= turn.end_s()) break;
+    if (b - cursor > best.second - best.first) best = {cursor, b};
+    cursor = std::max(cursor, e);
+  }
+  if (turn.end_s() - cursor > best.second - best.first) best = {cursor, turn.end_s()};
+  if (best.second - best.first < min_s) best = {std::max(cursor, turn.start_s), std::max(cursor, turn.start_s) + min_s};
+  return best;
+}
+
+void draw_turn(std::ostringstream& svg, const Turn& turn, const Layout& layout, int column, double begin, double end) {
+  const std::vector<BodyPart> parts = turn_columns(turn);
+  const double x0 = layout.part_x(column, turn.dancer, index_of(parts.front())) + 1;
+  const double x1 = layout.part_x(column, turn.dancer, index_of(parts.back())) + layout.cw - 1;
+  double y0 = layout.y_of(column, end) + 1, y1 = layout.y_of(column, begin) - 1;
+  if (y1 - y0 < 10) y0 = y1 - 10;
+  const double slant = std::min(8.0, (y1 - y0) / 3);
+  // The ends slant: up to the left for a turn to the left (counter-clockwise), up to the right for the right.
+  std::string points;
+  if (turn.direction == TurnDirection::Left) {
+    points = fmt(x0) + "," + fmt(y0) + " " + fmt(x1) + "," + fmt(y0 + slant) + " " + fmt(x1) + "," + fmt(y1) + " " +
+             fmt(x0) + "," + fmt(y1 - slant);
+  } else {
+    points = fmt(x0) + "," + fmt(y0 + slant) + " " + fmt(x1) + "," + fmt(y0) + " " + fmt(x1) + "," + fmt(y1 - slant) +
+             " " + fmt(x0) + "," + fmt(y1);
+  }
+  svg << "<g class=\"turn\" data-direction=\"" << (turn.direction == TurnDirection::Left ? "left" : "right")
+      << "\" data-angle-rad=\"" << turn.angle_rad << "\" data-support=\"" << turn_support_name(turn.support)
+      << "\" data-start-s=\"" << turn.start_s << "\">"
+      << "<polygon points=\"" << points << "\" fill=\"white\""
+      << (turn.support == TurnSupport::Air ? " stroke-dasharray=\"3,2\"" : "") << "/>"
+      << "<text x=\"" << fmt((x0 + x1) / 2) << "\" y=\"" << fmt((y0 + y1) / 2 + 3) << "\" font-size=\"7\" "
+      << "text-anchor=\"middle\" stroke=\"none\">" << fraction_of_turn(turn.angle_rad) << "</text></g>\n";
+}
+
+void draw_labels(std::ostringstream& svg, const Score& score, const Layout& layout, int column, int dancer) {
+  const auto order = staff_order();
+  const double bottom = layout.top + layout.column_height;
+  svg << "<g class=\"column-labels\" font-size=\"9\" fill=\"#333\">\n";
+  for (size_t i = 0; i < order.size(); ++i) {
+    const BodyPart part = order[i];
+    const double x = layout.part_x(column, dancer, static_cast<int>(i)) + layout.cw / 2;
+    const std::string side = part == P::Head ? "" : is_left(part) ? "L " : "R ";
+    // Upright text reading downwards from just under the staff.
+    svg << "<text x=\"" << fmt(x - 3) << "\" y=\"" << fmt(bottom + 8) << "\" transform=\"rotate(90 " << fmt(x - 3)
+        << " " << fmt(bottom + 8) << ")\">" << side << column_label(part) << "</text>\n";
+  }
+  svg << "</g>\n";
+  if (score.dancer_count() > 1) {
+    svg << "<text class=\"dancer\" x=\"" << fmt(layout.part_x(column, dancer, 0)) << "\" y=\"" << fmt(layout.top - 6)
+        << "\" font-size=\"11\">" << escape(score.dancers[dancer]) << "</text>\n";
+  }
+}
+
 }  // namespace
 
-std::string render_svg(const Score& score, const RenderOptions& options) {
-  const double from = std::max(0.0, options.from_s);
-  double to = options.to_s >= 0 ? options.to_s : score.duration_s();
-  if (to <= from) to = from + 1.0;
-  const double pps = options.pixels_per_second;
-  const double cw = options.column_width_px, gap = 6.0;
-  const double margin_left = 64, margin_top = options.title ? 40 : 16, margin_bottom = options.column_labels ? 36 : 16;
-  const auto order = staff_order();
-  const int columns = static_cast<int>(order.size());
-  const double staff_height = (to - from) * pps;
-  const double width = margin_left + columns * (cw + gap) + 40;
-  const double height = margin_top + staff_height + margin_bottom;
-  const double bottom = margin_top + staff_height;  // y of time `from`
-  auto y_of = [&](double t) { return bottom - (t - from) * pps; };
-  auto column_x = [&](int index) { return margin_left + index * (cw + gap); };
-  auto index_of = [&](BodyPart part) {
-    return static_cast<int>(std::find(order.begin(), order.end(), part) - order.begin());
-  };
-  // Staff lines sit in the gaps: left outer before the left leg columns, the centre between the support
-  // columns, right outer after the right leg columns.
-  const double line_left = column_x(index_of(P::LegLowerLeft)) - gap / 2;
-  const double line_centre = column_x(index_of(P::SupportRight)) - gap / 2;
-  const double line_right = column_x(index_of(P::LegLowerRight)) + cw + gap / 2;
+std::string render_svg(const Score& score, const RenderOptions& options, RenderSummary* summary) {
+  Layout layout;
+  layout.from = std::max(0.0, options.from_s);
+  layout.to = options.to_s >= 0 ? options.to_s : score.duration_s();
+  if (layout.to <= layout.from) layout.to = layout.from + score.bar_duration_s();
+  layout.pps = options.pixels_per_second;
+  layout.cw = options.column_width_px;
+  layout.dancers = score.dancer_count();
+  layout.column_s = std::max(1, options.bars_per_column) * score.bar_duration_s();
+  layout.columns = std::max(1, static_cast<int>(std::ceil((layout.to - layout.from) / layout.column_s - 1e-9)));
+  const int parts = static_cast<int>(staff_order().size());
+  layout.staff_width = layout.staff_margin_left + parts * (layout.cw + layout.gap) + 14;
+  layout.group_width = layout.dancers * layout.staff_width + 24;
+  layout.top = (options.title ? 36 : 12) + (layout.dancers > 1 ? 16 : 0);
+  layout.column_height = layout.column_s * layout.pps;
+  const double width = 24 + layout.columns * layout.group_width;
+  const double height = layout.top + layout.column_height + (options.column_labels ? 70 : 12);
 
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -171,119 +322,65 @@ std::string render_svg(const Score& score, const RenderOptions& options) {
       << "\" viewBox=\"0 0 " << fmt(width) << " " << fmt(height) << "\" font-family=\"sans-serif\">\n"
       << "<defs><pattern id=\"hatch\" patternUnits=\"userSpaceOnUse\" width=\"5\" height=\"5\" "
          "patternTransform=\"rotate(45)\"><rect width=\"5\" height=\"5\" fill=\"white\"/>"
-         "<line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"5\" stroke=\"black\" stroke-width=\"1.6\"/></pattern>"
-         "<clipPath id=\"staff-time\"><rect x=\"0\" y=\""
-      << fmt(margin_top) << "\" width=\"" << fmt(width) << "\" height=\"" << fmt(staff_height)
-      << "\"/></clipPath></defs>\n"
+         "<line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"5\" stroke=\"black\" stroke-width=\"1.6\"/></pattern></defs>\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   if (options.title) {
-    svg << "<text x=\"" << fmt(margin_left) << "\" y=\"22\" font-size=\"14\">"
-        << escape(score.title.empty() ? "score" : score.title) << "</text>\n";
+    char range[64];
+    std::snprintf(range, sizeof range, "  (%.1f-%.1f s)", layout.from, layout.to);
+    svg << "<text class=\"title\" x=\"12\" y=\"22\" font-size=\"15\">"
+        << escape(score.title.empty() ? "score" : score.title) << "<tspan font-size=\"10\" fill=\"#555\">" << range
+        << "</tspan></text>\n";
   }
-
-  // Time axis in seconds, with a tick every half second (labels every second).
-  svg << "<g class=\"time-axis\" font-size=\"10\" fill=\"#444\" stroke=\"#444\">\n";
-  svg << "<line x1=\"" << fmt(margin_left - 22) << "\" y1=\"" << fmt(y_of(from)) << "\" x2=\"" << fmt(margin_left - 22)
-      << "\" y2=\"" << fmt(y_of(to)) << "\" stroke-width=\"0.8\"/>\n";
-  for (double t = std::ceil(from * 2) / 2; t <= to + 1e-9; t += 0.5) {
-    const bool whole = std::abs(t - std::round(t)) < 1e-9;
-    svg << "<line x1=\"" << fmt(margin_left - (whole ? 28 : 25)) << "\" y1=\"" << fmt(y_of(t)) << "\" x2=\""
-        << fmt(margin_left - 22) << "\" y2=\"" << fmt(y_of(t)) << "\" stroke-width=\"0.8\"/>\n";
-    if (whole) {
-      svg << "<text x=\"" << fmt(margin_left - 30) << "\" y=\"" << fmt(y_of(t) + 3.5)
-          << "\" text-anchor=\"end\" stroke=\"none\">" << fmt(t).substr(0, fmt(t).size() - 1) << " s</text>\n";
+  for (int c = 0; c < layout.columns; ++c) {
+    for (int d = 0; d < layout.dancers; ++d) {
+      draw_staff(svg, score, layout, c, d);
+      if (options.column_labels) draw_labels(svg, score, layout, c, d);
     }
   }
-  svg << "</g>\n";
-
-  // Staff lines.
-  svg << "<g class=\"staff\" stroke=\"black\" stroke-width=\"1.2\">\n";
-  for (double x : {line_left, line_centre, line_right}) {
-    svg << "<line x1=\"" << fmt(x) << "\" y1=\"" << fmt(y_of(from)) << "\" x2=\"" << fmt(x) << "\" y2=\""
-        << fmt(y_of(to)) << "\"/>\n";
-  }
-  // Bar lines across the staff; the start of the score is the double line.
-  const double bar = score.bar_duration_s();
-  int bar_number = static_cast<int>(std::ceil(from / bar - 1e-9));
-  for (double t = bar_number * bar; t <= to + 1e-9; t = (++bar_number) * bar) {
-    svg << "<line class=\"bar\" x1=\"" << fmt(line_left) << "\" y1=\"" << fmt(y_of(t)) << "\" x2=\"" << fmt(line_right)
-        << "\" y2=\"" << fmt(y_of(t)) << "\" stroke-width=\"" << (bar_number == 0 ? "1.2" : "0.8") << "\"/>\n";
-    if (bar_number == 0) {
-      svg << "<line x1=\"" << fmt(line_left) << "\" y1=\"" << fmt(y_of(t) + 3) << "\" x2=\"" << fmt(line_right)
-          << "\" y2=\"" << fmt(y_of(t) + 3) << "\" stroke-width=\"1.2\"/>\n";
-    } else {
-      svg << "<text x=\"" << fmt(line_left - 4) << "\" y=\"" << fmt(y_of(t) - 2)
-          << "\" font-size=\"9\" text-anchor=\"end\" "
-          << "stroke=\"none\">" << bar_number << "</text>\n";
-    }
-  }
-  svg << "</g>\n";
-
-  // Direction symbols, clipped to the time range.
+  RenderSummary counted;
+  counted.columns = layout.columns;
   svg << "<g class=\"symbols\" stroke=\"black\" stroke-width=\"1\">\n";
   for (const Symbol& symbol : score.symbols) {
-    const double begin = std::max(symbol.start_s, from), end = std::min(symbol.end_s(), to);
-    if (end <= begin) continue;
-    // A little air between consecutive symbols, as on paper; very short symbols keep a visible minimum.
-    double y_top = y_of(end) + 1.0, y_bottom = y_of(begin) - 1.0;
-    if (y_bottom - y_top < 6.0) y_top = y_bottom - 6.0;
-    const Box box{column_x(index_of(symbol.part)) + 1, y_top, cw - 2, y_bottom - y_top};
-    const bool left_side = is_left(symbol.part);
-    const std::string fill = symbol.level == Level::High  ? "url(#hatch)"
-                             : symbol.level == Level::Low ? "black"
-                                                          : "white";
-    svg << "<g class=\"symbol\" data-part=\"" << body_part_name(symbol.part) << "\" data-direction=\""
-        << direction_name(symbol.direction) << "\" data-level=\"" << level_name(symbol.level) << "\" data-start-s=\""
-        << symbol.start_s << "\" data-duration-s=\"" << symbol.duration_s << "\">"
-        << "<polygon points=\"" << outline(symbol.direction, box, left_side) << "\" fill=\"" << fill << "\"/>";
-    if (symbol.level == Level::Middle) {
-      const auto [dx, dy] = dot_position(symbol.direction, box);
-      svg << "<circle cx=\"" << fmt(dx) << "\" cy=\"" << fmt(dy) << "\" r=\"2.2\" fill=\"black\" stroke=\"none\"/>";
-    }
-    svg << "</g>\n";
+    bool drawn = false;
+    for_each_piece(layout, symbol.start_s, symbol.end_s(), [&](int c, double b, double e) {
+      draw_symbol(svg, symbol, layout, c, b, e);
+      drawn = true;
+    });
+    counted.symbols += drawn;
   }
-  svg << "</g>\n";
-
-  // Turn signs straddle the centre line across both support columns.
-  svg << "<g class=\"turns\" stroke=\"black\" stroke-width=\"1\">\n";
+  svg << "</g>\n<g class=\"holds\" stroke=\"black\" stroke-width=\"1.2\" fill=\"white\">\n";
+  for (const Hold& hold : score.holds) {
+    // The hold sign: a small circle at the start of the hold.
+    for_each_piece(layout, hold.start_s, hold.start_s + 1e-6, [&](int c, double b, double) {
+      svg << "<circle class=\"hold\" data-part=\"" << body_part_name(hold.part) << "\" data-start-s=\"" << hold.start_s
+          << "\" cx=\"" << fmt(layout.part_x(c, hold.dancer, index_of(hold.part)) + layout.cw / 2) << "\" cy=\""
+          << fmt(layout.y_of(c, b) - 5) << "\" r=\"3.5\"/>\n";
+      ++counted.holds;
+    });
+  }
+  svg << "</g>\n<g class=\"turns\" stroke=\"black\" stroke-width=\"1\">\n";
   for (const Turn& turn : score.turns) {
-    const double begin = std::max(turn.start_s, from), end = std::min(turn.end_s(), to);
-    if (end <= begin) continue;
-    double y0 = y_of(end) + 1, y1 = y_of(begin) - 1;
-    if (y1 - y0 < 10) y0 = y1 - 10;
-    const double x0 = line_centre - cw * 0.6, x1 = line_centre + cw * 0.6, slant = std::min(8.0, (y1 - y0) / 3);
-    // The ends slant: up to the left for a turn to the left (counter-clockwise), up to the right for the right.
-    std::string points;
-    if (turn.direction == TurnDirection::Left) {
-      points = fmt(x0) + "," + fmt(y0) + " " + fmt(x1) + "," + fmt(y0 + slant) + " " + fmt(x1) + "," + fmt(y1) + " " +
-               fmt(x0) + "," + fmt(y1 - slant);
-    } else {
-      points = fmt(x0) + "," + fmt(y0 + slant) + " " + fmt(x1) + "," + fmt(y0) + " " + fmt(x1) + "," + fmt(y1 - slant) +
-               " " + fmt(x0) + "," + fmt(y1);
-    }
-    svg << "<g class=\"turn\" data-direction=\"" << (turn.direction == TurnDirection::Left ? "left" : "right")
-        << "\" data-angle-rad=\"" << turn.angle_rad << "\" data-start-s=\"" << turn.start_s << "\">"
-        << "<polygon points=\"" << points << "\" fill=\"white\"/>"
-        << "<text x=\"" << fmt(line_centre) << "\" y=\"" << fmt((y0 + y1) / 2 + 3) << "\" font-size=\"8\" "
-        << "text-anchor=\"middle\" stroke=\"none\">" << fraction_of_turn(turn.angle_rad) << "</text></g>\n";
+    const auto [begin, end] = turn_span(score, turn, 10.0 / layout.pps);
+    bool drawn = false;
+    for_each_piece(layout, begin, end, [&](int c, double b, double e) {
+      draw_turn(svg, turn, layout, c, b, e);
+      drawn = true;
+    });
+    counted.turns += drawn;
   }
-  svg << "</g>\n";
-
-  if (options.column_labels) {
-    svg << "<g class=\"column-labels\" font-size=\"8\" text-anchor=\"middle\" fill=\"#444\">\n";
-    for (int i = 0; i < columns; ++i) {
-      const BodyPart part = order[i];
-      svg << "<text x=\"" << fmt(column_x(i) + cw / 2) << "\" y=\"" << fmt(bottom + 14) << "\">" << column_label(part)
-          << "</text>";
-      svg << "<text x=\"" << fmt(column_x(i) + cw / 2) << "\" y=\"" << fmt(bottom + 24) << "\">"
-          << (part == P::Head ? ""
-              : is_left(part) ? "L"
-                              : "R")
-          << "</text>\n";
-    }
-    svg << "</g>\n";
+  svg << "</g>\n<g class=\"marks\" font-size=\"7\" text-anchor=\"middle\">\n";
+  for (const Mark& mark : score.marks) {
+    for_each_piece(layout, mark.start_s, mark.start_s + 1e-6, [&](int c, double b, double) {
+      const double x = mark.part ? layout.part_x(c, mark.dancer, index_of(*mark.part)) + layout.cw / 2
+                                 : layout.part_x(c, mark.dancer, parts - 1) + layout.cw + 8;
+      svg << "<g class=\"mark\" data-kind=\"" << escape(mark.kind) << "\" data-code=\"" << mark.code << "\">"
+          << "<text x=\"" << fmt(x) << "\" y=\"" << fmt(layout.y_of(c, b) - 2) << "\">"
+          << escape(mark.kind == "text" || mark.kind == "key" ? mark.text : mark.kind) << "</text></g>\n";
+      ++counted.marks;
+    });
   }
-  svg << "</svg>\n";
+  svg << "</g>\n</svg>\n";
+  if (summary != nullptr) *summary = counted;
   return svg.str();
 }
 

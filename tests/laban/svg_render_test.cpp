@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "laban/score_file.h"
 
 namespace mw {
@@ -48,7 +50,52 @@ TEST(SvgRender, OneShapePerSymbolAndTurn) {
   const size_t staff = svg.find("<g class=\"staff\"");
   ASSERT_NE(staff, std::string::npos);
   EXPECT_GE(count(svg, "class=\"bar\""), 1u);
-  EXPECT_NE(svg.find(" s</text>"), std::string::npos);  // the time axis is in seconds
+  EXPECT_NE(svg.find("class=\"title\""), std::string::npos);
+  // Column labels are words, not abbreviations.
+  EXPECT_NE(svg.find(">L upper arm</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">R forearm</text>"), std::string::npos);
+  EXPECT_EQ(svg.find("farm<"), std::string::npos);
+}
+
+TEST(SvgRender, ALongTakeIsColumnsOfEightBarsWithBarNumbersLeftOfTheStaff) {
+  Score score;  // 4/4 at 120 bpm: a bar is 2 s; 40 s is 20 bars, three columns of 8
+  for (int i = 0; i < 40; ++i) score.symbols.push_back({BodyPart::Head, Direction::Forward, Level::Low, i * 1.0, 1.0});
+  RenderSummary summary;
+  const std::string svg = render_svg(score, {}, &summary);
+  EXPECT_TRUE(well_formed(svg));
+  EXPECT_EQ(summary.columns, 3);
+  EXPECT_EQ(count(svg, "<g class=\"staff\""), 3u);
+  EXPECT_EQ(summary.symbols, 40);
+  // Bar numbers 1 to 19 (bar 0 is the double line, 20 the end), each left of its staff's first column.
+  EXPECT_EQ(count(svg, "class=\"bar-number\""), 19u);
+  // The page is as tall as 8 bars, not as the take.
+  const size_t h = svg.find("height=\"");
+  EXPECT_LT(std::stod(svg.substr(h + 8)), 16 * 60.0 + 200);
+  // A symbol across a column's end is drawn in both columns: one more piece than symbols.
+  score.symbols = {{BodyPart::Head, Direction::Forward, Level::Low, 15.0, 2.0}};
+  const std::string across = render_svg(score, {}, &summary);
+  EXPECT_EQ(count(across, "<g class=\"symbol\""), 2u);
+  EXPECT_EQ(summary.symbols, 1);
+}
+
+TEST(SvgRender, TurnSignsStandInTheTurningFootsColumnClearOfSteps) {
+  Score score;
+  score.symbols = {{BodyPart::SupportRight, Direction::Place, Level::High, 0.0, 0.5}};
+  score.turns = {{TurnDirection::Right, std::numbers::pi * 2, 0.0, 1.5, TurnSupport::Right}};
+  const std::string svg = render_svg(score);
+  EXPECT_NE(svg.find("data-support=\"right\""), std::string::npos);
+  EXPECT_NE(svg.find(">1</text>"), std::string::npos);  // a whole turn
+  // The sign starts where the step ends (0.5 s at 60 px/s: 30 px above the step's bottom).
+  const size_t step = svg.find("<g class=\"symbol\"");
+  const size_t turn = svg.find("<g class=\"turn\"");
+  ASSERT_NE(step, std::string::npos);
+  ASSERT_NE(turn, std::string::npos);
+  auto first_y = [&](size_t at) {
+    const size_t p = svg.find("points=\"", at) + 8;
+    const size_t comma = svg.find(',', p);
+    return std::stod(svg.substr(comma + 1));
+  };
+  EXPECT_LT(first_y(turn), first_y(step));  // above, not on top of it
 }
 
 TEST(SvgRender, ShadingFollowsTheLevel) {
@@ -71,9 +118,15 @@ TEST(SvgRender, TimeRangeKeepsOnlyTheSymbolsInIt) {
   RenderOptions options;
   options.from_s = 2.5;
   options.to_s = 5.0;
-  const std::string svg = render_svg(score, options);
+  RenderSummary summary;
+  const std::string svg = render_svg(score, options, &summary);
   EXPECT_TRUE(well_formed(svg));
   EXPECT_EQ(count(svg, "<g class=\"symbol\""), 3u);  // [2,3) clipped, [3,4), [4,5)
+  EXPECT_EQ(summary.symbols, 3);                     // counted as drawn, not the score's 10
+  options.from_s = 100;
+  options.to_s = 110;
+  render_svg(score, options, &summary);
+  EXPECT_EQ(summary.symbols, 0);
 }
 
 }  // namespace
