@@ -1,4 +1,7 @@
 // `motionwave laban generate|import|export|render` and `motionwave query laban`.
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
@@ -15,6 +18,8 @@
 #include "motion/joint_roles.h"
 #include "motion/kinematics.h"
 #include "motion/motion_ops.h"
+
+extern char** environ;
 
 namespace mw::cli {
 namespace {
@@ -299,7 +304,8 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
     context.error(score.error().message);
     return kExitFailure;
   }
-  auto text = write_score(*score, *format);
+  std::vector<std::string> dropped;  // export writes what the format holds (see laban convert)
+  auto text = write_score(score_for_format(*score, *format, dropped), *format);
   if (!text) {
     context.error(text.error().message);
     return kExitFailure;
@@ -320,9 +326,41 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
 struct RenderCommand {
   Target target;
   std::string out;
+  std::string format;  // svg or png; default from the --out extension
   double from_s = 0.0;
   double to_s = -1.0;
+  int bars_per_column = 8;
 };
+
+// A PNG of the SVG by rsvg-convert (Debian librsvg2-bin: the renderer GNOME uses, already a dependency of most
+// desktops, and it draws our patterns and rotated text as browsers do), run without a shell.
+Status write_png(const std::string& svg, const std::filesystem::path& out) {
+  const std::filesystem::path svg_path = out.string() + ".tmp.svg";
+  if (auto status = write_file_atomically(svg_path, svg); !status) return status;
+  const std::string svg_arg = svg_path.string(), out_arg = out.string();
+  std::vector<char*> argv = {const_cast<char*>("rsvg-convert"),
+                             const_cast<char*>("--format=png"),
+                             const_cast<char*>("--background-color=white"),
+                             const_cast<char*>("-o"),
+                             const_cast<char*>(out_arg.c_str()),
+                             const_cast<char*>(svg_arg.c_str()),
+                             nullptr};
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, "rsvg-convert", nullptr, nullptr, argv.data(), environ);
+  int wait_status = 0;
+  const bool ran = spawned == 0 && waitpid(pid, &wait_status, 0) == pid;
+  std::error_code ignored;
+  std::filesystem::remove(svg_path, ignored);
+  if (spawned != 0) {
+    return Error{
+        "laban render: --format png needs rsvg-convert (Debian package librsvg2-bin; "
+        "scripts/install-deps.sh installs it)"};
+  }
+  if (!ran || !WIFEXITED(wait_status) || WEXITSTATUS(wait_status) != 0) {
+    return Error{"laban render: rsvg-convert could not write " + out_arg};
+  }
+  return {};
+}
 
 int run_render(const Context& context, const RenderCommand& command) {
   if (auto problem = target_error(command.target, true)) {
@@ -331,6 +369,16 @@ int run_render(const Context& context, const RenderCommand& command) {
   }
   if (command.from_s < 0 || (command.to_s >= 0 && command.to_s <= command.from_s)) {
     context.error("laban render: --from must be >= 0 and --to after it");
+    return kExitUsage;
+  }
+  const std::string format =
+      !command.format.empty() ? command.format : (lower_extension(command.out) == ".png" ? "png" : "svg");
+  if (format != "svg" && format != "png") {
+    context.error("laban render: --format must be svg or png");
+    return kExitUsage;
+  }
+  if (command.bars_per_column < 1) {
+    context.error("laban render: --bars-per-column must be >= 1");
     return kExitUsage;
   }
   Result<Score> score = Error{};
@@ -353,15 +401,73 @@ int run_render(const Context& context, const RenderCommand& command) {
   RenderOptions options;
   options.from_s = command.from_s;
   options.to_s = command.to_s;
-  const std::string svg = render_svg(*score, options);
-  if (auto status = write_file_atomically(command.out, svg); !status) {
+  options.bars_per_column = command.bars_per_column;
+  RenderSummary drawn;
+  const std::string svg = render_svg(*score, options, &drawn);
+  const Status status = format == "png" ? write_png(svg, command.out) : write_file_atomically(command.out, svg);
+  if (!status) {
     context.error(status.error().message);
     return kExitFailure;
   }
   if (context.json) {
-    context.print_json({{"out", command.out}, {"symbols", score->symbols.size()}, {"bytes", svg.size()}});
+    context.print_json({{"out", command.out},
+                        {"format", format},
+                        {"symbols", drawn.symbols},
+                        {"turns", drawn.turns},
+                        {"holds", drawn.holds},
+                        {"marks", drawn.marks},
+                        {"columns", drawn.columns},
+                        {"bytes", svg.size()}});
   } else {
-    *context.out << "Rendered " << score->symbols.size() << " symbols to " << command.out << '\n';
+    *context.out << "Rendered " << drawn.symbols << " symbols, " << drawn.turns << " turns and " << drawn.holds
+                 << " holds in " << drawn.columns << " column" << (drawn.columns == 1 ? "" : "s") << " to "
+                 << command.out << '\n';
+  }
+  return kExitOk;
+}
+
+struct ConvertCommand {
+  std::string in;
+  std::string out;
+  std::string format = "native";
+};
+
+int run_convert(const Context& context, const ConvertCommand& command) {
+  auto format = parse_score_format(command.format);
+  if (!format || *format == ScoreFormat::Lbn) {
+    context.error("laban convert: --format must be native or labanotationsuite");
+    return kExitUsage;
+  }
+  std::vector<std::string> warnings;
+  auto score = read_score_file(command.in, &warnings);
+  if (!score) {
+    context.error(score.error().message);
+    return kExitFailure;
+  }
+  std::vector<std::string> dropped;
+  const Score kept = score_for_format(*score, *format, dropped);
+  auto text = write_score(kept, *format);
+  if (!text) {
+    context.error(text.error().message);
+    return kExitFailure;
+  }
+  if (auto status = write_file_atomically(command.out, *text); !status) {
+    context.error(status.error().message);
+    return kExitFailure;
+  }
+  print_warnings(context, warnings);
+  if (context.json) {
+    context.print_json({{"out", command.out},
+                        {"format", command.format},
+                        {"symbols", kept.symbols.size()},
+                        {"turns", kept.turns.size()},
+                        {"dropped", dropped},
+                        {"warnings", warnings}});
+  } else {
+    *context.out << "Converted " << command.in << " to " << command.out << " (" << command.format
+                 << "): " << kept.symbols.size() << " symbols, " << kept.turns.size() << " turns\n";
+    for (const std::string& line : dropped) *context.out << "  dropped " << line << '\n';
+    if (dropped.empty()) *context.out << "  nothing dropped\n";
   }
   return kExitOk;
 }
@@ -430,14 +536,15 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
 }  // namespace
 
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
-  CLI::App* laban = app.add_subcommand("laban", "Labanotation scores: generate, import, export, render");
+  CLI::App* laban = app.add_subcommand("laban", "Labanotation scores: generate, import, export, render, convert");
   laban->require_subcommand(1);
   laban->footer(
       "Examples:\n"
       "  motionwave laban generate take 1 --save\n"
       "  motionwave laban import score.json --take 1\n"
       "  motionwave laban export take 1 --out score.json --format labanotationsuite\n"
-      "  motionwave laban render take 1 --out staff.svg --from 0 --to 8");
+      "  motionwave laban render take 1 --out staff.svg --from 0 --to 8\n"
+      "  motionwave laban convert duet.lbn --out duet.json");
 
   auto generate = std::make_shared<GenerateCommand>();
   CLI::App* gen = laban->add_subcommand("generate", "Generate a score from a take, a clip or a file's motion");
@@ -478,16 +585,31 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   commands.push_back({exp, [&context, export_score] { return run_export_score(context, *export_score); }});
 
   auto render = std::make_shared<RenderCommand>();
-  CLI::App* ren = laban->add_subcommand("render", "Draw a score as a Labanotation staff (SVG)");
+  CLI::App* ren = laban->add_subcommand("render", "Draw a score as a Labanotation staff (SVG or PNG)");
   add_target(ren, render->target, true);
-  ren->add_option("--out,-o", render->out, "The SVG file to write")->required();
+  ren->add_option("--out,-o", render->out, "The SVG or PNG file to write")->required();
+  ren->add_option("--format", render->format, "svg or png (default: from the --out extension)");
   ren->add_option("--from", render->from_s, "Start time in seconds");
   ren->add_option("--to", render->to_s, "End time in seconds (default: the end)");
+  ren->add_option("--bars-per-column", render->bars_per_column, "Bars in each column of the staff")
+      ->capture_default_str();
   ren->footer(
       "Examples:\n"
       "  motionwave laban render take 1 --out take1.svg\n"
+      "  motionwave laban render take 1 --out take1.png\n"
       "  motionwave laban render --file score.json --out staff.svg --from 2 --to 6");
   commands.push_back({ren, [&context, render] { return run_render(context, *render); }});
+
+  auto convert = std::make_shared<ConvertCommand>();
+  CLI::App* con = laban->add_subcommand("convert", "Convert a score file to another format (no library)");
+  con->add_option("in", convert->in, "Native, LabanotationSuite or MoRTE JSON, or LED .lbn")->required();
+  con->add_option("--out,-o", convert->out, "The file to write")->required();
+  con->add_option("--format", convert->format, "native or labanotationsuite")->capture_default_str();
+  con->footer(
+      "Examples:\n"
+      "  motionwave laban convert duet.lbn --out duet.json\n"
+      "  motionwave laban convert take1.json --out take1.ls.json --format labanotationsuite");
+  commands.push_back({con, [&context, convert] { return run_convert(context, *convert); }});
 
   // `query` may already hold the pose and clip queries.
   CLI::App* query = nullptr;

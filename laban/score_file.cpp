@@ -1,6 +1,7 @@
 #include "laban/score_file.h"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "laban/labanotationsuite_json.h"
@@ -79,6 +80,45 @@ Result<std::string> write_score(const Score& score, ScoreFormat format) {
       return Error{"writing .lbn is not supported: write native or labanotationsuite"};
   }
   return Error{"unreachable"};
+}
+
+Score score_for_format(const Score& score, ScoreFormat format, std::vector<std::string>& dropped) {
+  if (format != ScoreFormat::LabanotationSuite) return score;
+  Score out = score;
+  auto report = [&](size_t count, const std::string& what, const std::string& why) {
+    if (count > 0) dropped.push_back(std::to_string(count) + " " + what + ": " + why);
+  };
+  const size_t before = out.symbols.size();
+  size_t other_dancers = 0;
+  std::map<std::string, size_t> columns;
+  std::erase_if(out.symbols, [&](const Symbol& s) {
+    if (s.dancer != 0) {
+      ++other_dancers;
+      return true;
+    }
+    if (is_arm(s.part) || s.part == BodyPart::Head) return false;
+    ++columns[std::string(body_part_name(s.part))];
+    return true;
+  });
+  (void)before;
+  for (const auto& [name, count] : columns) {
+    report(count, name + " symbols", "LabanotationSuite JSON has only the head and arm columns");
+  }
+  report(other_dancers, "symbols of dancers after the first", "LabanotationSuite JSON notates one dancer");
+  const size_t turns = out.turns.size();
+  std::erase_if(out.turns, [](const Turn& t) { return t.dancer != 0; });
+  report(turns - out.turns.size(), "turns of dancers after the first", "LabanotationSuite JSON notates one dancer");
+  size_t feet = 0;
+  for (const Turn& t : out.turns) feet += t.support != TurnSupport::Both;
+  report(feet, "turning feet", "LabanotationSuite writes a turn as the facing only");
+  report(out.holds.size(), "holds", "LabanotationSuite JSON has no support column");
+  report(out.marks.size(), "marks (pins, texts, limb, space and path signs)", "LabanotationSuite JSON has none");
+  report(out.unsupported.size(), "unsupported items", "kept only by the native format");
+  out.holds.clear();
+  out.marks.clear();
+  out.unsupported.clear();
+  out.dancers.clear();
+  return out;
 }
 
 }  // namespace mw

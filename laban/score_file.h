@@ -33,4 +33,9 @@ Result<Score> read_score_file(const std::filesystem::path& path, std::vector<std
 // Native or LabanotationSuite text; .lbn is not written.
 Result<std::string> write_score(const Score& score, ScoreFormat format);
 
+// What the score keeps when written in `format`, and a line for each kind of thing dropped on the way ("12
+// support symbols: LabanotationSuite JSON has no support column"). Native keeps everything; LabanotationSuite
+// keeps the first dancer's head and arm columns and the turns (as its facing).
+Score score_for_format(const Score& score, ScoreFormat format, std::vector<std::string>& dropped);
+
 }  // namespace mw

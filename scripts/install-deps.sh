@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libsqlite3-dev libfast-float-dev nlohmann-json3-dev libcli11-dev libssl-dev
   libflann-dev liblz4-dev libceres-dev
   libgtest-dev
+  librsvg2-bin  # rsvg-convert: `laban render --format png` turns the staff SVG into a picture
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,8 @@
 // The laban commands and `query laban`, end to end on the sample data.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_support.h"
@@ -94,6 +96,48 @@ TEST_F(LabanCli, GeneratesLabanotationSuiteJsonFromAKinectCapture) {
   auto score = read_score_file(out);
   ASSERT_TRUE(score.ok()) << score.error().message;
   EXPECT_GT(score->symbols.size(), 10u);
+}
+
+TEST_F(LabanCli, ConvertsAnLedDuetAndSaysWhatWasDropped) {
+  const std::string lbn = data_path("laban/lbn/mw_duet_turns.lbn").string();
+  const std::filesystem::path native = dir_ / "duet.json", suite = dir_ / "duet.ls.json";
+  const RunResult whole = run({"laban", "convert", lbn, "--out", native.string()});
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  EXPECT_NE(whole.out.find("nothing dropped"), std::string::npos) << whole.out;
+  auto back = read_score_file(native);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->dancers.size(), 2u);
+  EXPECT_EQ(back->title, "Duet with turns");
+  const RunResult lossy =
+      run({"laban", "convert", native.string(), "--out", suite.string(), "--format", "labanotationsuite", "--json"});
+  ASSERT_EQ(lossy.status, 0) << lossy.err;
+  const json report = json::parse(lossy.out);
+  std::string dropped;
+  for (const auto& line : report["dropped"]) dropped += line.get<std::string>() + "\n";
+  EXPECT_NE(dropped.find("support.left symbols"), std::string::npos) << dropped;
+  EXPECT_NE(dropped.find("dancers after the first"), std::string::npos) << dropped;
+  EXPECT_NE(dropped.find("marks"), std::string::npos) << dropped;
+  EXPECT_TRUE(read_score_file(suite).ok());
+  const RunResult bad = run({"laban", "convert", lbn, "--out", suite.string(), "--format", "lbn"});
+  EXPECT_EQ(bad.status, 2);
+}
+
+TEST_F(LabanCli, RenderCountsOnlyWhatItDrawsAndWritesPng) {
+  const std::string lbn = data_path("laban/lbn/mw_duet_turns.lbn").string();
+  const std::filesystem::path svg = dir_ / "duet.svg";
+  const RunResult empty =
+      run({"laban", "render", "--file", lbn, "--out", svg.string(), "--from", "100", "--to", "110", "--json"});
+  ASSERT_EQ(empty.status, 0) << empty.err;
+  EXPECT_EQ(json::parse(empty.out)["symbols"], 0);
+  const RunResult whole = run({"laban", "render", "--file", lbn, "--out", svg.string(), "--json"});
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  EXPECT_GT(json::parse(whole.out)["symbols"].get<int>(), 5);
+  if (std::system("command -v rsvg-convert > /dev/null 2>&1") != 0) GTEST_SKIP() << "rsvg-convert not installed";
+  const std::filesystem::path png = dir_ / "duet.png";
+  const RunResult picture = run({"laban", "render", "--file", lbn, "--out", png.string()});
+  ASSERT_EQ(picture.status, 0) << picture.err;
+  const std::string bytes = *read_file_bytes(png);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
 }
 
 // Segmenting a take with a score gives every clip its slice of the score.
