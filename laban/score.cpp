@@ -109,6 +109,7 @@ double Score::duration_s() const {
   for (const Symbol& symbol : symbols) end = std::max(end, symbol.end_s());
   for (const Turn& turn : turns) end = std::max(end, turn.end_s());
   for (const Hold& hold : holds) end = std::max(end, hold.end_s());
+  for (const Mark& mark : marks) end = std::max(end, mark.start_s + mark.duration_s);
   return end;
 }
 

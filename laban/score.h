@@ -157,7 +157,7 @@ struct Score {
   std::vector<UnsupportedSymbol> unsupported;
 
   int dancer_count() const { return dancers.empty() ? 1 : static_cast<int>(dancers.size()); }
-  // The latest end over symbols, turns and holds (0 for an empty score).
+  // The latest end over symbols, turns, holds and marks (0 for an empty score).
   double duration_s() const;
   double bar_duration_s() const { return beats_per_bar * 60.0 / tempo_bpm; }
   // Sorts symbols and holds by (dancer, part, start) and turns by (dancer, start).

@@ -306,7 +306,10 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
   layout.pps = options.pixels_per_second;
   layout.cw = options.column_width_px;
   layout.dancers = score.dancer_count();
-  layout.column_s = std::max(1, options.bars_per_column) * score.bar_duration_s();
+  // A range shorter than a column is one column as tall as its whole bars.
+  const double bar = score.bar_duration_s();
+  layout.column_s = std::min(std::max(1, options.bars_per_column) * bar,
+                             std::max(1.0, std::ceil((layout.to - layout.from) / bar - 1e-9)) * bar);
   layout.columns = std::max(1, static_cast<int>(std::ceil((layout.to - layout.from) / layout.column_s - 1e-9)));
   const int parts = static_cast<int>(staff_order().size());
   layout.staff_width = layout.staff_margin_left + parts * (layout.cw + layout.gap) + 14;
