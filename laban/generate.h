@@ -42,7 +42,8 @@ struct GenerateOptions {
 // chest frame; thigh and lower leg in the pelvis frame while the foot is free; torso: root to neck in the pelvis
 // frame; head: neck to head in the chest frame). At each key pose a column whose sign changed starts a new symbol;
 // the symbol starts when the limb entered that sign (walking back from the key pose, not before the previous key
-// pose) and lasts until the next change. See docs/laban_generation.md.
+// pose) and lasts until the next change. The support columns, holds, jumps and turns come from foot contacts and
+// the pelvis heading instead (laban/supports.h). See docs/laban_generation.md.
 Result<Score> generate_score(std::span<const float> positions, int frame_count, int joint_count, double frame_rate,
                              const JointRoleMap& roles, const GenerateOptions& options = {},
                              std::vector<std::string>* warnings = nullptr);

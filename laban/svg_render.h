@@ -1,4 +1,4 @@
-// The staff as SVG, drawn as a notator draws it (see docs/laban_rendering.md).
+// The staff as SVG, drawn as a notator draws it (see "The staff" in docs/laban_generation.md).
 #pragma once
 
 #include <string>
