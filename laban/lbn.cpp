@@ -238,8 +238,8 @@ bool looks_like_lbn(std::string_view text) {
          std::all_of(menu.begin() + 1, menu.end(), [](char c) { return std::islower(static_cast<unsigned char>(c)); });
 }
 
-Result<Score> read_lbn(std::string_view text, std::string_view file_name, const LbnOptions& options,
-                       std::vector<std::string>* warnings) {
+// One item a line; `#` starts a comment. Syntax errors name the line and column.
+static Result<std::vector<Item>> parse_items(std::string_view text, std::string_view file_name) {
   std::vector<Item> items;
   int line_number = 0;
   size_t pos = 0;
@@ -280,6 +280,14 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
     items.push_back(std::move(item));
   }
 
+  return items;
+}
+
+Result<Score> read_lbn(std::string_view text, std::string_view file_name, const LbnOptions& options,
+                       std::vector<std::string>* warnings) {
+  auto parsed = parse_items(text, file_name);
+  if (!parsed) return parsed.error();
+  const std::vector<Item>& items = *parsed;
   const std::vector<Staff> staves = find_staves(items);
   if (staves.empty()) return parse_error(file_name, 0, 0, "no staff: expected three Stav lines");
   auto staff_of = [&](const Item& item) {

@@ -67,7 +67,8 @@ TEST(Lbn, OwnScoreImportsWithTheRightSymbols) {
   // No pin inside the turn sign: a quarter, reported with the line.
   EXPECT_DOUBLE_EQ(score->turns[0].angle_rad, std::numbers::pi / 2);
   bool reported = false;
-  for (const std::string& w : warnings) reported |= w.find("mw_arms_support.lbn:14: turn sign with no amount") != std::string::npos;
+  for (const std::string& w : warnings)
+    reported |= w.find("mw_arms_support.lbn:14: turn sign with no amount") != std::string::npos;
   EXPECT_TRUE(reported);
   // The pin beside it is a mark in the right support column, not dropped.
   EXPECT_TRUE(score->unsupported.empty());
