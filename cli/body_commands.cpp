@@ -7,6 +7,7 @@
 #include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/output_file.h"
 #include "motion/motion_file.h"
 
 namespace mw::cli {
@@ -18,6 +19,7 @@ struct BodyOptions {
   std::string licence;
   std::string credit;
   std::filesystem::path out;
+  bool force = false;
 };
 
 nlohmann::ordered_json body_json(const BodyRecord& body, bool with_joints) {
@@ -114,11 +116,14 @@ int run_export(const Context& context, const BodyOptions& options) {
     context.error(glb.error().message);
     return kExitFailure;
   }
-  if (auto status = write_file_atomically(options.out, *glb); !status) {
+  if (Status status = write_output(context, options.out, options.force, *glb); !status) {
     context.error(status.error().message);
     return kExitFailure;
   }
-  if (context.json) {
+  if (options.out == "-") {
+    // The GLB went to standard output; say nothing more there.
+    *context.err << "Wrote body " << body->name << " (" << glb->size() << " bytes) to standard output\n";
+  } else if (context.json) {
     context.print_json({{"body", body->name},
                         {"out", options.out.string()},
                         {"bytes", glb->size()},
@@ -161,7 +166,10 @@ void add_body_commands(CLI::App& app, Context& context, Commands& commands) {
 
   CLI::App* exporter = body->add_subcommand("export", "Write a body's GLB as stored");
   exporter->add_option("name", options->name, "The body's name")->required();
-  exporter->add_option("--out,-o", options->out, "The file to write")->required()->type_name("FILE.glb");
+  exporter->add_option("--out,-o", options->out, "The file to write (- for standard output)")
+      ->required()
+      ->type_name("FILE.glb");
+  add_force_flag(exporter, options->force);
   commands.push_back({exporter, [&context, options] { return run_export(context, *options); }});
 }
 
