@@ -5,6 +5,7 @@ find_package(Ceres REQUIRED)
 add_library(mw_compose STATIC
   root_alignment.cpp
   interpolation.cpp
+  transition_blend.cpp
   window_alignment.cpp
   transition_search.cpp
   alignment_refinement.cpp

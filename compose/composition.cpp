@@ -176,7 +176,12 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
       break;
     }
   }
-  InterpolationOptions interpolation{settings.policy, h, settings.root_motion, body_forward_axis(composition.skeleton)};
+  InterpolationOptions interpolation;
+  interpolation.policy = settings.policy;
+  interpolation.transition_frames = h;
+  interpolation.root_motion = settings.root_motion;
+  interpolation.blend = settings.blend;
+  interpolation.body_root = find_body_root(composition.skeleton);
   auto composed = compose_motions(a_motion, b_motion, report.join, interpolation);
   if (!composed) return Error{b.name + ": " + composed.error().message};
   report.layout = composed->layout;

@@ -40,8 +40,9 @@ struct JoinSettings {
   InterpolationPolicy policy = InterpolationPolicy::AddFrameMix;
   int transition_frames = -1;  // h; -1: a quarter of a second at the motion's frame rate
   JoinMode join = JoinMode::Best;
-  double search_window_s = 1.0;  // S
-  RootMotion root_motion = RootMotion::Hold;
+  double search_window_s = 1.0;               // S
+  RootMotion root_motion = RootMotion::Auto;  // hold with the linear blend, carry with the others
+  TransitionBlend blend = TransitionBlend::Hermite;
   JoinFrames fixed_join;  // JoinMode::Fixed only
   WindowOptions window;   // joints empty: the body's key joints (joint roles), else all
   RefinementOptions refinement;

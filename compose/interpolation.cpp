@@ -1,7 +1,9 @@
 #include "compose/interpolation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 namespace mw {
 
@@ -25,13 +27,27 @@ std::optional<InterpolationPolicy> parse_policy(std::string_view name) {
 }
 
 std::string_view root_motion_name(RootMotion root_motion) {
-  return root_motion == RootMotion::Carry ? "carry" : "hold";
+  switch (root_motion) {
+    case RootMotion::Hold:
+      return "hold";
+    case RootMotion::Carry:
+      return "carry";
+    case RootMotion::Auto:
+      return "auto";
+  }
+  return "hold";
 }
 
 std::optional<RootMotion> parse_root_motion(std::string_view name) {
   if (name == "hold") return RootMotion::Hold;
   if (name == "carry") return RootMotion::Carry;
+  if (name == "auto") return RootMotion::Auto;
   return std::nullopt;
+}
+
+RootMotion resolved_root_motion(RootMotion root_motion, TransitionBlend blend) {
+  if (root_motion != RootMotion::Auto) return root_motion;
+  return blend == TransitionBlend::Linear ? RootMotion::Hold : RootMotion::Carry;
 }
 
 Result<TransitionLayout> plan_transition(int a_frame_count, int b_frame_count, JoinFrames join,
@@ -92,12 +108,13 @@ JoinFrames join_for_end_poses(InterpolationPolicy policy, int transition_frames,
 
 namespace {
 
-// Root travel per frame in X-Z at a frame, from its neighbour on the given side (0 at a clip's edge).
-Eigen::Vector3f root_step_xz(const Motion& motion, int frame, bool forward) {
+// The body root's travel per frame in X-Z at a frame, from its neighbour on the given side (0 at a clip's edge).
+Eigen::Vector3f root_step_xz(const BodyRoot& root, const Motion& motion, int frame, bool forward) {
   const int other = forward ? frame + 1 : frame - 1;
   if (other < 0 || other >= motion.frame_count) return Eigen::Vector3f::Zero();
-  Eigen::Vector3f step = forward ? Eigen::Vector3f(motion.root_position(other) - motion.root_position(frame))
-                                 : Eigen::Vector3f(motion.root_position(frame) - motion.root_position(other));
+  const Eigen::Vector3f here = body_root_transform(root, motion, frame).position;
+  const Eigen::Vector3f there = body_root_transform(root, motion, other).position;
+  Eigen::Vector3f step = forward ? Eigen::Vector3f(there - here) : Eigen::Vector3f(here - there);
   step.y() = 0.0f;
   return step;
 }
@@ -130,19 +147,20 @@ Result<ComposedMotion> compose_motions(const Motion& a, const Motion& b, JoinFra
 
   ComposedMotion out;
   out.layout = *layout;
-  // Section 6.3 at the end poses.
-  const Eigen::Vector3f& forward = options.root_forward_local;
-  out.b_alignment = align_root(a, i, b, j, forward);
-  if (options.root_motion == RootMotion::Carry) {
+  const BodyRoot root = options.body_root ? *options.body_root : joint0_body_root(options.root_forward_local);
+  const Eigen::Vector3f& forward = root.forward_local;
+  // Section 6.3 at the end poses, on the body's root.
+  out.b_alignment = align_root(root, a, i, b, j);
+  if (resolved_root_motion(options.root_motion, options.blend) == RootMotion::Carry) {
     // The root crosses the h + 1 steps of the transition at the mean of A's last and B's first velocity.
-    const Eigen::Vector3f step_a = root_step_xz(a, i, false);
-    const Eigen::Vector3f step_b = out.b_alignment.rotation() * root_step_xz(b, j, true);
+    const Eigen::Vector3f step_a = root_step_xz(root, a, i, false);
+    const Eigen::Vector3f step_b = out.b_alignment.rotation() * root_step_xz(root, b, j, true);
     const Eigen::Vector3f travel = 0.5f * (step_a + step_b) * float(h + 1);
     out.b_alignment.dx_m += travel.x();
     out.b_alignment.dz_m += travel.z();
   }
   Motion aligned_b = b;
-  apply_root_alignment(aligned_b, out.b_alignment);
+  apply_root_alignment(root, aligned_b, out.b_alignment);
 
   Motion& motion = out.motion;
   motion.allocate(layout->output_frames, a.joint_count, a.translated_joints);
@@ -150,23 +168,40 @@ Result<ComposedMotion> compose_motions(const Motion& a, const Motion& b, JoinFra
   int f = 0;
   for (int k = 0; k <= i; ++k) copy_frame(a, k, motion, f++);
 
-  const Eigen::Quaternionf root_a(a.local_rotation(i, 0)), root_b(aligned_b.local_rotation(j, 0));
-  const Eigen::Quaternionf heading = yaw_rotation(root_heading_rad(root_a, forward));
-  const Eigen::Quaternionf tilt_a = root_tilt(root_a, forward), tilt_b = root_tilt(root_b, forward);
-  const Eigen::Vector3f position_a(a.root_position(i)), position_b(aligned_b.root_position(j));
+  // Each track's ends: A's frame before its end pose and the end pose, B's end pose and the frame after it.
+  const int a_before = std::max(0, i - 1), b_after = std::min(b.frame_count - 1, j + 1);
+  const auto track = [&](auto sample) {
+    using T = std::decay_t<decltype(sample(a, 0))>;
+    return TrackEnds<T>{sample(a, a_before), sample(a, i), sample(aligned_b, j), sample(aligned_b, b_after)};
+  };
+  const Eigen::Quaternionf heading = yaw_rotation(root_heading_rad(body_root_transform(root, a, i).rotation, forward));
+  const auto tilts = track([&](const Motion& m, int frame) -> Eigen::Quaternionf {
+    return root_tilt(body_root_transform(root, m, frame).rotation, forward);
+  });
+  const auto root_positions = track(
+      [&](const Motion& m, int frame) -> Eigen::Vector3f { return body_root_transform(root, m, frame).position; });
+  const auto joint0_positions =
+      track([](const Motion& m, int frame) -> Eigen::Vector3f { return m.root_position(frame); });
   for (int k = 1; k <= h; ++k, ++f) {
-    const float t = float(k) / float(h + 1);
-    motion.root_position(f) = (1.0f - t) * position_a + t * position_b;
-    // Heading held, tilt slerped; the slerp's own small yaw is removed again so the body cannot spin.
-    motion.local_rotation(f, 0) = (heading * root_tilt(tilt_a.slerp(t, tilt_b), forward)).normalized();
-    for (int joint = 1; joint < a.joint_count; ++joint) {
-      const Eigen::Quaternionf q0(a.local_rotation(i, joint)), q1(b.local_rotation(j, joint));
-      motion.local_rotation(f, joint) = q0.slerp(t, q1).normalized();
+    motion.root_position(f) = blend_vector(options.blend, joint0_positions, k, h);
+    for (int joint = 0; joint < a.joint_count; ++joint) {
+      motion.local_rotation(f, joint) = blend_rotation(
+          options.blend,
+          track([joint](const Motion& m, int frame) -> Eigen::Quaternionf { return m.local_rotation(frame, joint); }),
+          k, h);
     }
     for (size_t s = 0; s < a.translated_joints.size(); ++s) {
-      motion.joint_translation(f, int(s)) =
-          (1.0f - t) * a.joint_translation(i, int(s)) + t * b.joint_translation(j, int(s));
+      const int slot = int(s);
+      motion.joint_translation(f, slot) = blend_vector(
+          options.blend,
+          track([slot](const Motion& m, int frame) -> Eigen::Vector3f { return m.joint_translation(frame, slot); }), k,
+          h);
     }
+    // The body root: heading held, tilt blended; the blend's own small yaw is removed again so the body cannot
+    // spin. Its position blended in world space; the joints above it keep their blended values.
+    const Eigen::Quaternionf tilt = root_tilt(blend_rotation(options.blend, tilts, k, h), forward);
+    set_body_root_transform(root, motion, f,
+                            {(heading * tilt).normalized(), blend_vector(options.blend, root_positions, k, h)});
   }
   for (int k = j; k < b.frame_count; ++k) copy_frame(aligned_b, k, motion, f++);
   return out;

@@ -13,6 +13,8 @@
 #include <string_view>
 
 #include "compose/root_alignment.h"
+#include "compose/transition_blend.h"
+#include "motion/body_root.h"
 #include "motion/motion.h"
 #include "motion/result.h"
 
@@ -24,9 +26,10 @@ std::optional<InterpolationPolicy> parse_policy(std::string_view name);
 
 // What the root does during the interpolated frames. Hold (the paper): its position is lerped between the two end
 // poses, which the alignment puts on the same X-Z spot. Carry: B is moved on so that the root travels across the
-// transition at the mean of the two end velocities.
-enum class RootMotion : unsigned char { Hold, Carry };
-std::string_view root_motion_name(RootMotion root_motion);  // "hold", "carry"
+// transition at the mean of the two end velocities. Auto (the default): hold with the linear blend, carry with the
+// velocity-continuous ones (which would otherwise walk the root forward and back to the same spot).
+enum class RootMotion : unsigned char { Hold, Carry, Auto };
+std::string_view root_motion_name(RootMotion root_motion);  // "hold", "carry", "auto"
 std::optional<RootMotion> parse_root_motion(std::string_view name);
 
 // Where A is cut and B starts: A keeps frames [0, a_frame], B starts at b_frame.
@@ -58,9 +61,14 @@ JoinFrames join_for_end_poses(InterpolationPolicy policy, int transition_frames,
 struct InterpolationOptions {
   InterpolationPolicy policy = InterpolationPolicy::AddFrameMix;
   int transition_frames = 15;  // h
-  RootMotion root_motion = RootMotion::Hold;
-  Eigen::Vector3f root_forward_local = Eigen::Vector3f::UnitZ();  // body_forward_axis(skeleton)
+  RootMotion root_motion = RootMotion::Auto;
+  TransitionBlend blend = TransitionBlend::Hermite;
+  Eigen::Vector3f root_forward_local = Eigen::Vector3f::UnitZ();  // without body_root: joint 0's forward axis
+  std::optional<BodyRoot> body_root = std::nullopt;               // find_body_root(skeleton); absent: joint 0
 };
+
+// Root motion as applied: Auto resolved for the blend.
+RootMotion resolved_root_motion(RootMotion root_motion, TransitionBlend blend);
 
 struct ComposedMotion {
   Motion motion;
@@ -69,9 +77,10 @@ struct ComposedMotion {
 };
 
 // Joins A and B (same joint count, frame rate and translated joints). B is aligned to A at the end poses
-// (align_root), then the interpolated frames slerp every joint's local rotation and lerp the root position and
-// joint translations between the end poses, at t = k / (h + 1) for k = 1..h. The root's heading is held at the
-// start pose's heading while its tilt follows the slerp (section 6.2: no spin while no joint turns).
+// (align_root, on the body's root), then the interpolated frames blend every joint's local rotation, the joint
+// translations and the body root's global position between the end poses (linear: slerp / lerp at t = k / (h + 1)
+// for k = 1..h; see transition_blend.h for the others). The body root's heading is held at the start pose's
+// heading while its tilt follows the blend (section 6.2: no spin while no joint turns).
 Result<ComposedMotion> compose_motions(const Motion& a, const Motion& b, JoinFrames join,
                                        const InterpolationOptions& options);
 

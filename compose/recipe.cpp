@@ -35,10 +35,15 @@ Result<JoinSettings> read_join(const Json& node, std::string_view file_name, con
       if (!value.is_number() || !(value.get<double>() > 0)) return field_error(file_name, at, "must be > 0");
       join.search_window_s = value.get<double>();
     } else if (key == "root_motion") {
-      if (!value.is_string()) return field_error(file_name, at, "must be hold or carry");
+      if (!value.is_string()) return field_error(file_name, at, "must be hold, carry or auto");
       const auto root_motion = parse_root_motion(value.get<std::string>());
       if (!root_motion) return field_error(file_name, at, "unknown root motion '" + value.get<std::string>() + "'");
       join.root_motion = *root_motion;
+    } else if (key == "blend") {
+      if (!value.is_string()) return field_error(file_name, at, "must be linear, hermite or inertial");
+      const auto blend = parse_blend(value.get<std::string>());
+      if (!blend) return field_error(file_name, at, "unknown blend '" + value.get<std::string>() + "'");
+      join.blend = *blend;
     } else if (key == "a_frame" || key == "b_frame") {
       if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > (int64_t(1) << 30)) {
         return field_error(file_name, at, "must be a frame number >= 0");
@@ -65,6 +70,7 @@ Json write_join(const JoinSettings& join) {
   node["join"] = join_mode_name(join.join);
   if (join.join == JoinMode::Best) node["search_window_s"] = join.search_window_s;
   node["root_motion"] = root_motion_name(join.root_motion);
+  node["blend"] = blend_name(join.blend);
   if (join.join == JoinMode::Fixed) {
     node["a_frame"] = join.fixed_join.a_frame;
     node["b_frame"] = join.fixed_join.b_frame;

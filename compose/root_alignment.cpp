@@ -1,11 +1,9 @@
 #include "compose/root_alignment.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numbers>
-#include <vector>
-
-#include "motion/joint_roles.h"
 
 namespace mw {
 
@@ -31,19 +29,7 @@ Eigen::Quaternionf yaw_rotation(double yaw_rad) {
   return Eigen::Quaternionf(Eigen::AngleAxisf(float(yaw_rad), Eigen::Vector3f::UnitY()));
 }
 
-Eigen::Vector3f body_forward_axis(const Skeleton& skeleton) {
-  const JointRoleMap roles = map_joint_roles(skeleton);
-  if (!roles.has(JointRole::LeftHip) || !roles.has(JointRole::RightHip)) return Eigen::Vector3f::UnitZ();
-  // Rest positions relative to the root, in the root's frame (the rest pose has no rotations).
-  std::vector<Eigen::Vector3f> rest(skeleton.joints.size(), Eigen::Vector3f::Zero());
-  for (size_t j = 1; j < skeleton.joints.size(); ++j) {
-    rest[j] = rest[skeleton.joints[j].parent] + skeleton.joints[j].offset;
-  }
-  const Eigen::Vector3f across = rest[roles[JointRole::LeftHip]] - rest[roles[JointRole::RightHip]];
-  Eigen::Vector3f forward = across.cross(Eigen::Vector3f::UnitY());
-  if (forward.norm() < 1e-6f) return Eigen::Vector3f::UnitZ();
-  return forward.normalized();
-}
+Eigen::Vector3f body_forward_axis(const Skeleton& skeleton) { return find_body_root(skeleton).forward_local; }
 
 double root_heading_rad(const Eigen::Quaternionf& root_rotation, const Eigen::Vector3f& forward_local) {
   const Eigen::Vector3f forward = root_rotation * forward_local;
@@ -63,14 +49,19 @@ Eigen::Quaternionf root_tilt(const Eigen::Quaternionf& root_rotation, const Eige
 
 RootAlignment align_root(const Motion& a, int a_frame, const Motion& b, int b_frame,
                          const Eigen::Vector3f& forward_local) {
+  return align_root(joint0_body_root(forward_local), a, a_frame, b, b_frame);
+}
+
+RootAlignment align_root(const BodyRoot& root, const Motion& a, int a_frame, const Motion& b, int b_frame) {
   assert(a_frame >= 0 && a_frame < a.frame_count && b_frame >= 0 && b_frame < b.frame_count);
+  const RootTransform at_a = body_root_transform(root, a, a_frame), at_b = body_root_transform(root, b, b_frame);
   RootAlignment alignment;
-  alignment.yaw_rad = wrap_angle_rad(root_heading_rad(a.local_rotation(a_frame, 0), forward_local) -
-                                     root_heading_rad(b.local_rotation(b_frame, 0), forward_local));
-  // t = p_A - R p_B in X-Z, so that B's root at b_frame lands on A's.
-  const Eigen::Vector3f rotated_b = alignment.rotation() * Eigen::Vector3f(b.root_position(b_frame));
-  alignment.dx_m = double(a.root_position(a_frame).x()) - rotated_b.x();
-  alignment.dz_m = double(a.root_position(a_frame).z()) - rotated_b.z();
+  alignment.yaw_rad = wrap_angle_rad(root_heading_rad(at_a.rotation, root.forward_local) -
+                                     root_heading_rad(at_b.rotation, root.forward_local));
+  // t = p_A - R p_B in X-Z, so that B's body root at b_frame lands on A's.
+  const Eigen::Vector3f rotated_b = alignment.rotation() * at_b.position;
+  alignment.dx_m = double(at_a.position.x()) - rotated_b.x();
+  alignment.dz_m = double(at_a.position.z()) - rotated_b.z();
   return alignment;
 }
 
@@ -79,6 +70,20 @@ void apply_root_alignment(Motion& motion, const RootAlignment& alignment) {
   for (int f = 0; f < motion.frame_count; ++f) {
     motion.root_position(f) = alignment.apply(motion.root_position(f));
     motion.local_rotation(f, 0) = (rotation * Eigen::Quaternionf(motion.local_rotation(f, 0))).normalized();
+  }
+}
+
+void apply_root_alignment(const BodyRoot& root, Motion& motion, const RootAlignment& alignment) {
+  const bool own_translation = std::find(motion.translated_joints.begin(), motion.translated_joints.end(),
+                                         root.joint) != motion.translated_joints.end();
+  if (root.chain.size() <= 1 || !own_translation) {
+    apply_root_alignment(motion, alignment);
+    return;
+  }
+  const Eigen::Quaternionf rotation = alignment.rotation();
+  for (int f = 0; f < motion.frame_count; ++f) {
+    const RootTransform transform = body_root_transform(root, motion, f);
+    set_body_root_transform(root, motion, f, {rotation * transform.rotation, alignment.apply(transform.position)});
   }
 }
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "motion/body_root.h"
 #include "motion/motion.h"
 #include "motion/skeleton.h"
 
@@ -24,9 +25,9 @@ struct RootAlignment {
   RootAlignment after(const RootAlignment& first) const;
 };
 
-// The body's forward direction in the root joint's own frame: perpendicular to the line from the right hip to the
-// left hip in the rest pose, on the rest pose's floor plane (forward = (left - right) x up). Skeletons whose root
-// axes are not the body's (iClone's CC_Base_Hip) need it; +z when the hips are not known.
+// The body's forward direction in the body root's own frame (find_body_root(skeleton).forward_local): perpendicular
+// to the line from the right hip to the left hip in the rest pose (forward = (left - right) x up). Skeletons whose
+// root axes are not the body's (iClone's CC_Base_Hip, Bandai's Hips) need it; +z when the hips are not known.
 Eigen::Vector3f body_forward_axis(const Skeleton& skeleton);
 
 // Heading of a root rotation, radians in (-pi, pi]: the yaw of its forward axis projected on the floor, with yaw 0
@@ -51,8 +52,15 @@ double wrap_angle_rad(double angle_rad);
 RootAlignment align_root(const Motion& a, int a_frame, const Motion& b, int b_frame,
                          const Eigen::Vector3f& forward_local = Eigen::Vector3f::UnitZ());
 
+// The same on the body's root (its global rotation and position, whatever joints sit above it).
+RootAlignment align_root(const BodyRoot& root, const Motion& a, int a_frame, const Motion& b, int b_frame);
+
 // Applies the alignment to the root track: root positions and root rotations (joint 0). The other joints' local
 // rotations are relative to their parents and do not change.
 void apply_root_alignment(Motion& motion, const RootAlignment& alignment);
+// The same on the body's root: when it has a translation channel of its own below joint 0 (Bandai's Hips under a
+// static joint_Root), its global transform is turned and moved and the joints above it are left as they are, so a
+// static root stays static; otherwise at joint 0. Either way the body moves rigidly.
+void apply_root_alignment(const BodyRoot& root, Motion& motion, const RootAlignment& alignment);
 
 }  // namespace mw

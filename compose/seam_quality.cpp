@@ -99,10 +99,13 @@ SeamQuality measure_seam_quality(const Skeleton& skeleton, const Motion& compose
 
   // Root spin: heading across the transition, from A's pose frame to B's, against A's pose frame.
   if (layout.transition_begin_frame >= 1) {
-    const Eigen::Vector3f forward = body_forward_axis(skeleton);
-    const double heading = root_heading_rad(composed.local_rotation(layout.transition_begin_frame - 1, 0), forward);
+    const BodyRoot root = find_body_root(skeleton);
+    const auto root_heading = [&](int frame) {
+      return root_heading_rad(body_root_transform(root, composed, frame).rotation, root.forward_local);
+    };
+    const double heading = root_heading(layout.transition_begin_frame - 1);
     for (int f = layout.transition_begin_frame; f <= last_step; ++f) {
-      const double spin = std::abs(wrap_angle_rad(root_heading_rad(composed.local_rotation(f, 0), forward) - heading));
+      const double spin = std::abs(wrap_angle_rad(root_heading(f) - heading));
       quality.root_spin_rad = std::max(quality.root_spin_rad, spin);
     }
   }

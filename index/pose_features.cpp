@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motion/body_root.h"
 #include "motion/kinematics.h"
 
 namespace mw {
@@ -174,8 +175,9 @@ Result<std::vector<float>> pose_features_compute(const Skeleton& skeleton, const
                                                  const PoseFeatureOptions& options) {
   if (skeleton.joint_count() != motion.joint_count) return Error{"the motion does not fit the skeleton"};
   if (motion.frame_count == 0) return Error{"the motion has no frames"};
-  const JointRoleMap roles = map_joint_roles(skeleton);
+  JointRoleMap roles = map_joint_roles(skeleton);
   if (const std::string missing = pose_feature_missing_roles(roles); !missing.empty()) return Error{missing};
+  roles[JointRole::Root] = body_root_joint(skeleton);  // the body's root: its global position folds in every parent
   const double body_length_m = pose_feature_body_length_m(skeleton, roles);
   if (!(body_length_m > 0.0)) return Error{"the skeleton's bones from root to head or hip to ankle have no length"};
   return pose_features_from_positions(global_positions(skeleton, motion), skeleton.joint_count(), motion.frame_rate,

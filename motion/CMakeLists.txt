@@ -11,6 +11,7 @@ add_library(mw_motion STATIC
   bvh_writer.cpp
   asf_amc_reader.cpp
   joint_roles.cpp
+  body_root.cpp
 )
 target_include_directories(mw_motion PUBLIC ${MW_INCLUDE_ROOT} PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 target_link_libraries(mw_motion PUBLIC Eigen3::Eigen)

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "motion/body_root.h"
 #include "motion/kinematics.h"
 
 namespace mw {
@@ -62,7 +63,7 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
   std::vector<float> world(static_cast<size_t>(frames) * tracked * 3);
   std::vector<float> positions(static_cast<size_t>(skeleton.joint_count()) * 3);
   std::vector<float> rotations(static_cast<size_t>(skeleton.joint_count()) * 4);
-  const int root = map[JointRole::Root];
+  const int root = body_root_joint(skeleton);  // the hips, with every joint above them folded in (global pose)
   const int left_hip = map[JointRole::LeftHip];
   const int right_hip = map[JointRole::RightHip];
   const float inverse_height = static_cast<float>(1.0 / height_m);

@@ -3,6 +3,7 @@ mw_add_gtest(compose_tests
   SOURCES
     compose_test_support.h
     root_alignment_test.cpp
+    body_root_test.cpp
     interpolation_test.cpp
     window_alignment_test.cpp
     alignment_refinement_test.cpp
@@ -10,7 +11,7 @@ mw_add_gtest(compose_tests
     score_splice_test.cpp
     recipe_test.cpp
     seam_quality_test.cpp
-  LIBS mw_compose mw_motion mw_laban)
+  LIBS mw_compose mw_motion mw_laban mw_index mw_segment)
 
 # The `motionwave compose` commands end to end.
 mw_add_gtest(compose_cli_tests

@@ -38,7 +38,7 @@ TEST_P(Policies, FrameCountsAndSourcesOfEveryFrame) {
   const Motion& b = other_->motion;
   const JoinFrames join{400, 30};
   const int h = 12, n = join.a_frame + 1, m = b.frame_count - join.b_frame;
-  auto composed = compose_motions(a, b, join, {GetParam(), h, RootMotion::Hold});
+  auto composed = compose_motions(a, b, join, {GetParam(), h, RootMotion::Hold, TransitionBlend::Linear});
   ASSERT_TRUE(composed.ok()) << composed.error().message;
   const TransitionLayout& layout = composed->layout;
   const Motion& out = composed->motion;
@@ -89,7 +89,7 @@ TEST_P(Policies, FrameCountsAndSourcesOfEveryFrame) {
 TEST_P(Policies, HeadingHeldThroughTheTransitionAndBContinuesFromIt) {
   const Motion& a = sample_->motion;
   const Motion& b = other_->motion;
-  auto composed = compose_motions(a, b, {450, 60}, {GetParam(), 15, RootMotion::Hold});
+  auto composed = compose_motions(a, b, {450, 60}, {GetParam(), 15, RootMotion::Hold, TransitionBlend::Linear});
   ASSERT_TRUE(composed.ok()) << composed.error().message;
   const TransitionLayout& layout = composed->layout;
   const Motion& out = composed->motion;
@@ -124,7 +124,7 @@ TEST_P(Policies, HoldKeepsTheRootOnItsSpotAndCarryMovesItAtTheMeanVelocity) {
   const Motion& b = other_->motion;
   const int h = 10;
   for (RootMotion root_motion : {RootMotion::Hold, RootMotion::Carry}) {
-    auto composed = compose_motions(a, b, {450, 60}, {GetParam(), h, root_motion});
+    auto composed = compose_motions(a, b, {450, 60}, {GetParam(), h, root_motion, TransitionBlend::Linear});
     ASSERT_TRUE(composed.ok());
     const TransitionLayout& layout = composed->layout;
     const Motion& out = composed->motion;

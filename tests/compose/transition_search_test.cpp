@@ -48,6 +48,7 @@ TEST(FindTransitions, ComposingTheCopyFindsTheFramesAndTheTransformForEveryPolic
     JoinSettings settings;
     settings.policy = policy;
     settings.transition_frames = 8;
+    settings.blend = TransitionBlend::Linear;  // the paper's hold: B's alignment is the copy's inverse
     auto composition = compose_clips(copy.a, copy.b, settings);
     ASSERT_TRUE(composition.ok()) << composition.error().message;
     const JoinReport& join = composition->joins.front();
