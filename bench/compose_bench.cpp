@@ -1,14 +1,19 @@
-// Composition benchmark (issue 6), one run, figures reported and never asserted:
-//  1. Seam quality of the three policies on pairs from data/ (velocity jump at the seam against the sources' 95th
-//     percentile, foot sliding during the transition, root spin), with the alignment costs before and after Ceres.
+// Composition benchmark (issues 6 and 15), one run, figures reported and never asserted:
+//  1. Seam quality of each blend and policy (--join best) on pairs from data/ and, when ../shared/data is there,
+//     Bandai Namco pairs: velocity jump at the seam against the sources' 95th percentile, foot sliding during the
+//     transition, root spin, joint-angle acceleration peak; then the medians per blend and policy.
+//  1b. The time of a whole composition of two clips of 10,000 frames with the defaults (target <= 0.5 s).
 //  2. The best transition between two clips of 10,000 frames each: the coarse-to-fine scan against the naive scan
 //     of the full window-distance matrix; the same answer, the time of each and their ratio (target <= 0.5 s and
 //     >= 20x).
 // Usage: compose_bench [--skip-naive] [--json]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,14 +56,31 @@ mw::Motion stretched(const mw::Motion& motion, int frames) {
   return out;
 }
 
-nlohmann::ordered_json seam_report() {
-  const ParsedMotion dance_02 = load("bvh/cmu05/005_02.bvh"), dance_06 = load("bvh/cmu05/005_06.bvh");
-  const ParsedMotion dance_11 = load("bvh/cmu05/005_11.bvh"), salsa = load("amc/cmu86/86_01.amc");
-  const ParsedMotion walk = load("bvh/wspr/walk.bvh"), take_131 = load("bvh/cmu131/131_03.bvh");
-  struct Pair {
-    mw::SourceClip a, b;
-  };
-  const std::vector<Pair> pairs = {
+std::optional<ParsedMotion> load_shared(const std::string& relative) {
+  const std::string path = std::string(MW_SOURCE_DIR) + "/../shared/data/" + relative;
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  auto parsed = mw::read_motion_file(path);
+  if (!parsed) return std::nullopt;
+  return std::move(*parsed);
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+struct Pair {
+  mw::SourceClip a, b;
+  bool shared = false;  // from ../shared/data (Bandai Namco), not data/
+};
+
+std::vector<Pair> seam_pairs() {
+  static const ParsedMotion dance_02 = load("bvh/cmu05/005_02.bvh"), dance_06 = load("bvh/cmu05/005_06.bvh");
+  static const ParsedMotion dance_11 = load("bvh/cmu05/005_11.bvh"), salsa = load("amc/cmu86/86_01.amc");
+  static const ParsedMotion walk = load("bvh/wspr/walk.bvh"), take_131 = load("bvh/cmu131/131_03.bvh");
+  std::vector<Pair> pairs = {
       {{"cmu05/005_02", dance_02.skeleton, dance_02.motion, {}},
        {"cmu05/005_06", dance_06.skeleton, dance_06.motion, {}}},
       {{"cmu05/005_06", dance_06.skeleton, dance_06.motion, {}},
@@ -70,49 +92,127 @@ nlohmann::ordered_json seam_report() {
       {{"wspr/walk[0,172)", walk.skeleton, part(walk.motion, 0, 172), {}},
        {"wspr/walk[172,344)", walk.skeleton, part(walk.motion, 172, 344), {}}},
   };
+  // Bandai Namco takes (static joint_Root, six-channel Hips), when the shared folder is beside the checkout.
+  const std::string bandai = "bvh/bandai-dataset1/dataset-1_";
+  for (const auto& [first, second] :
+       {std::pair{"walk_normal_001", "walk_normal_002"}, std::pair{"walk_normal_002", "walk-left_normal_001"},
+        std::pair{"walk-right_normal_001", "run_normal_001"}}) {
+    auto a = load_shared(bandai + first + ".bvh"), b = load_shared(bandai + second + ".bvh");
+    if (!a || !b) continue;
+    pairs.push_back({{std::string("bandai/") + first, a->skeleton, a->motion, {}},
+                     {std::string("bandai/") + second, b->skeleton, b->motion, {}},
+                     true});
+  }
+  return pairs;
+}
+
+nlohmann::ordered_json seam_report() {
+  const std::vector<Pair> pairs = seam_pairs();
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::printf("%-24s %-24s %-6s %-4s %9s %9s %7s %8s %8s %9s %10s %10s\n", "A", "B", "policy", "join", "jump m/s",
-              "p95 m/s", "ratio", "slide m", "src m", "spin rad", "cost cf", "cost ref");
-  for (const Pair& pair : pairs) {
-    for (auto join : {mw::JoinMode::End, mw::JoinMode::Best}) {
-      for (auto policy : {mw::InterpolationPolicy::AddFrameMix, mw::InterpolationPolicy::FrontFrameMix,
-                          mw::InterpolationPolicy::BackFrameMix}) {
-        mw::JoinSettings settings;
-        settings.policy = policy;
-        settings.join = join;
-        auto composition = mw::compose_clips(pair.a, pair.b, settings);
-        if (!composition) {
-          std::fprintf(stderr, "compose_bench: %s\n", composition.error().message.c_str());
-          continue;
-        }
-        const mw::JoinReport& report = composition->joins.front();
-        const mw::SeamQuality seam = mw::measure_seam_quality(composition->skeleton, composition->motion, report.layout,
-                                                              pair.a.motion, pair.b.motion);
-        std::printf("%-24s %-24s %-6s %-4s %9.3f %9.3f %7.2f %8.4f %8.4f %9.1e %10.3e %10.3e\n", pair.a.name.c_str(),
-                    pair.b.name.c_str(), std::string(mw::policy_name(policy)).c_str(),
-                    std::string(mw::join_mode_name(join)).c_str(), seam.velocity_jump_m_s,
-                    seam.source_velocity_jump_m_s, seam.velocity_jump_ratio, seam.foot_sliding_m,
-                    seam.source_foot_sliding_m, seam.root_spin_rad, report.window_alignment.cost_closed_form,
-                    report.window_alignment.cost_refined);
-        rows.push_back({{"a", pair.a.name},
-                        {"b", pair.b.name},
-                        {"policy", mw::policy_name(policy)},
-                        {"join", mw::join_mode_name(join)},
-                        {"frames", report.layout.transition_frames},
-                        {"a_frame", report.join.a_frame},
-                        {"b_frame", report.join.b_frame},
-                        {"velocity_jump_m_s", seam.velocity_jump_m_s},
-                        {"source_velocity_jump_p95_m_s", seam.source_velocity_jump_m_s},
-                        {"velocity_jump_ratio", seam.velocity_jump_ratio},
-                        {"foot_sliding_m", seam.foot_sliding_m},
-                        {"source_foot_sliding_m", seam.source_foot_sliding_m},
-                        {"root_spin_rad", seam.root_spin_rad},
-                        {"cost_closed_form", report.window_alignment.cost_closed_form},
-                        {"cost_refined", report.window_alignment.cost_refined}});
-      }
+  std::printf("%-26s %-26s %-8s %-6s %-4s %9s %9s %7s %8s %8s %9s %10s\n", "A", "B", "blend", "policy", "join",
+              "jump m/s", "p95 m/s", "ratio", "slide m", "src m", "spin rad", "acc rad/s2");
+  struct Key {
+    mw::TransitionBlend blend;
+    mw::InterpolationPolicy policy;
+    bool shared;
+  };
+  std::vector<std::pair<Key, std::vector<mw::SeamQuality>>> groups;
+  for (auto blend : {mw::TransitionBlend::Linear, mw::TransitionBlend::Hermite, mw::TransitionBlend::Inertial}) {
+    for (auto policy : {mw::InterpolationPolicy::AddFrameMix, mw::InterpolationPolicy::FrontFrameMix,
+                        mw::InterpolationPolicy::BackFrameMix}) {
+      for (bool shared : {false, true}) groups.push_back({{blend, policy, shared}, {}});
     }
   }
-  return rows;
+  for (const Pair& pair : pairs) {
+    for (auto& [key, seams] : groups) {
+      if (key.shared != pair.shared) continue;
+      mw::JoinSettings settings;  // join best, h = 1/4 s, S = 1 s, feet kept, root motion auto
+      settings.policy = key.policy;
+      settings.blend = key.blend;
+      auto composition = mw::compose_clips(pair.a, pair.b, settings);
+      if (!composition) {
+        std::fprintf(stderr, "compose_bench: %s\n", composition.error().message.c_str());
+        continue;
+      }
+      const mw::JoinReport& report = composition->joins.front();
+      const mw::SeamQuality seam = mw::measure_seam_quality(composition->skeleton, composition->motion, report.layout,
+                                                            pair.a.motion, pair.b.motion);
+      seams.push_back(seam);
+      std::printf("%-26s %-26s %-8s %-6s %-4s %9.3f %9.3f %7.2f %8.4f %8.4f %9.1e %10.1f\n", pair.a.name.c_str(),
+                  pair.b.name.c_str(), std::string(mw::blend_name(key.blend)).c_str(),
+                  std::string(mw::policy_name(key.policy)).c_str(), "best", seam.velocity_jump_m_s,
+                  seam.source_velocity_jump_m_s, seam.velocity_jump_ratio, seam.foot_sliding_m,
+                  seam.source_foot_sliding_m, seam.root_spin_rad, seam.joint_acceleration_peak_rad_s2);
+      rows.push_back({{"a", pair.a.name},
+                      {"b", pair.b.name},
+                      {"blend", mw::blend_name(key.blend)},
+                      {"policy", mw::policy_name(key.policy)},
+                      {"frames", report.layout.transition_frames},
+                      {"a_frame", report.join.a_frame},
+                      {"b_frame", report.join.b_frame},
+                      {"feet_kept", report.feet.feet_kept},
+                      {"velocity_jump_m_s", seam.velocity_jump_m_s},
+                      {"source_velocity_jump_p95_m_s", seam.source_velocity_jump_m_s},
+                      {"velocity_jump_ratio", seam.velocity_jump_ratio},
+                      {"foot_sliding_m", seam.foot_sliding_m},
+                      {"source_foot_sliding_m", seam.source_foot_sliding_m},
+                      {"root_spin_rad", seam.root_spin_rad},
+                      {"joint_acceleration_peak_rad_s2", seam.joint_acceleration_peak_rad_s2},
+                      {"source_joint_acceleration_p95_rad_s2", seam.source_joint_acceleration_rad_s2}});
+    }
+  }
+  // Medians per blend and policy (targets: ratio <= 1.5, sliding <= sources' + 0.05 m, spin < 0.01 rad).
+  nlohmann::ordered_json medians = nlohmann::ordered_json::array();
+  std::printf("\nmedians, --join best: %-8s %-6s %-7s %6s %9s %9s %8s %10s %10s\n", "blend", "policy", "pairs", "ratio",
+              "slide m", "src m", "spin", "acc", "src acc");
+  for (const auto& [key, seams] : groups) {
+    if (seams.empty()) continue;
+    std::vector<double> ratio, slide, source_slide, spin, acceleration, source_acceleration;
+    for (const mw::SeamQuality& seam : seams) {
+      ratio.push_back(seam.velocity_jump_ratio);
+      slide.push_back(seam.foot_sliding_m);
+      source_slide.push_back(seam.source_foot_sliding_m);
+      spin.push_back(seam.root_spin_rad);
+      acceleration.push_back(seam.joint_acceleration_peak_rad_s2);
+      source_acceleration.push_back(seam.source_joint_acceleration_rad_s2);
+    }
+    const char* set = key.shared ? "bandai" : "data";
+    std::printf("medians, --join best: %-8s %-6s %-7s %6.2f %9.3f %9.3f %8.1e %10.1f %10.1f\n",
+                std::string(mw::blend_name(key.blend)).c_str(), std::string(mw::policy_name(key.policy)).c_str(), set,
+                median(ratio), median(slide), median(source_slide), median(spin), median(acceleration),
+                median(source_acceleration));
+    medians.push_back({{"pairs", set},
+                       {"count", seams.size()},
+                       {"blend", mw::blend_name(key.blend)},
+                       {"policy", mw::policy_name(key.policy)},
+                       {"velocity_jump_ratio", median(ratio)},
+                       {"foot_sliding_m", median(slide)},
+                       {"source_foot_sliding_m", median(source_slide)},
+                       {"root_spin_rad", median(spin)},
+                       {"joint_acceleration_peak_rad_s2", median(acceleration)},
+                       {"source_joint_acceleration_p95_rad_s2", median(source_acceleration)}});
+  }
+  return {{"rows", rows}, {"medians", medians}};
+}
+
+// The composition of two clips of 10,000 frames each with the default settings (best join in the last and first
+// second, Ceres refinement, the default blend, feet kept, score generated and spliced): target within 0.5 s.
+nlohmann::ordered_json long_composition_benchmark() {
+  constexpr int kFrames = 10000;
+  const ParsedMotion salsa = load("amc/cmu86/86_01.amc");
+  const mw::SourceClip a{"86_01 slowed", salsa.skeleton, stretched(salsa.motion, kFrames), {}};
+  const mw::SourceClip b{
+      "86_01[2000,4579) slowed", salsa.skeleton, stretched(part(salsa.motion, 2000, 4579), kFrames), {}};
+  const auto start = Clock::now();
+  auto composition = mw::compose_clips(a, b, {});
+  const double seconds = seconds_since(start);
+  if (!composition) {
+    std::fprintf(stderr, "compose_bench: %s\n", composition.error().message.c_str());
+    std::exit(1);
+  }
+  std::printf("\ncomposition of two %d-frame clips (defaults): %.3f s, %d frames out\n", kFrames, seconds,
+              composition->motion.frame_count);
+  return {{"frames", kFrames}, {"seconds", seconds}, {"output_frames", composition->motion.frame_count}};
 }
 
 nlohmann::ordered_json search_benchmark(bool run_naive) {
@@ -181,6 +281,7 @@ int main(int argc, char** argv) {
   }
   nlohmann::ordered_json document;
   document["seams"] = seam_report();
+  document["long_composition"] = long_composition_benchmark();
   document["search"] = search_benchmark(run_naive);
   if (json) std::printf("%s\n", document.dump(2).c_str());
   return 0;

@@ -28,7 +28,9 @@ struct ComposeOptions {
   int frames = -1;
   std::string join = "best";
   double search_window_s = 1.0;
-  std::string root_motion = "hold";
+  std::string root_motion = "auto";
+  std::string blend = "hermite";
+  std::string feet = "keep";
   std::filesystem::path out;
   std::filesystem::path score_out;
   std::string save;
@@ -132,6 +134,8 @@ Result<JoinSettings> join_settings(const ComposeOptions& options) {
   settings.join = *parse_join_mode(options.join);
   settings.search_window_s = options.search_window_s;
   settings.root_motion = *parse_root_motion(options.root_motion);
+  settings.blend = *parse_blend(options.blend);
+  settings.feet = *parse_feet_policy(options.feet);
   return settings;
 }
 
@@ -150,6 +154,11 @@ nlohmann::ordered_json join_json(const JoinReport& join) {
                                       {"refined", alignment_json(join.window_alignment.refined)}};
   return {{"clip", join.b_name},
           {"policy", policy_name(join.layout.policy)},
+          {"blend", blend_name(join.blend)},
+          {"feet",
+           {{"policy", feet_policy_name(join.feet_policy)},
+            {"kept", join.feet.feet_kept},
+            {"root_drop_m", join.feet.root_drop_m}}},
           {"frames", join.layout.transition_frames},
           {"join", {{"a_frame", join.join.a_frame}, {"b_frame", join.join.b_frame}}},
           {"alignment", alignment},
@@ -164,7 +173,9 @@ nlohmann::ordered_json seam_json(const SeamQuality& seam) {
           {"velocity_jump_ratio", seam.velocity_jump_ratio},
           {"foot_sliding_m", seam.foot_sliding_m},
           {"source_foot_sliding_m", seam.source_foot_sliding_m},
-          {"root_spin_rad", seam.root_spin_rad}};
+          {"root_spin_rad", seam.root_spin_rad},
+          {"joint_acceleration_peak_rad_s2", seam.joint_acceleration_peak_rad_s2},
+          {"source_joint_acceleration_p95_rad_s2", seam.source_joint_acceleration_rad_s2}};
 }
 
 int run_compose(const Context& context, const ComposeOptions& options) {
@@ -325,9 +336,10 @@ int run_compose(const Context& context, const ComposeOptions& options) {
       const SeamQuality& s = seams[k];
       std::snprintf(line, sizeof line,
                     "  seam: velocity jump %.3f m/s (sources p95 %.3f, ratio %.2f), foot sliding %.4f m "
-                    "(sources %.4f m), root spin %.2g rad\n",
+                    "(sources %.4f m), root spin %.2g rad, joint acceleration peak %.1f rad/s^2 (sources p95 %.1f)\n",
                     s.velocity_jump_m_s, s.source_velocity_jump_m_s, s.velocity_jump_ratio, s.foot_sliding_m,
-                    s.source_foot_sliding_m, s.root_spin_rad);
+                    s.source_foot_sliding_m, s.root_spin_rad, s.joint_acceleration_peak_rad_s2,
+                    s.source_joint_acceleration_rad_s2);
       out << line;
     }
   }
@@ -460,8 +472,18 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
       ->add_option("--search-window", options->search_window_s,
                    "Seconds at A's end and B's start searched for the transition")
       ->capture_default_str();
-  composer->add_option("--root-motion", options->root_motion, "hold (the paper) or carry the root's travel")
-      ->check(CLI::IsMember({"hold", "carry"}))
+  composer
+      ->add_option("--root-motion", options->root_motion,
+                   "hold (the paper), carry the root's travel, or auto (hold with --blend linear, else carry)")
+      ->check(CLI::IsMember({"hold", "carry", "auto"}))
+      ->capture_default_str();
+  composer
+      ->add_option("--blend", options->blend,
+                   "Transition curve: linear (the paper), hermite (velocity-continuous) or inertial (Bollo 2018)")
+      ->check(CLI::IsMember({"linear", "hermite", "inertial"}))
+      ->capture_default_str();
+  composer->add_option("--feet", options->feet, "keep feet planted at both end poses in place (two-bone IK), or free")
+      ->check(CLI::IsMember({"keep", "free"}))
       ->capture_default_str();
   composer->add_option("--out,-o", options->out, "Write the composed motion as BVH")->type_name("FILE.bvh");
   composer->add_option("--score-out", options->score_out, "Write the spliced score (native JSON)")
@@ -477,6 +499,7 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave compose clip:3 clip:7 --out dance.bvh --score-out dance.json\n"
       "  motionwave compose data/bvh/cmu05/005_02.bvh data/bvh/cmu05/005_06.bvh --policy back --frames 20 --json\n"
       "  motionwave compose take:1:0-240 take:2 --join end --root-motion carry --report\n"
+      "  motionwave compose a.bvh b.bvh --blend linear --feet free --report --json\n"
       "  motionwave compose --recipe phrase.json --out phrase.bvh\n"
       "  motionwave compose next clip:3 -k 5");
 

@@ -13,6 +13,7 @@ add_library(mw_compose STATIC
   composition.cpp
   recipe.cpp
   seam_quality.cpp
+  foot_planting.cpp
 )
 target_include_directories(mw_compose PUBLIC ${MW_INCLUDE_ROOT})
 target_link_libraries(mw_compose PUBLIC mw_motion mw_laban PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

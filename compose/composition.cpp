@@ -186,6 +186,10 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
   if (!composed) return Error{b.name + ": " + composed.error().message};
   report.layout = composed->layout;
   report.b_alignment = composed->b_alignment;
+  report.blend = settings.blend;
+  report.feet_policy = settings.feet;
+  if (settings.feet == FeetPolicy::Keep)
+    report.feet = plant_feet(composition.skeleton, composed->motion, report.layout);
 
   // The window alignment at the end poses: closed form, then Ceres.
   const WindowPoints points = sample_window_points(a_positions, a_motion.frame_count, report.layout.a_pose_frame,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "compose/alignment_refinement.h"
+#include "compose/foot_planting.h"
 #include "compose/interpolation.h"
 #include "compose/transition_search.h"
 #include "compose/window_alignment.h"
@@ -43,8 +44,9 @@ struct JoinSettings {
   double search_window_s = 1.0;               // S
   RootMotion root_motion = RootMotion::Auto;  // hold with the linear blend, carry with the others
   TransitionBlend blend = TransitionBlend::Hermite;
-  JoinFrames fixed_join;  // JoinMode::Fixed only
-  WindowOptions window;   // joints empty: the body's key joints (joint roles), else all
+  FeetPolicy feet = FeetPolicy::Keep;  // keep feet planted on both sides of the transition in place
+  JoinFrames fixed_join;               // JoinMode::Fixed only
+  WindowOptions window;                // joints empty: the body's key joints (joint roles), else all
   RefinementOptions refinement;
   TransitionSearchOptions search;  // frame_rate is set from the motion
   // Candidate end poses from the pose index (A's frame numbers in the motion composed so far); empty: a scan.
@@ -67,6 +69,9 @@ struct JoinReport {
   double window_distance_m2 = 0.0;    // closed-form window distance at the end poses
   RefinedAlignment window_alignment;  // closed form and Ceres refinement of B's window onto A's
   int64_t pairs_evaluated = 0;        // by the search (0 for end and fixed joins)
+  TransitionBlend blend = TransitionBlend::Hermite;
+  FeetPolicy feet_policy = FeetPolicy::Keep;
+  FootPlantReport feet;  // what FeetPolicy::Keep did
 };
 
 struct Composition {

@@ -39,6 +39,11 @@ Result<JoinSettings> read_join(const Json& node, std::string_view file_name, con
       const auto root_motion = parse_root_motion(value.get<std::string>());
       if (!root_motion) return field_error(file_name, at, "unknown root motion '" + value.get<std::string>() + "'");
       join.root_motion = *root_motion;
+    } else if (key == "feet") {
+      if (!value.is_string()) return field_error(file_name, at, "must be keep or free");
+      const auto feet = parse_feet_policy(value.get<std::string>());
+      if (!feet) return field_error(file_name, at, "unknown feet policy '" + value.get<std::string>() + "'");
+      join.feet = *feet;
     } else if (key == "blend") {
       if (!value.is_string()) return field_error(file_name, at, "must be linear, hermite or inertial");
       const auto blend = parse_blend(value.get<std::string>());
@@ -71,6 +76,7 @@ Json write_join(const JoinSettings& join) {
   if (join.join == JoinMode::Best) node["search_window_s"] = join.search_window_s;
   node["root_motion"] = root_motion_name(join.root_motion);
   node["blend"] = blend_name(join.blend);
+  node["feet"] = feet_policy_name(join.feet);
   if (join.join == JoinMode::Fixed) {
     node["a_frame"] = join.fixed_join.a_frame;
     node["b_frame"] = join.fixed_join.b_frame;

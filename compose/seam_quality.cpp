@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "compose/root_alignment.h"
+#include "compose/transition_blend.h"
+#include "motion/body_root.h"
 #include "motion/joint_roles.h"
 #include "motion/kinematics.h"
 
@@ -25,6 +27,29 @@ std::vector<double> velocity_jumps(const std::vector<float>& positions, int fram
     jumps[f] = sum / joints * frame_rate;
   }
   return jumps;
+}
+
+// The joint-angle acceleration statistic of every frame with two neighbours (0 at the edges).
+std::vector<double> angular_accelerations(const Motion& motion) {
+  std::vector<double> out(motion.frame_count, 0.0);
+  const double fps2 = motion.frame_rate * motion.frame_rate;
+  for (int f = 1; f + 1 < motion.frame_count; ++f) {
+    double sum = 0.0;
+    for (int j = 0; j < motion.joint_count; ++j) {
+      const Eigen::Quaternionf before(motion.local_rotation(f - 1, j)), now(motion.local_rotation(f, j)),
+          after(motion.local_rotation(f + 1, j));
+      sum += (quaternion_log(now.conjugate() * after) - quaternion_log(before.conjugate() * now)).norm();
+    }
+    out[f] = motion.joint_count > 0 ? sum / motion.joint_count * fps2 : 0.0;
+  }
+  return out;
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  const size_t k = std::min(values.size() - 1, size_t(p * double(values.size() - 1) + 0.5));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[k];
 }
 
 std::vector<int> foot_joints(const Skeleton& skeleton) {
@@ -96,6 +121,21 @@ SeamQuality measure_seam_quality(const Skeleton& skeleton, const Motion& compose
   const int last_step = std::min(composed.frame_count - 1, layout.transition_end_frame);
   for (int f = first_step; f <= last_step; ++f) quality.foot_sliding_m += slides[f];
   if (source_steps > 0) quality.source_foot_sliding_m = source_sliding / source_steps * (last_step - first_step + 1);
+
+  // Joint-angle acceleration from A's end pose through B's end pose, against the sources'.
+  const std::vector<double> accelerations = angular_accelerations(composed);
+  for (int f = std::max(1, layout.transition_begin_frame - 1); f <= last_step && f + 1 < composed.frame_count; ++f) {
+    quality.joint_acceleration_peak_rad_s2 = std::max(quality.joint_acceleration_peak_rad_s2, accelerations[f]);
+  }
+  std::vector<double> source_accelerations;
+  for (const Motion* clip : {&a, &b}) {
+    const std::vector<double> clip_accelerations = angular_accelerations(*clip);
+    if (clip->frame_count > 2) {
+      source_accelerations.insert(source_accelerations.end(), clip_accelerations.begin() + 1,
+                                  clip_accelerations.end() - 1);
+    }
+  }
+  quality.source_joint_acceleration_rad_s2 = percentile(std::move(source_accelerations), options.percentile);
 
   // Root spin: heading across the transition, from A's pose frame to B's, against A's pose frame.
   if (layout.transition_begin_frame >= 1) {

@@ -21,6 +21,10 @@ struct SeamQuality {
   double foot_sliding_m = 0.0;            // horizontal travel of feet on the floor during the transition frames
   double source_foot_sliding_m = 0.0;     // the sources' mean sliding per frame, times the transition's steps
   double root_spin_rad = 0.0;             // the largest change of root heading across the transition
+  // Joint-angle acceleration: per frame, the change of each joint's one-frame angular velocity (of its local
+  // rotation), |log(q(f)⁻¹ q(f+1)) - log(q(f-1)⁻¹ q(f))| * fps², mean over joints (rad/s²).
+  double joint_acceleration_peak_rad_s2 = 0.0;    // the largest from A's end pose through B's end pose
+  double source_joint_acceleration_rad_s2 = 0.0;  // the percentile of the same within the source clips
 };
 
 // `composed` is the joined motion with `layout`; `a` and `b` the source clips (any placement).

@@ -44,6 +44,27 @@ TEST_F(ComposeCli, ReportsTheJoinInTheIssuesShape) {
   EXPECT_EQ(report["transition"]["end_frame"], 574);
 }
 
+TEST_F(ComposeCli, BlendAndFeetOptionsAndTheSeamReport) {
+  const json paper = run_json({"compose", a_, b_, "--blend", "linear", "--feet", "free", "--report"});
+  const json smooth = run_json({"compose", a_, b_, "--report"});  // defaults: hermite, feet kept
+  EXPECT_EQ(paper["blend"], "linear");
+  EXPECT_EQ(paper["feet"]["policy"], "free");
+  EXPECT_EQ(smooth["blend"], "hermite");
+  EXPECT_EQ(smooth["feet"]["policy"], "keep");
+  for (const json* report : {&paper, &smooth}) {
+    for (const char* key : {"velocity_jump_ratio", "foot_sliding_m", "root_spin_rad", "joint_acceleration_peak_rad_s2",
+                            "source_joint_acceleration_p95_rad_s2"}) {
+      EXPECT_TRUE((*report)["seam"][key].is_number()) << key;
+    }
+    EXPECT_LT((*report)["seam"]["root_spin_rad"].get<double>(), 0.01);
+  }
+  // The same frame arithmetic either way; the velocity-continuous blend lowers the jump at the seams.
+  EXPECT_EQ(paper["output_frames"], smooth["output_frames"]);
+  EXPECT_LT(smooth["seam"]["velocity_jump_ratio"].get<double>(), paper["seam"]["velocity_jump_ratio"].get<double>());
+  const RunResult bad = run({"compose", a_, b_, "--blend", "cubic"});
+  EXPECT_NE(bad.status, 0);
+}
+
 TEST_F(ComposeCli, FrameCountsOfTheThreePolicies) {
   for (const std::string policy : {"add", "front", "back"}) {
     const json report = run_json({"compose", a_, b_, "--policy", policy, "--frames", "10", "--search-window", "0.5"});

@@ -1,0 +1,238 @@
+#include "compose/foot_planting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "motion/body_root.h"
+#include "motion/joint_roles.h"
+#include "motion/kinematics.h"
+
+namespace mw {
+
+std::string_view feet_policy_name(FeetPolicy feet) { return feet == FeetPolicy::Free ? "free" : "keep"; }
+
+std::optional<FeetPolicy> parse_feet_policy(std::string_view name) {
+  if (name == "keep") return FeetPolicy::Keep;
+  if (name == "free") return FeetPolicy::Free;
+  return std::nullopt;
+}
+
+namespace {
+
+struct Leg {
+  int hip = -1, knee = -1, ankle = -1, toe = -1;
+};
+
+bool is_ancestor(const Skeleton& skeleton, int ancestor, int joint) {
+  for (int j = skeleton.joints[joint].parent; j >= 0; j = skeleton.joints[j].parent) {
+    if (j == ancestor) return true;
+  }
+  return false;
+}
+
+std::vector<Leg> find_legs(const Skeleton& skeleton) {
+  using R = JointRole;
+  const JointRoleMap roles = map_joint_roles(skeleton);
+  std::vector<Leg> legs;
+  for (auto [hip, knee, ankle, toe] : {std::array{R::LeftHip, R::LeftKnee, R::LeftAnkle, R::LeftToe},
+                                       std::array{R::RightHip, R::RightKnee, R::RightAnkle, R::RightToe}}) {
+    Leg leg{roles[hip], roles[knee], roles[ankle], roles[toe]};
+    if (leg.hip < 0 || leg.knee < 0 || leg.ankle < 0) continue;
+    if (!is_ancestor(skeleton, leg.hip, leg.knee) || !is_ancestor(skeleton, leg.knee, leg.ankle)) continue;
+    if (leg.toe >= 0 && !is_ancestor(skeleton, leg.ankle, leg.toe)) leg.toe = -1;
+    legs.push_back(leg);
+  }
+  return legs;
+}
+
+// Global positions and rotations of one frame.
+struct Pose {
+  std::vector<float> positions, rotations;
+  Eigen::Vector3f p(int j) const { return Eigen::Map<const Eigen::Vector3f>(&positions[3 * j]); }
+  Eigen::Quaternionf q(int j) const { return Eigen::Map<const Eigen::Quaternionf>(&rotations[4 * j]); }
+};
+
+Pose pose_at(const Skeleton& skeleton, const Motion& motion, int frame) {
+  Pose pose;
+  pose.positions.resize(size_t(skeleton.joint_count()) * 3);
+  pose.rotations.resize(size_t(skeleton.joint_count()) * 4);
+  frame_global_pose(skeleton, motion, frame, pose.positions.data(), pose.rotations.data());
+  return pose;
+}
+
+// Whether a foot is on the floor at `frame` of the part [begin, end) of the motion: its ankle or toe within the
+// contact height of its lowest in the part, moving slower than the contact speed (to the neighbour `step` away).
+class ContactDetector {
+ public:
+  ContactDetector(const std::vector<float>& positions, int joints, double fps, const FootPlantOptions& options)
+      : positions_(positions), joints_(joints), fps_(fps), options_(options) {}
+
+  bool on_floor(const Leg& leg, int frame, int begin, int end, int step) const {
+    for (int point : {leg.ankle, leg.toe}) {
+      if (point < 0) continue;
+      float lowest = INFINITY;
+      for (int f = begin; f < end; ++f) lowest = std::min(lowest, at(f, point).y());
+      const int other = std::clamp(frame + step, begin, end - 1);
+      Eigen::Vector3f move = at(other, point) - at(frame, point);
+      move.y() = 0;
+      const double speed = other == frame ? 0.0 : move.norm() * fps_;
+      if (at(frame, point).y() <= lowest + options_.contact_height_m && speed <= options_.contact_speed_m_s) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  Eigen::Vector3f at(int frame, int joint) const {
+    return Eigen::Map<const Eigen::Vector3f>(&positions_[(size_t(frame) * joints_ + joint) * 3]);
+  }
+  const std::vector<float>& positions_;
+  int joints_;
+  double fps_;
+  const FootPlantOptions& options_;
+};
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+struct Plant {
+  Leg leg;
+  Eigen::Vector3f position;      // the ankle where A left it
+  Eigen::Quaternionf rotation;   // the ankle's global rotation there
+  Eigen::Quaternionf toe_local;  // the toe's local rotation there
+  std::vector<double> weight;    // per output frame
+};
+
+// The drop of the hips that lets a leg of the given length reach `target` from `hip`.
+double needed_drop(const Eigen::Vector3f& hip, const Eigen::Vector3f& target, double length) {
+  const Eigen::Vector3f d = target - hip;
+  const double horizontal2 = double(d.x()) * d.x() + double(d.z()) * d.z();
+  if (d.norm() <= length || horizontal2 >= length * length) return 0.0;
+  return std::max(0.0, -double(d.y()) - std::sqrt(length * length - horizontal2));
+}
+
+// Two-bone IK: turns the hip and knee joints so the ankle reaches `target` (clamped to the leg's reach), the knee
+// staying in the plane of hip, target and its present position, then gives the ankle the global rotation `foot`.
+void solve_leg(const Skeleton& skeleton, Motion& motion, int frame, const Pose& pose, const Leg& leg,
+               const Eigen::Vector3f& target, const Eigen::Quaternionf& foot, double reach) {
+  const Eigen::Vector3f H = pose.p(leg.hip), K = pose.p(leg.knee), A = pose.p(leg.ankle);
+  const float l1 = (K - H).norm(), l2 = (A - K).norm();
+  if (l1 < 1e-5f || l2 < 1e-5f) return;
+  const Eigen::Vector3f to_target = target - H;
+  if (to_target.norm() < 1e-5f) return;
+  const Eigen::Vector3f dir = to_target.normalized();
+  const float d = std::clamp(to_target.norm(), std::abs(l1 - l2) + 1e-4f, float(reach) * (l1 + l2));
+  Eigen::Vector3f pole = (K - H) - (K - H).dot(dir) * dir;
+  if (pole.norm() < 1e-6f) pole = (A - K).cross(dir).cross(dir);
+  if (pole.norm() < 1e-6f) return;
+  pole.normalize();
+  const float x = (l1 * l1 - l2 * l2 + d * d) / (2 * d);
+  const float y = std::sqrt(std::max(0.0f, l1 * l1 - x * x));
+  const Eigen::Vector3f knee = H + x * dir + y * pole, ankle = H + d * dir;
+  const Eigen::Quaternionf r1 = Eigen::Quaternionf::FromTwoVectors(K - H, knee - H);
+  const Eigen::Vector3f ankle_1 = H + r1 * (A - H);
+  const Eigen::Quaternionf r2 = Eigen::Quaternionf::FromTwoVectors(ankle_1 - knee, ankle - knee);
+  // New global rotations: joints from the hip down to the knee's parent turn by r1, from the knee down by r2 r1.
+  const auto turned = [&](int joint) -> Eigen::Quaternionf {
+    if (joint == leg.knee || is_ancestor(skeleton, leg.knee, joint)) return r2 * r1 * pose.q(joint);
+    if (joint == leg.hip || is_ancestor(skeleton, leg.hip, joint)) return r1 * pose.q(joint);
+    return pose.q(joint);
+  };
+  const int hip_parent = skeleton.joints[leg.hip].parent;
+  const Eigen::Quaternionf hip_parent_q = hip_parent >= 0 ? pose.q(hip_parent) : Eigen::Quaternionf::Identity();
+  motion.local_rotation(frame, leg.hip) = (hip_parent_q.conjugate() * turned(leg.hip)).normalized();
+  motion.local_rotation(frame, leg.knee) =
+      (turned(skeleton.joints[leg.knee].parent).conjugate() * turned(leg.knee)).normalized();
+  motion.local_rotation(frame, leg.ankle) = (turned(skeleton.joints[leg.ankle].parent).conjugate() * foot).normalized();
+}
+
+}  // namespace
+
+FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const TransitionLayout& layout,
+                           const FootPlantOptions& options) {
+  FootPlantReport report;
+  const int begin = layout.transition_begin_frame, end = layout.transition_end_frame, frames = motion.frame_count;
+  if (begin < 1 || end >= frames || motion.frame_rate <= 0) return report;
+  const std::vector<float> positions = global_positions(skeleton, motion);
+  const ContactDetector contact(positions, motion.joint_count, motion.frame_rate, options);
+  const int release = std::max(1, int(std::lround(options.release_s * motion.frame_rate)));
+
+  std::vector<Plant> plants;
+  const Pose a_end = pose_at(skeleton, motion, begin - 1);
+  for (const Leg& leg : find_legs(skeleton)) {
+    if (!contact.on_floor(leg, begin - 1, 0, begin, -1) || !contact.on_floor(leg, end, end, frames, 1)) continue;
+    Plant plant{
+        leg, a_end.p(leg.ankle), a_end.q(leg.ankle),
+        leg.toe >= 0 ? Eigen::Quaternionf(motion.local_rotation(begin - 1, leg.toe)) : Eigen::Quaternionf::Identity(),
+        std::vector<double>(frames, 0.0)};
+    int last = end;
+    while (last + 1 < frames && contact.on_floor(leg, last + 1, end, frames, 1)) ++last;
+    for (int f = begin; f <= last; ++f) plant.weight[f] = 1.0;
+    for (int r = 1; r <= release && last + r < frames; ++r)
+      plant.weight[last + r] = 1.0 - smoothstep(r / (release + 1.0));
+    plants.push_back(std::move(plant));
+  }
+  report.feet_kept = int(plants.size());
+  if (plants.empty()) return report;
+  int last_frame = begin;
+  for (const Plant& plant : plants) {
+    for (int f = begin; f < frames; ++f) {
+      if (plant.weight[f] > 0) last_frame = std::max(last_frame, f);
+    }
+  }
+
+  // Pass 1: how far the body root must come down for each kept leg to reach, then a smooth envelope over it.
+  const BodyRoot root = find_body_root(skeleton);
+  std::vector<double> drop(frames, 0.0);
+  for (int f = begin; f <= last_frame; ++f) {
+    const Pose pose = pose_at(skeleton, motion, f);
+    for (const Plant& plant : plants) {
+      if (plant.weight[f] <= 0) continue;
+      const Leg& leg = plant.leg;
+      const double length =
+          options.reach * ((pose.p(leg.knee) - pose.p(leg.hip)).norm() + (pose.p(leg.ankle) - pose.p(leg.knee)).norm());
+      const Eigen::Vector3f target = pose.p(leg.ankle) + float(plant.weight[f]) * (plant.position - pose.p(leg.ankle));
+      drop[f] = std::max(drop[f], needed_drop(pose.p(leg.hip), target, length));
+    }
+  }
+  const int width = std::max(1, int(std::lround(0.2 * motion.frame_rate)));
+  for (int f = begin; f < std::min(frames, last_frame + width + 1); ++f) {
+    double envelope = 0.0;
+    for (int g = std::max(begin, f - width); g <= std::min(last_frame, f + width); ++g) {
+      const double c = std::cos(0.5 * std::numbers::pi * (f - g) / (width + 1.0));
+      envelope = std::max(envelope, drop[g] * c * c);
+    }
+    envelope *= smoothstep((f - begin + 1.0) / width);
+    if (envelope <= 0) continue;
+    RootTransform transform = body_root_transform(root, motion, f);
+    transform.position.y() -= float(envelope);
+    set_body_root_transform(root, motion, f, transform);
+    report.root_drop_m = std::max(report.root_drop_m, envelope);
+  }
+
+  // Pass 2: the legs.
+  for (int f = begin; f <= last_frame; ++f) {
+    for (const Plant& plant : plants) {
+      const double w = plant.weight[f];
+      if (w <= 0) continue;
+      const Pose pose = pose_at(skeleton, motion, f);
+      const Leg& leg = plant.leg;
+      const Eigen::Vector3f target = pose.p(leg.ankle) + float(w) * (plant.position - pose.p(leg.ankle));
+      const Eigen::Quaternionf foot = pose.q(leg.ankle).slerp(float(w), plant.rotation);
+      solve_leg(skeleton, motion, f, pose, leg, target, foot, options.reach);
+      if (leg.toe >= 0) {
+        motion.local_rotation(f, leg.toe) =
+            Eigen::Quaternionf(motion.local_rotation(f, leg.toe)).slerp(float(w), plant.toe_local).normalized();
+      }
+      ++report.frames_solved;
+    }
+  }
+  return report;
+}
+
+}  // namespace mw

@@ -1,0 +1,40 @@
+// Planted feet through a transition. A foot on the floor at A's end pose and still on the floor at B's end pose
+// (height within a few centimetres of its lowest, ankle or toe slower than a walking foot's stance) is kept where A
+// left it: through the interpolated frames and on into B while B's own contact lasts, then released over a short
+// blend while it swings. Each kept leg is solved with analytic two-bone IK on hip-knee-ankle, the knee staying in
+// the plane of hip, target and its own blended position; the foot keeps A's global orientation. When the stance
+// leg cannot reach, the body root is lowered along a smooth envelope until it can.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "compose/interpolation.h"
+#include "motion/motion.h"
+#include "motion/skeleton.h"
+
+namespace mw {
+
+enum class FeetPolicy : unsigned char { Keep, Free };
+std::string_view feet_policy_name(FeetPolicy feet);  // "keep", "free"
+std::optional<FeetPolicy> parse_feet_policy(std::string_view name);
+
+struct FootPlantOptions {
+  double contact_height_m = 0.05;  // above the foot's lowest height in its clip
+  double contact_speed_m_s = 0.5;  // horizontal speed of the ankle or toe
+  double release_s = 0.15;         // blend back to the source once B's contact ends
+  double reach = 0.995;            // the fraction of the leg's length the IK lets it stretch to
+};
+
+struct FootPlantReport {
+  int feet_kept = 0;         // legs kept planted through this transition
+  int frames_solved = 0;     // frames where a leg was solved
+  double root_drop_m = 0.0;  // the largest lowering of the body root
+};
+
+// `motion` is the composed motion with `layout` (A's frames before the transition, B's from its end); changed in
+// place, only from the first interpolated frame on.
+FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const TransitionLayout& layout,
+                           const FootPlantOptions& options = {});
+
+}  // namespace mw
