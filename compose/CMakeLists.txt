@@ -5,6 +5,7 @@ find_package(Ceres REQUIRED)
 add_library(mw_compose STATIC
   root_alignment.cpp
   interpolation.cpp
+  transition_blend.cpp
   window_alignment.cpp
   transition_search.cpp
   alignment_refinement.cpp
@@ -12,6 +13,7 @@ add_library(mw_compose STATIC
   composition.cpp
   recipe.cpp
   seam_quality.cpp
+  foot_planting.cpp
 )
 target_include_directories(mw_compose PUBLIC ${MW_INCLUDE_ROOT})
 target_link_libraries(mw_compose PUBLIC mw_motion mw_laban PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

@@ -176,11 +176,20 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
       break;
     }
   }
-  InterpolationOptions interpolation{settings.policy, h, settings.root_motion, body_forward_axis(composition.skeleton)};
+  InterpolationOptions interpolation;
+  interpolation.policy = settings.policy;
+  interpolation.transition_frames = h;
+  interpolation.root_motion = settings.root_motion;
+  interpolation.blend = settings.blend;
+  interpolation.body_root = find_body_root(composition.skeleton);
   auto composed = compose_motions(a_motion, b_motion, report.join, interpolation);
   if (!composed) return Error{b.name + ": " + composed.error().message};
   report.layout = composed->layout;
   report.b_alignment = composed->b_alignment;
+  report.blend = settings.blend;
+  report.feet_policy = settings.feet;
+  if (settings.feet == FeetPolicy::Keep)
+    report.feet = plant_feet(composition.skeleton, composed->motion, report.layout);
 
   // The window alignment at the end poses: closed form, then Ceres.
   const WindowPoints points = sample_window_points(a_positions, a_motion.frame_count, report.layout.a_pose_frame,
