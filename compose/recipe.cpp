@@ -11,8 +11,15 @@ Error field_error(std::string_view file_name, const std::string& field, const st
   return Error{std::string(file_name) + ": " + field + ": " + what};
 }
 
-Result<JoinSettings> read_join(const Json& node, std::string_view file_name, const std::string& field) {
+Result<JoinSettings> read_join(const Json& node, std::string_view file_name, const std::string& field, int version) {
   JoinSettings join;
+  if (version == 1) {
+    // Version 1 recipes (saved before the blends existed) replay as they were made: the paper's linear blend,
+    // feet free, the root held.
+    join.blend = TransitionBlend::Linear;
+    join.feet = FeetPolicy::Free;
+    join.root_motion = RootMotion::Hold;
+  }
   if (!node.is_object()) return field_error(file_name, field, "must be an object");
   for (const auto& [key, value] : node.items()) {
     const std::string at = field + "." + key;
@@ -99,9 +106,10 @@ Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
     return field_error(file_name, "format", "must be \"" + std::string(kRecipeFormat) + "\"");
   }
   if (!document.contains("version") || !document["version"].is_number_integer() ||
-      document["version"].get<int>() != kRecipeVersion) {
-    return field_error(file_name, "version", "must be " + std::to_string(kRecipeVersion));
+      document["version"].get<int64_t>() < 1 || document["version"].get<int64_t>() > kRecipeVersion) {
+    return field_error(file_name, "version", "must be 1 to " + std::to_string(kRecipeVersion));
   }
+  const int version = document["version"].get<int>();
   Recipe recipe;
   if (document.contains("title")) {
     if (!document["title"].is_string()) return field_error(file_name, "title", "must be text");
@@ -132,7 +140,7 @@ Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
         step.score = value.get<std::string>();
       } else if (key == "join") {
         if (k == 0) return field_error(file_name, field + ".join", "the first clip joins nothing");
-        auto join = read_join(value, file_name, field + ".join");
+        auto join = read_join(value, file_name, field + ".join", version);
         if (!join) return join.error();
         step.join = std::move(*join);
       } else {

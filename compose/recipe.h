@@ -12,7 +12,8 @@
 namespace mw {
 
 inline constexpr std::string_view kRecipeFormat = "motionwave-recipe";
-inline constexpr int kRecipeVersion = 1;
+// Version 2 added blend and feet; a version 1 recipe replays with linear, free, hold.
+inline constexpr int kRecipeVersion = 2;
 
 struct RecipeStep {
   std::string ref;    // "clip:3", "take:1", "take:1:0-300" or a file path (resolved by the caller)

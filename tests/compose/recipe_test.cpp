@@ -39,6 +39,24 @@ TEST(Recipe, ReadsClipsAndPerJoinSettings) {
   EXPECT_EQ(recipe->steps[2].join.transition_frames, -1);  // default: a quarter of a second
 }
 
+TEST(Recipe, VersionOneReplaysAsItWasMade) {
+  // Recipes saved before the blends existed keep the paper's linear blend, free feet and the held root, so a
+  // stored composition re-composes as it did; version 2 takes the new defaults.
+  auto old = read_recipe(kRecipe, "phrase.json");
+  ASSERT_TRUE(old.ok()) << old.error().message;
+  EXPECT_EQ(old->steps[1].join.blend, TransitionBlend::Linear);
+  EXPECT_EQ(old->steps[1].join.feet, FeetPolicy::Free);
+  EXPECT_EQ(old->steps[1].join.root_motion, RootMotion::Hold);
+  EXPECT_EQ(old->steps[2].join.root_motion, RootMotion::Carry);  // what the file says still wins
+  std::string current = kRecipe;
+  current.replace(current.find("\"version\": 1"), 12, "\"version\": 2");
+  auto now = read_recipe(current, "phrase.json");
+  ASSERT_TRUE(now.ok()) << now.error().message;
+  EXPECT_EQ(now->steps[1].join.blend, JoinSettings{}.blend);
+  EXPECT_EQ(now->steps[1].join.feet, JoinSettings{}.feet);
+  EXPECT_FALSE(read_recipe(R"({"format": "motionwave-recipe", "version": 3, "clips": [{"ref": "a"}]})", "r.json").ok());
+}
+
 TEST(Recipe, WritesWhatItReads) {
   auto recipe = read_recipe(kRecipe, "phrase.json");
   ASSERT_TRUE(recipe.ok());
