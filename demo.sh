@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds MotionWave and runs it on the sample data in data/: creates a library, imports the takes with their
-# catalogue data, lists and searches them, exports a take. Installs the Debian packages it needs first.
+# catalogue data, lists and searches them, exports takes (BVH, original, GLB on a body), renders a score, composes.
+# Installs the Debian packages it needs first.
 # The library is demo/motionwave.db (made anew each run); your own ./motionwave.db is never touched.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -29,8 +30,14 @@ step list dances
 step search pirouette
 step search walk
 step show take 1
-step export take 1 --out demo/005_02.bvh --range 0:300
-step export take 5 --out demo/86_01.amc --format original
+step export take 1 --out demo/005_02.bvh --range 0:300 --force
+step export take 5 --out demo/86_01.amc --format original --force
 cmp demo/86_01.amc data/amc/cmu86/86_01.amc && echo "demo/86_01.amc is byte for byte the imported file"
+step body list
+step export take 5 --format glb --body female --out demo/86_01-female.glb --force
+step export take 1 --format bvh --skeleton standard --out demo/005_02-standard.bvh --force
+step laban generate take 5 --save
+step laban render take 5 --out demo/86_01-staff.png --force
+step compose take:5:0-600 take:3:0-400 --policy front --out demo/walk-hop.bvh --force --report
 step check
 printf '\nThe demo library is %s\n' "$MOTIONWAVE_LIBRARY"

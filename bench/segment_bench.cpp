@@ -14,43 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "motion/motion_file.h"
 #include "segment/segment.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values.empty() ? 0.0 : values[values.size() / 2];
-}
-
-// The take played again and again until it lasts `duration_s`; each repetition continues from where the root
-// ended (in X-Z), so the long motion has no jump in place, only one in pose where the take restarts.
-mw::Motion repeat_to(const mw::Motion& take, double duration_s) {
-  const int frames = static_cast<int>(duration_s * take.frame_rate);
-  mw::Motion out;
-  out.frame_rate = take.frame_rate;
-  out.allocate(frames, take.joint_count, take.translated_joints);
-  const Eigen::Vector3f drift = take.root_position(take.frame_count - 1) - take.root_position(0);
-  const size_t rotations = static_cast<size_t>(take.joint_count) * 4;
-  const size_t translations = take.translated_joints.size() * 3;
-  for (int f = 0; f < frames; ++f) {
-    const int source = f % take.frame_count;
-    const float lap = static_cast<float>(f / take.frame_count);
-    std::copy_n(take.local_rotations.begin() + source * rotations, rotations,
-                out.local_rotations.begin() + f * rotations);
-    if (translations > 0) {
-      std::copy_n(take.joint_translations.begin() + source * translations, translations,
-                  out.joint_translations.begin() + f * translations);
-    }
-    out.root_position(f) = take.root_position(source) + lap * Eigen::Vector3f(drift.x(), 0, drift.z());
-  }
-  return out;
-}
+using mw::bench::Clock;
+using mw::bench::median;
+using mw::bench::repeat_to;
+using mw::bench::seconds_since;
 
 struct Timing {
   double features_s = 0;
