@@ -38,6 +38,6 @@ step export take 5 --format glb --body female --out demo/86_01-female.glb --forc
 step export take 1 --format bvh --skeleton standard --out demo/005_02-standard.bvh --force
 step laban generate take 5 --save
 step laban render take 5 --out demo/86_01-staff.png --force
-step compose take:5:0-600 take:3:0-400 --policy front --out demo/walk-hop.bvh --force --report
+step compose take:5:0-600 take:4:0-600 --policy front --out demo/walk-hop.bvh --force --report
 step check
 printf '\nThe demo library is %s\n' "$MOTIONWAVE_LIBRARY"
