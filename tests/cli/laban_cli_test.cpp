@@ -129,7 +129,7 @@ TEST_F(LabanCli, RenderCountsOnlyWhatItDrawsAndWritesPng) {
       run({"laban", "render", "--file", lbn, "--out", svg.string(), "--from", "100", "--to", "110", "--json"});
   ASSERT_EQ(empty.status, 0) << empty.err;
   EXPECT_EQ(json::parse(empty.out)["symbols"], 0);
-  const RunResult whole = run({"laban", "render", "--file", lbn, "--out", svg.string(), "--json"});
+  const RunResult whole = run({"laban", "render", "--file", lbn, "--out", svg.string(), "--json", "--force"});
   ASSERT_EQ(whole.status, 0) << whole.err;
   EXPECT_GT(json::parse(whole.out)["symbols"].get<int>(), 5);
   if (std::system("command -v rsvg-convert > /dev/null 2>&1") != 0) GTEST_SKIP() << "rsvg-convert not installed";

@@ -142,7 +142,10 @@ TEST_F(ComposeCli, FailsWithOneClearLine) {
   expect_failure({"compose", a_}, 2, "needs REF_A and REF_B");
   expect_failure({"compose", a_, b_, "--policy", "mix"}, 2, "policy");
   expect_failure({"compose", a_, "missing.bvh"}, 1, "missing.bvh");
-  expect_failure({"compose", a_, data_path("bvh/wspr/walk.bvh").string()}, 1, "skeletons differ");
+  // Two rigs are no longer an error: both are retargeted onto the standard skeleton, and the user is told.
+  const RunResult mixed = run({"compose", a_, data_path("bvh/wspr/walk.bvh").string()});
+  EXPECT_EQ(mixed.status, 0) << mixed.err;
+  EXPECT_NE(mixed.err.find("retargeted onto the standard skeleton"), std::string::npos) << mixed.err;
   expect_failure({"compose", a_, b_, "--save", "phrase"}, 2, "is a file; import it");
   expect_failure({"compose", "clip:x", b_}, 1, "is not clip:ID");
   expect_failure({"compose", "--recipe", "absent.json"}, 1, "absent.json");

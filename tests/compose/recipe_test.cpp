@@ -76,7 +76,7 @@ TEST(Recipe, ErrorsNameTheFileAndTheField) {
   expect_error("[1, 2]", "r.json: a recipe is a JSON object");
   expect_error("{", "r.json: not JSON");
   expect_error(R"({"format": 3, "version": 1, "clips": [{"ref": "a"}]})", "r.json: format");
-  expect_error(R"({"format": "motionwave-recipe", "version": 2, "clips": [{"ref": "a"}]})", "r.json: version");
+  expect_error(R"({"format": "motionwave-recipe", "version": 3, "clips": [{"ref": "a"}]})", "r.json: version");
   expect_error(head + R"("clips": []})", "clips: must be a non-empty array");
   expect_error(head + R"("clips": [{"ref": "a"}, {"ref": "b", "join": {"policy": "mix"}}]})",
                "clips[1].join.policy: unknown policy 'mix'");
