@@ -9,7 +9,8 @@ packages=(
   libgtest-dev
   libtinygltf-dev  # body/: reading body GLBs and writing glTF exports (header-only tinygltf 2.7)
   nodejs           # tests: the Khronos glTF validator (npm, pinned in tools/node/package.json)
-  librsvg2-bin  # rsvg-convert: `laban render --format png` turns the staff SVG into a picture
+  librsvg2-bin     # rsvg-convert: `laban render --format png` turns the staff SVG into a picture
+  sqlite3 time     # scripts/hostile.sh: compares library dumps and measures peak memory (/usr/bin/time -v)
 )
 # npm: Debian's package, unless the nodejs installed already brings npm (NodeSource's does, and conflicts with it).
 command -v npm >/dev/null 2>&1 || packages+=(npm)
