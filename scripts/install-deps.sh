@@ -11,6 +11,9 @@ packages=(
   nodejs           # tests: the Khronos glTF validator (npm, pinned in tools/node/package.json)
   librsvg2-bin     # rsvg-convert: `laban render --format png` turns the staff SVG into a picture
   sqlite3 time     # scripts/hostile.sh: compares library dumps and measures peak memory (/usr/bin/time -v)
+  chromium         # tests: the viewer's browser tests (driven headless by npm playwright-core, no browser download)
+  libcpp-httplib-dev  # cli/: `motionwave view`, the local HTTP server of the viewer (header-only cpp-httplib)
+  clang libclang-rt-dev  # fuzz/: one libFuzzer target per reader (clang's -fsanitize=fuzzer runtime)
 )
 # npm: Debian's package, unless the nodejs installed already brings npm (NodeSource's does, and conflicts with it).
 command -v npm >/dev/null 2>&1 || packages+=(npm)
@@ -30,8 +33,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# The pinned gltf-validator (tools/node/package-lock.json) for the body_gltf_validator test, in the project folder.
+# The pinned Node tools (tools/node/package-lock.json: gltf-validator, three, playwright-core), in the project folder.
 tools_node="$(cd "$(dirname "$0")/.." && pwd)/tools/node"
-if [ ! -f "$tools_node/node_modules/gltf-validator/package.json" ]; then
+if [ ! -f "$tools_node/node_modules/gltf-validator/package.json" ] ||
+   [ ! -f "$tools_node/node_modules/three/package.json" ] ||
+   [ ! -f "$tools_node/node_modules/playwright-core/package.json" ]; then
   (cd "$tools_node" && npm ci --no-audit --no-fund --loglevel=error)
 fi
