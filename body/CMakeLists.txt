@@ -4,6 +4,8 @@ find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 add_library(mw_body STATIC
   standard_skeleton.cpp
   retarget.cpp
+  rig_geometry.cpp
+  retarget_back.cpp
   gltf_io.cpp
   body_model.cpp
   glb_export.cpp
