@@ -118,18 +118,19 @@ double needed_drop(const Eigen::Vector3f& hip, const Eigen::Vector3f& target, do
 
 // Two-bone IK: turns the hip and knee joints so the ankle reaches `target` (clamped to the leg's reach), the knee
 // staying in the plane of hip, target and its present position, then gives the ankle the global rotation `foot`.
-void solve_leg(const Skeleton& skeleton, Motion& motion, int frame, const Pose& pose, const Leg& leg,
+template <class L>
+bool solve_leg(const Skeleton& skeleton, Motion& motion, int frame, const Pose& pose, const L& leg,
                const Eigen::Vector3f& target, const Eigen::Quaternionf& foot, double reach) {
   const Eigen::Vector3f H = pose.p(leg.hip), K = pose.p(leg.knee), A = pose.p(leg.ankle);
   const float l1 = (K - H).norm(), l2 = (A - K).norm();
-  if (l1 < 1e-5f || l2 < 1e-5f) return;
+  if (l1 < 1e-5f || l2 < 1e-5f) return false;
   const Eigen::Vector3f to_target = target - H;
-  if (to_target.norm() < 1e-5f) return;
+  if (to_target.norm() < 1e-5f) return false;
   const Eigen::Vector3f dir = to_target.normalized();
   const float d = std::clamp(to_target.norm(), std::abs(l1 - l2) + 1e-4f, float(reach) * (l1 + l2));
   Eigen::Vector3f pole = (K - H) - (K - H).dot(dir) * dir;
   if (pole.norm() < 1e-6f) pole = (A - K).cross(dir).cross(dir);
-  if (pole.norm() < 1e-6f) return;
+  if (pole.norm() < 1e-6f) return false;
   pole.normalize();
   const float x = (l1 * l1 - l2 * l2 + d * d) / (2 * d);
   const float y = std::sqrt(std::max(0.0f, l1 * l1 - x * x));
@@ -149,9 +150,20 @@ void solve_leg(const Skeleton& skeleton, Motion& motion, int frame, const Pose& 
   motion.local_rotation(frame, leg.knee) =
       (turned(skeleton.joints[leg.knee].parent).conjugate() * turned(leg.knee)).normalized();
   motion.local_rotation(frame, leg.ankle) = (turned(skeleton.joints[leg.ankle].parent).conjugate() * foot).normalized();
+  return true;
 }
 
 }  // namespace
+
+bool solve_two_bone_ik(const Skeleton& skeleton, Motion& motion, int frame, const LegJoints& leg,
+                       const Eigen::Vector3f& target, const Eigen::Quaternionf& foot, double reach) {
+  const int joints = skeleton.joint_count();
+  for (int j : {leg.hip, leg.knee, leg.ankle}) {
+    if (j < 0 || j >= joints) return false;
+  }
+  if (!is_ancestor(skeleton, leg.hip, leg.knee) || !is_ancestor(skeleton, leg.knee, leg.ankle)) return false;
+  return solve_leg(skeleton, motion, frame, pose_at(skeleton, motion, frame), leg, target, foot, reach);
+}
 
 FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const TransitionLayout& layout,
                            const FootPlantOptions& options) {

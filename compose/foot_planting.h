@@ -6,6 +6,8 @@
 // leg cannot reach, the body root is lowered along a smooth envelope until it can.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <optional>
 #include <string_view>
 
@@ -31,6 +33,19 @@ struct FootPlantReport {
   int frames_solved = 0;     // frames where a leg was solved
   double root_drop_m = 0.0;  // the largest lowering of the body root
 };
+
+// One leg of a skeleton: hip, knee and ankle joints (the knee a descendant of the hip, the ankle of the knee).
+struct LegJoints {
+  int hip = -1, knee = -1, ankle = -1;
+};
+
+// Analytic two-bone IK on frame `frame` of `motion`: turns the hip and the knee so the ankle reaches `target` (in
+// world space; clamped between the folded leg and `reach` times its length along the hip-target line), the knee
+// staying in the plane of the hip, the target and its present position, then gives the ankle the global rotation
+// `foot`. Only the three joints' local rotations change. False (nothing changed) when the leg or the target is
+// degenerate (a zero-length bone, the target on the hip).
+bool solve_two_bone_ik(const Skeleton& skeleton, Motion& motion, int frame, const LegJoints& leg,
+                       const Eigen::Vector3f& target, const Eigen::Quaternionf& foot, double reach = 0.995);
 
 // `motion` is the composed motion with `layout` (A's frames before the transition, B's from its end); changed in
 // place, only from the first interpolated frame on.

@@ -44,8 +44,9 @@ struct Hermite {
 };
 
 Hermite hermite_basis(double t) {
-  const double t2 = t * t, t3 = t2 * t;
-  return {2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2};
+  const double t3 = t * t * t, t4 = t3 * t, t5 = t4 * t;
+  return {1 - 10 * t3 + 15 * t4 - 6 * t5, t - 6 * t3 + 8 * t4 - 3 * t5, 10 * t3 - 15 * t4 + 6 * t5,
+          -4 * t3 + 7 * t4 - 3 * t5};
 }
 
 // Bollo's quintic: the offset x0 with velocity v0 (per frame) decayed to rest at T frames, evaluated at s frames.

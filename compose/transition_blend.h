@@ -2,8 +2,11 @@
 // see interpolation.h; this is only the curve between the two end poses).
 //   Linear (the paper, section 6.4): slerp / lerp at t = k / (h + 1). Every joint moves at constant speed, so its
 //     velocity jumps at both seams.
-//   Hermite: a cubic Hermite curve per track, matching A's velocity at its end pose and B's at its end pose. For
-//     rotations it runs in the tangent (log) space of A's end rotation: q(t) = q_A exp(H(t)), with H(0) = 0,
+//   Hermite: a Hermite curve per track, matching A's velocity at its end pose and B's at its end pose, on the
+//     quintic basis with zero acceleration at both ends (h0 = 1 - 10t³ + 15t⁴ - 6t⁵, h1 = t - 6t³ + 8t⁴ - 3t⁵,
+//     h2 = 10t³ - 15t⁴ + 6t⁵, h3 = -4t³ + 7t⁴ - 3t⁵): the cubic basis puts its largest acceleration right at the
+//     seams, where the velocity-jump statistic looks; the quintic moves it into the transition. For rotations it
+//     runs in the tangent (log) space of A's end rotation: q(t) = q_A exp(H(t)), with H(0) = 0,
 //     H(1) = log(q_A⁻¹ q_B) and the end tangents the one-frame angular velocities (Kim, Kim and Shin, "A general
 //     construction scheme for unit quaternion curves", SIGGRAPH 1995, in its simplest log-space form).
 //   Inertial: inertialization (Bollo, "Inertialization: High-Performance Animation Transitions in Gears of War",

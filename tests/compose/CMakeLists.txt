@@ -11,6 +11,7 @@ mw_add_gtest(compose_tests
     score_splice_test.cpp
     recipe_test.cpp
     seam_quality_test.cpp
+    foot_planting_test.cpp
   LIBS mw_compose mw_motion mw_laban mw_index mw_segment)
 
 # The `motionwave compose` commands end to end.
