@@ -153,6 +153,67 @@ bool solve_leg(const Skeleton& skeleton, Motion& motion, int frame, const Pose& 
   return true;
 }
 
+// The feet kept through the transition [begin, end) and their weight per output frame.
+//  - On the floor at A's end pose and at B's: held where A left it through the transition and on into B while B's
+//    contact lasts, then released over `release` frames.
+//  - On the floor on one side only: held where that side has it while the blended foot stays low (within the
+//    contact height of that side's lowest), and moved to the free side's pose over `release` frames (fewer where
+//    the transition is shorter) once it has lifted, so that it travels in the air rather than along the floor. A
+//    foot that never lifts during the transition is left to the blend.
+std::vector<Plant> plan_plants(const Skeleton& skeleton, const Motion& motion, const std::vector<float>& positions,
+                               const ContactDetector& contact, int begin, int end, int release,
+                               const FootPlantOptions& options) {
+  const int frames = motion.frame_count, joints = motion.joint_count;
+  const auto height = [&](int f, int joint) { return positions[(size_t(f) * joints + joint) * 3 + 1]; };
+  const auto lowest = [&](int joint, int from, int to) {
+    float out = INFINITY;
+    for (int f = from; f < to; ++f) out = std::min(out, height(f, joint));
+    return out;
+  };
+  const auto plant_at = [&](const Leg& leg, int frame) {
+    const Pose pose = pose_at(skeleton, motion, frame);
+    return Plant{
+        leg, pose.p(leg.ankle), pose.q(leg.ankle),
+        leg.toe >= 0 ? Eigen::Quaternionf(motion.local_rotation(frame, leg.toe)) : Eigen::Quaternionf::Identity(),
+        std::vector<double>(frames, 0.0)};
+  };
+  std::vector<Plant> plants;
+  for (const Leg& leg : find_legs(skeleton)) {
+    const bool on_a = contact.on_floor(leg, begin - 1, 0, begin, -1);
+    const bool on_b = contact.on_floor(leg, end, end, frames, 1);
+    if (on_a && on_b) {
+      Plant plant = plant_at(leg, begin - 1);
+      int last = end;
+      while (last + 1 < frames && contact.on_floor(leg, last + 1, end, frames, 1)) ++last;
+      for (int f = begin; f <= last; ++f) plant.weight[f] = 1.0;
+      for (int r = 1; r <= release && last + r < frames; ++r)
+        plant.weight[last + r] = 1.0 - smoothstep(r / (release + 1.0));
+      plants.push_back(std::move(plant));
+    } else if (on_a) {
+      const float low = lowest(leg.ankle, 0, begin) + float(options.contact_height_m);
+      int lift = begin;
+      while (lift < end && height(lift, leg.ankle) <= low) ++lift;
+      if (lift == end) continue;
+      Plant plant = plant_at(leg, begin - 1);
+      const int ramp = std::min(release, end - lift);
+      for (int f = begin; f < lift; ++f) plant.weight[f] = 1.0;
+      for (int r = 0; r < ramp; ++r) plant.weight[lift + r] = 1.0 - smoothstep((r + 1.0) / (ramp + 1.0));
+      plants.push_back(std::move(plant));
+    } else if (on_b) {
+      const float low = lowest(leg.ankle, end, frames) + float(options.contact_height_m);
+      int land = end - 1;
+      while (land >= begin && height(land, leg.ankle) <= low) --land;
+      if (land < begin) continue;
+      Plant plant = plant_at(leg, end);
+      const int ramp = std::min(release, land - begin + 1);
+      for (int f = land + 1; f < end; ++f) plant.weight[f] = 1.0;
+      for (int r = 0; r < ramp; ++r) plant.weight[land - r] = 1.0 - smoothstep((r + 1.0) / (ramp + 1.0));
+      plants.push_back(std::move(plant));
+    }
+  }
+  return plants;
+}
+
 }  // namespace
 
 bool solve_two_bone_ik(const Skeleton& skeleton, Motion& motion, int frame, const LegJoints& leg,
@@ -174,21 +235,7 @@ FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const Trans
   const ContactDetector contact(positions, motion.joint_count, motion.frame_rate, options);
   const int release = std::max(1, int(std::lround(options.release_s * motion.frame_rate)));
 
-  std::vector<Plant> plants;
-  const Pose a_end = pose_at(skeleton, motion, begin - 1);
-  for (const Leg& leg : find_legs(skeleton)) {
-    if (!contact.on_floor(leg, begin - 1, 0, begin, -1) || !contact.on_floor(leg, end, end, frames, 1)) continue;
-    Plant plant{
-        leg, a_end.p(leg.ankle), a_end.q(leg.ankle),
-        leg.toe >= 0 ? Eigen::Quaternionf(motion.local_rotation(begin - 1, leg.toe)) : Eigen::Quaternionf::Identity(),
-        std::vector<double>(frames, 0.0)};
-    int last = end;
-    while (last + 1 < frames && contact.on_floor(leg, last + 1, end, frames, 1)) ++last;
-    for (int f = begin; f <= last; ++f) plant.weight[f] = 1.0;
-    for (int r = 1; r <= release && last + r < frames; ++r)
-      plant.weight[last + r] = 1.0 - smoothstep(r / (release + 1.0));
-    plants.push_back(std::move(plant));
-  }
+  std::vector<Plant> plants = plan_plants(skeleton, motion, positions, contact, begin, end, release, options);
   report.feet_kept = int(plants.size());
   if (plants.empty()) return report;
   int last_frame = begin;
