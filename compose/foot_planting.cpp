@@ -245,18 +245,33 @@ FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const Trans
     }
   }
 
-  // Pass 1: how far the body root must come down for each kept leg to reach, then a smooth envelope over it.
+  // Pass 1: how far the body root must come down for each kept leg to reach, then a smooth envelope over it. A foot
+  // the leg could reach only with the root lower than max_root_drop_m is released from that frame on (the body
+  // has walked on: the foot steps instead of dragging the body down).
   const BodyRoot root = find_body_root(skeleton);
   std::vector<double> drop(frames, 0.0);
   for (int f = begin; f <= last_frame; ++f) {
     const Pose pose = pose_at(skeleton, motion, f);
-    for (const Plant& plant : plants) {
+    for (Plant& plant : plants) {
       if (plant.weight[f] <= 0) continue;
       const Leg& leg = plant.leg;
       const double length =
           options.reach * ((pose.p(leg.knee) - pose.p(leg.hip)).norm() + (pose.p(leg.ankle) - pose.p(leg.knee)).norm());
-      const Eigen::Vector3f target = pose.p(leg.ankle) + float(plant.weight[f]) * (plant.position - pose.p(leg.ankle));
-      drop[f] = std::max(drop[f], needed_drop(pose.p(leg.hip), target, length));
+      const auto needed = [&] {
+        const Eigen::Vector3f target =
+            pose.p(leg.ankle) + float(plant.weight[f]) * (plant.position - pose.p(leg.ankle));
+        return needed_drop(pose.p(leg.hip), target, length);
+      };
+      double need = needed();
+      if (need > options.max_root_drop_m) {
+        const double from = plant.weight[f];
+        for (int g = f; g < frames; ++g) {
+          const double fade = g - f < 2 * release ? 1.0 - smoothstep((g - f + 1.0) / (2 * release + 1.0)) : 0.0;
+          plant.weight[g] = std::min(plant.weight[g], from * fade);
+        }
+        need = plant.weight[f] > 0 ? needed() : 0.0;
+      }
+      drop[f] = std::max(drop[f], std::min(need, options.max_root_drop_m));
     }
   }
   const int width = std::max(1, int(std::lround(0.2 * motion.frame_rate)));

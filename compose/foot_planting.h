@@ -1,9 +1,10 @@
 // Planted feet through a transition. A foot on the floor at A's end pose and still on the floor at B's end pose
 // (height within a few centimetres of its lowest, ankle or toe slower than a walking foot's stance) is kept where A
 // left it: through the interpolated frames and on into B while B's own contact lasts, then released over a short
-// blend while it swings. Each kept leg is solved with analytic two-bone IK on hip-knee-ankle, the knee staying in
-// the plane of hip, target and its own blended position; the foot keeps A's global orientation. When the stance
-// leg cannot reach, the body root is lowered along a smooth envelope until it can.
+// blend while it swings (or as soon as keeping it would lower the root by more than max_root_drop_m). Each kept leg is
+// solved with analytic two-bone IK on hip-knee-ankle, the knee staying in the plane of hip, target and its own blended
+// position; the foot keeps A's global orientation. When the stance leg cannot reach, the body root is lowered along a
+// smooth envelope until it can.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,6 +27,7 @@ struct FootPlantOptions {
   double contact_speed_m_s = 0.5;  // horizontal speed of the ankle or toe
   double release_s = 0.15;         // blend back to the source once B's contact ends
   double reach = 0.995;            // the fraction of the leg's length the IK lets it stretch to
+  double max_root_drop_m = 0.10;   // the most the body root is lowered for a kept leg; beyond, the foot is released
 };
 
 struct FootPlantReport {
