@@ -13,7 +13,7 @@ target_compile_definitions(export_sample_glbs PRIVATE MW_DATA_DIR="${PROJECT_SOU
 add_test(NAME body_gltf_validator
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate_glbs.sh $<TARGET_FILE:export_sample_glbs>
           ${CMAKE_BINARY_DIR}/test-tmp/gltf-validator ${PROJECT_SOURCE_DIR}/tools/node)
-set_tests_properties(body_gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+set_tests_properties(body_gltf_validator PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # three.js GLTFLoader in headless chromium plays the exported GLBs and must agree with our joint positions and the
 # source's heading (skipped when Node, chromium or the pinned packages are absent).
