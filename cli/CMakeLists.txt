@@ -1,10 +1,9 @@
-# The `motionwave` command. CLI11 stays inside these .cpp files.
+# The `motionwave` command: argument parsing and printing over workflow/. CLI11 stays inside these .cpp files.
 add_library(mw_cli STATIC
   app.cpp
   context.cpp
   output_file.cpp
   json_records.cpp
-  manifest.cpp
   progress.cpp
   import_command.cpp
   catalogue_commands.cpp
@@ -16,10 +15,9 @@ add_library(mw_cli STATIC
   compose_commands.cpp
   laban_commands.cpp
   body_commands.cpp
-  body_export.cpp
 )
 target_include_directories(mw_cli PUBLIC ${MW_INCLUDE_ROOT})
-target_link_libraries(mw_cli PUBLIC mw_db mw_segment mw_index mw_motion mw_compose mw_body PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mw_cli PUBLIC mw_workflow mw_db mw_segment mw_index mw_motion mw_compose mw_body PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(motionwave main.cpp)
 target_link_libraries(motionwave PRIVATE mw_cli)

@@ -4,11 +4,11 @@
 #include <nlohmann/json.hpp>
 
 #include "body/body_model.h"
-#include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "motion/motion_file.h"
+#include "workflow/motion_encoding.h"
 
 namespace mw::cli {
 namespace {
@@ -132,7 +132,7 @@ int run_export(const Context& context, const BodyOptions& options) {
   } else {
     *context.out << "Wrote body " << body->name << " (" << glb->size() << " bytes, " << body->licence << ") to "
                  << options.out.string() << '\n';
-    print_body_credit(context, *body);
+    if (!body->credit.empty()) *context.out << "credit: " << body->credit << '\n';
   }
   return kExitOk;
 }

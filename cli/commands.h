@@ -11,10 +11,13 @@ namespace CLI {
 class App;
 }
 
+namespace mw::workflow {
+struct MotionEncoding;
+}
+
 namespace mw::cli {
 
 struct Context;
-struct MotionEncoding;
 
 struct Command {
   CLI::App* app = nullptr;
@@ -38,7 +41,7 @@ void add_body_commands(CLI::App& app, Context& context, Commands& commands);  //
 // Re-composes a stored composition from its pinned recipe and writes the motion (and score) as compose does.
 // `encoding` chooses BVH on the composition's skeleton (the default), BVH on the standard skeleton or a GLB.
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out, bool force, const MotionEncoding& encoding);
+                       const std::filesystem::path& score_out, bool force, const workflow::MotionEncoding& encoding);
 
 // Runs the command line; returns the exit status.
 int run(int argc, char** argv);

@@ -2,13 +2,11 @@
 // The algorithms are in compose/; this file resolves references, calls them and prints.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <charconv>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/output_file.h"
@@ -18,8 +16,8 @@
 #include "laban/native_json.h"
 #include "laban/score_file.h"
 #include "laban/splice.h"
-#include "motion/bvh.h"
-#include "motion/motion_ops.h"
+#include "workflow/composition.h"
+#include "workflow/motion_encoding.h"
 
 namespace mw::cli {
 namespace {
@@ -37,11 +35,11 @@ struct ComposeOptions {
   std::filesystem::path score_out;
   std::string save;
   std::filesystem::path recipe;
-  std::string stored_recipe;  // a composition's recipe from the library (export composition), instead of a file
-  std::string stored_name;    // its label in error messages
+  std::optional<workflow::StoredRecipe> stored;  // a composition's recipe from the library (export composition)
   bool report = false;
-  bool force = false;       // --force: replace existing --out and --score-out files
-  MotionEncoding encoding;  // how --out is written (export composition may ask for GLB or the standard skeleton)
+  bool force = false;  // --force: replace existing --out and --score-out files
+  workflow::MotionEncoding
+      encoding;  // how --out is written (export composition may ask for GLB or the standard skeleton)
 };
 
 struct NextOptions {
@@ -61,75 +59,14 @@ class LibrarySource {
     }
     return &*library_;
   }
+  workflow::LibraryAccess access() {
+    return [this]() -> const Library* { return get(); };
+  }
 
  private:
   const Context& context_;
   std::optional<Library> library_;
 };
-
-std::optional<int> parse_frame(std::string_view text) {
-  int value = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || ptr != text.data() + text.size() || value < 0) return std::nullopt;
-  return value;
-}
-
-// clip:ID, take:ID, take:ID:BEGIN-END (frames, half-open) or a motion file.
-Result<SourceClip> resolve_ref(const std::string& ref, LibrarySource& source) {
-  const bool is_clip = ref.starts_with("clip:"), is_take = ref.starts_with("take:");
-  if (!is_clip && !is_take) {
-    auto parsed = read_motion_file(ref);
-    if (!parsed) return parsed.error();
-    return SourceClip{std::filesystem::path(ref).filename().string(), std::move(parsed->skeleton),
-                      std::move(parsed->motion), std::nullopt};
-  }
-  const std::string rest = ref.substr(5);
-  const size_t colon = rest.find(':');
-  const auto id = parse_id(rest.substr(0, colon));
-  if (!id) return Error{"'" + ref + "' is not clip:ID, take:ID or take:ID:BEGIN-END"};
-  std::optional<std::pair<int, int>> range;
-  if (colon != std::string::npos) {
-    const std::string frames = rest.substr(colon + 1);
-    const size_t dash = frames.find('-');
-    const auto begin = dash == std::string::npos ? std::nullopt : parse_frame(std::string_view(frames).substr(0, dash));
-    const auto end = dash == std::string::npos ? std::nullopt : parse_frame(std::string_view(frames).substr(dash + 1));
-    if (is_clip || !begin || !end) return Error{"'" + ref + "': the frame range is BEGIN-END, e.g. take:3:0-240"};
-    range = std::make_pair(*begin, *end);
-  }
-  Library* library = source.get();
-  if (!library) return Error{"no library"};
-  int64_t take_id = *id;
-  if (is_clip) {
-    auto clip = library->get_clip(*id);
-    if (!clip) return clip.error();
-    take_id = clip->take_id;
-    range = std::make_pair(clip->begin_frame, clip->end_frame);
-  }
-  auto parsed = library->load_motion(take_id);
-  if (!parsed) return parsed.error();
-  Motion motion = std::move(parsed->motion);
-  const double frame_rate = motion.frame_rate;
-  if (range) {
-    auto part = cut(motion, range->first, range->second);
-    if (!part) return Error{ref + ": " + part.error().message};
-    motion = std::move(*part);
-  }
-  // The stored score: the clip's own, else the take's cut to the range; with none the composer generates one.
-  std::optional<Score> score;
-  if (is_clip) {
-    auto own = library->load_score(ScoreOwner{ScoreOwner::Kind::clip, *id});
-    if (!own) return own.error();
-    score = std::move(*own);
-  }
-  if (!score) {
-    auto whole = library->load_score(ScoreOwner{ScoreOwner::Kind::take, take_id});
-    if (!whole) return whole.error();
-    if (whole->has_value()) {
-      score = range ? trim_score(**whole, range->first / frame_rate, range->second / frame_rate) : std::move(**whole);
-    }
-  }
-  return SourceClip{ref, std::move(parsed->skeleton), std::move(motion), std::move(score)};
-}
 
 Result<JoinSettings> join_settings(const ComposeOptions& options) {
   JoinSettings settings;
@@ -182,87 +119,40 @@ nlohmann::ordered_json seam_json(const SeamQuality& seam) {
           {"source_joint_acceleration_p95_rad_s2", seam.source_joint_acceleration_rad_s2}};
 }
 
-int run_compose(const Context& context, const ComposeOptions& options) {
-  Recipe recipe;
-  if (!options.stored_recipe.empty()) {
-    auto read = read_recipe(options.stored_recipe, options.stored_name);
-    if (!read) {
-      context.error(read.error().message);
-      return kExitFailure;
-    }
-    recipe = std::move(*read);
-  } else if (!options.recipe.empty()) {
+// The recipe the command line asks for: a stored composition's, a recipe file, or REF_A REF_B with the join
+// options. Prints the error and sets `status` on failure.
+std::optional<Recipe> requested_recipe(const Context& context, const ComposeOptions& options, int& status) {
+  status = kExitUsage;
+  if (options.stored) return options.stored->recipe;
+  if (!options.recipe.empty()) {
     if (!options.refs.empty()) {
       context.error("compose: give either REF_A REF_B or --recipe FILE, not both");
-      return kExitUsage;
+      return std::nullopt;
     }
+    status = kExitFailure;
     auto text = read_file_bytes(options.recipe, kMaxTextFileBytes);
-    if (!text) {
-      context.error(text.error().message);
-      return kExitFailure;
-    }
-    auto read = read_recipe(*text, options.recipe.string());
+    auto read = text ? read_recipe(*text, options.recipe.string()) : Result<Recipe>(text.error());
     if (!read) {
       context.error(read.error().message);
-      return kExitFailure;
+      return std::nullopt;
     }
-    recipe = std::move(*read);
-  } else {
-    if (options.refs.size() != 2) {
-      context.error("compose: needs REF_A and REF_B (or --recipe FILE); see 'motionwave help compose'");
-      return kExitUsage;
-    }
-    if (options.search_window_s <= 0) {
-      context.error("compose: --search-window must be > 0 seconds");
-      return kExitUsage;
-    }
-    auto settings = join_settings(options);
-    recipe.steps.push_back({options.refs[0], "", {}});
-    recipe.steps.push_back({options.refs[1], "", *settings});
+    return std::move(*read);
   }
+  if (options.refs.size() != 2) {
+    context.error("compose: needs REF_A and REF_B (or --recipe FILE); see 'motionwave help compose'");
+    return std::nullopt;
+  }
+  if (options.search_window_s <= 0) {
+    context.error("compose: --search-window must be > 0 seconds");
+    return std::nullopt;
+  }
+  return workflow::recipe_of_pair(options.refs[0], options.refs[1], *join_settings(options));
+}
 
-  LibrarySource source(context);
-  std::vector<SourceClip> clips;
-  std::vector<JoinSettings> joins;
-  for (size_t k = 0; k < recipe.steps.size(); ++k) {
-    auto clip = resolve_ref(recipe.steps[k].ref, source);
-    if (!clip) {
-      context.error(clip.error().message);
-      return kExitFailure;
-    }
-    if (!recipe.steps[k].score.empty()) {
-      auto score = read_score_file(recipe.steps[k].score);
-      if (!score) {
-        context.error(score.error().message);
-        return kExitFailure;
-      }
-      clip->score = std::move(*score);
-    }
-    clips.push_back(std::move(*clip));
-    if (k > 0) joins.push_back(recipe.steps[k].join);
-  }
-  // Sources of different rigs are retargeted onto the standard skeleton first, and the user is told.
-  auto retargeted = retarget_mixed_rigs(clips);
-  if (!retargeted) {
-    context.error(retargeted.error().message);
-    return kExitFailure;
-  }
-  if (!retargeted->empty()) *context.err << "motionwave: note: " << *retargeted << '\n';
-  auto composition = compose_sequence(clips, joins);
-  if (!composition) {
-    context.error(composition.error().message);
-    return kExitFailure;
-  }
-  // Outputs are opened and written before the library changes, and published after: a refused path or a
-  // missing folder fails with the library as it was (cli/output_file.h).
-  if (!options.score_out.empty() && !composition->score) {
-    context.error("compose: no score could be made (see the warnings); --score-out not written");
-    return kExitFailure;
-  }
-  if (options.out == "-" && options.score_out == "-") {
-    context.error("compose: --out - and --score-out - cannot both be standard output");
-    return kExitUsage;
-  }
+// --out and --score-out, opened and written but not yet published (cli/output_file.h). Prints the error and
+// returns nullopt on failure.
+std::optional<std::vector<OutputFile>> prepare_outputs(const Context& context, const ComposeOptions& options,
+                                                       const Composition& composition, std::string& body_credit) {
   std::vector<OutputFile> outputs;
   auto prepare = [&](const std::filesystem::path& path, const std::string& bytes) -> bool {
     auto output = OutputFile::open(context, path, options.force);
@@ -274,99 +164,95 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     outputs.push_back(std::move(*output));
     return true;
   };
-  std::string body_credit;
   if (!options.out.empty()) {
     std::optional<Library> body_library;
     if (options.encoding.format == "glb") {
       body_library = context.open_library(OpenMode::read_only);
-      if (!body_library) return kExitFailure;
+      if (!body_library) return std::nullopt;
     }
-    auto encoded = encode_motion(body_library ? &*body_library : nullptr, composition->skeleton, composition->motion,
-                                 options.encoding, options.stored_name.empty() ? "composition" : options.stored_name);
+    auto encoded =
+        workflow::encode_motion(body_library ? &*body_library : nullptr, composition.skeleton, composition.motion,
+                                options.encoding, options.stored ? options.stored->label : "composition");
     if (!encoded) {
       context.error(encoded.error().message);
-      return kExitFailure;
+      return std::nullopt;
     }
-    if (!prepare(options.out, encoded->bytes)) return kExitFailure;
+    if (!prepare(options.out, encoded->bytes)) return std::nullopt;
     body_credit = encoded->body_credit;
   }
-  if (!options.score_out.empty() && !prepare(options.score_out, write_native_json(*composition->score))) {
-    return kExitFailure;
+  if (!options.score_out.empty() && !prepare(options.score_out, write_native_json(*composition.score))) {
+    return std::nullopt;
   }
-  const bool data_on_stdout = options.out == "-" || options.score_out == "-";
-  std::optional<int64_t> saved;
-  if (!options.save.empty()) {
-    // Only library references can be reproduced later: a file may change or vanish.
-    for (const RecipeStep& step : recipe.steps) {
-      if (!step.ref.starts_with("clip:") && !step.ref.starts_with("take:")) {
-        context.error("compose --save: '" + step.ref + "' is a file; import it and refer to it as take:ID");
-        return kExitUsage;
-      }
-    }
-    auto library = context.open_library(OpenMode::must_exist);
-    if (!library) return kExitFailure;
-    Recipe pinned = pin_recipe(recipe, *composition);
-    if (pinned.title.empty()) pinned.title = options.save;
-    auto id = library->save_composition(options.save, write_recipe(pinned));
-    if (!id) {
-      context.error(id.error().message);
-      return kExitFailure;
-    }
-    saved = *id;
-  }
-  for (OutputFile& output : outputs) {
-    if (Status committed = output.commit(); !committed) {
-      context.error((saved ? "saved as composition " + std::to_string(*saved) + ", but " : std::string()) +
-                    committed.error().message);
-      return kExitFailure;
-    }
-  }
-  if (!body_credit.empty()) *context.err << "motionwave: credit: " << body_credit << '\n';
-  std::vector<SeamQuality> seams;
-  if (options.report) {
-    for (size_t k = 0; k < composition->joins.size(); ++k) {
-      // Seams are measured on the pair as it was joined: the motion so far is the prefix of the output.
-      seams.push_back(measure_seam_quality(composition->skeleton, composition->motion, composition->joins[k].layout,
-                                           clips[k].motion, clips[k + 1].motion));
-    }
-  }
+  return outputs;
+}
 
-  if (context.json) {
-    nlohmann::ordered_json document;
-    if (options.recipe.empty() && options.stored_recipe.empty()) {
-      document = join_json(composition->joins.front());
-      document.erase("clip");
-      document.erase("pairs_evaluated");
-      document["output_frames"] = composition->motion.frame_count;
-      auto transition = document["transition"];
-      document.erase("transition");
-      document["transition"] = transition;
-      if (options.report) document["seam"] = seam_json(seams.front());
-    } else {
-      nlohmann::ordered_json list = nlohmann::ordered_json::array();
-      for (size_t k = 0; k < composition->joins.size(); ++k) {
-        nlohmann::ordered_json join = join_json(composition->joins[k]);
-        if (options.report) join["seam"] = seam_json(seams[k]);
-        list.push_back(std::move(join));
-      }
-      document["clips"] = clips.size();
-      document["joins"] = std::move(list);
-      document["output_frames"] = composition->motion.frame_count;
-      document["pinned_recipe"] = nlohmann::ordered_json::parse(write_recipe(pin_recipe(recipe, *composition)));
+// Stores the recipe with --save. Prints the error and sets `status` on failure; nullopt without --save.
+std::optional<int64_t> save_recipe(const Context& context, const ComposeOptions& options, const Recipe& recipe,
+                                   const Composition& composition, int& status) {
+  status = kExitOk;
+  if (options.save.empty()) return std::nullopt;
+  // Only library references can be reproduced later: a file may change or vanish.
+  for (const RecipeStep& step : recipe.steps) {
+    if (!workflow::is_library_ref(step.ref)) {
+      context.error("compose --save: '" + step.ref + "' is a file; import it and refer to it as take:ID");
+      status = kExitUsage;
+      return std::nullopt;
     }
-    document["frame_rate"] = composition->motion.frame_rate;
-    if (composition->score) document["score_symbols"] = composition->score->symbols.size();
-    if (!options.out.empty()) document["out"] = options.out.string();
-    if (!options.score_out.empty()) document["score_out"] = options.score_out.string();
-    if (!retargeted->empty()) document["retargeted"] = *retargeted;
-    document["warnings"] = composition->warnings;
-    if (saved) document["composition"] = *saved;
-    context.print_json(document);
-    return kExitOk;
   }
+  status = kExitFailure;
+  auto library = context.open_library(OpenMode::must_exist);
+  if (!library) return std::nullopt;
+  auto id = workflow::save_composed_recipe(*library, options.save, recipe, composition);
+  if (!id) {
+    context.error(id.error().message);
+    return std::nullopt;
+  }
+  status = kExitOk;
+  return *id;
+}
+
+void print_compose_json(const Context& context, const ComposeOptions& options, const Recipe& recipe,
+                        const workflow::ComposedRecipe& composed, const std::vector<SeamQuality>& seams,
+                        std::optional<int64_t> saved) {
+  const Composition& composition = composed.composition;
+  nlohmann::ordered_json document;
+  if (options.recipe.empty() && !options.stored) {
+    document = join_json(composition.joins.front());
+    document.erase("clip");
+    document.erase("pairs_evaluated");
+    document["output_frames"] = composition.motion.frame_count;
+    auto transition = document["transition"];
+    document.erase("transition");
+    document["transition"] = transition;
+    if (options.report) document["seam"] = seam_json(seams.front());
+  } else {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (size_t k = 0; k < composition.joins.size(); ++k) {
+      nlohmann::ordered_json join = join_json(composition.joins[k]);
+      if (options.report) join["seam"] = seam_json(seams[k]);
+      list.push_back(std::move(join));
+    }
+    document["clips"] = composed.clips.size();
+    document["joins"] = std::move(list);
+    document["output_frames"] = composition.motion.frame_count;
+    document["pinned_recipe"] = nlohmann::ordered_json::parse(write_recipe(pin_recipe(recipe, composition)));
+  }
+  document["frame_rate"] = composition.motion.frame_rate;
+  if (composition.score) document["score_symbols"] = composition.score->symbols.size();
+  if (!options.out.empty()) document["out"] = options.out.string();
+  if (!options.score_out.empty()) document["score_out"] = options.score_out.string();
+  if (!composed.retarget_note.empty()) document["retargeted"] = composed.retarget_note;
+  document["warnings"] = composition.warnings;
+  if (saved) document["composition"] = *saved;
+  context.print_json(document);
+}
+
+void print_compose_text(const Context& context, const ComposeOptions& options, const Composition& composition,
+                        const std::vector<SeamQuality>& seams, std::optional<int64_t> saved) {
+  const bool data_on_stdout = options.out == "-" || options.score_out == "-";
   std::ostream& out = data_on_stdout ? *context.err : *context.out;
-  for (size_t k = 0; k < composition->joins.size(); ++k) {
-    const JoinReport& join = composition->joins[k];
+  for (size_t k = 0; k < composition.joins.size(); ++k) {
+    const JoinReport& join = composition.joins[k];
     char line[512];
     std::snprintf(line, sizeof line,
                   "join %zu: %s policy, %d frames: A frame %d -> %s frame %d; yaw %.4f rad, dx %.3f m, dz %.3f m; "
@@ -387,12 +273,57 @@ int run_compose(const Context& context, const ComposeOptions& options) {
       out << line;
     }
   }
-  out << composition->motion.frame_count << " frames at " << composition->motion.frame_rate << " fps";
+  out << composition.motion.frame_count << " frames at " << composition.motion.frame_rate << " fps";
   if (!options.out.empty()) out << ", written to " << options.out.string();
   if (!options.score_out.empty()) out << ", score to " << options.score_out.string();
   if (saved) out << "; saved as composition " << *saved << " (" << options.save << ")";
   out << '\n';
-  for (const std::string& warning : composition->warnings) *context.err << "motionwave: warning: " << warning << '\n';
+  for (const std::string& warning : composition.warnings) *context.err << "motionwave: warning: " << warning << '\n';
+}
+
+int run_compose(const Context& context, const ComposeOptions& options) {
+  int status = kExitOk;
+  const std::optional<Recipe> recipe = requested_recipe(context, options, status);
+  if (!recipe) return status;
+  LibrarySource source(context);
+  auto composed = workflow::compose_recipe(*recipe, source.access());
+  if (!composed) {
+    context.error(composed.error().message);
+    return kExitFailure;
+  }
+  // Sources of different rigs were retargeted onto the standard skeleton first; the user is told.
+  if (!composed->retarget_note.empty()) *context.err << "motionwave: note: " << composed->retarget_note << '\n';
+  const Composition& composition = composed->composition;
+  // Outputs are opened and written before the library changes, and published after: a refused path or a
+  // missing folder fails with the library as it was (cli/output_file.h).
+  if (!options.score_out.empty() && !composition.score) {
+    context.error("compose: no score could be made (see the warnings); --score-out not written");
+    return kExitFailure;
+  }
+  if (options.out == "-" && options.score_out == "-") {
+    context.error("compose: --out - and --score-out - cannot both be standard output");
+    return kExitUsage;
+  }
+  std::string body_credit;
+  auto outputs = prepare_outputs(context, options, composition, body_credit);
+  if (!outputs) return kExitFailure;
+  const std::optional<int64_t> saved = save_recipe(context, options, *recipe, composition, status);
+  if (status != kExitOk) return status;
+  for (OutputFile& output : *outputs) {
+    if (Status committed = output.commit(); !committed) {
+      context.error((saved ? "saved as composition " + std::to_string(*saved) + ", but " : std::string()) +
+                    committed.error().message);
+      return kExitFailure;
+    }
+  }
+  if (!body_credit.empty()) *context.err << "motionwave: credit: " << body_credit << '\n';
+  const std::vector<SeamQuality> seams =
+      options.report ? workflow::measure_composition_seams(*composed) : std::vector<SeamQuality>();
+  if (context.json) {
+    print_compose_json(context, options, *recipe, *composed, seams, saved);
+  } else {
+    print_compose_text(context, options, composition, seams, saved);
+  }
   return kExitOk;
 }
 
@@ -402,7 +333,7 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
     return kExitUsage;
   }
   LibrarySource source(context);
-  auto a = resolve_ref(options.ref, source);
+  auto a = workflow::resolve_clip_source(options.ref, source.access());
   if (!a) {
     context.error(a.error().message);
     return kExitFailure;
@@ -431,7 +362,7 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
   int skipped = 0;
   for (const std::string& ref : refs) {
     if (ref == options.ref) continue;
-    auto b = resolve_ref(ref, source);
+    auto b = workflow::resolve_clip_source(ref, source.access());
     if (!b) {
       context.error(b.error().message);
       return kExitFailure;
@@ -476,23 +407,18 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
 }  // namespace
 
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
-                       const std::filesystem::path& score_out, bool force, const MotionEncoding& encoding) {
-  std::string recipe_json;
-  std::string name;
+                       const std::filesystem::path& score_out, bool force, const workflow::MotionEncoding& encoding) {
+  ComposeOptions options;
   {
     auto library = context.open_library(OpenMode::read_only);
     if (!library) return kExitFailure;
-    auto composition = library->get_composition(composition_id);
-    if (!composition) {
-      context.error(composition.error().message);
+    auto stored = workflow::load_composition_recipe(*library, composition_id);
+    if (!stored) {
+      context.error(stored.error().message);
       return kExitFailure;
     }
-    recipe_json = composition->recipe_json;
-    name = "composition " + std::to_string(composition_id) + " (" + composition->name + ")";
+    options.stored = std::move(*stored);
   }
-  ComposeOptions options;
-  options.stored_recipe = recipe_json;
-  options.stored_name = name;
   options.out = out;
   options.score_out = score_out;
   options.force = force;

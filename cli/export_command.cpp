@@ -6,12 +6,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "motion/bvh.h"
 #include "motion/motion_ops.h"
+#include "workflow/motion_encoding.h"
 
 namespace mw::cli {
 namespace {
@@ -29,8 +29,8 @@ struct ExportOptions {
   bool allow_partial = false;
 };
 
-MotionEncoding encoding_of(const ExportOptions& options) {
-  return MotionEncoding{options.format, options.skeleton, options.body, options.allow_partial};
+workflow::MotionEncoding encoding_of(const ExportOptions& options) {
+  return workflow::MotionEncoding{options.format, options.skeleton, options.body, options.allow_partial};
 }
 
 int run_export(const Context& context, const ExportOptions& options) {
@@ -139,8 +139,8 @@ int run_export(const Context& context, const ExportOptions& options) {
       motion = std::move(*part);
     }
     frames = motion.frame_count;
-    auto encoded =
-        encode_motion(&*library, parsed->skeleton, motion, encoding_of(options), options.kind + " " + options.id);
+    auto encoded = workflow::encode_motion(&*library, parsed->skeleton, motion, encoding_of(options),
+                                           options.kind + " " + options.id);
     if (!encoded) {
       context.error(encoded.error().message);
       return kExitFailure;

@@ -1,6 +1,5 @@
 // `motionwave import PATH... [metadata options] [--manifest FILE.csv] [--unit U]`.
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <map>
@@ -8,12 +7,8 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
-#include "cli/manifest.h"
 #include "cli/progress.h"
-#include "cli/segment_command.h"
-#include "db/sha256.h"
-#include "motion/asf_amc.h"
-#include "motion/bvh.h"
+#include "workflow/import_files.h"
 
 namespace mw::cli {
 namespace {
@@ -33,284 +28,113 @@ struct ImportCommandOptions {
   std::string segment;  // --segment METHOD: segment each imported take
 };
 
-// One file to import, with the catalogue fields that apply to it.
-struct ImportItem {
-  std::filesystem::path path;
-  std::map<std::string, std::string> fields;
-  std::vector<std::string> performers;
-  std::vector<std::string> tags;
-  std::string origin;  // "manifest.csv:4" for error messages, or empty
+// What the import did, file by file, as the command reports it.
+struct ImportReport {
+  nlohmann::ordered_json imported = nlohmann::ordered_json::array();
+  nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
+  std::vector<workflow::ImportFailure> failed;
 };
 
-bool is_motion_file(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext == ".bvh" || ext == ".amc";
-}
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t end = std::min(text.find(';', start), text.size());
-    std::string item = text.substr(start, end - start);
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) items.push_back(item);
-    start = end + 1;
-  }
-  return items;
-}
-
-std::string field(const ImportItem& item, const std::string& name) {
-  const auto found = item.fields.find(name);
-  return found == item.fields.end() ? std::string() : found->second;
-}
-
-TakeMetadata metadata_for(const ImportItem& item) {
-  TakeMetadata metadata;
-  metadata.dance.title = field(item, "dance");
-  metadata.dance.genre = field(item, "genre");
-  metadata.dance.choreographer = field(item, "choreographer");
-  metadata.dance.tradition = field(item, "tradition");
-  metadata.dance.notes = field(item, "dance_notes");
-  metadata.dance.tags = item.tags;
-  metadata.performers = item.performers;
-  metadata.date = field(item, "date");
-  metadata.place = field(item, "place");
-  metadata.capture_system = field(item, "capture_system");
-  metadata.licence = field(item, "licence");
-  metadata.notes = field(item, "notes");
-  return metadata;
-}
-
-// Expands folders (recursively, .bvh and .amc files in name order) into items that share the folder's fields.
-void expand(const ImportItem& item, std::vector<ImportItem>& items,
-            std::vector<std::pair<std::string, std::string>>& missing) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(item.path, ec)) {
-    std::vector<std::filesystem::path> found;
-    for (auto it = std::filesystem::recursive_directory_iterator(item.path, ec);
-         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-      if (it->is_regular_file() && is_motion_file(it->path())) found.push_back(it->path());
-    }
-    std::sort(found.begin(), found.end());
-    for (const auto& path : found) {
-      ImportItem file = item;
-      file.path = path;
-      items.push_back(std::move(file));
-    }
+void record(const Context& context, const workflow::ImportItem& item, const Result<workflow::ImportedFile>& result,
+            ImportReport& report) {
+  const std::string path = item.path.string();
+  if (!result) {
+    report.failed.push_back({path, result.error().message});
     return;
   }
-  if (!std::filesystem::exists(item.path, ec)) {
-    missing.emplace_back(item.path.string(), (item.origin.empty() ? "" : item.origin + ": ") +
-                                                 std::string("no such file or folder: ") + item.path.string());
+  if (result->outcome == ImportOutcome::skipped) {
+    report.skipped.push_back({{"path", path},
+                              {"reason", "same bytes as take " + std::to_string(result->take_id)},
+                              {"take", result->take_id}});
     return;
   }
-  items.push_back(item);
+  for (const std::string& warning : result->warnings) context.error("warning: " + path + ": " + warning);
+  report.imported.push_back({{"take", result->take_id},
+                             {"name", result->name},
+                             {"path", path},
+                             {"frames", result->frames},
+                             {"frame_rate", result->frame_rate},
+                             {"joints", result->joints},
+                             {"unit", result->unit}});
+  if (result->clips) report.imported.back()["clips"] = *result->clips;
+  if (!result->segment_error.empty()) {
+    report.failed.push_back({path, (item.origin.empty() ? "" : item.origin + ": ") + "take " +
+                                       std::to_string(result->take_id) +
+                                       " imported, but segmenting it failed: " + result->segment_error});
+  }
+}
+
+void print_report(const Context& context, const ImportReport& report, const std::string& segment, bool interrupted) {
+  if (context.json) {
+    nlohmann::ordered_json failures = nlohmann::ordered_json::array();
+    for (const auto& failure : report.failed) failures.push_back({{"path", failure.path}, {"error", failure.message}});
+    nlohmann::ordered_json document = {
+        {"imported", report.imported}, {"skipped", report.skipped}, {"failed", failures}};
+    if (interrupted) document["interrupted"] = true;
+    context.print_json(document);
+    return;
+  }
+  for (const auto& take : report.imported) {
+    *context.out << "imported take " << take["take"].get<int64_t>() << ": " << take["name"].get<std::string>() << " ("
+                 << take["frames"].get<int>() << " frames at " << take["frame_rate"].get<double>() << " fps, "
+                 << take["joints"].get<int>() << " joints; unit " << take["unit"].get<std::string>() << ")";
+    if (take.contains("clips")) *context.out << ", " << take["clips"].get<size_t>() << " clips by " << segment;
+    *context.out << '\n';
+  }
+  for (const auto& skip : report.skipped) {
+    *context.out << "skipped " << skip["path"].get<std::string>() << ": " << skip["reason"].get<std::string>() << '\n';
+  }
+  for (const auto& failure : report.failed) context.error(failure.message);
+  *context.out << report.imported.size() << " imported, " << report.skipped.size() << " skipped, "
+               << report.failed.size() << " failed\n";
 }
 
 int run_import(const Context& context, const ImportCommandOptions& options) {
-  ReadOptions read_options;
+  workflow::ImportFileOptions file_options;
   if (!options.unit.empty()) {
     auto unit = parse_length_unit(options.unit);
     if (!unit) {
       context.error("import --unit: " + unit.error().message);
       return kExitUsage;
     }
-    read_options.unit = *unit;
+    file_options.read.unit = *unit;
   }
   if (options.paths.empty() && options.manifest.empty()) {
     context.error("import: give files or folders to import, or --manifest FILE.csv");
     return kExitUsage;
   }
-
-  ImportItem defaults;
-  defaults.fields = options.fields;
-  defaults.performers = options.performers;
-  defaults.tags = options.tags;
-  std::vector<ImportItem> items;
-  std::vector<std::pair<std::string, std::string>> failed;  // path, error
-  for (const std::string& path : options.paths) {
-    ImportItem item = defaults;
-    item.path = path;
-    expand(item, items, failed);
+  const workflow::ImportRequest request{
+      {options.paths.begin(), options.paths.end()}, options.manifest, options.fields, options.performers, options.tags};
+  auto plan = workflow::plan_import(request);
+  if (!plan) {
+    context.error(plan.error().message);
+    return kExitFailure;
   }
-  if (!options.manifest.empty()) {
-    auto rows = read_manifest(options.manifest);
-    if (!rows) {
-      context.error(rows.error().message);
-      return kExitFailure;
-    }
-    for (const ManifestRow& row : *rows) {
-      ImportItem item = defaults;
-      item.path = row.path;
-      item.origin = options.manifest + ":" + std::to_string(row.line);
-      for (const auto& [name, value] : row.fields) {
-        if (name == "performer") {
-          item.performers = split_list(value);
-        } else if (name == "tags") {
-          item.tags = split_list(value);
-        } else {
-          item.fields[name] = value;
-        }
-      }
-      expand(item, items, failed);
-    }
-  }
-
   auto library = context.open_library(OpenMode::create_if_missing);
   if (!library) return kExitFailure;
-  const std::optional<SegmentMethod> segment_method =
-      options.segment.empty() ? std::nullopt : parse_segment_method(options.segment);
+  if (!options.asf.empty()) file_options.asf = options.asf;
+  if (!options.segment.empty()) file_options.segment = parse_segment_method(options.segment);
+  file_options.keep_going = [](std::string_view) { return g_interrupted == 0; };
 
   g_interrupted = 0;
   auto previous_handler = std::signal(SIGINT, on_interrupt);
-  nlohmann::ordered_json imported = nlohmann::ordered_json::array();
-  nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
-  Progress progress("importing", items.size());
-  ImportOptions import_options;
-  import_options.keep_going = [](std::string_view) { return g_interrupted == 0; };
-  size_t done = 0;
-  for (const ImportItem& item : items) {
-    if (g_interrupted) break;
+  ImportReport report;
+  report.failed = plan->failures;
+  Progress progress("importing", plan->items.size());
+  for (size_t done = 0; done < plan->items.size() && !g_interrupted; ++done) {
+    const workflow::ImportItem& item = plan->items[done];
     progress.update(done, item.path.filename().string());
-    const std::string path = item.path.string();
-    auto fail = [&](const std::string& message) {
-      failed.emplace_back(path, (item.origin.empty() ? "" : item.origin + ": ") + message);
-    };
-    auto bytes = read_file_bytes(item.path);
-    if (!bytes) {
-      fail(bytes.error().message);
-      ++done;
-      continue;
-    }
-    // The same bytes imported before: skip without parsing.
-    auto sha = sha256_hex(*bytes);
-    if (sha) {
-      auto existing = library->find_take_by_sha256(*sha);
-      if (existing && existing->has_value()) {
-        skipped.push_back(
-            {{"path", path}, {"reason", "same bytes as take " + std::to_string(**existing)}, {"take", **existing}});
-        ++done;
-        continue;
-      }
-    }
-    ReadOptions item_read = read_options;
-    if (const std::string unit_text = field(item, "unit"); !unit_text.empty()) {
-      auto unit = parse_length_unit(unit_text);
-      if (!unit) {
-        fail(unit.error().message);
-        ++done;
-        continue;
-      }
-      item_read.unit = *unit;
-    }
-    Result<ParsedMotion> parsed = Error{};
-    std::string asf_name;
-    std::string asf_kept;
-    std::string ext = item.path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".amc") {
-      std::optional<std::filesystem::path> asf;
-      if (const std::string a = field(item, "asf"); !a.empty()) asf = a;
-      if (!options.asf.empty()) asf = options.asf;
-      if (!asf) {
-        auto found = find_asf_for(item.path);
-        if (!found) {
-          fail(found.error().message);
-          ++done;
-          continue;
-        }
-        asf = *found;
-      }
-      auto asf_bytes = read_file_bytes(*asf);
-      if (!asf_bytes) {
-        fail(asf_bytes.error().message);
-        ++done;
-        continue;
-      }
-      parsed = read_asf_amc(*asf_bytes, asf->string(), *bytes, path, item_read);
-      // The ASF is archived with the take, byte for byte, as the AMC is.
-      asf_name = asf->filename().string();
-      asf_kept = std::move(*asf_bytes);
-    } else {
-      parsed = read_bvh(*bytes, path, item_read);
-    }
-    if (!parsed) {
-      fail(parsed.error().message);
-      ++done;
-      continue;
-    }
-    import_options.companion_files.clear();
-    if (!asf_name.empty()) import_options.companion_files.push_back({asf_name, asf_kept});
-    auto result =
-        library->import_take(metadata_for(item), item.path.filename().string(), *bytes, *parsed, import_options);
-    ++done;
-    if (!result) {
-      fail(result.error().message);
-      continue;
-    }
-    if (result->outcome == ImportOutcome::skipped) {
-      skipped.push_back({{"path", path},
-                         {"reason", "same bytes as take " + std::to_string(result->take_id)},
-                         {"take", result->take_id}});
-      continue;
-    }
-    for (const std::string& warning : result->warnings) context.error("warning: " + path + ": " + warning);
-    imported.push_back({{"take", result->take_id},
-                        {"name", item.path.filename().string()},
-                        {"path", path},
-                        {"frames", parsed->motion.frame_count},
-                        {"frame_rate", parsed->motion.frame_rate},
-                        {"joints", parsed->skeleton.joint_count()},
-                        {"unit", parsed->unit_source}});
-    if (segment_method) {
-      // A second transaction: if it fails, the take stays imported without clips and the failure is reported.
-      auto segmented = [&]() -> Result<SegmentedTake> {
-        auto take = library->get_take(result->take_id);
-        if (!take) return take.error();
-        return segment_take_into_clips(*library, *take, *parsed, default_segment_options(*segment_method), false);
-      }();
-      if (!segmented) {
-        fail("take " + std::to_string(result->take_id) +
-             " imported, but segmenting it failed: " + segmented.error().message);
-      } else {
-        imported.back()["clips"] = segmented->clip_ids.size();
-      }
-    }
+    record(context, item, workflow::import_file(*library, item, file_options), report);
   }
   progress.finish();
   std::signal(SIGINT, previous_handler);
   const bool interrupted = g_interrupted != 0;
-
-  nlohmann::ordered_json failures = nlohmann::ordered_json::array();
-  for (const auto& [path, error] : failed) failures.push_back({{"path", path}, {"error", error}});
-  if (context.json) {
-    nlohmann::ordered_json document = {{"imported", imported}, {"skipped", skipped}, {"failed", failures}};
-    if (interrupted) document["interrupted"] = true;
-    context.print_json(document);
-  } else {
-    for (const auto& take : imported) {
-      *context.out << "imported take " << take["take"].get<int64_t>() << ": " << take["name"].get<std::string>() << " ("
-                   << take["frames"].get<int>() << " frames at " << take["frame_rate"].get<double>() << " fps, "
-                   << take["joints"].get<int>() << " joints; unit " << take["unit"].get<std::string>() << ")";
-      if (take.contains("clips"))
-        *context.out << ", " << take["clips"].get<size_t>() << " clips by " << options.segment;
-      *context.out << '\n';
-    }
-    for (const auto& skip : skipped) {
-      *context.out << "skipped " << skip["path"].get<std::string>() << ": " << skip["reason"].get<std::string>()
-                   << '\n';
-    }
-    for (const auto& [path, error] : failed) context.error(error);
-    *context.out << imported.size() << " imported, " << skipped.size() << " skipped, " << failed.size() << " failed\n";
-  }
+  print_report(context, report, options.segment, interrupted);
   if (interrupted) {
     context.error("interrupted: the file being imported was rolled back; the ones before it are kept");
     return 130;
   }
-  return failed.empty() ? kExitOk : kExitFailure;
+  return report.failed.empty() ? kExitOk : kExitFailure;
 }
 
 }  // namespace

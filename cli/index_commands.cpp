@@ -6,30 +6,11 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
-#include "cli/pose_library_view.h"
 #include "cli/progress.h"
 #include "index/pose_index_store.h"
+#include "workflow/pose_library_view.h"
 
 namespace mw::cli {
-
-std::optional<PoseLibraryView> pose_library_view(const Context& context, const Library& library) {
-  auto generation = library.generation();
-  auto takes = library.list_takes();
-  auto clips = library.list_clips();
-  if (!generation || !takes || !clips) {
-    context.error(!generation ? generation.error().message : (!takes ? takes.error().message : clips.error().message));
-    return std::nullopt;
-  }
-  PoseLibraryView view;
-  view.library_path = library.path();
-  view.generation = *generation;
-  for (const TakeRecord& take : *takes) {
-    view.takes.push_back({take.id, take.source_name, take.frame_count, take.frame_rate});
-  }
-  for (const ClipRecord& clip : *clips) view.clips.push_back({clip.id, clip.take_id, clip.begin_frame, clip.end_frame});
-  view.load_motion = [&library](int64_t take_id) { return library.load_motion(take_id); };
-  return view;
-}
 
 namespace {
 
@@ -107,8 +88,11 @@ int run_build(const Context& context, const BuildOptions& options) {
   }
   auto library = context.open_library(OpenMode::read_only);
   if (!library) return kExitFailure;
-  auto view = pose_library_view(context, *library);
-  if (!view) return kExitFailure;
+  auto view = workflow::pose_library_view(*library);
+  if (!view) {
+    context.error(view.error().message);
+    return kExitFailure;
+  }
   Progress progress("Indexing", view->takes.size());
   build.progress = [&progress](size_t done, size_t, const std::string& name) { progress.update(done, name); };
   auto index = pose_index_build(*view, build);
@@ -157,8 +141,11 @@ int run_build(const Context& context, const BuildOptions& options) {
 int run_status(const Context& context) {
   auto library = context.open_library(OpenMode::read_only);
   if (!library) return kExitFailure;
-  auto view = pose_library_view(context, *library);
-  if (!view) return kExitFailure;
+  auto view = workflow::pose_library_view(*library);
+  if (!view) {
+    context.error(view.error().message);
+    return kExitFailure;
+  }
   const PoseIndexStatus status = pose_index_status(*view);
   const bool current = status.state == PoseIndexState::current;
   if (context.json) {

@@ -16,9 +16,8 @@
 #include "laban/score_file.h"
 #include "laban/splice.h"
 #include "laban/svg_render.h"
-#include "motion/joint_roles.h"
-#include "motion/kinematics.h"
-#include "motion/motion_ops.h"
+#include "motion/text_scan.h"
+#include "workflow/library_item.h"
 
 extern char** environ;
 
@@ -32,53 +31,17 @@ struct Target {
   std::string file;
 };
 
-struct ResolvedTarget {
-  std::optional<ScoreOwner> owner;
-  int64_t take_id = 0;
-  double begin_s = 0.0;  // a clip's start in its take
-  double end_s = -1.0;
-};
-
-std::string lower_extension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
-Result<ResolvedTarget> resolve(const Library& library, const Target& target) {
-  ResolvedTarget resolved;
+// The take or clip a target names (workflow/library_item.h).
+Result<workflow::LibraryItem> resolve(const Library& library, const Target& target) {
   const auto id = parse_id(target.id);
   if (!id) return Error{"'" + target.id + "' is not a " + target.kind + " id (a positive whole number)"};
-  if (target.kind == "take") {
-    auto take = library.get_take(*id);
-    if (!take) return take.error();
-    resolved.owner = ScoreOwner{ScoreOwner::Kind::take, *id};
-    resolved.take_id = *id;
-    return resolved;
-  }
-  auto clip = library.get_clip(*id);
-  if (!clip) return clip.error();
-  auto take = library.get_take(clip->take_id);
-  if (!take) return take.error();
-  resolved.owner = ScoreOwner{ScoreOwner::Kind::clip, *id};
-  resolved.take_id = clip->take_id;
-  resolved.begin_s = clip->begin_frame / take->frame_rate;
-  resolved.end_s = clip->end_frame / take->frame_rate;
-  return resolved;
-}
-
-// A score generated from a motion's global joint positions.
-Result<Score> generate_from_motion(const ParsedMotion& parsed, const GenerateOptions& options,
-                                   std::vector<std::string>& warnings) {
-  const JointRoleMap roles = map_joint_roles(parsed.skeleton);
-  const std::vector<float> positions = global_positions(parsed.skeleton, parsed.motion);
-  return generate_score(positions, parsed.motion.frame_count, parsed.motion.joint_count, parsed.motion.frame_rate,
-                        roles, options, &warnings);
+  const auto kind = target.kind == "take" ? ScoreOwner::Kind::take : ScoreOwner::Kind::clip;
+  return workflow::find_library_item(library, ScoreOwner{kind, *id});
 }
 
 Result<Score> generate_for(const Context& context, const Target& target, const GenerateOptions& options,
                            std::vector<std::string>& warnings, std::optional<Library>& library,
-                           ResolvedTarget& resolved) {
+                           std::optional<workflow::LibraryItem>& resolved) {
   if (!target.file.empty()) {
     const std::filesystem::path path = target.file;
     if (lower_extension(path) == ".csv") {
@@ -88,23 +51,14 @@ Result<Score> generate_for(const Context& context, const Target& target, const G
     }
     auto parsed = read_motion_file(path);
     if (!parsed) return parsed.error();
-    return generate_from_motion(*parsed, options, warnings);
+    return generate_score(parsed->skeleton, parsed->motion, options, &warnings);
   }
   library = context.open_library(OpenMode::must_exist);
   if (!library) return Error{"cannot open the library"};
   auto found = resolve(*library, target);
   if (!found) return found.error();
   resolved = *found;
-  auto parsed = library->load_motion(resolved.take_id);
-  if (!parsed) return parsed.error();
-  if (resolved.owner->kind == ScoreOwner::Kind::clip) {
-    auto clip = library->get_clip(resolved.owner->id);
-    if (!clip) return clip.error();
-    auto part = cut(parsed->motion, clip->begin_frame, clip->end_frame);
-    if (!part) return part.error();
-    parsed->motion = std::move(*part);
-  }
-  return generate_from_motion(*parsed, options, warnings);
+  return workflow::generate_item_score(*library, *resolved, options, &warnings);
 }
 
 // Adds the take/clip positionals and --file to a subcommand; exactly one of them must be given.
@@ -175,15 +129,11 @@ int run_generate(const Context& context, const GenerateCommand& command) {
                                               : std::filesystem::path(command.target.file).stem().string();
   std::vector<std::string> warnings;
   std::optional<Library> library;
-  ResolvedTarget resolved;
+  std::optional<workflow::LibraryItem> resolved;
   auto score = generate_for(context, command.target, options, warnings, library, resolved);
   if (!score) {
     context.error(score.error().message);
     return kExitFailure;
-  }
-  if (resolved.owner) {
-    score->take_id = resolved.take_id;
-    if (resolved.owner->kind == ScoreOwner::Kind::clip) score->clip_id = resolved.owner->id;
   }
   auto text = write_score(*score, *format);
   if (!text) {
@@ -198,7 +148,7 @@ int run_generate(const Context& context, const GenerateCommand& command) {
   }
   std::optional<int64_t> saved;
   if (command.save) {
-    auto id = library->save_score(*resolved.owner, *score, "generated");
+    auto id = library->save_score(resolved->owner, *score, "generated");
     if (!id) {
       context.error(id.error().message);
       return kExitFailure;
@@ -260,8 +210,8 @@ int run_import_score(const Context& context, const ImportScoreCommand& command) 
     return kExitFailure;
   }
   score->take_id = resolved->take_id;
-  if (resolved->owner->kind == ScoreOwner::Kind::clip) score->clip_id = resolved->owner->id;
-  auto id = library->save_score(*resolved->owner, *score,
+  if (resolved->owner.kind == ScoreOwner::Kind::clip) score->clip_id = resolved->owner.id;
+  auto id = library->save_score(resolved->owner, *score,
                                 "imported: " + std::filesystem::path(command.file).filename().string());
   if (!id) {
     context.error(id.error().message);
@@ -270,7 +220,7 @@ int run_import_score(const Context& context, const ImportScoreCommand& command) 
   print_warnings(context, warnings);
   if (context.json) {
     context.print_json({{"score", *id},
-                        {target.kind, resolved->owner->id},
+                        {target.kind, resolved->owner.id},
                         {"symbols", score->symbols.size()},
                         {"turns", score->turns.size()},
                         {"unsupported", score->unsupported.size()},
@@ -291,8 +241,8 @@ struct ExportScoreCommand {
   bool force = false;
 };
 
-Result<Score> stored_score(const Library& library, const ResolvedTarget& resolved, const Target& target) {
-  auto score = library.load_score(*resolved.owner);
+Result<Score> stored_score(const Library& library, const workflow::LibraryItem& resolved, const Target& target) {
+  auto score = workflow::load_own_score(library, resolved);
   if (!score) return score.error();
   if (!score->has_value()) {
     return Error{

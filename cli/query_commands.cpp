@@ -6,11 +6,11 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
-#include "cli/pose_library_view.h"
 #include "cli/progress.h"
 #include "index/clip_search.h"
 #include "index/pose_index_store.h"
 #include "motion/motion_file.h"
+#include "workflow/pose_library_view.h"
 
 namespace mw::cli {
 
@@ -39,8 +39,11 @@ struct Searchable {
 std::optional<Searchable> open_searchable(const Context& context, const QueryOptions& options) {
   auto library = context.open_library(OpenMode::read_only);
   if (!library) return std::nullopt;
-  auto view = pose_library_view(context, *library);
-  if (!view) return std::nullopt;
+  auto view = workflow::pose_library_view(*library);
+  if (!view) {
+    context.error(view.error().message);
+    return std::nullopt;
+  }
   PoseIndexOpenOptions open;
   open.rebuild = !options.no_rebuild;
   open.notice = [&context](const std::string& message) { context.error(message); };

@@ -1,9 +1,5 @@
 // `motionwave segment take ID [--method energy|ppca] [--min-length S] [--max-length S] [--dry-run]` and
 // `motionwave segment evaluate take ID --labels FILE.csv [--tolerance S]`. The algorithms live in segment/.
-#include "cli/segment_command.h"
-
-#include "laban/splice.h"
-
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "segment/evaluate.h"
+#include "workflow/segment_take.h"
 
 namespace mw::cli {
 namespace {
@@ -40,11 +37,6 @@ std::string fixed(double value, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
   return buffer;
-}
-
-std::string take_name(const TakeRecord& take) {
-  const std::filesystem::path name(take.source_name);
-  return name.stem().empty() ? "take " + std::to_string(take.id) : name.stem().string();
 }
 
 // The take id and the segmenter's options from the command line; prints the error and returns nullopt.
@@ -107,7 +99,7 @@ int run_segment(const Context& context, const SegmentOptionsCli& options) {
     context.error(parsed.error().message);
     return kExitFailure;
   }
-  auto result = segment_take_into_clips(*library, *take, *parsed, segment_options, options.dry_run);
+  auto result = workflow::segment_take_into_clips(*library, *take, *parsed, segment_options, options.dry_run);
   if (!result) {
     context.error("segment take " + std::to_string(take_id) + ": " + result.error().message);
     return kExitFailure;
@@ -261,52 +253,6 @@ void add_method_options(CLI::App* command, MethodOptions& options) {
 }
 
 }  // namespace
-
-Result<SegmentedTake> segment_take_into_clips(Library& library, const TakeRecord& take, const ParsedMotion& parsed,
-                                              const SegmentOptions& options, bool dry_run) {
-  auto segmentation = segment_motion(parsed.skeleton, parsed.motion, options);
-  if (!segmentation) return segmentation.error();
-  SegmentedTake out;
-  out.boundaries = segmentation->boundaries;
-  out.units = segmentation->units(parsed.motion.frame_count);
-  const std::string method(segment_method_name(options.method));
-  const std::string parameters = to_json(options);
-  const std::string name = take_name(take);
-  for (size_t i = 0; i < out.units.size(); ++i) {
-    ClipSpec clip;
-    clip.begin_frame = out.units[i].begin_frame;
-    clip.end_frame = out.units[i].end_frame;
-    clip.label = name + " #" + std::to_string(i + 1);
-    clip.method = method;
-    clip.parameters_json = parameters;
-    out.clips.push_back(std::move(clip));
-  }
-  if (dry_run) return out;
-  ClipFilter filter;
-  filter.take_id = take.id;
-  filter.method = method;
-  auto earlier = library.list_clips(filter);
-  if (!earlier) return earlier.error();
-  out.replaced = static_cast<int>(earlier->size());
-  auto ids = library.replace_clips_made_by(take.id, method, out.clips);
-  if (!ids) return ids.error();
-  out.clip_ids = std::move(*ids);
-  // A take with a score gives each clip its slice of it, from the clip's start.
-  auto score = library.load_score(ScoreOwner{ScoreOwner::Kind::take, take.id});
-  if (!score) return score.error();
-  if (score->has_value()) {
-    for (size_t i = 0; i < out.clips.size(); ++i) {
-      Score slice =
-          trim_score(**score, out.clips[i].begin_frame / take.frame_rate, out.clips[i].end_frame / take.frame_rate);
-      slice.clip_id = out.clip_ids[i];
-      auto saved = library.save_score(ScoreOwner{ScoreOwner::Kind::clip, out.clip_ids[i]}, slice,
-                                      "segmented from take " + std::to_string(take.id));
-      if (!saved) return saved.error();
-      ++out.scored;
-    }
-  }
-  return out;
-}
 
 void add_segment_command(CLI::App& app, Context& context, Commands& commands) {
   auto segment_options = std::make_shared<SegmentOptionsCli>();

@@ -17,6 +17,7 @@
 #include "db/skeleton_json.h"
 #include "db/sqlite_util.h"
 #include "laban/native_json.h"
+#include "motion/text_scan.h"
 #include "motion/units.h"
 
 // Returns the error of a Status or Result expression, for the many steps that can each fail.
@@ -76,17 +77,6 @@ std::string immutable_uri(const std::filesystem::path& path) {
 
 // ---- text checks -------------------------------------------------------------------------------------------
 
-std::string trim(std::string_view text) {
-  const auto is_space = [](char c) {
-    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
-  };
-  size_t begin = 0;
-  size_t end = text.size();
-  while (begin < end && is_space(text[begin])) ++begin;
-  while (end > begin && is_space(text[end - 1])) --end;
-  return std::string(text.substr(begin, end - begin));
-}
-
 bool is_valid_utf8(std::string_view text) {
   size_t i = 0;
   while (i < text.size()) {
@@ -128,15 +118,6 @@ Status check_text(std::string_view field, std::string_view value) {
   if (!is_valid_utf8(value)) return Error{std::string(field) + ": not valid UTF-8"};
   if (value.find('\0') != std::string_view::npos) return Error{std::string(field) + ": contains a NUL character"};
   return {};
-}
-
-bool ascii_iequal(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (size_t i = 0; i < a.size(); ++i) {
-    const auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; };
-    if (lower(a[i]) != lower(b[i])) return false;
-  }
-  return true;
 }
 
 Status check_date(std::string_view date) {
@@ -195,7 +176,7 @@ Result<TakeMetadata> normalise(const TakeMetadata& given) {
       std::string value = trim(values[i]);
       MW_DB_TRY(check_text(item_name, value));
       if (value.empty()) return Error{item_name + ": empty"};
-      if (std::none_of(out.begin(), out.end(), [&](const std::string& kept) { return ascii_iequal(kept, value); })) {
+      if (std::none_of(out.begin(), out.end(), [&](const std::string& kept) { return iequals(kept, value); })) {
         out.push_back(std::move(value));
       }
     }
@@ -1165,6 +1146,68 @@ Result<std::vector<StoredFile>> Library::companion_files(int64_t take_id) const 
   });
 }
 
+namespace {
+
+std::string owner_label(const ScoreOwner& owner) {
+  return std::string(owner.kind == ScoreOwner::Kind::take ? "take " : "clip ") + std::to_string(owner.id);
+}
+
+const char* owner_column(const ScoreOwner& owner) {
+  return owner.kind == ScoreOwner::Kind::take ? "take_id" : "clip_id";
+}
+
+// The owner's take, and that the owner exists.
+Result<int64_t> owner_take(sqlite3* db, const ScoreOwner& owner) {
+  auto statement =
+      Statement::prepare(db, owner.kind == ScoreOwner::Kind::take ? "SELECT id FROM take WHERE id = ?1"
+                                                                  : "SELECT take_id FROM clip WHERE id = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, owner.id);
+  auto row = statement->step();
+  if (!row) return row.error();
+  if (!*row) return Error{"no " + owner_label(owner)};
+  return statement->int64(0);
+}
+
+Result<Score> decode_score(const std::string& document, int64_t score_id) {
+  auto score = read_native_json(document, "score " + std::to_string(score_id));
+  if (!score) return score.error();
+  return std::move(*score);
+}
+
+// Writes the owner's score (native JSON and symbol rows), replacing its previous one, inside the caller's
+// transaction. The score must validate. Returns the score's id.
+Result<int64_t> write_score(sqlite3* db, const ScoreOwner& owner, const Score& score, std::string_view source) {
+  if (auto valid = validate_score(score); !valid)
+    return Error{"score of " + owner_label(owner) + ": " + valid.error().message};
+  auto take = owner_take(db, owner);
+  if (!take) return take.error();
+  auto remove = Statement::prepare(db, std::string("DELETE FROM score WHERE ") + owner_column(owner) + " = ?1");
+  if (!remove) return remove.error();
+  remove->bind(1, owner.id);
+  MW_DB_TRY(remove->run());
+  auto insert = Statement::prepare(db, std::string("INSERT INTO score (") + owner_column(owner) +
+                                           ", source, document, symbol_count) VALUES (?1, ?2, ?3, ?4)");
+  if (!insert) return insert.error();
+  const std::string document = write_native_json(score);
+  insert->bind(1, owner.id).bind(2, source).bind(3, document).bind(4, static_cast<int64_t>(score.symbols.size()));
+  MW_DB_TRY(insert->run());
+  const int64_t score_id = sqlite3_last_insert_rowid(db);
+  auto symbol = Statement::prepare(
+      db,
+      "INSERT INTO score_symbol (score_id, part, direction, level, start_s, end_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  if (!symbol) return symbol.error();
+  for (const Symbol& s : score.symbols) {
+    symbol->reset();
+    symbol->bind(1, score_id).bind(2, body_part_name(s.part)).bind(3, direction_name(s.direction));
+    symbol->bind(4, level_name(s.level)).bind(5, s.start_s).bind(6, s.end_s());
+    MW_DB_TRY(symbol->run());
+  }
+  return score_id;
+}
+
+}  // namespace
+
 Result<int64_t> Library::add_clip(int64_t take_id, const ClipSpec& clip) {
   return impl_->run([&]() -> Result<int64_t> {
     MW_DB_TRY(impl_->require_writable());
@@ -1183,9 +1226,9 @@ Result<int64_t> Library::add_clip(int64_t take_id, const ClipSpec& clip) {
   });
 }
 
-Result<std::vector<int64_t>> Library::replace_clips_made_by(int64_t take_id, std::string_view method,
-                                                            const std::vector<ClipSpec>& clips) {
-  return impl_->run([&]() -> Result<std::vector<int64_t>> {
+Result<ClipReplacement> Library::replace_clips_made_by(int64_t take_id, std::string_view method,
+                                                       const std::vector<ClipSpec>& clips) {
+  return impl_->run([&]() -> Result<ClipReplacement> {
     MW_DB_TRY(impl_->require_writable());
     if (method.empty() || method == kManualClipMethod) {
       return Error{"replacing clips: method \"" + std::string(method) + "\" is not a segmenter's name"};
@@ -1209,15 +1252,23 @@ Result<std::vector<int64_t>> Library::replace_clips_made_by(int64_t take_id, std
     if (!remove) return remove.error();
     remove->bind(1, take_id).bind(2, method);
     MW_DB_TRY(remove->run());
-    std::vector<int64_t> ids;
+    ClipReplacement replacement;
+    replacement.replaced = sqlite3_changes(db);
     for (size_t i = 0; i < clips.size(); ++i) {
       auto id = insert_clip(db, take_id, clips[i], parameters[i]);
       if (!id) return id.error();
-      ids.push_back(*id);
+      replacement.ids.push_back(*id);
+      // The clip and its score are one write: a score that fails leaves no clip of this call behind.
+      if (clips[i].score) {
+        Score score = *clips[i].score;
+        score.clip_id = *id;
+        auto score_id = write_score(db, ScoreOwner{ScoreOwner::Kind::clip, *id}, score, clips[i].score_source);
+        if (!score_id) return score_id.error();
+      }
     }
     MW_DB_TRY(bump_generation(db));
     MW_DB_TRY(transaction->commit());
-    return ids;
+    return replacement;
   });
 }
 
@@ -1504,70 +1555,15 @@ Result<std::string> Library::dump() const {
 
 // ---- scores and compositions ---------------------------------------------------------------------------------
 
-namespace {
-
-std::string owner_label(const ScoreOwner& owner) {
-  return std::string(owner.kind == ScoreOwner::Kind::take ? "take " : "clip ") + std::to_string(owner.id);
-}
-
-const char* owner_column(const ScoreOwner& owner) {
-  return owner.kind == ScoreOwner::Kind::take ? "take_id" : "clip_id";
-}
-
-// The owner's take, and that the owner exists.
-Result<int64_t> owner_take(sqlite3* db, const ScoreOwner& owner) {
-  auto statement =
-      Statement::prepare(db, owner.kind == ScoreOwner::Kind::take ? "SELECT id FROM take WHERE id = ?1"
-                                                                  : "SELECT take_id FROM clip WHERE id = ?1");
-  if (!statement) return statement.error();
-  statement->bind(1, owner.id);
-  auto row = statement->step();
-  if (!row) return row.error();
-  if (!*row) return Error{"no " + owner_label(owner)};
-  return statement->int64(0);
-}
-
-Result<Score> decode_score(const std::string& document, int64_t score_id) {
-  auto score = read_native_json(document, "score " + std::to_string(score_id));
-  if (!score) return score.error();
-  return std::move(*score);
-}
-
-}  // namespace
-
 Result<int64_t> Library::save_score(const ScoreOwner& owner, const Score& score, std::string_view source) {
   return impl_->run([&]() -> Result<int64_t> {
     MW_DB_TRY(impl_->require_writable());
-    if (auto valid = validate_score(score); !valid)
-      return Error{"score of " + owner_label(owner) + ": " + valid.error().message};
-    sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(impl_->db, Transaction::Kind::write);
     if (!transaction) return transaction.error();
-    auto take = owner_take(db, owner);
-    if (!take) return take.error();
-    auto remove = Statement::prepare(db, std::string("DELETE FROM score WHERE ") + owner_column(owner) + " = ?1");
-    if (!remove) return remove.error();
-    remove->bind(1, owner.id);
-    MW_DB_TRY(remove->run());
-    auto insert = Statement::prepare(db, std::string("INSERT INTO score (") + owner_column(owner) +
-                                             ", source, document, symbol_count) VALUES (?1, ?2, ?3, ?4)");
-    if (!insert) return insert.error();
-    const std::string document = write_native_json(score);
-    insert->bind(1, owner.id).bind(2, source).bind(3, document).bind(4, static_cast<int64_t>(score.symbols.size()));
-    MW_DB_TRY(insert->run());
-    const int64_t score_id = sqlite3_last_insert_rowid(db);
-    auto symbol = Statement::prepare(
-        db,
-        "INSERT INTO score_symbol (score_id, part, direction, level, start_s, end_s) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-    if (!symbol) return symbol.error();
-    for (const Symbol& s : score.symbols) {
-      symbol->reset();
-      symbol->bind(1, score_id).bind(2, body_part_name(s.part)).bind(3, direction_name(s.direction));
-      symbol->bind(4, level_name(s.level)).bind(5, s.start_s).bind(6, s.end_s());
-      MW_DB_TRY(symbol->run());
-    }
+    auto score_id = write_score(impl_->db, owner, score, source);
+    if (!score_id) return score_id.error();
     MW_DB_TRY(transaction->commit());
-    return score_id;
+    return *score_id;
   });
 }
 

@@ -79,9 +79,10 @@ class Library {
   // Adds a clip to a take (0 <= begin < end <= the take's frame count). Returns its id.
   Result<int64_t> add_clip(int64_t take_id, const ClipSpec& clip);
   // Replaces, in one transaction, the take's clips made by `method` (not "manual") with `clips`, whose method
-  // must all be `method`. Other methods' clips and manual clips are kept. Returns the new ids in order.
-  Result<std::vector<int64_t>> replace_clips_made_by(int64_t take_id, std::string_view method,
-                                                     const std::vector<ClipSpec>& clips);
+  // must all be `method`, and writes each clip's score when it has one (ClipSpec::score). Other methods' clips and
+  // manual clips are kept. On any error, a score that does not validate included, nothing changes.
+  Result<ClipReplacement> replace_clips_made_by(int64_t take_id, std::string_view method,
+                                                const std::vector<ClipSpec>& clips);
   Status remove_clip(int64_t clip_id);
 
   // The Labanotation score of a take or clip: stored as native JSON and as symbol rows, replacing the owner's

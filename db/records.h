@@ -112,6 +112,16 @@ struct ClipSpec {
   std::string label{};
   std::string method = std::string(kManualClipMethod);  // "manual" or the segmenter's name
   std::string parameters_json = "{}";                   // the segmenter's parameters, a JSON object
+  // The clip's score, written with the clip in the same transaction (Library::replace_clips_made_by), and where it
+  // came from ("segmented from take 3"). The stored score's clip_id is the new clip's.
+  std::optional<Score> score{};
+  std::string score_source{};
+};
+
+// What replace_clips_made_by did: the new clips' ids in order, and how many clips it removed.
+struct ClipReplacement {
+  std::vector<int64_t> ids;
+  int replaced = 0;
 };
 
 struct ClipRecord {

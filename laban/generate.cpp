@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "laban/body_frame.h"
+#include "motion/kinematics.h"
 
 namespace mw {
 namespace {
@@ -320,6 +321,13 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
   score.normalize();
   if (Status valid = validate_score(score); !valid) return Error{"generate: " + valid.error().message};
   return score;
+}
+
+Result<Score> generate_score(const Skeleton& skeleton, const Motion& motion, const GenerateOptions& options,
+                             std::vector<std::string>* warnings) {
+  const std::vector<float> positions = global_positions(skeleton, motion);
+  return generate_score(positions, motion.frame_count, motion.joint_count, motion.frame_rate, map_joint_roles(skeleton),
+                        options, warnings);
 }
 
 Result<Score> generate_score(const PositionCapture& capture, const GenerateOptions& options,

@@ -10,7 +10,9 @@
 #include "laban/score.h"
 #include "laban/supports.h"
 #include "motion/joint_roles.h"
+#include "motion/motion.h"
 #include "motion/result.h"
+#include "motion/skeleton.h"
 
 namespace mw {
 
@@ -46,6 +48,11 @@ struct GenerateOptions {
 // the pelvis heading instead (laban/supports.h). See docs/laban_generation.md.
 Result<Score> generate_score(std::span<const float> positions, int frame_count, int joint_count, double frame_rate,
                              const JointRoleMap& roles, const GenerateOptions& options = {},
+                             std::vector<std::string>* warnings = nullptr);
+
+// The score of a whole motion: its global joint positions (forward kinematics) through the skeleton's role map.
+// The one "score from motion" of the library; cut the motion first for part of it.
+Result<Score> generate_score(const Skeleton& skeleton, const Motion& motion, const GenerateOptions& options = {},
                              std::vector<std::string>* warnings = nullptr);
 
 // A Kinect capture resampled at 30 fps (times from its first sample) through the Kinect v2 role map.

@@ -71,3 +71,21 @@ class [[nodiscard]] Result<void> {
 using Status = Result<void>;
 
 }  // namespace mw
+
+// Error propagation, one spelling for the whole library:
+//   MW_TRY(status_or_result);                 returns its error from the enclosing function, if any
+//   MW_ASSIGN_OR_RETURN(auto x, result_expr); declares (or assigns) x from the value, or returns the error
+#define MW_TRY(expression)                                     \
+  do {                                                         \
+    if (auto mw_try_result_ = (expression); !mw_try_result_) { \
+      return mw_try_result_.error();                           \
+    }                                                          \
+  } while (0)
+#define MW_RESULT_CONCAT_INNER_(a, b) a##b
+#define MW_RESULT_CONCAT_(a, b) MW_RESULT_CONCAT_INNER_(a, b)
+#define MW_ASSIGN_OR_RETURN_IMPL_(temporary, lhs, expression) \
+  auto temporary = (expression);                              \
+  if (!temporary) return temporary.error();                   \
+  lhs = std::move(*temporary)
+#define MW_ASSIGN_OR_RETURN(lhs, expression) \
+  MW_ASSIGN_OR_RETURN_IMPL_(MW_RESULT_CONCAT_(mw_assign_result_, __LINE__), lhs, expression)

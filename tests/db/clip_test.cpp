@@ -71,7 +71,8 @@ TEST_F(ClipTest, ReplacingASegmentersClipsKeepsTheOthers) {
   const int64_t generation = library_->generation().value();
   auto second = library_->replace_clips_made_by(take_, "energy", {{0, 100, "all", "energy", parameters}});
   ASSERT_TRUE(second) << second.error().message;
-  EXPECT_EQ(second->size(), 1u);
+  EXPECT_EQ(second->ids.size(), 1u);
+  EXPECT_EQ(second->replaced, 2);
   EXPECT_EQ(library_->generation().value(), generation + 1);
   const auto clips = library_->list_clips({.take_id = take_}).value();
   ASSERT_EQ(clips.size(), 3u);
@@ -81,7 +82,7 @@ TEST_F(ClipTest, ReplacingASegmentersClipsKeepsTheOthers) {
   ASSERT_EQ(energy.size(), 1u);
   EXPECT_EQ(energy[0].label, "all");
   EXPECT_EQ(energy[0].parameters_json, parameters);
-  EXPECT_FALSE(library_->get_clip((*first)[0]));
+  EXPECT_FALSE(library_->get_clip(first->ids[0]));
 }
 
 TEST_F(ClipTest, AFailedReplacementChangesNothing) {

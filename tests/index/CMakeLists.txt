@@ -8,7 +8,7 @@ mw_add_gtest(index_tests
     clip_search_test.cpp
     pose_index_store_test.cpp
     pose_index_quality_test.cpp
-  LIBS mw_index mw_db mw_motion)
+  LIBS mw_workflow mw_index mw_db mw_motion)
 
 # The index and query commands, run as a user runs them.
 mw_add_gtest(index_cli_tests

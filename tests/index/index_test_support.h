@@ -16,6 +16,7 @@
 #include "motion/bvh.h"
 #include "motion/motion_file.h"
 #include "motion/motion_ops.h"
+#include "workflow/pose_library_view.h"
 
 namespace mw::testing {
 
@@ -105,29 +106,11 @@ inline ParsedMotion parsed_resampled(const ParsedMotion& parsed, double frame_ra
   return out;
 }
 
-// The library seen by the index, as the command line fills it.
+// The library seen by the index: the workflow's view, which the command line uses too.
 inline PoseLibraryView library_view(const Library& library) {
-  PoseLibraryView view;
-  view.library_path = library.path();
-  auto generation = library.generation();
-  EXPECT_TRUE(generation.ok());
-  view.generation = generation.ok() ? *generation : -1;
-  auto takes = library.list_takes();
-  EXPECT_TRUE(takes.ok());
-  if (takes.ok()) {
-    for (const TakeRecord& take : *takes) {
-      view.takes.push_back({take.id, take.source_name, take.frame_count, take.frame_rate});
-    }
-  }
-  auto clips = library.list_clips();
-  EXPECT_TRUE(clips.ok());
-  if (clips.ok()) {
-    for (const ClipRecord& clip : *clips) {
-      view.clips.push_back({clip.id, clip.take_id, clip.begin_frame, clip.end_frame});
-    }
-  }
-  view.load_motion = [&library](int64_t take_id) { return library.load_motion(take_id); };
-  return view;
+  auto view = workflow::pose_library_view(library);
+  EXPECT_TRUE(view.ok()) << (view.ok() ? "" : view.error().message);
+  return view.ok() ? std::move(*view) : PoseLibraryView{};
 }
 
 }  // namespace mw::testing

@@ -9,7 +9,7 @@
 
 #include "motion/result.h"
 
-namespace mw::cli {
+namespace mw::workflow {
 
 struct ManifestRow {
   int line = 0;                               // 1-based line in the CSV where the row starts
@@ -24,4 +24,4 @@ const std::vector<std::string>& manifest_columns();
 // column, a missing `path` column, a row with a different number of fields, an unterminated quote.
 Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file);
 
-}  // namespace mw::cli
+}  // namespace mw::workflow

@@ -1,11 +1,12 @@
-#include "cli/manifest.h"
+#include "workflow/manifest.h"
 
 #include <algorithm>
 
 #include "motion/file_io.h"
 #include "motion/motion_file.h"
+#include "motion/text_scan.h"
 
-namespace mw::cli {
+namespace mw::workflow {
 namespace {
 
 struct CsvRecord {
@@ -68,13 +69,6 @@ Result<std::vector<CsvRecord>> parse_csv(std::string_view text, const std::strin
   return records;
 }
 
-std::string trim(std::string s) {
-  const auto not_space = [](unsigned char c) { return !std::isspace(c); };
-  s.erase(s.begin(), std::find_if(s.begin(), s.end(), not_space));
-  s.erase(std::find_if(s.rbegin(), s.rend(), not_space).base(), s.end());
-  return s;
-}
-
 }  // namespace
 
 const std::vector<std::string>& manifest_columns() {
@@ -129,4 +123,4 @@ Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file
   return rows;
 }
 
-}  // namespace mw::cli
+}  // namespace mw::workflow

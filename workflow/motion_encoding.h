@@ -1,5 +1,5 @@
-// Shared by export, compose and body: writing a motion as BVH on its own or the standard skeleton, or as a GLB
-// on a body of the library, after retargeting it onto the standard skeleton.
+// Encoding a motion for export: as BVH on its own or the standard skeleton, or as a GLB on a body of the library,
+// after retargeting it onto the standard skeleton. Shared by export, compose, body and the viewer.
 #pragma once
 
 #include <string>
@@ -15,9 +15,7 @@ namespace mw {
 struct SourceClip;
 }
 
-namespace mw::cli {
-
-struct Context;
+namespace mw::workflow {
 
 struct MotionEncoding {
   std::string format = "bvh";       // "bvh" or "glb"
@@ -45,7 +43,4 @@ bool same_rig(const Skeleton& a, const Skeleton& b);
 // saying so; returns "" when they already share a rig.
 Result<std::string> retarget_mixed_rigs(std::vector<SourceClip>& clips);
 
-// "credit: ..." on standard output for a body that needs a credit line (nothing otherwise).
-void print_body_credit(const Context& context, const BodyRecord& body);
-
-}  // namespace mw::cli
+}  // namespace mw::workflow

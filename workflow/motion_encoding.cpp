@@ -1,15 +1,12 @@
-#include "cli/body_export.h"
-
-#include <iostream>
+#include "workflow/motion_encoding.h"
 
 #include "body/glb_export.h"
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
-#include "cli/context.h"
 #include "compose/composition.h"
 #include "motion/bvh.h"
 
-namespace mw::cli {
+namespace mw::workflow {
 
 bool same_rig(const Skeleton& a, const Skeleton& b) {
   if (a.joint_count() != b.joint_count()) return false;
@@ -43,7 +40,7 @@ Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skel
     encoded.bytes = write_bvh(standard_skeleton(), standard_motion);
     return encoded;
   }
-  if (library == nullptr) return Error{"export --format glb: no library to take the body from"};
+  if (library == nullptr) return Error{"encoding as GLB: no library to take the body from"};
   auto body = library->get_body(encoding.body);
   if (!body) return body.error();
   auto glb = library->body_glb(encoding.body);
@@ -74,8 +71,4 @@ Result<std::string> retarget_mixed_rigs(std::vector<SourceClip>& clips) {
   return note + ")";
 }
 
-void print_body_credit(const Context& context, const BodyRecord& body) {
-  if (!body.credit.empty()) *context.out << "credit: " << body.credit << '\n';
-}
-
-}  // namespace mw::cli
+}  // namespace mw::workflow

@@ -1,4 +1,4 @@
-#include "cli/manifest.h"
+#include "workflow/manifest.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "common/test_data.h"
 
-namespace mw::cli {
+namespace mw::workflow {
 namespace {
 
 std::filesystem::path write(const std::string& name, const std::string& text) {
@@ -44,4 +44,4 @@ TEST(Manifest, ErrorsNameTheFileAndLine) {
 }
 
 }  // namespace
-}  // namespace mw::cli
+}  // namespace mw::workflow

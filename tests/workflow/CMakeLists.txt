@@ -1,0 +1,11 @@
+# The workflows under the command: import, segmentation (atomic with its scores), clip sources and scores,
+# composition and its replay, motion encoding; and the manifest reader.
+mw_add_gtest(workflow_tests
+  SOURCES
+    manifest_test.cpp
+    import_files_test.cpp
+    segment_take_test.cpp
+    clip_source_test.cpp
+    composition_test.cpp
+    ../db/db_test_support.cpp
+  LIBS mw_workflow SQLite::SQLite3)

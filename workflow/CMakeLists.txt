@@ -1,0 +1,16 @@
+# The workflows a user of the library needs, above the modules: importing files with their originals, segmenting
+# a take, resolving clip references and their scores, the pose index's view of the library, composing and
+# replaying recipes, encoding a motion for export. The command (cli/) and the viewer server call these; no CLI11
+# and no printing here, every function returns a Result.
+add_library(mw_workflow STATIC
+  manifest.cpp
+  import_files.cpp
+  segment_take.cpp
+  library_item.cpp
+  clip_source.cpp
+  pose_library_view.cpp
+  motion_encoding.cpp
+  composition.cpp
+)
+target_include_directories(mw_workflow PUBLIC ${MW_INCLUDE_ROOT})
+target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion)

@@ -1,0 +1,51 @@
+// Composing clips of the library (or files) from a recipe, saving a recipe with its joins pinned, and replaying a
+// stored composition: what `motionwave compose` and `motionwave export composition` do, for any caller.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "compose/composition.h"
+#include "compose/recipe.h"
+#include "compose/seam_quality.h"
+#include "db/library.h"
+#include "motion/result.h"
+#include "workflow/clip_source.h"
+
+namespace mw::workflow {
+
+struct ComposedRecipe {
+  std::vector<SourceClip> clips;  // the resolved sources, as joined (retargeted when of mixed rigs)
+  Composition composition;
+  std::string retarget_note;  // why and how the sources were retargeted; empty when they share a rig
+};
+
+// The recipe of two references joined with `settings` (what `compose REF_A REF_B` makes).
+Recipe recipe_of_pair(std::string_view a, std::string_view b, const JoinSettings& settings);
+
+// Resolves every step (a step's score file replaces the source's score), retargets sources of different rigs onto
+// the standard skeleton, and composes them in order.
+Result<ComposedRecipe> compose_recipe(const Recipe& recipe, const LibraryAccess& library);
+
+// The seam quality of every join, measured on the pair as it was joined (compose/seam_quality.h).
+std::vector<SeamQuality> measure_composition_seams(const ComposedRecipe& composed);
+
+// Stores the recipe with its joins pinned (compose/recipe.h) as composition `name`; every step must be a library
+// reference (a file may change or vanish). Returns the composition's id.
+Result<int64_t> save_composed_recipe(Library& library, std::string_view name, const Recipe& recipe,
+                                     const Composition& composition);
+
+struct StoredRecipe {
+  Recipe recipe;
+  std::string label;  // "composition 4 (phrase)", for messages and as the motion's name
+};
+
+// A stored composition's recipe.
+Result<StoredRecipe> load_composition_recipe(const Library& library, int64_t composition_id);
+
+// Re-composes a stored composition from its pinned recipe, its sources read from `library`.
+Result<ComposedRecipe> replay_composition(const Library& library, const StoredRecipe& stored);
+
+}  // namespace mw::workflow

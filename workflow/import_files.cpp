@@ -1,0 +1,193 @@
+#include "workflow/import_files.h"
+
+#include <algorithm>
+
+#include "db/sha256.h"
+#include "motion/asf_amc.h"
+#include "motion/bvh.h"
+#include "motion/text_scan.h"
+#include "workflow/manifest.h"
+#include "workflow/segment_take.h"
+
+namespace mw::workflow {
+namespace {
+
+bool is_motion_file(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  return ext == ".bvh" || ext == ".amc";
+}
+
+// "a; b ;c" -> {"a", "b", "c"}: a manifest's list columns (performer, tags).
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(';', start), text.size());
+    std::string item = trim(std::string_view(text).substr(start, end - start));
+    if (!item.empty()) items.push_back(std::move(item));
+    start = end + 1;
+  }
+  return items;
+}
+
+std::string field(const ImportItem& item, const std::string& name) {
+  const auto found = item.fields.find(name);
+  return found == item.fields.end() ? std::string() : found->second;
+}
+
+std::string with_origin(const ImportItem& item, const std::string& message) {
+  return (item.origin.empty() ? "" : item.origin + ": ") + message;
+}
+
+// Expands folders (recursively, .bvh and .amc files in name order) into items that share the folder's fields.
+void expand(const ImportItem& item, ImportPlan& plan) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(item.path, ec)) {
+    std::vector<std::filesystem::path> found;
+    for (auto it = std::filesystem::recursive_directory_iterator(item.path, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_regular_file() && is_motion_file(it->path())) found.push_back(it->path());
+    }
+    std::sort(found.begin(), found.end());
+    for (const auto& path : found) {
+      ImportItem file = item;
+      file.path = path;
+      plan.items.push_back(std::move(file));
+    }
+    return;
+  }
+  if (!std::filesystem::exists(item.path, ec)) {
+    plan.failures.push_back({item.path.string(), with_origin(item, "no such file or folder: " + item.path.string())});
+    return;
+  }
+  plan.items.push_back(item);
+}
+
+// The motion read from an item's bytes, and the companion file it needed (an AMC's ASF), kept with the take.
+struct ReadItem {
+  ParsedMotion parsed;
+  std::string companion_name;
+  std::string companion_bytes;
+};
+
+Result<ReadItem> read_item(const ImportItem& item, std::string_view bytes, const ImportFileOptions& options) {
+  ReadOptions read = options.read;
+  if (const std::string unit_text = field(item, "unit"); !unit_text.empty()) {
+    MW_ASSIGN_OR_RETURN(read.unit, parse_length_unit(unit_text));
+  }
+  const std::string path = item.path.string();
+  ReadItem out;
+  if (lower_extension(item.path) != ".amc") {
+    MW_ASSIGN_OR_RETURN(out.parsed, read_bvh(bytes, path, read));
+    return out;
+  }
+  std::optional<std::filesystem::path> asf;
+  if (const std::string a = field(item, "asf"); !a.empty()) asf = a;
+  if (options.asf) asf = options.asf;
+  if (!asf) {
+    MW_ASSIGN_OR_RETURN(asf, find_asf_for(item.path));
+  }
+  MW_ASSIGN_OR_RETURN(out.companion_bytes, read_file_bytes(*asf));
+  MW_ASSIGN_OR_RETURN(out.parsed, read_asf_amc(out.companion_bytes, asf->string(), bytes, path, read));
+  // The ASF is archived with the take, byte for byte, as the AMC is.
+  out.companion_name = asf->filename().string();
+  return out;
+}
+
+}  // namespace
+
+Result<ImportPlan> plan_import(const ImportRequest& request) {
+  ImportItem defaults;
+  defaults.fields = request.fields;
+  defaults.performers = request.performers;
+  defaults.tags = request.tags;
+  ImportPlan plan;
+  for (const std::filesystem::path& path : request.paths) {
+    ImportItem item = defaults;
+    item.path = path;
+    expand(item, plan);
+  }
+  if (request.manifest.empty()) return plan;
+  MW_ASSIGN_OR_RETURN(const std::vector<ManifestRow> rows, read_manifest(request.manifest));
+  for (const ManifestRow& row : rows) {
+    ImportItem item = defaults;
+    item.path = row.path;
+    item.origin = request.manifest.string() + ":" + std::to_string(row.line);
+    for (const auto& [name, value] : row.fields) {
+      if (name == "performer") {
+        item.performers = split_list(value);
+      } else if (name == "tags") {
+        item.tags = split_list(value);
+      } else {
+        item.fields[name] = value;
+      }
+    }
+    expand(item, plan);
+  }
+  return plan;
+}
+
+TakeMetadata import_metadata(const ImportItem& item) {
+  TakeMetadata metadata;
+  metadata.dance.title = field(item, "dance");
+  metadata.dance.genre = field(item, "genre");
+  metadata.dance.choreographer = field(item, "choreographer");
+  metadata.dance.tradition = field(item, "tradition");
+  metadata.dance.notes = field(item, "dance_notes");
+  metadata.dance.tags = item.tags;
+  metadata.performers = item.performers;
+  metadata.date = field(item, "date");
+  metadata.place = field(item, "place");
+  metadata.capture_system = field(item, "capture_system");
+  metadata.licence = field(item, "licence");
+  metadata.notes = field(item, "notes");
+  return metadata;
+}
+
+Result<ImportedFile> import_file(Library& library, const ImportItem& item, const ImportFileOptions& options) {
+  auto fail = [&](const Error& error) { return Error{with_origin(item, error.message)}; };
+  ImportedFile out;
+  out.name = item.path.filename().string();
+  auto bytes = read_file_bytes(item.path);
+  if (!bytes) return fail(bytes.error());
+  // The same bytes imported before: skip without parsing.
+  if (auto sha = sha256_hex(*bytes)) {
+    auto existing = library.find_take_by_sha256(*sha);
+    if (existing && existing->has_value()) {
+      out.outcome = ImportOutcome::skipped;
+      out.take_id = **existing;
+      return out;
+    }
+  }
+  auto read = read_item(item, *bytes, options);
+  if (!read) return fail(read.error());
+  ImportOptions import_options;
+  import_options.keep_going = options.keep_going;
+  if (!read->companion_name.empty())
+    import_options.companion_files.push_back({read->companion_name, read->companion_bytes});
+  auto result = library.import_take(import_metadata(item), out.name, *bytes, read->parsed, import_options);
+  if (!result) return fail(result.error());
+  out.outcome = result->outcome;
+  out.take_id = result->take_id;
+  if (result->outcome == ImportOutcome::skipped) return out;
+  out.frames = read->parsed.motion.frame_count;
+  out.frame_rate = read->parsed.motion.frame_rate;
+  out.joints = read->parsed.skeleton.joint_count();
+  out.unit = read->parsed.unit_source;
+  out.warnings = std::move(result->warnings);
+  if (options.segment) {
+    // A second transaction: if it fails, the take stays imported without clips and the failure is reported.
+    auto segmented = [&]() -> Result<SegmentedTake> {
+      MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(result->take_id));
+      return segment_take_into_clips(library, take, read->parsed, default_segment_options(*options.segment), false);
+    }();
+    if (segmented) {
+      out.clips = segmented->clip_ids.size();
+    } else {
+      out.segment_error = segmented.error().message;
+    }
+  }
+  return out;
+}
+
+}  // namespace mw::workflow
