@@ -5,6 +5,12 @@ add_library(mw_db STATIC
   skeleton_json.cpp
   migrations.cpp
   library.cpp
+  library_internal.cpp
+  library_import.cpp
+  library_search.cpp
+  library_clips.cpp
+  library_scores.cpp
+  library_check.cpp
   bodies.cpp
 )
 target_include_directories(mw_db PUBLIC ${MW_INCLUDE_ROOT})

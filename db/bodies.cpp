@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "db/bodies_seed.h"
-#include "db/library_impl.h"
+#include "db/impl/library_impl.h"
 #include "db/sha256.h"
 #include "db/sqlite_util.h"
 

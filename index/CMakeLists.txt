@@ -8,6 +8,8 @@ add_library(mw_index STATIC
   pose_features.cpp
   pose_feature_matrix.cpp
   pose_index.cpp
+  pose_index_file.cpp
+  pose_index_flann.cpp
   clip_search.cpp
   pose_index_store.cpp
 )

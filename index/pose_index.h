@@ -1,6 +1,6 @@
 // The pose index: the normalised feature matrix of every indexed frame, a FLANN nearest-neighbour index over it,
 // and what it was built from. Queries re-rank FLANN's candidates by the exact distance and return distinct
-// moments. FLANN stays inside pose_index.cpp; nothing here throws. See docs/pose-index.md.
+// moments. FLANN stays inside index/ (index/impl/pose_index_impl.h); nothing here throws. See docs/pose-index.md.
 #pragma once
 
 #include <cstdint>

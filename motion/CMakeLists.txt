@@ -11,7 +11,10 @@ add_library(mw_motion STATIC
   text_scan.cpp
   bvh_reader.cpp
   bvh_writer.cpp
-  asf_amc_reader.cpp
+  acclaim_text.cpp
+  asf_reader.cpp
+  acclaim_skeleton.cpp
+  amc_reader.cpp
   joint_roles.cpp
   body_root.cpp
 )

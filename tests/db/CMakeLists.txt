@@ -4,12 +4,12 @@ mw_add_gtest(db_tests
     motion_blob_test.cpp
     skeleton_json_test.cpp
     library_test.cpp
-    import_test.cpp
-    clip_test.cpp
-    search_test.cpp
-    check_test.cpp
+    library_import_test.cpp
+    library_clips_test.cpp
+    library_search_test.cpp
+    library_check_test.cpp
     migration_test.cpp
-    score_test.cpp
+    library_scores_test.cpp
     body_store_test.cpp
     db_test_support.cpp
     fixture_source.cpp

@@ -5,6 +5,7 @@ mw_add_gtest(index_tests
     pose_features_test.cpp
     pose_feature_matrix_test.cpp
     pose_index_test.cpp
+    pose_index_file_test.cpp
     clip_search_test.cpp
     pose_index_store_test.cpp
     pose_index_quality_test.cpp

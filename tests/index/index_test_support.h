@@ -12,6 +12,7 @@
 
 #include "common/test_data.h"
 #include "db/library.h"
+#include "index/pose_index.h"
 #include "index/pose_index_store.h"
 #include "motion/bvh.h"
 #include "motion/motion_file.h"
@@ -111,6 +112,34 @@ inline PoseLibraryView library_view(const Library& library) {
   auto view = workflow::pose_library_view(library);
   EXPECT_TRUE(view.ok()) << (view.ok() ? "" : view.error().message);
   return view.ok() ? std::move(*view) : PoseLibraryView{};
+}
+
+// Pose indexes over real takes, for the index and its file tests.
+// Takes 1..n from sample files, with the frame rates of the files.
+inline PoseFeatureMatrix sample_matrix(const std::vector<std::string>& files) {
+  PoseFeatureMatrix matrix;
+  matrix.feature_count = pose_feature_count({});
+  int64_t id = 1;
+  for (const std::string& file : files) {
+    const ParsedMotion parsed = read_data_motion(file);
+    auto features = pose_features_compute(parsed.skeleton, parsed.motion, {});
+    EXPECT_TRUE(features.ok());
+    EXPECT_TRUE(pose_feature_matrix_append(matrix, id++, file, parsed.motion.frame_rate, *features).ok());
+  }
+  return matrix;
+}
+
+inline const std::vector<std::string> kSampleFiles = {"bvh/cmu05/005_02.bvh", "bvh/cmu05/005_06.bvh",
+                                                      "bvh/cmu131/131_03.bvh", "amc/hdm05/HDM_bk_walk.amc"};
+
+inline PoseIndex sample_index(PoseIndexParams params = {}, PoseIndexSource source = {}) {
+  auto index = PoseIndex::build(sample_matrix(kSampleFiles), std::move(source), {}, params);
+  EXPECT_TRUE(index.ok()) << (index.ok() ? "" : index.error().message);
+  return std::move(*index);
+}
+
+inline std::span<const float> row_of(const PoseIndex& index, int row) {
+  return {index.features().row(row), static_cast<size_t>(index.features().feature_count)};
 }
 
 }  // namespace mw::testing

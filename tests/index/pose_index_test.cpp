@@ -1,4 +1,4 @@
-// The pose index over real takes: FLANN's answers against exact ones, distinct moments, the file format.
+// The pose index over real takes: FLANN's answers against exact ones, distinct moments, groups, parameters.
 #include "index/pose_index.h"
 
 #include <gtest/gtest.h>
@@ -15,32 +15,10 @@ namespace {
 using mw::testing::read_data_motion;
 using mw::testing::scratch_dir;
 
-// Takes 1..n from sample files, with the frame rates of the files.
-PoseFeatureMatrix sample_matrix(const std::vector<std::string>& files) {
-  PoseFeatureMatrix matrix;
-  matrix.feature_count = pose_feature_count({});
-  int64_t id = 1;
-  for (const std::string& file : files) {
-    const ParsedMotion parsed = read_data_motion(file);
-    auto features = pose_features_compute(parsed.skeleton, parsed.motion, {});
-    EXPECT_TRUE(features.ok());
-    EXPECT_TRUE(pose_feature_matrix_append(matrix, id++, file, parsed.motion.frame_rate, *features).ok());
-  }
-  return matrix;
-}
-
-const std::vector<std::string> kFiles = {"bvh/cmu05/005_02.bvh", "bvh/cmu05/005_06.bvh", "bvh/cmu131/131_03.bvh",
-                                         "amc/hdm05/HDM_bk_walk.amc"};
-
-PoseIndex sample_index(PoseIndexParams params = {}, PoseIndexSource source = {}) {
-  auto index = PoseIndex::build(sample_matrix(kFiles), std::move(source), {}, params);
-  EXPECT_TRUE(index.ok()) << (index.ok() ? "" : index.error().message);
-  return std::move(*index);
-}
-
-std::span<const float> row_of(const PoseIndex& index, int row) {
-  return {index.features().row(row), static_cast<size_t>(index.features().feature_count)};
-}
+using mw::testing::kSampleFiles;
+using mw::testing::row_of;
+using mw::testing::sample_index;
+using mw::testing::sample_matrix;
 
 TEST(PoseIndex, BuildKeepsRowsAndRecordsWhatItIs) {
   const PoseIndex index = sample_index();
@@ -198,65 +176,6 @@ TEST(PoseIndex, ExcludesATakeAndGroupsByTakeOrClip) {
     }
   }
   EXPECT_EQ(by_clip->front().clip_id, 101);
-}
-
-TEST(PoseIndex, SavedAndLoadedAnswersTheSame) {
-  PoseIndexSource source;
-  source.library_path = "/somewhere/lib.db";
-  source.library_generation = 42;
-  source.clips = {{7, 1, 10, 20}};
-  source.skipped_takes = {{9, "odd.bvh", 100, "no joint for left_knee"}};
-  const PoseIndex index = sample_index({}, source);
-  const auto path = scratch_dir("pose-index") / "lib.db.poseindex";
-  ASSERT_TRUE(index.save(path).ok());
-  auto info = pose_index_read_info(path);
-  ASSERT_TRUE(info.ok()) << info.error().message;
-  EXPECT_EQ(info->source.library_path, "/somewhere/lib.db");
-  EXPECT_EQ(info->source.library_generation, 42);
-  EXPECT_EQ(info->row_count, index.info().row_count);
-  ASSERT_EQ(info->source.skipped_takes.size(), 1u);
-  EXPECT_EQ(info->source.skipped_takes[0].reason, "no joint for left_knee");
-  auto loaded = PoseIndex::load(path);
-  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
-  EXPECT_EQ(loaded->features().values, index.features().values);
-  EXPECT_EQ(loaded->features().row_take_ids, index.features().row_take_ids);
-  EXPECT_EQ(loaded->normalisation().scales, index.normalisation().scales);
-  EXPECT_EQ(loaded->clip_at(1, 15), 7);
-  for (const int row : {3, 1000, 2500}) {
-    auto before = index.query(row_of(index, row), {});
-    auto after = loaded->query(row_of(*loaded, row), {});
-    ASSERT_TRUE(before.ok() && after.ok());
-    ASSERT_EQ(before->size(), after->size());
-    for (size_t i = 0; i < before->size(); ++i) EXPECT_EQ((*before)[i].row, (*after)[i].row);
-  }
-  // The same raw features normalise the same way after loading.
-  const ParsedMotion walk = read_data_motion("amc/hdm05/HDM_bk_walk.amc");
-  auto raw = pose_features_compute(walk.skeleton, walk.motion, {});
-  ASSERT_TRUE(raw.ok());
-  auto a = index.normalise(*raw);
-  auto b = loaded->normalise(*raw);
-  ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(*a, *b);
-}
-
-TEST(PoseIndex, DamagedOrForeignFilesAreRefusedWithAMessage) {
-  const PoseIndex index = sample_index();
-  const auto dir = scratch_dir("damaged");
-  const auto path = dir / "lib.db.poseindex";
-  ASSERT_TRUE(index.save(path).ok());
-  const auto size = std::filesystem::file_size(path);
-
-  std::filesystem::resize_file(path, size / 2);
-  auto truncated = PoseIndex::load(path);
-  ASSERT_FALSE(truncated.ok());
-  EXPECT_NE(truncated.error().message.find(path.string()), std::string::npos) << truncated.error().message;
-
-  std::ofstream(dir / "other.poseindex") << "SQLite format 3, or anything else";
-  auto foreign = PoseIndex::load(dir / "other.poseindex");
-  ASSERT_FALSE(foreign.ok());
-  EXPECT_NE(foreign.error().message.find("not a MotionWave pose index"), std::string::npos);
-  EXPECT_FALSE(PoseIndex::load(dir / "absent.poseindex").ok());
-  EXPECT_FALSE(pose_index_read_info(dir / "other.poseindex").ok());
 }
 
 TEST(PoseIndex, AnEmptyIndexAnswersNothing) {

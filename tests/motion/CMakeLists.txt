@@ -7,7 +7,8 @@ mw_add_gtest(motion_tests
     bvh_reader_test.cpp
     bvh_writer_test.cpp
     bvh_malformed_test.cpp
-    asf_amc_reader_test.cpp
+    asf_reader_test.cpp
+    amc_reader_test.cpp
     input_limits_test.cpp
     file_io_test.cpp
   LIBS mw_motion)

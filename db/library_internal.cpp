@@ -1,0 +1,123 @@
+// Helpers shared by the files that implement Library (db/impl/library_internal.h).
+#include "db/library.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "db/impl/library_impl.h"
+#include "db/impl/library_internal.h"
+#include "db/migrations.h"
+#include "db/motion_blob.h"
+#include "db/sha256.h"
+#include "db/skeleton_json.h"
+#include "db/sqlite_util.h"
+#include "laban/native_json.h"
+#include "motion/text_scan.h"
+#include "motion/units.h"
+
+namespace mw {
+
+using db_internal::exec;
+using db_internal::query_int;
+using db_internal::Statement;
+using db_internal::Transaction;
+using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
+
+namespace impl {
+
+bool is_valid_utf8(std::string_view text) {
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    int length = 0;
+    uint32_t code = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      length = 2;
+      code = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      length = 3;
+      code = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      length = 4;
+      code = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + length > text.size()) return false;
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next & 0xC0) != 0x80) return false;
+      code = (code << 6) | (next & 0x3F);
+    }
+    // Overlong forms, surrogates and values beyond Unicode are not UTF-8.
+    if ((length == 2 && code < 0x80) || (length == 3 && code < 0x800) || (length == 4 && code < 0x10000) ||
+        code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
+      return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
+Status check_text(std::string_view field, std::string_view value) {
+  if (!is_valid_utf8(value)) return Error{std::string(field) + ": not valid UTF-8"};
+  if (value.find('\0') != std::string_view::npos) return Error{std::string(field) + ": contains a NUL character"};
+  return {};
+}
+
+// ---- small query helpers -----------------------------------------------------------------------------------
+
+Status bump_generation(sqlite3* db) {
+  MW_TRY(exec(db, "UPDATE meta SET value = value + 1 WHERE key = 'generation'"));
+  if (sqlite3_changes(db) != 1) return Error{"meta: no generation row"};
+  return {};
+}
+
+Result<std::vector<std::string>> string_column(sqlite3* db, std::string_view sql, int64_t id) {
+  auto statement = Statement::prepare(db, sql);
+  if (!statement) return statement.error();
+  statement->bind(1, id);
+  std::vector<std::string> values;
+  for (;;) {
+    auto row = statement->step();
+    if (!row) return row.error();
+    if (!*row) break;
+    values.push_back(statement->text(0));
+  }
+  return values;
+}
+
+Result<std::vector<std::string>> dance_tags(sqlite3* db, int64_t dance_id) {
+  return string_column(db, "SELECT tag FROM dance_tag WHERE dance_id = ?1 ORDER BY id", dance_id);
+}
+
+Result<std::vector<std::string>> take_performers(sqlite3* db, int64_t take_id) {
+  return string_column(db,
+                       "SELECT p.name FROM take_performer tp JOIN performer p ON p.id = tp.performer_id "
+                       "WHERE tp.take_id = ?1 ORDER BY tp.position",
+                       take_id);
+}
+
+Result<int> take_frame_count(sqlite3* db, int64_t take_id) {
+  auto statement = Statement::prepare(db, "SELECT frame_count FROM take WHERE id = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, take_id);
+  auto row = statement->step();
+  if (!row) return row.error();
+  if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+  return static_cast<int>(statement->int64(0));
+}
+
+}  // namespace impl
+
+}  // namespace mw

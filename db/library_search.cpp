@@ -1,0 +1,224 @@
+// The full-text search index (FTS5) kept in step with dances and takes, and Library::search.
+#include "db/library.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "db/impl/library_impl.h"
+#include "db/impl/library_internal.h"
+#include "db/migrations.h"
+#include "db/motion_blob.h"
+#include "db/sha256.h"
+#include "db/skeleton_json.h"
+#include "db/sqlite_util.h"
+#include "laban/native_json.h"
+#include "motion/text_scan.h"
+#include "motion/units.h"
+
+namespace mw {
+
+using db_internal::exec;
+using db_internal::query_int;
+using db_internal::Statement;
+using db_internal::Transaction;
+using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
+
+namespace impl {
+
+std::string join(const std::vector<std::string>& values, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) out += separator;
+    out += values[i];
+  }
+  return out;
+}
+
+// ---- search index ------------------------------------------------------------------------------------------
+
+constexpr const char* kDanceFtsColumns[] = {"title", "genre", "choreographer", "tradition", "notes", "tags"};
+constexpr const char* kTakeFtsColumns[] = {"dance_title",    "genre",       "choreographer", "tradition",
+                                           "dance_notes",    "tags",        "performers",    "place",
+                                           "capture_system", "source_name", "licence",       "notes"};
+
+// The dance_fts row a dance should have: title, genre, choreographer, tradition, notes, tags.
+Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id) {
+  auto statement =
+      Statement::prepare(db, "SELECT title, genre, choreographer, tradition, notes FROM dance WHERE id = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, dance_id);
+  auto row = statement->step();
+  if (!row) return row.error();
+  if (!*row) return Error{"no dance with id " + std::to_string(dance_id)};
+  std::vector<std::string> values;
+  for (int i = 0; i < 5; ++i) values.push_back(statement->text(i));
+  auto tags = dance_tags(db, dance_id);
+  if (!tags) return tags.error();
+  values.push_back(join(*tags, ", "));
+  return values;
+}
+
+// The take_fts row a take should have: its dance's text (empty without a dance), then performers, place,
+// capture system, source name, licence and notes.
+Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id) {
+  auto statement = Statement::prepare(
+      db, "SELECT dance_id, place, capture_system, source_name, licence, notes FROM take WHERE id = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, take_id);
+  auto row = statement->step();
+  if (!row) return row.error();
+  if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+  std::vector<std::string> values(std::size(kDanceFtsColumns));
+  if (!statement->is_null(0)) {
+    auto dance = dance_fts_values(db, statement->int64(0));
+    if (!dance) return dance.error();
+    values = std::move(*dance);
+  }
+  auto performers = take_performers(db, take_id);
+  if (!performers) return performers.error();
+  values.push_back(join(*performers, ", "));
+  for (int i = 1; i < 6; ++i) values.push_back(statement->text(i));
+  return values;
+}
+
+template <size_t N>
+Status write_fts_row(sqlite3* db, std::string_view table, const char* const (&columns)[N], int64_t rowid,
+                     const std::vector<std::string>& values) {
+  assert(values.size() == N);
+  auto remove = Statement::prepare(db, "DELETE FROM " + std::string(table) + " WHERE rowid = ?1");
+  if (!remove) return remove.error();
+  remove->bind(1, rowid);
+  MW_TRY(remove->run());
+  std::string sql = "INSERT INTO " + std::string(table) + " (rowid";
+  for (const char* column : columns) sql += std::string(", ") + column;
+  sql += ") VALUES (?1";
+  for (size_t i = 0; i < N; ++i) sql += ", ?" + std::to_string(i + 2);
+  sql += ")";
+  auto insert = Statement::prepare(db, sql);
+  if (!insert) return insert.error();
+  insert->bind(1, rowid);
+  for (size_t i = 0; i < N; ++i) insert->bind(static_cast<int>(i) + 2, values[i]);
+  return insert->run();
+}
+
+Status index_take(sqlite3* db, int64_t take_id) {
+  auto values = take_fts_values(db, take_id);
+  if (!values) return values.error();
+  return write_fts_row(db, "take_fts", kTakeFtsColumns, take_id, *values);
+}
+
+// A dance's text is repeated in its takes' rows, so those are rewritten with it.
+Status index_dance(sqlite3* db, int64_t dance_id) {
+  auto values = dance_fts_values(db, dance_id);
+  if (!values) return values.error();
+  MW_TRY(write_fts_row(db, "dance_fts", kDanceFtsColumns, dance_id, *values));
+  auto takes = Statement::prepare(db, "SELECT id FROM take WHERE dance_id = ?1 ORDER BY id");
+  if (!takes) return takes.error();
+  takes->bind(1, dance_id);
+  std::vector<int64_t> ids;
+  for (;;) {
+    auto row = takes->step();
+    if (!row) return row.error();
+    if (!*row) break;
+    ids.push_back(takes->int64(0));
+  }
+  for (int64_t id : ids) MW_TRY(index_take(db, id));
+  return {};
+}
+
+// The stored row of an FTS table, or nullopt when it has none.
+Result<std::optional<std::vector<std::string>>> stored_fts_row(sqlite3* db, std::string_view table, int64_t rowid) {
+  auto statement = Statement::prepare(db, "SELECT * FROM " + std::string(table) + " WHERE rowid = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, rowid);
+  auto row = statement->step();
+  if (!row) return row.error();
+  if (!*row) return std::optional<std::vector<std::string>>();
+  std::vector<std::string> values;
+  for (int i = 0; i < statement->column_count(); ++i) values.push_back(statement->text(i));
+  return std::optional<std::vector<std::string>>(std::move(values));
+}
+
+}  // namespace impl
+
+std::string fts_query_from_text(std::string_view text) {
+  std::string query;
+  size_t i = 0;
+  // ASCII white space and control characters separate words (a NUL would end FTS5's string early).
+  const auto separator = [](char c) { return static_cast<unsigned char>(c) <= 0x20 || c == 0x7F; };
+  while (i < text.size()) {
+    while (i < text.size() && separator(text[i])) ++i;
+    const size_t begin = i;
+    while (i < text.size() && !separator(text[i])) ++i;
+    std::string_view word = text.substr(begin, i - begin);
+    bool prefix = false;
+    while (!word.empty() && word.back() == '*') {
+      word.remove_suffix(1);
+      prefix = true;
+    }
+    if (word.empty()) continue;
+    if (!query.empty()) query += ' ';
+    query += '"';
+    for (char c : word) {
+      query += c;
+      if (c == '"') query += '"';
+    }
+    query += '"';
+    if (prefix) query += '*';
+  }
+  return query;
+}
+
+Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit) const {
+  return impl_->run([&]() -> Result<std::vector<SearchHit>> {
+    std::vector<SearchHit> hits;
+    const std::string query = fts_query_from_text(text);
+    if (query.empty() || limit <= 0) return hits;
+    sqlite3* db = impl_->db;
+    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    if (!transaction) return transaction.error();
+    {
+      auto statement = Statement::prepare(
+          db,
+          "SELECT d.id, d.title, snippet(dance_fts, -1, '[', ']', '...', 12), bm25(dance_fts) FROM dance_fts "
+          "JOIN dance d ON d.id = dance_fts.rowid WHERE dance_fts MATCH ?1 ORDER BY bm25(dance_fts), d.id LIMIT ?2");
+      if (!statement) return statement.error();
+      statement->bind(1, query).bind(2, limit);
+      auto rows = collect<SearchHit>(*statement, [](const Statement& s) -> Result<SearchHit> {
+        return SearchHit{SearchHit::Kind::dance, s.int64(0), s.text(1), "", s.text(2), s.real(3)};
+      });
+      if (!rows) return rows.error();
+      hits = std::move(*rows);
+    }
+    {
+      auto statement = Statement::prepare(
+          db,
+          "SELECT t.id, ifnull(d.title, ''), t.source_name, snippet(take_fts, -1, '[', ']', '...', 12), "
+          "bm25(take_fts) FROM take_fts JOIN take t ON t.id = take_fts.rowid LEFT JOIN dance d ON d.id = t.dance_id "
+          "WHERE take_fts MATCH ?1 ORDER BY bm25(take_fts), t.id LIMIT ?2");
+      if (!statement) return statement.error();
+      statement->bind(1, query).bind(2, limit);
+      auto rows = collect<SearchHit>(*statement, [](const Statement& s) -> Result<SearchHit> {
+        return SearchHit{SearchHit::Kind::take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4)};
+      });
+      if (!rows) return rows.error();
+      hits.insert(hits.end(), rows->begin(), rows->end());
+    }
+    std::stable_sort(hits.begin(), hits.end(), [](const SearchHit& a, const SearchHit& b) {
+      if (a.rank != b.rank) return a.rank < b.rank;
+      if (a.kind != b.kind) return a.kind == SearchHit::Kind::dance;
+      return a.id < b.id;
+    });
+    if (hits.size() > static_cast<size_t>(limit)) hits.resize(static_cast<size_t>(limit));
+    return hits;
+  });
+}
+
+}  // namespace mw
