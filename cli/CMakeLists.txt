@@ -1,3 +1,4 @@
+find_package(CLI11 REQUIRED GLOBAL)
 # The `motionwave` command: argument parsing and printing over workflow/. CLI11 stays inside these .cpp files.
 add_library(mw_cli STATIC
   app.cpp
@@ -21,3 +22,4 @@ target_link_libraries(mw_cli PUBLIC mw_workflow mw_db mw_segment mw_index mw_mot
 
 add_executable(motionwave main.cpp)
 target_link_libraries(motionwave PRIVATE mw_cli)
+install(TARGETS motionwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,6 @@
 # Composition (issue 6): root alignment, the three interpolation policies, transition search, Ceres refinement,
 # score splicing, recipes and seam quality. Ceres stays inside alignment_refinement.cpp.
-find_package(Ceres REQUIRED)
+find_package(Ceres REQUIRED GLOBAL)
 
 add_library(mw_compose STATIC
   root_alignment.cpp
@@ -15,5 +15,5 @@ add_library(mw_compose STATIC
   seam_quality.cpp
   foot_planting.cpp
 )
-target_include_directories(mw_compose PUBLIC ${MW_INCLUDE_ROOT})
+mw_install_module(mw_compose compose)
 target_link_libraries(mw_compose PUBLIC mw_motion mw_laban PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

@@ -1,3 +1,5 @@
+find_package(SQLite3 REQUIRED GLOBAL)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto GLOBAL)
 add_library(mw_db STATIC
   sqlite_util.cpp
   sha256.cpp
@@ -13,6 +15,6 @@ add_library(mw_db STATIC
   library_check.cpp
   bodies.cpp
 )
-target_include_directories(mw_db PUBLIC ${MW_INCLUDE_ROOT})
+mw_install_module(mw_db db)
 target_link_libraries(mw_db PUBLIC mw_motion mw_laban PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json OpenSSL::Crypto)
 target_compile_definitions(mw_db PRIVATE MW_VERSION="${PROJECT_VERSION}" MW_BODIES_DIR="${PROJECT_SOURCE_DIR}/data/bodies")

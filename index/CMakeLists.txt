@@ -1,8 +1,8 @@
 # Pose features and the FLANN nearest-neighbour index (docs/pose-index.md). FLANN's headers, and the LZ4 its
 # index files are compressed with, stay private to this module.
-find_package(flann 1.9 CONFIG REQUIRED)
+find_package(flann 1.9 CONFIG REQUIRED GLOBAL)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET GLOBAL liblz4)
 
 add_library(mw_index STATIC
   pose_features.cpp
@@ -13,6 +13,6 @@ add_library(mw_index STATIC
   clip_search.cpp
   pose_index_store.cpp
 )
-target_include_directories(mw_index PUBLIC ${MW_INCLUDE_ROOT})
+mw_install_module(mw_index index)
 # FLANN's C++ interface is header-only; flann_cpp_s supplies the include path without a shared library.
 target_link_libraries(mw_index PUBLIC mw_motion PRIVATE flann::flann_cpp_s PkgConfig::LZ4 nlohmann_json::nlohmann_json)

@@ -14,5 +14,5 @@ add_library(mw_laban STATIC
   lbn.cpp
   score_file.cpp
 )
-target_include_directories(mw_laban PUBLIC ${MW_INCLUDE_ROOT})
+mw_install_module(mw_laban laban)
 target_link_libraries(mw_laban PUBLIC mw_motion nlohmann_json::nlohmann_json)

@@ -18,5 +18,6 @@ add_library(mw_motion STATIC
   joint_roles.cpp
   body_root.cpp
 )
-target_include_directories(mw_motion PUBLIC ${MW_INCLUDE_ROOT} PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
+mw_install_module(mw_motion motion)
+target_include_directories(mw_motion PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 target_link_libraries(mw_motion PUBLIC Eigen3::Eigen)

@@ -6,5 +6,5 @@ add_library(mw_segment STATIC
   ppca.cpp
   evaluate.cpp
 )
-target_include_directories(mw_segment PUBLIC ${MW_INCLUDE_ROOT})
+mw_install_module(mw_segment segment)
 target_link_libraries(mw_segment PUBLIC mw_motion)

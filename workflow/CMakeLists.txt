@@ -12,5 +12,5 @@ add_library(mw_workflow STATIC
   motion_encoding.cpp
   composition.cpp
 )
-target_include_directories(mw_workflow PUBLIC ${MW_INCLUDE_ROOT})
+mw_install_module(mw_workflow workflow)
 target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion)
