@@ -21,13 +21,6 @@ using db_internal::Transaction;
 
 namespace {
 
-#define MW_BODY_TRY(expression)                                  \
-  do {                                                           \
-    if (auto mw_body_status_ = (expression); !mw_body_status_) { \
-      return mw_body_status_.error();                            \
-    }                                                            \
-  } while (0)
-
 constexpr std::string_view kBodyColumns = "id, name, licence, credit, joint_names, size, sha256, shipped, created_at";
 
 BodyRecord body_from_row(const Statement& row) {
@@ -124,7 +117,7 @@ Status insert_shipped_bodies(sqlite3* db) {
     auto row = existing->step();
     if (!row) return row.error();
     if (existing->int64(0) > 0) continue;
-    MW_BODY_TRY(insert_body(db, body, true));
+    MW_TRY(insert_body(db, body, true));
   }
   return {};
 }
@@ -133,7 +126,7 @@ Status insert_shipped_bodies(sqlite3* db) {
 
 Result<int64_t> Library::add_body(const BodySpec& body) {
   return impl_->run([&]() -> Result<int64_t> {
-    MW_BODY_TRY(impl_->require_writable());
+    MW_TRY(impl_->require_writable());
     if (body.name.empty()) return Error{"a body needs a name"};
     if (body.licence.empty()) return Error{"body " + body.name + ": a licence is required"};
     if (body.glb.empty()) return Error{"body " + body.name + ": the GLB is empty"};
@@ -146,9 +139,9 @@ Result<int64_t> Library::add_body(const BodySpec& body) {
     auto row = existing->step();
     if (!row) return row.error();
     if (*row) return Error{"a body named \"" + body.name + "\" exists: choose another name"};
-    MW_BODY_TRY(insert_body(db, body, false));
+    MW_TRY(insert_body(db, body, false));
     const int64_t id = sqlite3_last_insert_rowid(db);
-    MW_BODY_TRY(transaction->commit());
+    MW_TRY(transaction->commit());
     return id;
   });
 }
