@@ -8,11 +8,16 @@ add_library(mw_motion STATIC
   units.cpp
   file_io.cpp
   motion_file.cpp
+  text_scan.cpp
   bvh_reader.cpp
   bvh_writer.cpp
-  asf_amc_reader.cpp
+  acclaim_text.cpp
+  asf_reader.cpp
+  acclaim_skeleton.cpp
+  amc_reader.cpp
   joint_roles.cpp
   body_root.cpp
 )
-target_include_directories(mw_motion PUBLIC ${MW_INCLUDE_ROOT} PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
+mw_install_module(mw_motion motion)
+target_include_directories(mw_motion PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 target_link_libraries(mw_motion PUBLIC Eigen3::Eigen)

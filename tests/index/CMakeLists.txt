@@ -5,10 +5,11 @@ mw_add_gtest(index_tests
     pose_features_test.cpp
     pose_feature_matrix_test.cpp
     pose_index_test.cpp
+    pose_index_file_test.cpp
     clip_search_test.cpp
     pose_index_store_test.cpp
     pose_index_quality_test.cpp
-  LIBS mw_index mw_db mw_motion)
+  LIBS mw_workflow mw_index mw_db mw_motion)
 
 # The index and query commands, run as a user runs them.
 mw_add_gtest(index_cli_tests
