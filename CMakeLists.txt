@@ -41,6 +41,7 @@ add_subdirectory(segment)
 add_subdirectory(index)
 add_subdirectory(compose)
 add_subdirectory(body)
+add_subdirectory(view)
 add_subdirectory(cli)
 
 if(MW_BUILD_TESTS)

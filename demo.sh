@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
 # Builds MotionWave and runs it on the sample data in data/: creates a library, imports the takes with their
-# catalogue data, lists and searches them, exports takes (BVH, original, GLB on a body), renders a score, composes.
+# catalogue data, lists and searches them, exports takes (BVH, original, GLB on a body), segments them, generates
+# and renders their scores, builds the pose index, runs a pose query and a Laban query, composes a dance from two
+# clips with each policy (BVH and GLB on the female body), then serves the library with `motionwave view` and prints
+# its address. `./demo.sh --no-view` stops before serving (for scripts and CI).
 # Installs the Debian packages it needs first.
 # The library is demo/motionwave.db (made anew each run); your own ./motionwave.db is never touched.
 set -euo pipefail
 cd "$(dirname "$0")"
+serve=1
+for arg in "$@"; do
+  case "$arg" in
+    --no-view) serve=0 ;;
+    *) echo "usage: ./demo.sh [--no-view]" >&2; exit 2 ;;
+  esac
+done
 scripts/install-deps.sh
 cmake -S . -B build-release -DCMAKE_BUILD_TYPE=Release -DMW_BUILD_TESTS=OFF -DMW_BUILD_BENCH=OFF >/dev/null
 cmake --build build-release -j"$(nproc 2>/dev/null || echo 2)" --target motionwave
@@ -36,8 +46,25 @@ cmp demo/86_01.amc data/amc/cmu86/86_01.amc && echo "demo/86_01.amc is byte for 
 step body list
 step export take 5 --format glb --body female --out demo/86_01-female.glb --force
 step export take 1 --format bvh --skeleton standard --out demo/005_02-standard.bvh --force
-step laban generate take 5 --save
+takes=$("$mw" list takes --json | python3 -c 'import json,sys; print(" ".join(str(t["id"]) for t in json.load(sys.stdin)))')
+for take in $takes; do
+  step laban generate take "$take" --save
+  step segment take "$take"
+done
+step list clips
 step laban render take 5 --out demo/86_01-staff.png --force
-step compose take:5:0-600 take:4:0-600 --policy front --out demo/walk-hop.bvh --force --report
+step index build
+step query pose --take 5 --frame 120 -k 5
+step query laban "support.left:place then support.right:forward"
+for policy in front back add; do
+  step compose take:5:0-600 take:4:0-600 --policy "$policy" --out "demo/walk-hop-$policy.bvh" --force --report
+done
+step compose take:5:0-600 take:4:0-600 --policy front --save "walk then hop"
+step export composition 1 --format glb --body female --out demo/walk-hop-female.glb --force
+step export composition 1 --out demo/walk-hop.bvh --force
 step check
 printf '\nThe demo library is %s\n' "$MOTIONWAVE_LIBRARY"
+if [ "$serve" = 1 ]; then
+  printf '\n$ motionwave view   (open the address below in a browser; Ctrl-C stops)\n'
+  exec "$mw" view
+fi

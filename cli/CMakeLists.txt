@@ -17,9 +17,10 @@ add_library(mw_cli STATIC
   laban_commands.cpp
   body_commands.cpp
   body_export.cpp
+  view_command.cpp
 )
 target_include_directories(mw_cli PUBLIC ${MW_INCLUDE_ROOT})
-target_link_libraries(mw_cli PUBLIC mw_db mw_segment mw_index mw_motion mw_compose mw_body PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mw_cli PUBLIC mw_db mw_segment mw_index mw_motion mw_compose mw_body mw_view PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(motionwave main.cpp)
 target_link_libraries(motionwave PRIVATE mw_cli)

@@ -58,6 +58,7 @@ int run(int argc, char** argv) {
   add_laban_commands(app, context, commands);
   add_compose_commands(app, context, commands);
   add_body_commands(app, context, commands);
+  add_view_command(app, context, commands);
 
   std::string help_topic;
   CLI::App* help = app.add_subcommand("help", "Show help for a command, with examples");

@@ -34,6 +34,7 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands); 
 // laban generate|import|export|render, and query laban (after add_query_commands: it joins `query`)
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands);
 void add_body_commands(CLI::App& app, Context& context, Commands& commands);  // body list|show|import|export
+void add_view_command(CLI::App& app, Context& context, Commands& commands);   // view (the browser viewer)
 
 // Re-composes a stored composition from its pinned recipe and writes the motion (and score) as compose does.
 // `encoding` chooses BVH on the composition's skeleton (the default), BVH on the standard skeleton or a GLB.

@@ -1,0 +1,93 @@
+// `motionwave view [--host H] [--port N] [--open]`: serves the library to a browser (view/: the JSON API and the
+// page) until interrupted. The first line of standard output is the address.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.h"
+#include "cli/context.h"
+#include "view/server.h"
+
+extern char** environ;
+
+namespace mw::cli {
+namespace {
+
+struct ViewOptions {
+  std::string host = "127.0.0.1";
+  int port = 8470;
+  bool open = false;
+};
+
+bool is_loopback(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+// Opens the address in the desktop's browser, when there is one (xdg-open); the server runs either way.
+void open_in_browser(const Context& context, const std::string& url) {
+  char* argv[] = {const_cast<char*>("xdg-open"), const_cast<char*>(url.c_str()), nullptr};
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "xdg-open", nullptr, nullptr, argv, environ) != 0) {
+    context.error("view --open: xdg-open is not available; open " + url + " yourself");
+  }
+}
+
+int run_view(const Context& context, const ViewOptions& options) {
+  if (!is_loopback(options.host)) {
+    context.error("warning: serving on " + options.host +
+                  ", not loopback: anyone who can reach this machine can read the library");
+  }
+  // SIGINT and SIGTERM are taken by one thread, which stops the server; the server's threads never see them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  view::ServerOptions server_options{context.library_path, options.host, options.port};
+  auto server = view::ViewServer::start(server_options);
+  if (!server) {
+    context.error("view: " + server.error().message);
+    return kExitFailure;
+  }
+  *context.out << (*server)->url() << std::endl;
+  *context.err << "motionwave: serving " << context.library_path.string() << " at " << (*server)->url()
+               << " (Ctrl-C stops)" << std::endl;
+  if (options.open) open_in_browser(context, (*server)->url());
+  view::ViewServer* running = server->get();
+  std::thread stopper([running, stop_signals] {
+    int signal_number = 0;
+    sigwait(&stop_signals, &signal_number);
+    running->stop();
+  });
+  running->run();
+  stopper.join();
+  *context.err << "motionwave: view stopped" << std::endl;
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_view_command(CLI::App& app, Context& context, Commands& commands) {
+  auto options = std::make_shared<ViewOptions>();
+  CLI::App* view = app.add_subcommand(
+      "view", "Serve the library to a browser: play, reverse and step motions on a body beside their scores");
+  view->add_option("--host", options->host, "Address to listen on (loopback unless you ask; others get a warning)")
+      ->capture_default_str();
+  view->add_option("--port", options->port, "Port (0 picks a free one)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  view->add_flag("--open", options->open, "Open the address in the desktop's browser (xdg-open)");
+  view->footer(
+      "Examples:\n"
+      "  motionwave view\n"
+      "  motionwave view --library demo/motionwave.db --port 0\n"
+      "  motionwave view --host 0.0.0.0 --port 8080\n"
+      "The first line of standard output is the address, e.g. http://127.0.0.1:8470/; Ctrl-C stops the server.");
+  commands.push_back({view, [&context, options] { return run_view(context, *options); }});
+}
+
+}  // namespace mw::cli

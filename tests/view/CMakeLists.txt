@@ -1,0 +1,18 @@
+# The viewer: its HTTP API (GoogleTest, over a real server on a free port) and the page in a real browser.
+mw_add_gtest(view_tests
+  SOURCES view_api_test.cpp
+  LIBS mw_view mw_cli nlohmann_json::nlohmann_json)
+target_compile_definitions(view_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:motionwave>"
+                                              MW_VIEW_WEB_DIR="${PROJECT_SOURCE_DIR}/view/web")
+add_dependencies(view_tests motionwave)
+
+# The page in Debian's chromium, driven by playwright-core (tools/node); skipped (77) when Node, chromium or
+# playwright-core are absent. Screenshots go to ${CMAKE_BINARY_DIR}/view-screenshots.
+find_program(MW_NODE node)
+add_test(NAME view.browser
+  COMMAND ${CMAKE_COMMAND} -E env
+          MW_MOTIONWAVE_BIN=$<TARGET_FILE:motionwave> MW_DATA_DIR=${PROJECT_SOURCE_DIR}/data
+          MW_NODE_MODULES=${PROJECT_SOURCE_DIR}/tools/node/node_modules
+          MW_SCREENSHOTS=${CMAKE_BINARY_DIR}/view-screenshots MW_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp/view-browser
+          ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.mjs)
+set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

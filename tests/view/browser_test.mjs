@@ -1,0 +1,180 @@
+// The viewer in a real browser: Debian's chromium, headless, driven by playwright-core. Builds a library with the
+// motionwave command, serves it with `motionwave view --port 0`, and checks what issue 11 asks of the page:
+// stepping (forward 3, back 1 = +2 exactly), playing 1 s (the frame advances at the take's rate within 20%),
+// reversing (the frame decreases), all four bodies drawn (the canvas shows the figure; one screenshot each), the
+// staff cursor moving up with time, URL state, the skeleton's credit line, and no console errors; then the API's
+// errors and path traversal, sent raw. Screenshots go to $MW_SCREENSHOTS.
+import { spawn, spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import http from 'node:http';
+import path from 'node:path';
+import { createRequire } from 'node:module';
+import readline from 'node:readline';
+
+const require = createRequire(import.meta.url);
+const { chromium } = require(path.join(process.env.MW_NODE_MODULES, 'playwright-core'));
+
+const bin = process.env.MW_MOTIONWAVE_BIN;
+const data = process.env.MW_DATA_DIR;
+const work = process.env.MW_TEST_TMP;
+const shots = process.env.MW_SCREENSHOTS;
+fs.rmSync(work, { recursive: true, force: true });
+fs.mkdirSync(work, { recursive: true });
+fs.mkdirSync(shots, { recursive: true });
+const library = path.join(work, 'lib.db');
+
+let failures = 0;
+function check(ok, what, detail = '') {
+  console.log((ok ? 'ok   ' : 'FAIL ') + what + (detail ? ': ' + detail : ''));
+  if (!ok) failures++;
+}
+
+function motionwave(...args) {
+  const run = spawnSync(bin, ['--library', library, ...args], { encoding: 'utf8' });
+  if (run.status !== 0) throw new Error('motionwave ' + args.join(' ') + ' failed: ' + run.stderr);
+  return run.stdout;
+}
+
+// A GET with the target sent exactly as written (fetch would normalise "..").
+function rawGet(port, target) {
+  return new Promise((resolve, reject) => {
+    const request = http.request({ host: '127.0.0.1', port, path: target, method: 'GET' }, (response) => {
+      let body = '';
+      response.on('data', (chunk) => { body += chunk; });
+      response.on('end', () => resolve({ status: response.statusCode, type: response.headers['content-type'], body }));
+    });
+    request.on('error', reject);
+    request.end();
+  });
+}
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const server = spawn(bin, ['--library', library, 'view', '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const lines = readline.createInterface({ input: server.stdout });
+    lines.once('line', (line) => resolve({ server, url: line.trim() }));
+    server.once('exit', (code) => reject(new Error('motionwave view exited with ' + code)));
+  });
+}
+
+motionwave('init');
+motionwave('import', path.join(data, 'bvh/wspr/walk.bvh'), '--dance', 'Walk');
+motionwave('laban', 'generate', 'take', '1', '--save');
+const take = JSON.parse(motionwave('show', 'take', '1', '--json'));
+const fps = take.frame_rate ?? take.take?.frame_rate;
+
+const { server, url } = await startServer();
+check(/^http:\/\/127\.0\.0\.1:\d+\/$/.test(url), 'the first line of standard output is the address', url);
+const port = Number(new URL(url).port);
+
+const browser = await chromium.launch({
+  executablePath: process.env.MW_CHROMIUM,
+  args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader'],
+});
+const consoleErrors = [];
+const page = await browser.newPage({ viewport: { width: 1400, height: 860 } });
+page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
+page.on('pageerror', (error) => consoleErrors.push(String(error)));
+
+const state = () => page.evaluate(() => ({ ...window.motionwave, now: performance.now() }));
+const ready = (body) => page.waitForFunction((b) => window.motionwave && window.motionwave.ready &&
+                                                   (!b || window.motionwave.body === b), body, { timeout: 180000 });
+const cursorY = () => page.evaluate(() => Number(document.querySelector('[data-role="staff-cursor"]').getAttribute('y1')));
+const button = (name) => page.getByRole('button', { name, exact: true });
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+try {
+  await page.goto(url + '?take=1&body=female&frame=0');
+  await ready('female');
+  let s = await state();
+  check(s.frame === 0 && s.frameCount === 344 && !s.playing, 'opens take 1 at frame 0', JSON.stringify(s));
+  check(await page.locator('[data-role="staff-cursor"]').count() === 1, 'the staff has one data-role="staff-cursor"');
+
+  for (let i = 0; i < 3; i++) await button('Step forward').click();
+  await button('Step back').click();
+  s = await state();
+  check(s.frame === 2, 'Step forward x3, Step back x1: frame +2 exactly', 'frame ' + s.frame);
+  const yBefore = await cursorY();
+
+  await button('Play').click();
+  const a = await state();
+  await sleep(1000);
+  const b = await state();
+  const rate = ((b.frame - a.frame) * 1000) / (b.now - a.now);
+  check(b.playing && Math.abs(rate - fps) <= 0.2 * fps, 'Play: the frame advances at the take\'s rate within 20%',
+        rate.toFixed(1) + ' frames/s against ' + fps);
+  await button('Pause').click();
+  const yAfter = await cursorY();
+  check(yAfter < yBefore, 'the staff cursor moves up as time goes on', 'y ' + yBefore + ' -> ' + yAfter);
+
+  await button('Reverse').click();
+  const r0 = await state();
+  await sleep(400);
+  const r1 = await state();
+  check(r1.direction === -1 && r1.frame < r0.frame, 'Reverse: the frame decreases', r0.frame + ' -> ' + r1.frame);
+
+  // The bodies, switched while playing: each drawn (the figure changes the canvas) and screenshotted.
+  await button('Play').click();
+  for (const body of ['female', 'mascot', 'skeleton', 'stick']) {
+    await page.getByLabel('Body', { exact: true }).selectOption(body);
+    await ready(body);
+    s = await state();
+    check(s.playing, 'body ' + body + ': still playing after the switch');
+    const coverage = await page.evaluate(() => window.motionwave.figureCoverage());
+    check(coverage > 0.002, 'body ' + body + ': the canvas shows the figure', (100 * coverage).toFixed(2) + '% of pixels');
+    if (body === 'skeleton') {
+      const credit = await page.locator('[data-role="body-credit"]').textContent();
+      check(credit.trim().length > 0, 'the skeleton body\'s credit line is shown', credit.trim().slice(0, 60));
+    }
+    await button('Pause').click();
+    await page.screenshot({ path: path.join(shots, 'body-' + body + '.png') });
+    await button('Play').click();
+  }
+  await button('Pause').click();
+
+  // URL state: the page keeps it current, and opening it gives exactly that state.
+  s = await state();
+  const search = new URL(page.url()).searchParams;
+  check(search.get('take') === '1' && search.get('body') === 'stick' && Number(search.get('frame')) === s.frame,
+        'the URL keeps the state', page.url());
+  await page.goto(url + '?take=1&body=skeleton&frame=100');
+  await ready('skeleton');
+  s = await state();
+  check(s.frame === 100 && s.body === 'skeleton', '/?take=1&body=skeleton&frame=100 opens exactly there',
+        'frame ' + s.frame + ', ' + s.body);
+
+  // Clicking the staff near its top seeks late in the take; the keyboard steps.
+  const staffBox = await page.locator('#staff svg').boundingBox();
+  await page.locator('#staff svg g.staff').first().scrollIntoViewIfNeeded();
+  const topLine = await page.locator('#staff svg g.staff line').first().boundingBox();
+  await page.mouse.click(topLine.x + 5, topLine.y + 10);
+  s = await state();
+  check(s.frame > 250, 'clicking the staff near its top seeks there', 'frame ' + s.frame + ' (svg ' + JSON.stringify(staffBox) + ')');
+  const beforeKey = s.frame;
+  await page.locator('#view3d').click();
+  await page.keyboard.press('ArrowLeft');
+  s = await state();
+  check(s.frame === beforeKey - 1, 'the left arrow steps back one frame', beforeKey + ' -> ' + s.frame);
+
+  check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
+
+  // The API's errors and path traversal, as a hostile client would send them.
+  for (const [target, status] of [['/api/takes/abc', 400], ['/api/takes/999', 404], ['/api/nothing', 404],
+                                  ['/../../etc/passwd', 400], ['/%2e%2e/%2e%2e/etc/passwd', 400],
+                                  ['/vendor/%2E%2E/%2E%2E/CMakeLists.txt', 400], ['/etc/passwd', 404]]) {
+    const reply = await rawGet(port, target);
+    let error = null;
+    try { error = JSON.parse(reply.body).error; } catch (e) { /* not JSON */ }
+    check(reply.status === status && typeof error === 'string' && !reply.body.includes('root:'),
+          'GET ' + target + ' is ' + status + ' with a JSON error', reply.status + ' ' + reply.body.slice(0, 80));
+  }
+} catch (error) {
+  check(false, 'the browser test ran to its end', String(error.stack || error));
+} finally {
+  await browser.close();
+  server.kill('SIGINT');
+  const code = await new Promise((resolve) => server.once('exit', (c) => resolve(c)));
+  check(code === 0, 'motionwave view stops cleanly on SIGINT', 'exit ' + code);
+}
+console.log(failures ? failures + ' check(s) failed' : 'all checks passed');
+process.exit(failures ? 1 : 0);

@@ -1,0 +1,183 @@
+// The viewer's HTTP API, served by a real ViewServer on a free loopback port over a library made by the
+// motionwave command from data/bvh/wspr/walk.bvh: routes, errors as JSON 400/404, and path traversal.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli/cli_support.h"
+#include "view/http_get.h"
+#include "view/server.h"
+
+namespace mw::testing {
+namespace {
+
+class ViewApiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(std::filesystem::path(MW_TEST_TMP) / "ViewApiTest");
+    std::filesystem::remove_all(*dir_);
+    std::filesystem::create_directories(*dir_);
+    const std::string library = (*dir_ / "lib.db").string();
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"--library", library, "init"},
+          {"--library", library, "import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"},
+          {"--library", library, "laban", "generate", "take", "1", "--save"}}) {
+      const RunResult result = run_motionwave(args, *dir_);
+      ASSERT_EQ(result.status, 0) << result.err;
+    }
+    auto server = view::ViewServer::start({library, "127.0.0.1", 0});
+    ASSERT_TRUE(server.ok()) << server.error().message;
+    server_ = server->release();
+    thread_ = new std::thread([] { server_->run(); });
+  }
+  static void TearDownTestSuite() {
+    if (server_) server_->stop();
+    if (thread_) thread_->join();
+    delete thread_;
+    delete server_;
+    delete dir_;
+  }
+  static HttpReply get(const std::string& target) { return http_get(server_->port(), target); }
+  static nlohmann::json json_of(const HttpReply& reply) {
+    nlohmann::json document = nlohmann::json::parse(reply.body, nullptr, false);
+    EXPECT_FALSE(document.is_discarded()) << "not JSON: " << reply.body.substr(0, 200);
+    return document;
+  }
+  // An error reply: the status, JSON {"error": "..."} with a message, and nothing of a file outside the root.
+  static void expect_error(const std::string& target, int status) {
+    SCOPED_TRACE(target);
+    const HttpReply reply = get(target);
+    EXPECT_EQ(reply.status, status);
+    EXPECT_EQ(reply.header("content-type"), "application/json");
+    const nlohmann::json document = json_of(reply);
+    ASSERT_TRUE(document.is_object());
+    ASSERT_TRUE(document.contains("error"));
+    EXPECT_FALSE(document["error"].get<std::string>().empty());
+    EXPECT_EQ(reply.body.find("root:"), std::string::npos);
+    EXPECT_EQ(reply.body.find("cmake_minimum_required"), std::string::npos);
+  }
+  static std::filesystem::path* dir_;
+  static view::ViewServer* server_;
+  static std::thread* thread_;
+};
+
+std::filesystem::path* ViewApiTest::dir_ = nullptr;
+view::ViewServer* ViewApiTest::server_ = nullptr;
+std::thread* ViewApiTest::thread_ = nullptr;
+
+TEST_F(ViewApiTest, ListsTakesWithTheirShape) {
+  const HttpReply reply = get("/api/takes");
+  ASSERT_EQ(reply.status, 200);
+  const nlohmann::json document = json_of(reply);
+  ASSERT_EQ(document["takes"].size(), 1u);
+  EXPECT_EQ(document["takes"][0]["frames"], 344);
+  EXPECT_NEAR(document["takes"][0]["frame_rate"].get<double>(), 120.0, 0.01);
+  const nlohmann::json take = json_of(get("/api/takes/1"));
+  EXPECT_EQ(take["name"], "walk.bvh");
+  EXPECT_EQ(take["has_score"], true);
+  EXPECT_EQ(json_of(get("/api/dances"))["dances"][0]["title"], "Walk");
+  EXPECT_EQ(json_of(get("/api/library"))["takes"], 1);
+}
+
+TEST_F(ViewApiTest, ServesTheScoreAsJsonAndSvg) {
+  const HttpReply json = get("/api/takes/1/score.json");
+  ASSERT_EQ(json.status, 200) << json.body;
+  EXPECT_FALSE(json_of(json)["symbols"].empty());
+  const HttpReply svg = get("/api/takes/1/score.svg");
+  ASSERT_EQ(svg.status, 200) << svg.body;
+  EXPECT_EQ(svg.header("content-type"), "image/svg+xml");
+  EXPECT_NE(svg.body.find("<svg"), std::string::npos);
+  // One column: exactly one staff, so that time runs straight up.
+  size_t staves = 0;
+  for (size_t at = svg.body.find("class=\"staff\""); at != std::string::npos;
+       at = svg.body.find("class=\"staff\"", at + 1)) {
+    ++staves;
+  }
+  EXPECT_EQ(staves, 1u);
+}
+
+TEST_F(ViewApiTest, ServesTheMotionAsGlbOnEachBody) {
+  const nlohmann::json bodies = json_of(get("/api/bodies"));
+  ASSERT_EQ(bodies["bodies"].size(), 4u);
+  for (const auto& body : bodies["bodies"]) {
+    const std::string name = body["name"];
+    SCOPED_TRACE(name);
+    const HttpReply glb = get("/api/takes/1/motion.glb?body=" + name);
+    ASSERT_EQ(glb.status, 200) << glb.body.substr(0, 200);
+    EXPECT_EQ(glb.header("content-type"), "model/gltf-binary");
+    ASSERT_GT(glb.body.size(), 12u);
+    EXPECT_EQ(glb.body.substr(0, 4), "glTF");
+    uint32_t length = 0;
+    std::memcpy(&length, glb.body.data() + 8, 4);
+    EXPECT_EQ(length, glb.body.size());
+  }
+  EXPECT_FALSE(json_of(get("/api/bodies/skeleton"))["credit"].get<std::string>().empty());
+  EXPECT_EQ(get("/api/bodies/stick/glb").body.substr(0, 4), "glTF");
+}
+
+TEST_F(ViewApiTest, ServesJointPositionsAsFloats) {
+  const HttpReply frames = get("/api/takes/1/frames");
+  ASSERT_EQ(frames.status, 200) << frames.body.substr(0, 200);
+  EXPECT_EQ(frames.header("x-motionwave-frames"), "344");
+  EXPECT_EQ(frames.header("x-motionwave-joints"), "29");
+  ASSERT_EQ(frames.body.size(), 344u * 29 * 3 * sizeof(float));
+  float hips_y = 0;
+  std::memcpy(&hips_y, frames.body.data() + sizeof(float), sizeof(float));
+  EXPECT_GT(hips_y, 0.5f);  // the hips stand about a metre above the floor
+  EXPECT_LT(hips_y, 1.5f);
+}
+
+TEST_F(ViewApiTest, ErrorsAreJson) {
+  expect_error("/api/takes/abc", 400);
+  expect_error("/api/takes/0", 400);
+  expect_error("/api/takes/999", 404);
+  expect_error("/api/takes/999/score.svg", 404);
+  expect_error("/api/clips/5", 404);
+  expect_error("/api/takes/1/score.png", 404);
+  expect_error("/api/takes/1/motion.glb", 400);
+  expect_error("/api/takes/1/motion.glb?body=nobody", 404);
+  expect_error("/api/bodies/nobody", 404);
+  expect_error("/api/search", 400);
+  expect_error("/api/no-such-route", 404);
+  expect_error("/no-such-page.html", 404);
+  const HttpReply post = http_request(server_->port(), "DELETE", "/api/takes/1");
+  EXPECT_GE(post.status, 400);
+  EXPECT_FALSE(json_of(post)["error"].get<std::string>().empty());
+}
+
+TEST_F(ViewApiTest, NothingOutsideTheServedRootIsRead) {
+  for (const std::string target :
+       {"/../../../../etc/passwd", "/vendor/../../CMakeLists.txt", "/%2e%2e/%2e%2e/%2e%2e/etc/passwd",
+        "/%2E%2E/%2E%2E/CMakeLists.txt", "/vendor/three/..%2f..%2f..%2fCMakeLists.txt", "/..%5c..%5cetc%5cpasswd",
+        "//etc/passwd", "/./index.html", "/api/bodies/..%2f..%2fetc%2fpasswd", "/index.html%00.js"}) {
+    expect_error(target, 400);
+  }
+  // Absolute paths name nothing but embedded files.
+  expect_error("/etc/passwd", 404);
+  expect_error(std::string(MW_DATA_DIR) + "/bvh/wspr/walk.bvh", 404);
+  const HttpReply absolute_form = get("http://127.0.0.1/etc/passwd");
+  EXPECT_GE(absolute_form.status, 400);
+  EXPECT_EQ(absolute_form.body.find("root:"), std::string::npos);
+}
+
+TEST_F(ViewApiTest, ServesThePageFromTheBinary) {
+  const HttpReply page = get("/");
+  ASSERT_EQ(page.status, 200);
+  EXPECT_NE(page.header("content-type").find("text/html"), std::string::npos);
+  EXPECT_NE(page.body.find("importmap"), std::string::npos);
+  // The embedded copy is byte for byte the vendored file.
+  std::ifstream file(std::string(MW_VIEW_WEB_DIR) + "/vendor/three/build/three.module.js", std::ios::binary);
+  std::stringstream bytes;
+  bytes << file.rdbuf();
+  const HttpReply three = get("/vendor/three/build/three.module.js");
+  ASSERT_EQ(three.status, 200);
+  EXPECT_NE(three.header("content-type").find("javascript"), std::string::npos);
+  EXPECT_EQ(three.body.size(), bytes.str().size());
+  EXPECT_TRUE(three.body == bytes.str());
+}
+
+}  // namespace
+}  // namespace mw::testing

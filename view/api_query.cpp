@@ -1,0 +1,118 @@
+// The viewer's queries: "find moments like this pose" (the pose index) and the Laban query box (stored scores).
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/context.h"
+#include "cli/pose_library_view.h"
+#include "index/pose_index_store.h"
+#include "laban/query.h"
+#include "view/api.h"
+
+namespace mw::view {
+namespace {
+
+std::optional<double> parse_number(std::string_view text) {
+  try {
+    size_t used = 0;
+    const double value = std::stod(std::string(text), &used);
+    if (used != text.size()) return std::nullopt;
+    return value;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::string_view frame_text,
+                             std::string_view k_text) {
+  if (kind == OwnerKind::composition) return error_reply(400, "pose queries start from a take or a clip");
+  const auto id = parse_positive_id(id_text);
+  if (!id) return error_reply(400, "'" + std::string(id_text) + "' is not an id (a positive whole number)");
+  const auto frame = parse_number(frame_text);
+  if (!frame || *frame < 0 || *frame != static_cast<int>(*frame)) {
+    return error_reply(400, "frame='" + std::string(frame_text) + "' is not a frame number (from 0)");
+  }
+  const auto k = k_text.empty() ? std::optional<double>(10) : parse_number(k_text);
+  if (!k || *k < 1 || *k > 1000 || *k != static_cast<int>(*k)) return error_reply(400, "k must be 1-1000");
+  std::lock_guard lock(mutex_);
+  int64_t take_id = *id;
+  int take_frame = static_cast<int>(*frame);
+  if (kind == OwnerKind::clip) {
+    auto clip = library_.get_clip(*id);
+    if (!clip) return error_reply(404, clip.error().message);
+    take_id = clip->take_id;
+    take_frame += clip->begin_frame;
+    if (take_frame >= clip->end_frame)
+      return error_reply(404, "clip " + std::to_string(*id) + " has no frame " + std::string(frame_text));
+  }
+  if (!pose_index_) {
+    // The command's own view of the library (cli/pose_library_view.h); it reports to a stream, kept for the reply.
+    std::ostringstream messages;
+    cli::Context context;
+    context.out = &messages;
+    context.err = &messages;
+    auto view = cli::pose_library_view(context, library_);
+    if (!view) return error_reply(500, messages.str());
+    PoseIndexOpenOptions open;
+    open.rebuild = false;  // the viewer never writes the index; `motionwave index build` does
+    auto index = pose_index_open(*view, open);
+    if (!index) return error_reply(404, index.error().message + " (run motionwave index build)");
+    pose_index_ = std::make_unique<PoseIndex>(std::move(*index));
+  }
+  const PoseTakeRows* take = pose_index_->features().find_take(take_id);
+  if (!take) return error_reply(404, "take " + std::to_string(take_id) + " is not in the pose index");
+  if (take_frame >= take->frame_count) {
+    return error_reply(404, "take " + std::to_string(take_id) + " has no frame " + std::to_string(take_frame));
+  }
+  const float* row = pose_index_->features().row(take->first_row + take_frame);
+  const std::vector<float> pose(row, row + pose_index_->features().feature_count);
+  PoseQueryOptions options;
+  options.k = static_cast<int>(*k);
+  auto matches = pose_index_->query(pose, options);
+  if (!matches) return error_reply(500, matches.error().message);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const PoseMatch& match : *matches) {
+    list.push_back({{"take", match.take_id},
+                    {"clip", match.clip_id ? nlohmann::ordered_json(*match.clip_id) : nlohmann::ordered_json()},
+                    {"frame", match.frame},
+                    {"time_s", match.time_s},
+                    {"distance", match.distance}});
+  }
+  return json_reply({{"take", take_id}, {"frame", take_frame}, {"matches", list}});
+}
+
+Reply LibraryApi::laban_query(const std::string& text, std::string_view within_text) {
+  auto query = parse_query(text);
+  if (!query) return error_reply(400, query.error().message);
+  QueryOptions options;
+  if (!within_text.empty()) {
+    const auto within = parse_number(within_text);
+    if (!within || *within < 0) return error_reply(400, "within must be a number of seconds >= 0");
+    options.within_s = *within;
+  }
+  std::lock_guard lock(mutex_);
+  auto stored = library_.list_scores();
+  if (!stored) return error_reply(500, stored.error().message);
+  std::vector<const Score*> scores;
+  for (const StoredScore& score : *stored) scores.push_back(&score.score);
+  std::map<int64_t, double> rates;
+  if (auto takes = library_.list_takes()) {
+    for (const TakeRecord& take : *takes) rates[take.id] = take.frame_rate;
+  }
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const QueryMatch& match : match_query(*query, std::span<const Score* const>(scores), options)) {
+    if (list.size() >= 100) break;
+    const StoredScore& score = (*stored)[match.score];
+    const bool is_clip = score.owner.kind == ScoreOwner::Kind::clip;
+    list.push_back({{"owner", is_clip ? "clip" : "take"},
+                    {"id", score.owner.id},
+                    {"take", score.take_id},
+                    {"begin_s", match.begin_s},
+                    {"end_s", match.end_s},
+                    {"begin_frame", static_cast<int>(match.begin_s * rates[score.take_id] + 0.5)}});
+  }
+  return json_reply({{"query", text}, {"scores", stored->size()}, {"matches", list}});
+}
+
+}  // namespace mw::view
