@@ -60,6 +60,8 @@ function startServer() {
 motionwave('init');
 motionwave('import', path.join(data, 'bvh/wspr/walk.bvh'), '--dance', 'Walk');
 motionwave('laban', 'generate', 'take', '1', '--save');
+motionwave('import', path.join(data, 'bvh/cmu131/131_03.bvh'), '--dance', 'Start, hop, stop');
+motionwave('laban', 'generate', 'take', '2', '--save');
 const take = JSON.parse(motionwave('show', 'take', '1', '--json'));
 const fps = take.frame_rate ?? take.take?.frame_rate;
 
@@ -155,6 +157,32 @@ try {
   await page.keyboard.press('ArrowLeft');
   s = await state();
   check(s.frame === beforeKey - 1, 'the left arrow steps back one frame', beforeKey + ' -> ' + s.frame);
+
+  // Compose two clips in the panel: the result plays, its timeline and staff mark A, the transition and B; Save
+  // stores it as a composition, which the URL then names.
+  await page.locator('#compose-panel summary').click();
+  await page.getByLabel('A', { exact: true }).fill('take:1:0-300');
+  await page.getByLabel('B', { exact: true }).fill('take:2:0-600');
+  await page.getByLabel('Policy', { exact: true }).selectOption('front');
+  await page.getByLabel('Frames', { exact: true }).fill('20');
+  await page.getByLabel('Body', { exact: true }).selectOption('female');
+  await button('Compose').click();
+  await page.waitForFunction(() => window.motionwave.kind === 'result' && window.motionwave.ready, null, { timeout: 300000 });
+  s = await state();
+  const parts = await page.locator('#timeline .timeline-part').allTextContents();
+  check(parts.length === 3 && /^A /.test(parts[0]) && /^transition/.test(parts[1]) && /^B /.test(parts[2]),
+        'the composition\'s timeline marks A, the transition and B', parts.join(' | '));
+  const marks = await page.locator('[data-role="staff-mark"]').count();
+  check(marks === 3, 'the composition\'s staff marks A, the transition and B', marks + ' marks');
+  await button('Play').click();
+  await sleep(600);
+  check((await state()).frame > s.frame, 'the composition plays');
+  await button('Pause').click();
+  await page.screenshot({ path: path.join(shots, 'composition.png') });
+  await page.getByLabel('Name', { exact: true }).fill('walk then hop');
+  await button('Save').click();
+  await page.waitForFunction(() => window.motionwave.kind === 'composition' && window.motionwave.ready, null, { timeout: 300000 });
+  check(new URL(page.url()).searchParams.get('composition') === '1', 'Save stores it as composition 1', page.url());
 
   check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
 

@@ -24,7 +24,8 @@ class ViewApiTest : public ::testing::Test {
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{"--library", library, "init"},
           {"--library", library, "import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"},
-          {"--library", library, "laban", "generate", "take", "1", "--save"}}) {
+          {"--library", library, "laban", "generate", "take", "1", "--save"},
+          {"--library", library, "index", "build"}}) {
       const RunResult result = run_motionwave(args, *dir_);
       ASSERT_EQ(result.status, 0) << result.err;
     }
@@ -130,6 +131,45 @@ TEST_F(ViewApiTest, ServesJointPositionsAsFloats) {
   EXPECT_LT(hips_y, 1.5f);
 }
 
+TEST_F(ViewApiTest, FindsMomentsLikeAPose) {
+  const HttpReply reply = get("/api/query/pose?take=1&frame=100&k=3");
+  ASSERT_EQ(reply.status, 200) << reply.body;
+  const nlohmann::json matches = json_of(reply)["matches"];
+  ASSERT_FALSE(matches.empty());
+  // The pose itself is its own nearest moment.
+  EXPECT_EQ(matches[0]["take"], 1);
+  EXPECT_EQ(matches[0]["frame"], 100);
+  EXPECT_NEAR(matches[0]["distance"].get<double>(), 0.0, 1e-4);
+  EXPECT_LE(matches.size(), 3u);
+  expect_error("/api/query/pose?take=1", 400);
+  expect_error("/api/query/pose?take=1&frame=abc", 400);
+  expect_error("/api/query/pose?take=1&frame=100&k=0", 400);
+  expect_error("/api/query/pose?take=9&frame=1", 404);
+  expect_error("/api/query/pose?take=1&frame=344", 404);
+}
+
+TEST_F(ViewApiTest, AnswersLabanQueries) {
+  const nlohmann::json score = json_of(get("/api/takes/1/score.json"));
+  ASSERT_FALSE(score["symbols"].empty());
+  // A query for a symbol the score holds finds it, where the score has it.
+  const nlohmann::json& symbol = score["symbols"][0];
+  const std::string query = symbol["part"].get<std::string>() + ":" + symbol["direction"].get<std::string>();
+  const HttpReply reply = get("/api/query/laban?q=" + query);
+  ASSERT_EQ(reply.status, 200) << reply.body;
+  const nlohmann::json document = json_of(reply);
+  EXPECT_EQ(document["scores"], 1);
+  ASSERT_FALSE(document["matches"].empty()) << query;
+  bool found = false;
+  for (const auto& match : document["matches"]) {
+    found = found || std::abs(match["begin_s"].get<double>() - symbol["start_s"].get<double>()) < 1e-6;
+    EXPECT_EQ(match["take"], 1);
+    EXPECT_LE(match["begin_s"].get<double>(), match["end_s"].get<double>());
+  }
+  EXPECT_TRUE(found) << query << " at " << symbol["start_s"];
+  expect_error("/api/query/laban?q=arm.nowhere:up", 400);
+  expect_error("/api/query/laban", 400);
+}
+
 TEST_F(ViewApiTest, ErrorsAreJson) {
   expect_error("/api/takes/abc", 400);
   expect_error("/api/takes/0", 400);
@@ -141,6 +181,9 @@ TEST_F(ViewApiTest, ErrorsAreJson) {
   expect_error("/api/takes/1/motion.glb?body=nobody", 404);
   expect_error("/api/bodies/nobody", 404);
   expect_error("/api/search", 400);
+  expect_error("/api/clips?take=x", 400);
+  expect_error("/api/compositions/7", 404);
+  expect_error("/api/results/3/motion.glb?body=female", 404);
   expect_error("/api/no-such-route", 404);
   expect_error("/no-such-page.html", 404);
   const HttpReply post = http_request(server_->port(), "DELETE", "/api/takes/1");
