@@ -36,9 +36,9 @@ add_library(mw_view STATIC
   api.cpp
   api_routes.cpp
   api_query.cpp
-  api_compose_pending.cpp
+  api_compose.cpp
   static_files.cpp
   ${mw_view_embedded}
 )
 target_include_directories(mw_view PUBLIC ${MW_INCLUDE_ROOT})
-target_link_libraries(mw_view PUBLIC mw_db mw_laban mw_body mw_index mw_cli PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(mw_view PUBLIC mw_workflow mw_db mw_laban mw_body mw_index mw_cli PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads nlohmann_json::nlohmann_json)

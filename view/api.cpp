@@ -6,12 +6,12 @@
 
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
-#include "cli/body_export.h"
 #include "cli/json_records.h"
 #include "laban/native_json.h"
 #include "laban/svg_render.h"
 #include "motion/kinematics.h"
-#include "motion/motion_ops.h"
+#include "workflow/library_item.h"
+#include "workflow/motion_encoding.h"
 
 namespace mw::view {
 
@@ -64,6 +64,16 @@ nlohmann::ordered_json body_json(const BodyRecord& body) {
           {"shipped", body.shipped}, {"glb", "/api/bodies/" + body.name + "/glb"}};
 }
 
+// The score as native JSON, or as the staff in SVG drawn in one column from 0 to `duration_s`, so that time runs
+// straight up the page and the page can place its cursor.
+Reply score_reply(const Score& score, double duration_s, std::string_view format) {
+  if (format == "json") return Reply{200, "application/json", write_native_json(score)};
+  RenderOptions options;
+  options.to_s = duration_s;
+  options.bars_per_column = 1 << 20;
+  return Reply{200, "image/svg+xml", render_svg(score, options)};
+}
+
 }  // namespace
 
 struct LibraryApi::LoadedMotion {
@@ -89,25 +99,13 @@ Result<LibraryApi::LoadedMotion> LibraryApi::load(OwnerKind kind, int64_t id) {
     return LoadedMotion{(*composed_motion)->skeleton, (*composed_motion)->motion, (*composed_motion)->name,
                         std::nullopt};
   }
-  int64_t take_id = id;
-  std::optional<std::pair<int, int>> range;
-  if (kind == OwnerKind::clip) {
-    auto clip = library_.get_clip(id);
-    if (!clip) return clip.error();
-    take_id = clip->take_id;
-    range = std::make_pair(clip->begin_frame, clip->end_frame);
-  }
-  auto parsed = library_.load_motion(take_id);
+  const ScoreOwner owner{kind == OwnerKind::clip ? ScoreOwner::Kind::clip : ScoreOwner::Kind::take, id};
+  auto item = workflow::find_library_item(library_, owner);
+  if (!item) return item.error();
+  auto parsed = workflow::load_item_motion(library_, *item);
   if (!parsed) return parsed.error();
-  LoadedMotion loaded{std::move(parsed->skeleton), std::move(parsed->motion),
-                      std::string(kind_name(kind)) + " " + std::to_string(id),
-                      ScoreOwner{kind == OwnerKind::clip ? ScoreOwner::Kind::clip : ScoreOwner::Kind::take, id}};
-  if (range) {
-    auto part = cut(loaded.motion, range->first, range->second);
-    if (!part) return part.error();
-    loaded.motion = std::move(*part);
-  }
-  return loaded;
+  return LoadedMotion{std::move(parsed->skeleton), std::move(parsed->motion),
+                      std::string(kind_name(kind)) + " " + std::to_string(id), owner};
 }
 
 Result<const ComposedMotion*> LibraryApi::composed(OwnerKind kind, int64_t id) {
@@ -204,7 +202,8 @@ Reply LibraryApi::clip(std::string_view id_text) {
   nlohmann::ordered_json document = cli::to_json(*clip, take->frame_rate);
   document["frame_rate"] = take->frame_rate;
   document["frames"] = clip->end_frame - clip->begin_frame;
-  auto score = library_.load_score(ScoreOwner{ScoreOwner::Kind::clip, *id});
+  auto item = workflow::find_library_item(library_, ScoreOwner{ScoreOwner::Kind::clip, *id});
+  auto score = item ? workflow::find_item_score(library_, *item) : Result<std::optional<Score>>(item.error());
   document["has_score"] = score && score->has_value();
   return json_reply(document);
 }
@@ -282,39 +281,23 @@ Reply LibraryApi::score(OwnerKind kind, std::string_view id_text, std::string_vi
   if (kind == OwnerKind::composition || kind == OwnerKind::result) {
     auto composed_motion = composed(kind, *id);
     if (!composed_motion) return library_error(composed_motion.error(), library_);
-    if (!(*composed_motion)->score)
+    if (!(*composed_motion)->score) {
       return error_reply(404, std::string(kind_name(kind)) + " " + std::to_string(*id) + " has no score");
-    if (format == "json") return Reply{200, "application/json", write_native_json(*(*composed_motion)->score)};
-    RenderOptions options;
-    options.to_s = (*composed_motion)->motion.duration_s();
-    options.bars_per_column = 1 << 20;
-    return Reply{200, "image/svg+xml", render_svg(*(*composed_motion)->score, options)};
+    }
+    return score_reply(*(*composed_motion)->score, (*composed_motion)->motion.duration_s(), format);
   }
   const ScoreOwner owner{kind == OwnerKind::clip ? ScoreOwner::Kind::clip : ScoreOwner::Kind::take, *id};
-  double duration = 0.0;
-  if (kind == OwnerKind::clip) {
-    auto clip = library_.get_clip(*id);
-    if (!clip) return library_error(clip.error(), library_);
-    auto take = library_.get_take(clip->take_id);
-    if (!take) return library_error(take.error(), library_);
-    duration = (clip->end_frame - clip->begin_frame) / take->frame_rate;
-  } else {
-    auto take = library_.get_take(*id);
-    if (!take) return library_error(take.error(), library_);
-    duration = take->duration_s();
-  }
-  auto score = library_.load_score(owner);
+  auto item = workflow::find_library_item(library_, owner);
+  if (!item) return library_error(item.error(), library_);
+  // A clip's own score, else its take's cut to the clip (what compose and laban use).
+  auto score = workflow::find_item_score(library_, *item);
   if (!score) return library_error(score.error(), library_);
   if (!score->has_value()) {
     return error_reply(404, std::string(kind_name(kind)) + " " + std::to_string(*id) +
-                                " has no score; run motionwave laban generate " + kind_name(kind) + " " +
-                                std::to_string(*id) + " --save");
+                                " has no score; run motionwave laban generate take " + std::to_string(item->take_id) +
+                                " --save");
   }
-  if (format == "json") return Reply{200, "application/json", write_native_json(**score)};
-  RenderOptions options;
-  options.to_s = duration;
-  options.bars_per_column = 1 << 20;  // one column, so that time runs straight up the page
-  return Reply{200, "image/svg+xml", render_svg(**score, options)};
+  return score_reply(**score, item->frames.frame_count() / item->frame_rate, format);
 }
 
 Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::string_view body) {
@@ -328,8 +311,8 @@ Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::stri
   if (auto known = library_.get_body(body); !known) return library_error(known.error(), library_);
   auto loaded = load(kind, *id);
   if (!loaded) return library_error(loaded.error(), library_);
-  cli::MotionEncoding encoding{"glb", "standard", std::string(body), true};
-  auto encoded = cli::encode_motion(&library_, loaded->skeleton, loaded->motion, encoding, loaded->name);
+  workflow::MotionEncoding encoding{"glb", "standard", std::string(body), true};
+  auto encoded = workflow::encode_motion(&library_, loaded->skeleton, loaded->motion, encoding, loaded->name);
   if (!encoded) return error_reply(400, encoded.error().message);
   return Reply{200, "model/gltf-binary", std::move(encoded->bytes)};
 }
@@ -346,7 +329,7 @@ Reply LibraryApi::motion_frames(OwnerKind kind, std::string_view id_text, std::m
   RetargetOptions options;
   options.allow_partial = true;
   Motion standard;
-  if (cli::same_rig(loaded->skeleton, standard_skeleton())) {
+  if (workflow::same_rig(loaded->skeleton, standard_skeleton())) {
     standard = std::move(loaded->motion);
   } else {
     auto retargeted = retarget_to_standard(loaded->skeleton, loaded->motion, options, loaded->name);

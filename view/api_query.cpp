@@ -1,12 +1,10 @@
 // The viewer's queries: "find moments like this pose" (the pose index) and the Laban query box (stored scores).
 #include <nlohmann/json.hpp>
-#include <sstream>
 
-#include "cli/context.h"
-#include "cli/pose_library_view.h"
 #include "index/pose_index_store.h"
 #include "laban/query.h"
 #include "view/api.h"
+#include "workflow/pose_library_view.h"
 
 namespace mw::view {
 namespace {
@@ -47,13 +45,9 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
       return error_reply(404, "clip " + std::to_string(*id) + " has no frame " + std::string(frame_text));
   }
   if (!pose_index_) {
-    // The command's own view of the library (cli/pose_library_view.h); it reports to a stream, kept for the reply.
-    std::ostringstream messages;
-    cli::Context context;
-    context.out = &messages;
-    context.err = &messages;
-    auto view = cli::pose_library_view(context, library_);
-    if (!view) return error_reply(500, messages.str());
+    // The library as the pose index sees it, as the query commands make it (workflow/pose_library_view.h).
+    auto view = workflow::pose_library_view(library_);
+    if (!view) return error_reply(500, view.error().message);
     PoseIndexOpenOptions open;
     open.rebuild = false;  // the viewer never writes the index; `motionwave index build` does
     auto index = pose_index_open(*view, open);

@@ -2,6 +2,7 @@
 // motionwave command from data/bvh/wspr/walk.bvh: routes, errors as JSON 400/404, and path traversal.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -17,7 +18,8 @@ namespace {
 class ViewApiTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(std::filesystem::path(MW_TEST_TMP) / "ViewApiTest");
+    // One folder per process: CTest runs each test in its own process, several at once.
+    dir_ = new std::filesystem::path(std::filesystem::path(MW_TEST_TMP) / ("ViewApiTest." + std::to_string(getpid())));
     std::filesystem::remove_all(*dir_);
     std::filesystem::create_directories(*dir_);
     const std::string library = (*dir_ / "lib.db").string();
