@@ -182,6 +182,7 @@ try {
   await page.getByLabel('Name', { exact: true }).fill('walk then hop');
   await button('Save').click();
   await page.waitForFunction(() => window.motionwave.kind === 'composition' && window.motionwave.ready, null, { timeout: 300000 });
+  await page.waitForURL(/composition=1/, { timeout: 10000 }).catch(() => {});
   check(new URL(page.url()).searchParams.get('composition') === '1', 'Save stores it as composition 1', page.url());
 
   check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));

@@ -252,6 +252,7 @@ async function loadStaff(info) {
 
 // Opens a take, clip or composition at `startFrame` on the current body.
 export async function open(kind, id, startFrame = 0) {
+  mw.ready = false;
   mw.playing = false;
   mw.kind = kind;
   mw.id = Number(id);
@@ -264,9 +265,11 @@ export async function open(kind, id, startFrame = 0) {
   $('title').textContent = kind + ' ' + id + (info.name ? ': ' + info.name : '') + (info.dance ? ' (' + info.dance + ')' : '') +
       (info.label ? ' ' + info.label : '') + ', ' + info.frames + ' frames at ' + info.frame_rate + ' fps';
   showTimeline(info);
-  await loadFigure();
-  await loadStaff(info);
   updateUrl(true);
+  // The staff first, so that `ready` (set once the figure is drawn) means everything is in place.
+  mw.ready = false;
+  await loadStaff(info);
+  await loadFigure();
 }
 
 function showTimeline(info) {
