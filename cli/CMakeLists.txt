@@ -9,6 +9,7 @@ add_library(mw_cli STATIC
   import_command.cpp
   catalogue_commands.cpp
   export_command.cpp
+  export_original.cpp
   maintenance_commands.cpp
   segment_command.cpp
   index_commands.cpp

@@ -9,6 +9,7 @@
 #include "cli/body_export.h"
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/export_original.h"
 #include "cli/output_file.h"
 #include "motion/bvh.h"
 #include "motion/motion_ops.h"
@@ -67,6 +68,13 @@ int run_export(const Context& context, const ExportOptions& options) {
                   " id (a positive whole number)");
     return kExitUsage;
   }
+  if (options.kind == "take" && options.format == "original" && names_a_folder(options.out)) {
+    if (!options.range.empty()) {
+      context.error("export: --range applies to --format bvh; the original is written whole");
+      return kExitUsage;
+    }
+    return export_original_files(context, *id, options.out, options.force);
+  }
   // The output is checked (and its temporary made) before any work.
   auto output = OutputFile::open(context, options.out, options.force);
   if (!output) {
@@ -103,6 +111,9 @@ int run_export(const Context& context, const ExportOptions& options) {
     if (!options.range.empty()) {
       context.error("export: --range applies to --format bvh; the original is written whole");
       return kExitUsage;
+    }
+    if (!check_single_original_out(context, *take_id, take->source_name, take->companion_files, options.out)) {
+      return kExitFailure;
     }
     auto original = library->original_bytes(*take_id);
     if (!original) {

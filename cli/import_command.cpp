@@ -159,7 +159,7 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
     }
   }
 
-  auto library = context.open_library(OpenMode::create_if_missing);
+  auto library = context.open_library(OpenMode::must_exist);
   if (!library) return kExitFailure;
   const std::optional<SegmentMethod> segment_method =
       options.segment.empty() ? std::nullopt : parse_segment_method(options.segment);

@@ -1,6 +1,7 @@
 #include "cli/manifest.h"
 
 #include <algorithm>
+#include <cctype>
 
 #include "motion/file_io.h"
 #include "motion/motion_file.h"
@@ -75,6 +76,13 @@ std::string trim(std::string s) {
   return s;
 }
 
+std::string lower_ascii(std::string s) {
+  for (char& c : s) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return s;
+}
+
 }  // namespace
 
 const std::vector<std::string>& manifest_columns() {
@@ -87,12 +95,20 @@ const std::vector<std::string>& manifest_columns() {
 Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file) {
   auto bytes = read_file_bytes(file, kMaxTextFileBytes);
   if (!bytes) return bytes.error();
-  const std::string name = file.string();
-  auto records = parse_csv(*bytes, name);
+  return parse_manifest(*bytes, file.string(), file.parent_path());
+}
+
+Result<std::vector<ManifestRow>> parse_manifest(std::string_view text, const std::string& name,
+                                                const std::filesystem::path& folder) {
+  // Spreadsheets save CSV as "UTF-8 with BOM": the mark is not part of the first column's name.
+  constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+  if (text.starts_with(kUtf8Bom)) text.remove_prefix(kUtf8Bom.size());
+  auto records = parse_csv(text, name);
   if (!records) return records.error();
   if (records->empty()) return parse_error(name, 1, 0, "empty manifest: expected a header row with a 'path' column");
   std::vector<std::string> header;
-  for (std::string& column : records->front().fields) header.push_back(trim(column));
+  // Header names in any case: "Path", "DANCE" and "path", "dance" are the same columns.
+  for (std::string& column : records->front().fields) header.push_back(lower_ascii(trim(column)));
   const auto& known = manifest_columns();
   int path_column = -1;
   for (size_t c = 0; c < header.size(); ++c) {
@@ -105,7 +121,6 @@ Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file
     }
   }
   if (path_column < 0) return parse_error(name, 1, 0, "no 'path' column in the header row");
-  const std::filesystem::path folder = file.parent_path();
   std::vector<ManifestRow> rows;
   for (size_t r = 1; r < records->size(); ++r) {
     const CsvRecord& record = (*records)[r];

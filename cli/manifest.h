@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "motion/result.h"
@@ -22,6 +23,11 @@ const std::vector<std::string>& manifest_columns();
 
 // Parses RFC 4180 CSV (quoted fields, "" inside quotes, CRLF or LF). Errors name the file and line: an unknown
 // column, a missing `path` column, a row with a different number of fields, an unterminated quote.
+// A UTF-8 byte order mark before the header is skipped, and header names match in any case ("Path", "DANCE").
 Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file);
+
+// The same over manifest text already read; `name` is used in messages, relative paths resolve against `folder`.
+Result<std::vector<ManifestRow>> parse_manifest(std::string_view text, const std::string& name,
+                                                const std::filesystem::path& folder);
 
 }  // namespace mw::cli

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <optional>
 
+#include "motion/utf8.h"
+
 namespace mw {
 namespace {
 
@@ -285,6 +287,20 @@ static Result<std::vector<Item>> parse_items(std::string_view text, std::string_
 
 Result<Score> read_lbn(std::string_view text, std::string_view file_name, const LbnOptions& options,
                        std::vector<std::string>* warnings) {
+  // LED wrote its texts in the machine's 8-bit code page: a file that is not UTF-8 is read as Latin-1 (and said
+  // so), so that its texts are valid wherever they go (JSON refuses anything else).
+  std::string converted;
+  if (const auto bad = first_invalid_utf8(text)) {
+    const size_t line_start = *bad == 0 ? std::string_view::npos : text.rfind('\n', *bad - 1);
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + *bad, '\n'));
+    const size_t column = *bad - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1;
+    if (warnings) {
+      warnings->push_back(std::string(file_name) + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                          ": not UTF-8; the file is read as Latin-1");
+    }
+    converted = latin1_to_utf8(text);
+    text = converted;
+  }
   auto parsed = parse_items(text, file_name);
   if (!parsed) return parsed.error();
   const std::vector<Item>& items = *parsed;

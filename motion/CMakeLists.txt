@@ -13,6 +13,7 @@ add_library(mw_motion STATIC
   asf_amc_reader.cpp
   joint_roles.cpp
   body_root.cpp
+  utf8.cpp
 )
 target_include_directories(mw_motion PUBLIC ${MW_INCLUDE_ROOT} PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
 target_link_libraries(mw_motion PUBLIC Eigen3::Eigen)

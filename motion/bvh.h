@@ -10,9 +10,10 @@ namespace mw {
 
 // Parses BVH text in one pass. `file_name` is used in error messages ("walk.bvh:12:5: expected '{'").
 // Lengths are converted to metres: by options.unit, else inferred from the skeleton's rest height.
-// A root with position channels is taken as absolute (as Blender and three.js read it), unless its OFFSET is
-// non-zero and the first frame's positions lie much nearer zero than the offset: then they are displacements
-// from the offset (the iClone export of CMU's data does this).
+// A root's position channels are absolute positions or displacements from its OFFSET (the BVH convention; iClone's
+// export of CMU's data), whichever puts the feet on the floor over the whole take, not an OFFSET's height above
+// or below it (an OFFSET with no height: the first frame decides). The choice is ParsedMotion::root_reading and
+// is noted in unit_source ("; root positions: absolute").
 Result<ParsedMotion> read_bvh(std::string_view text, std::string_view file_name, const ReadOptions& options = {});
 
 struct BvhWriteOptions {

@@ -446,13 +446,50 @@ Status Parser::parse_frames() {
   return {};
 }
 
-// Root positions as displacements from the OFFSET, rather than absolute, when the offset is far from zero and the
-// first frame's position is much nearer zero than it is to the offset.
-bool root_positions_are_relative(const Skeleton& skeleton, const Motion& motion) {
-  if (motion.frame_count == 0 || skeleton.joints[0].channels.empty()) return false;
+// The median over the take (up to 255 frames spread over it) of the body's lowest point along Y, joints and end
+// sites, with the root positions as they are in `motion`.
+float median_lowest_point(const Skeleton& skeleton, const Motion& motion) {
+  const int samples = std::min(motion.frame_count, 255);
+  std::vector<float> positions(static_cast<size_t>(skeleton.joint_count()) * 3);
+  std::vector<float> rotations(static_cast<size_t>(skeleton.joint_count()) * 4);
+  std::vector<float> lowest;
+  lowest.reserve(static_cast<size_t>(samples));
+  for (int s = 0; s < samples; ++s) {
+    const int frame =
+        samples == 1 ? 0 : static_cast<int>(static_cast<int64_t>(s) * (motion.frame_count - 1) / (samples - 1));
+    frame_global_pose(skeleton, motion, frame, positions.data(), rotations.data());
+    float low = positions[1];
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+      low = std::min(low, positions[3 * j + 1]);
+      if (skeleton.joints[j].end_site) {
+        const Eigen::Map<const Eigen::Quaternionf> rotation(&rotations[4 * j]);
+        low = std::min(low, positions[3 * j + 1] + (rotation * *skeleton.joints[j].end_site).y());
+      }
+    }
+    lowest.push_back(low);
+  }
+  std::nth_element(lowest.begin(), lowest.begin() + lowest.size() / 2, lowest.end());
+  return lowest[lowest.size() / 2];
+}
+
+// Whether the root's position channels are displacements from its OFFSET (the BVH convention, and iClone's export
+// of CMU's data) rather than absolute positions (what most exporters write, with OFFSET 0 0 0 or the first frame's
+// position). Decided by where each reading puts the feet over the whole take: on the floor (the lowest point near
+// Y = 0), not an OFFSET's height above or below it. An OFFSET with hardly any height cannot move the feet; then the
+// first frame decides: displacements when it lies much nearer zero than the offset.
+RootReading choose_root_reading(const Skeleton& skeleton, const Motion& motion) {
+  if (motion.frame_count == 0 || !skeleton.joints[0].has_position_channels()) return RootReading::absolute;
   const Eigen::Vector3f offset = skeleton.joints[0].offset;
+  if (offset.norm() == 0.0f) return RootReading::absolute;
+  const float body_height = std::max(static_cast<float>(skeleton.rest_height()), 1e-6f);
+  if (std::abs(offset.y()) > 0.05f * body_height) {
+    const float floor_if_absolute = median_lowest_point(skeleton, motion);
+    const float floor_if_displaced = floor_if_absolute + offset.y();
+    return std::abs(floor_if_displaced) < std::abs(floor_if_absolute) ? RootReading::displacement
+                                                                      : RootReading::absolute;
+  }
   const Eigen::Vector3f first = motion.root_position(0);
-  return offset.norm() > 0.0f && first.norm() < 0.25f * (first - offset).norm();
+  return first.norm() < 0.25f * (first - offset).norm() ? RootReading::displacement : RootReading::absolute;
 }
 
 Result<ParsedMotion> Parser::run(const ReadOptions& options) {
@@ -473,7 +510,8 @@ Result<ParsedMotion> Parser::run(const ReadOptions& options) {
   parsed.skeleton.source_format = "bvh";
   Skeleton& skeleton = parsed.skeleton;
   Motion& motion = parsed.motion;
-  if (root_positions_are_relative(skeleton, motion)) {
+  parsed.root_reading = choose_root_reading(skeleton, motion);
+  if (parsed.root_reading == RootReading::displacement) {
     for (int f = 0; f < motion.frame_count; ++f) motion.root_position(f) += skeleton.joints[0].offset;
   }
   double metres_per_source_unit = 1.0;
@@ -489,6 +527,12 @@ Result<ParsedMotion> Parser::run(const ReadOptions& options) {
                   std::string(length_unit_name(guess.unit)).c_str(), guess.height_m,
                   guess.plausible ? "" : "; outside 1.4-2.1 m, check it or give --unit");
     parsed.unit_source = buffer;
+  }
+  // Recorded with the take (the library keeps unit_source), so which reading was chosen can be seen later.
+  if (skeleton.joints[0].has_position_channels()) {
+    parsed.unit_source += parsed.root_reading == RootReading::displacement
+                              ? "; root positions: displacements from the root OFFSET"
+                              : "; root positions: absolute";
   }
   scale_to_metres(skeleton, motion, metres_per_source_unit);
   return parsed;

@@ -1,6 +1,7 @@
 // BVH writer. Every joint gets its rotation channels in its skeleton's Euler order; the root and joints whose
-// translation is animated also get position channels. Root positions are written as absolute values with the
-// first frame's position as the root OFFSET, which Blender, three.js and read_bvh all read the same way.
+// translation is animated also get position channels. The root's OFFSET is 0 0 0 and its position channels hold
+// absolute positions: the BVH convention (and three.js' BVHLoader) adds OFFSET to the channels, so this is the one
+// way every reader puts the body where it was.
 #include <cassert>
 #include <cmath>
 #include <cstdio>
@@ -72,8 +73,7 @@ class Writer {
     out_ += "{\n";
     indent(depth + 1);
     out_ += "OFFSET";
-    const Eigen::Vector3f offset =
-        joint == 0 && motion_.frame_count > 0 ? Eigen::Vector3f(motion_.root_position(0)) : j.offset;
+    const Eigen::Vector3f offset = joint == 0 ? Eigen::Vector3f::Zero() : j.offset;
     write_vector(offset);
     out_ += '\n';
     indent(depth + 1);

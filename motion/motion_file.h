@@ -18,11 +18,15 @@ struct ReadOptions {
   std::optional<LengthUnit> unit;  // overrides inference (BVH) or the ASF `units` (AMC)
 };
 
+// How a BVH root's position channels were read: as absolute positions, or as displacements from its OFFSET.
+enum class RootReading { absolute, displacement };
+
 // What a reader returns: the skeleton and motion in metres, and how the unit was decided.
 struct ParsedMotion {
   Skeleton skeleton;
   Motion motion;
-  std::string unit_source;  // "inferred from height 1.71 m", "given", "ASF units"
+  std::string unit_source;  // "inferred from height 1.71 m", "given", "ASF units"; BVH adds the root reading
+  RootReading root_reading = RootReading::absolute;
 };
 
 // Reads the whole file into memory; error messages name the path. Only a regular file of at most `max_bytes` is

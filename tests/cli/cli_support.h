@@ -57,7 +57,12 @@ class LibraryCliTest : public ::testing::Test {
     dir_ = scratch_dir("cli");
     library_ = (dir_ / "lib.db").string();
   }
+  // Only `init` creates a library, so the first import of a test runs it first, as a user does.
   RunResult run(std::vector<std::string> args) {
+    if (!args.empty() && args[0] == "import" && !std::filesystem::exists(library_)) {
+      const RunResult init = run_motionwave({"--library", library_, "init"}, dir_);
+      EXPECT_EQ(init.status, 0) << init.err;
+    }
     args.insert(args.begin(), {"--library", library_});
     return run_motionwave(args, dir_);
   }

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numbers>
 
+#include "common/test_data.h"
 #include "laban/native_json.h"
 #include "laban/score_file.h"
 
@@ -166,6 +168,39 @@ TEST(Lbn, SharedScoresImportWhenPresent) {
     EXPECT_TRUE(score->unsupported.empty()) << entry.path();
   }
   EXPECT_GT(files, 0);
+}
+
+}  // namespace
+}  // namespace mw
+
+namespace mw {
+namespace {
+
+// Found by fuzz_lbn: a title that is not UTF-8 (LED wrote its machine's 8-bit code page) made the native JSON
+// writer throw. Such a file is read as Latin-1 and says so; its texts are then valid UTF-8 everywhere.
+TEST(Lbn, TextThatIsNotUtf8IsReadAsLatin1AndSaysSo) {
+  using mw::testing::read_data_file;
+  std::string text = read_data_file("laban/lbn/mw_duet_turns.lbn");
+  const size_t title = text.find("Duet with turns");
+  ASSERT_NE(title, std::string::npos);
+  text.replace(title, 4, "Du\xE9t");  // "Duét" in Latin-1
+  std::vector<std::string> warnings;
+  auto score = read_lbn(text, "latin1.lbn", {}, &warnings);
+  ASSERT_TRUE(score.ok()) << score.error().message;
+  EXPECT_EQ(score->title.rfind("Du\xC3\xA9t", 0), 0u) << score->title;
+  ASSERT_FALSE(warnings.empty());
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + title, '\n'));
+  EXPECT_NE(warnings.front().find("latin1.lbn:" + std::to_string(line) + ":"), std::string::npos) << warnings.front();
+  EXPECT_NE(warnings.front().find("read as Latin-1"), std::string::npos) << warnings.front();
+  const std::string json = write_native_json(*score);
+  auto again = read_native_json(json, "again.json");
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->title, score->title);
+  // The fuzzer's own input, kept in the corpus, reads or is refused, and never throws.
+  auto fuzzed =
+      read_lbn(read_file_bytes(std::filesystem::path(MW_TESTS_DIR) / "corpus/lbn/fuzz_invalid_utf8_text.lbn").value(),
+               "fuzz.lbn", {}, &warnings);
+  if (fuzzed.ok()) EXPECT_FALSE(write_native_json(*fuzzed).empty());
 }
 
 }  // namespace

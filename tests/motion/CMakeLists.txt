@@ -10,4 +10,5 @@ mw_add_gtest(motion_tests
     asf_amc_reader_test.cpp
     input_limits_test.cpp
     file_io_test.cpp
+    bvh_root_reading_test.cpp
   LIBS mw_motion)

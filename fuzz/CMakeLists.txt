@@ -1,0 +1,35 @@
+# One fuzz target per reader (fuzz/README.md). With MW_BUILD_FUZZ (clang) each links libFuzzer; otherwise each
+# links replay_main.cpp and CTest runs it once over the malformed corpus and the real files of data/.
+set(MW_FUZZ_TARGETS bvh asf_amc lbn labanotationsuite_json native_json kinect_csv manifest)
+
+set(fuzz_seeds_bvh ${PROJECT_SOURCE_DIR}/tests/corpus/bvh ${PROJECT_SOURCE_DIR}/data/bvh
+    ${PROJECT_SOURCE_DIR}/fuzz/corpus/bvh)
+set(fuzz_seeds_asf_amc ${PROJECT_SOURCE_DIR}/fuzz/corpus/asf_amc ${PROJECT_SOURCE_DIR}/data/amc)
+set(fuzz_seeds_lbn ${PROJECT_SOURCE_DIR}/data/laban/lbn ${PROJECT_SOURCE_DIR}/tests/corpus/lbn)
+set(fuzz_seeds_labanotationsuite_json ${PROJECT_SOURCE_DIR}/data/laban/labanotationsuite/library
+    ${PROJECT_SOURCE_DIR}/data/laban/morte_style)
+set(fuzz_seeds_native_json ${PROJECT_SOURCE_DIR}/fuzz/corpus/native_json)
+set(fuzz_seeds_kinect_csv ${PROJECT_SOURCE_DIR}/data/laban/labanotationsuite/kinect
+    ${PROJECT_SOURCE_DIR}/fuzz/corpus/kinect_csv)
+set(fuzz_seeds_manifest ${PROJECT_SOURCE_DIR}/fuzz/corpus/manifest)
+
+foreach(target ${MW_FUZZ_TARGETS})
+  set(sources ${target}_fuzz.cpp)
+  if(target STREQUAL "manifest")
+    list(APPEND sources ${PROJECT_SOURCE_DIR}/cli/manifest.cpp)
+  endif()
+  if(MW_BUILD_FUZZ)
+    add_executable(fuzz_${target} ${sources})
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${target} ${sources} replay_main.cpp)
+    if(MW_BUILD_TESTS)
+      add_test(NAME fuzz.${target}_replay COMMAND fuzz_${target} ${fuzz_seeds_${target}})
+      set_tests_properties(fuzz.${target}_replay PROPERTIES PASS_REGULAR_EXPRESSION "ran [1-9][0-9]* inputs"
+                                                            TIMEOUT 600)
+    endif()
+  endif()
+  target_include_directories(fuzz_${target} PRIVATE ${MW_INCLUDE_ROOT})
+  target_link_libraries(fuzz_${target} PRIVATE mw_laban mw_motion)
+endforeach()
