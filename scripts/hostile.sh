@@ -34,6 +34,7 @@ mw() { "$bin" --library "$lib" "$@"; }  # for the set-up; cases say "mw" and run
 lib_dump() { sqlite3 "file:$lib?mode=ro" .dump 2>/dev/null | sha256sum | cut -c1-16; }
 
 # ---- the library and the hostile inputs -----------------------------------------------------------------------
+mw init >/dev/null 2>&1 || { echo "hostile.sh: cannot create $lib" >&2; exit 2; }  # only init creates a library
 mw import "$walk" >/dev/null 2>&1 || { echo "hostile.sh: cannot import $walk" >&2; exit 2; }
 mw import "$data/bvh/cmu05/005_02.bvh" >/dev/null 2>&1
 mkfifo fifo.bvh fifo.csv fifo.json fifo.out

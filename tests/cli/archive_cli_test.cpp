@@ -56,20 +56,24 @@ TEST_F(ArchiveCli, LabanGenerateOnAMutatedFrameTimeIsOneLine) {
   const std::string walk = read(data_path("bvh/wspr/walk.bvh"));
   const size_t at = walk.find("Frame Time:");
   ASSERT_NE(at, std::string::npos);
+  // The error names the file and the Frame Time line.
+  const std::string where =
+      "mutated.bvh:" + std::to_string(1 + std::count(walk.begin(), walk.begin() + static_cast<long>(at), '\n')) + ":";
   for (const std::string value : {"1e-12", "0.00000001", "1e12", "4294967296", "-0.0083", "0"}) {
     std::string text = walk;
     text.replace(at, text.find('\n', at) - at, "Frame Time: " + value);
     write(dir_ / "mutated.bvh", text);
     const RunResult result = run({"laban", "generate", "--file", "mutated.bvh", "--out", "score.json"});
     SCOPED_TRACE(value);
-    expect_one_line_refusal(result, "mutated.bvh", "Frame Time");
+    expect_one_line_refusal(result, where, "frame");
     EXPECT_FALSE(fs::exists(dir_ / "score.json"));
   }
 }
 
 // The second: an AMC frame number near 2^31 overflowed a signed int while importing (UBSan caught it).
 TEST_F(ArchiveCli, AnAmcFrameNumberNearTwoToThe31IsOneLineOnImport) {
-  const std::string amc = read(data_path("amc/cmu86/86_01.amc"));
+  std::string amc = read(data_path("amc/cmu86/86_01.amc"));
+  amc.erase(std::remove(amc.begin(), amc.end(), '\r'), amc.end());  // CMU writes CRLF; the reader takes either
   // Keep the header and the first two frames, renumbered 2147483647 and 2147483648.
   const size_t first = amc.find("\n1\n");
   const size_t third = amc.find("\n3\n");

@@ -103,11 +103,15 @@ TEST_F(ThreeJsBvh, EveryExportedBvhStandsWhereWePutIt) {
   // mutated on purpose are whatever read_bvh refuses or has no head).
   std::vector<OurReading> readings;
   std::vector<fs::path> files;
-  for (const auto& entry : fs::recursive_directory_iterator(MW_TEST_TMP)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".bvh" && entry.file_size() < (64u << 20)) {
-      files.push_back(entry.path());
-    }
+  // Other tests leave symbolic-link loops and special files there on purpose: only plain .bvh files are read.
+  std::error_code error;
+  for (auto it = fs::recursive_directory_iterator(MW_TEST_TMP, fs::directory_options::skip_permission_denied, error);
+       !error && it != fs::recursive_directory_iterator(); it.increment(error)) {
+    std::error_code ignored;
+    if (it->is_symlink(ignored) || !it->is_regular_file(ignored) || it->path().extension() != ".bvh") continue;
+    if (it->file_size(ignored) < (64u << 20)) files.push_back(it->path());
   }
+  ASSERT_FALSE(error) << error.message();
   std::sort(files.begin(), files.end());
   int own = 0;
   for (const fs::path& file : files) {
@@ -116,7 +120,7 @@ TEST_F(ThreeJsBvh, EveryExportedBvhStandsWhereWePutIt) {
     own += file.parent_path() == out;
     readings.push_back(std::move(*reading));
   }
-  ASSERT_EQ(own, 8);
+  ASSERT_EQ(own, 7);  // four takes, the standard-skeleton export, the clip and the composition
   const json answer = read_with_threejs(readings);
   ASSERT_TRUE(answer.is_array() && answer.size() == readings.size()) << answer.dump().substr(0, 400);
 

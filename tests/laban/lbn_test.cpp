@@ -200,7 +200,9 @@ TEST(Lbn, TextThatIsNotUtf8IsReadAsLatin1AndSaysSo) {
   auto fuzzed =
       read_lbn(read_file_bytes(std::filesystem::path(MW_TESTS_DIR) / "corpus/lbn/fuzz_invalid_utf8_text.lbn").value(),
                "fuzz.lbn", {}, &warnings);
-  if (fuzzed.ok()) EXPECT_FALSE(write_native_json(*fuzzed).empty());
+  if (fuzzed.ok()) {
+    EXPECT_FALSE(write_native_json(*fuzzed).empty());
+  }
 }
 
 }  // namespace
