@@ -110,7 +110,7 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
     context.error(plan.error().message);
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::create_if_missing);
+  auto library = context.open_library(OpenMode::must_exist);
   if (!library) return kExitFailure;
   if (!options.asf.empty()) file_options.asf = options.asf;
   if (!options.segment.empty()) file_options.segment = parse_segment_method(options.segment);

@@ -17,6 +17,7 @@ add_library(mw_motion STATIC
   amc_reader.cpp
   joint_roles.cpp
   body_root.cpp
+  utf8.cpp
 )
 mw_install_module(mw_motion motion)
 target_include_directories(mw_motion PRIVATE ${FAST_FLOAT_INCLUDE_DIR})
