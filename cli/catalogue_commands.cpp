@@ -215,12 +215,7 @@ int search(const Context& context, const std::vector<std::string>& words) {
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const SearchHit& hit : *hits) {
-      list.push_back({{"kind", hit.kind == SearchHit::Kind::dance ? "dance" : "take"},
-                      {"id", hit.id},
-                      {"title", hit.title},
-                      {"name", hit.source_name},
-                      {"snippet", hit.snippet},
-                      {"rank", hit.rank}});
+      list.push_back(to_json(hit));
     }
     context.print_json(list);
     return kExitOk;

@@ -59,4 +59,21 @@ nlohmann::ordered_json to_json(const ClipRecord& clip, double frame_rate) {
   };
 }
 
+nlohmann::ordered_json to_json(const SearchHit& hit) {
+  return {{"kind", hit.kind == SearchHit::Kind::dance ? "dance" : "take"},
+          {"id", hit.id},
+          {"title", hit.title},
+          {"name", hit.source_name},
+          {"snippet", hit.snippet},
+          {"rank", hit.rank}};
+}
+
+nlohmann::ordered_json to_json(const PoseMatch& match) {
+  return {{"take", match.take_id},
+          {"clip", match.clip_id ? nlohmann::ordered_json(*match.clip_id) : nlohmann::ordered_json()},
+          {"frame", match.frame},
+          {"time_s", match.time_s},
+          {"distance", match.distance}};
+}
+
 }  // namespace mw::cli

@@ -1,14 +1,19 @@
-// Catalogue records as JSON objects, for --json output.
+// Catalogue records and query results as JSON objects, for --json output and the viewer's API.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include "db/records.h"
+#include "index/pose_index.h"
 
 namespace mw::cli {
 
 nlohmann::ordered_json to_json(const TakeRecord& take);
 nlohmann::ordered_json to_json(const DanceRecord& dance);
 nlohmann::ordered_json to_json(const ClipRecord& clip, double frame_rate);
+// A full-text search hit (`search --json`, the viewer's /api/search).
+nlohmann::ordered_json to_json(const SearchHit& hit);
+// A pose-query match (`query pose --json`, the viewer's pose query).
+nlohmann::ordered_json to_json(const PoseMatch& match);
 
 }  // namespace mw::cli

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/json_records.h"
 #include "cli/progress.h"
 #include "index/clip_search.h"
 #include "index/pose_index_store.h"
@@ -183,11 +184,7 @@ int run_query_pose(const Context& context, const QueryOptions& options) {
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const PoseMatch& match : *matches) {
-      list.push_back({{"take", match.take_id},
-                      {"clip", match.clip_id ? nlohmann::ordered_json(*match.clip_id) : nlohmann::ordered_json()},
-                      {"frame", match.frame},
-                      {"time_s", match.time_s},
-                      {"distance", match.distance}});
+      list.push_back(to_json(match));
     }
     context.print_json(list);
     return kExitOk;

@@ -261,11 +261,7 @@ Reply LibraryApi::search(const std::string& text) {
   if (!hits) return library_error(hits.error(), library_);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const SearchHit& hit : *hits) {
-    list.push_back({{"kind", hit.kind == SearchHit::Kind::dance ? "dance" : "take"},
-                    {"id", hit.id},
-                    {"title", hit.title},
-                    {"name", hit.source_name},
-                    {"snippet", hit.snippet}});
+    list.push_back(cli::to_json(hit));
   }
   return json_reply({{"query", text}, {"hits", list}});
 }

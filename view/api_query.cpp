@@ -1,6 +1,7 @@
 // The viewer's queries: "find moments like this pose" (the pose index) and the Laban query box (stored scores).
 #include <nlohmann/json.hpp>
 
+#include "cli/json_records.h"
 #include "index/pose_index_store.h"
 #include "laban/query.h"
 #include "view/api.h"
@@ -67,11 +68,7 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
   if (!matches) return error_reply(500, matches.error().message);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const PoseMatch& match : *matches) {
-    list.push_back({{"take", match.take_id},
-                    {"clip", match.clip_id ? nlohmann::ordered_json(*match.clip_id) : nlohmann::ordered_json()},
-                    {"frame", match.frame},
-                    {"time_s", match.time_s},
-                    {"distance", match.distance}});
+    list.push_back(cli::to_json(match));
   }
   return json_reply({{"take", take_id}, {"frame", take_frame}, {"matches", list}});
 }
