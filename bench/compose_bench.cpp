@@ -40,7 +40,9 @@ ParsedMotion load(const std::string& relative) {
   return std::move(*parsed);
 }
 
-mw::Motion part(const mw::Motion& motion, int begin, int end) { return std::move(*mw::cut(motion, begin, end)); }
+mw::Motion part(const mw::Motion& motion, int begin, int end) {
+  return std::move(*mw::extract_frames(motion, begin, end));
+}
 
 // A take slowed down to exactly `frames` frames, kept at its frame rate: long real motion for the search.
 mw::Motion stretched(const mw::Motion& motion, int frames) {

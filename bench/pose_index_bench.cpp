@@ -217,7 +217,7 @@ int run(const BenchOptions& options) {
               seconds_since(augment_start));
 
   // The exact reference: a linear index (no FLANN) normalises like every other and scans every row.
-  auto reference = PoseIndex::build(matrix, {}, feature_options, PoseIndexParams{PoseIndexAlgorithm::linear});
+  auto reference = PoseIndex::build(matrix, {}, feature_options, PoseIndexParams{PoseIndexAlgorithm::Linear});
   if (!reference) {
     std::printf("reference: %s\n", reference.error().message.c_str());
     return 1;
@@ -324,13 +324,13 @@ int run(const BenchOptions& options) {
   std::vector<Config> configs;
   auto kdtree = [](int trees) {
     PoseIndexParams p;
-    p.algorithm = PoseIndexAlgorithm::kdtree;
+    p.algorithm = PoseIndexAlgorithm::Kdtree;
     p.kdtree_trees = trees;
     return p;
   };
   auto kmeans = [](int branching, int iterations) {
     PoseIndexParams p;
-    p.algorithm = PoseIndexAlgorithm::kmeans;
+    p.algorithm = PoseIndexAlgorithm::Kmeans;
     p.kmeans_branching = branching;
     p.kmeans_iterations = iterations;
     return p;
@@ -346,7 +346,7 @@ int run(const BenchOptions& options) {
   }
   if (options.autotuned) {
     PoseIndexParams p;
-    p.algorithm = PoseIndexAlgorithm::autotuned;
+    p.algorithm = PoseIndexAlgorithm::Autotuned;
     p.autotuned_target_precision = 0.95f;
     p.autotuned_sample_fraction = 0.01f;
     configs.push_back({"autotuned precision=0.95 sample=1%", p, {0}});

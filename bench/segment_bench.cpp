@@ -43,10 +43,10 @@ Timing time_once(const mw::Skeleton& skeleton, const mw::Motion& motion) {
     std::exit(1);
   }
   start = Clock::now();
-  auto energy = mw::segment_signals(*signals, mw::default_segment_options(mw::SegmentMethod::energy));
+  auto energy = mw::segment_signals(*signals, mw::default_segment_options(mw::SegmentMethod::Energy));
   timing.energy_s = seconds_since(start);
   start = Clock::now();
-  auto ppca = mw::segment_signals(*signals, mw::default_segment_options(mw::SegmentMethod::ppca));
+  auto ppca = mw::segment_signals(*signals, mw::default_segment_options(mw::SegmentMethod::Ppca));
   timing.ppca_s = seconds_since(start);
   if (!energy || !ppca) {
     std::fprintf(stderr, "segment_bench: segmentation failed\n");

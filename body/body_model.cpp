@@ -4,7 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "body/gltf_io.h"
+#include "body/impl/gltf_io.h"
 #include "body/standard_skeleton.h"
 
 namespace mw {

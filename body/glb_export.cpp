@@ -4,7 +4,7 @@
 #include <cstring>
 #include <deque>
 
-#include "body/gltf_io.h"
+#include "body/impl/gltf_io.h"
 #include "body/standard_skeleton.h"
 
 namespace mw {

@@ -1,5 +1,5 @@
 #define TINYGLTF_IMPLEMENTATION
-#include "body/gltf_io.h"
+#include "body/impl/gltf_io.h"
 
 #include <sstream>
 

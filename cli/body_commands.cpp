@@ -31,7 +31,7 @@ nlohmann::ordered_json body_json(const BodyRecord& body, bool with_joints) {
 }
 
 int run_list(const Context& context) {
-  auto library = context.open_library(OpenMode::read_only);
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return kExitFailure;
   auto bodies = library->list_bodies();
   if (!bodies) {
@@ -54,7 +54,7 @@ int run_list(const Context& context) {
 }
 
 int run_show(const Context& context, const BodyOptions& options) {
-  auto library = context.open_library(OpenMode::read_only);
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return kExitFailure;
   auto body = library->get_body(options.name);
   if (!body) {
@@ -87,7 +87,7 @@ int run_import(const Context& context, const BodyOptions& options) {
     context.error(check.error().message);
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   BodySpec spec{options.name, std::move(*bytes), options.licence, options.credit, check->joint_names};
   auto id = library->add_body(spec);
@@ -108,7 +108,7 @@ int run_import(const Context& context, const BodyOptions& options) {
 }
 
 int run_export(const Context& context, const BodyOptions& options) {
-  auto library = context.open_library(OpenMode::read_only);
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return kExitFailure;
   auto body = library->get_body(options.name);
   auto glb = body ? library->body_glb(options.name) : Result<std::string>(body.error());

@@ -34,7 +34,7 @@ std::string fixed(double value, int digits) {
 std::optional<std::string> optional_text(const std::string& s) { return s.empty() ? std::nullopt : std::optional(s); }
 
 int list_takes(const Context& context, const ListOptions& options) {
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   TakeFilter filter{optional_text(options.genre), optional_text(options.performer), optional_text(options.dance)};
   auto takes = library->list_takes(filter);
@@ -62,7 +62,7 @@ int list_takes(const Context& context, const ListOptions& options) {
 }
 
 int list_dances(const Context& context, const ListOptions& options) {
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto dances = library->list_dances();
   if (!dances) {
@@ -100,7 +100,7 @@ int list_clips(const Context& context, const ListOptions& options) {
     }
   }
   filter.method = optional_text(options.method);
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto clips = library->list_clips(filter);
   if (!clips) {
@@ -145,7 +145,7 @@ int show(const Context& context, const std::string& kind, const std::string& id_
     context.error("show " + kind + ": '" + id_text + "' is not an id (a positive whole number)");
     return kExitUsage;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   nlohmann::ordered_json document;
   if (kind == "take") {
@@ -205,7 +205,7 @@ int show(const Context& context, const std::string& kind, const std::string& id_
 int search(const Context& context, const std::vector<std::string>& words) {
   std::string text;
   for (const std::string& word : words) text += (text.empty() ? "" : " ") + word;
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto hits = library->search(text);
   if (!hits) {
@@ -221,8 +221,8 @@ int search(const Context& context, const std::vector<std::string>& words) {
     return kExitOk;
   }
   for (const SearchHit& hit : *hits) {
-    *context.out << (hit.kind == SearchHit::Kind::dance ? "dance " : "take  ") << hit.id << "  "
-                 << (hit.kind == SearchHit::Kind::take ? hit.source_name + "  " : "") << hit.title << "\n      "
+    *context.out << (hit.kind == SearchHit::Kind::Dance ? "dance " : "take  ") << hit.id << "  "
+                 << (hit.kind == SearchHit::Kind::Take ? hit.source_name + "  " : "") << hit.title << "\n      "
                  << hit.snippet << '\n';
   }
   *context.out << hits->size() << " match" << (hits->size() == 1 ? "" : "es") << '\n';

@@ -54,7 +54,7 @@ class LibrarySource {
 
   Library* get() {
     if (!library_) {
-      library_ = context_.open_library(OpenMode::read_only);
+      library_ = context_.open_library(OpenMode::ReadOnly);
       if (!library_) return nullptr;
     }
     return &*library_;
@@ -167,7 +167,7 @@ std::optional<std::vector<OutputFile>> prepare_outputs(const Context& context, c
   if (!options.out.empty()) {
     std::optional<Library> body_library;
     if (options.encoding.format == "glb") {
-      body_library = context.open_library(OpenMode::read_only);
+      body_library = context.open_library(OpenMode::ReadOnly);
       if (!body_library) return std::nullopt;
     }
     auto encoded =
@@ -200,7 +200,7 @@ std::optional<int64_t> save_recipe(const Context& context, const ComposeOptions&
     }
   }
   status = kExitFailure;
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return std::nullopt;
   auto id = workflow::save_composed_recipe(*library, options.save, recipe, composition);
   if (!id) {
@@ -410,7 +410,7 @@ int export_composition(const Context& context, int64_t composition_id, const std
                        const std::filesystem::path& score_out, bool force, const workflow::MotionEncoding& encoding) {
   ComposeOptions options;
   {
-    auto library = context.open_library(OpenMode::read_only);
+    auto library = context.open_library(OpenMode::ReadOnly);
     if (!library) return kExitFailure;
     auto stored = workflow::load_composition_recipe(*library, composition_id);
     if (!stored) {

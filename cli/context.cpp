@@ -12,7 +12,7 @@ namespace mw::cli {
 std::optional<Library> Context::open_library(OpenMode mode) const {
   // Only `init` creates a library: a mistyped --library must not become a new, empty archive.
   std::error_code ignored;
-  if (mode != OpenMode::create_if_missing && !std::filesystem::exists(library_path, ignored) &&
+  if (mode != OpenMode::CreateIfMissing && !std::filesystem::exists(library_path, ignored) &&
       !std::filesystem::is_symlink(library_path, ignored)) {
     error("no library at " + library_path.string() + "; create one with motionwave init");
     return std::nullopt;

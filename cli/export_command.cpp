@@ -81,7 +81,7 @@ int run_export(const Context& context, const ExportOptions& options) {
     context.error(output.error().message);
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   // A clip is its take's frame range.
   std::optional<std::pair<int, int>> clip_range;
@@ -129,7 +129,7 @@ int run_export(const Context& context, const ExportOptions& options) {
     }
     Motion motion = std::move(parsed->motion);
     if (clip_range) {
-      auto part = cut(motion, clip_range->first, clip_range->second);
+      auto part = extract_frames(motion, clip_range->first, clip_range->second);
       if (!part) {
         context.error("export: " + part.error().message);
         return kExitFailure;
@@ -142,7 +142,7 @@ int run_export(const Context& context, const ExportOptions& options) {
         context.error("export: --range '" + options.range + "' is not BEGIN:END in frames, e.g. 0:120");
         return kExitUsage;
       }
-      auto part = cut(motion, range->first, range->second);
+      auto part = extract_frames(motion, range->first, range->second);
       if (!part) {
         context.error("export: " + part.error().message);
         return kExitFailure;

@@ -60,7 +60,7 @@ int export_original_files(const Context& context, int64_t take_id, const std::fi
                   " does not exist; create it first");
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto take = library->get_take(take_id);
   if (!take) {

@@ -42,7 +42,7 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
     report.failed.push_back({path, result.error().message});
     return;
   }
-  if (result->outcome == ImportOutcome::skipped) {
+  if (result->outcome == ImportOutcome::Skipped) {
     report.skipped.push_back({{"path", path},
                               {"reason", "same bytes as take " + std::to_string(result->take_id)},
                               {"take", result->take_id}});
@@ -110,7 +110,7 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
     context.error(plan.error().message);
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   if (!options.asf.empty()) file_options.asf = options.asf;
   if (!options.segment.empty()) file_options.segment = parse_segment_method(options.segment);

@@ -30,13 +30,13 @@ std::string megabytes(uintmax_t bytes) {
 std::string parameters_text(const PoseIndexInfo& info) {
   const PoseIndexParams& p = info.params;
   switch (p.algorithm) {
-    case PoseIndexAlgorithm::kdtree:
+    case PoseIndexAlgorithm::Kdtree:
       return "kdtree, " + std::to_string(p.kdtree_trees) + " trees, " + std::to_string(p.checks) + " checks";
-    case PoseIndexAlgorithm::kmeans:
+    case PoseIndexAlgorithm::Kmeans:
       return "kmeans, branching " + std::to_string(p.kmeans_branching) + ", " + std::to_string(p.checks) + " checks";
-    case PoseIndexAlgorithm::autotuned:
+    case PoseIndexAlgorithm::Autotuned:
       return "autotuned: " + info.tuned;
-    case PoseIndexAlgorithm::linear:
+    case PoseIndexAlgorithm::Linear:
       return "linear scan";
   }
   return "";
@@ -45,12 +45,12 @@ std::string parameters_text(const PoseIndexInfo& info) {
 nlohmann::ordered_json parameters_json(const PoseIndexInfo& info) {
   const PoseIndexParams& p = info.params;
   nlohmann::ordered_json parameters = {{"checks", p.checks}};
-  if (p.algorithm == PoseIndexAlgorithm::kdtree) parameters["trees"] = p.kdtree_trees;
-  if (p.algorithm == PoseIndexAlgorithm::kmeans) {
+  if (p.algorithm == PoseIndexAlgorithm::Kdtree) parameters["trees"] = p.kdtree_trees;
+  if (p.algorithm == PoseIndexAlgorithm::Kmeans) {
     parameters["branching"] = p.kmeans_branching;
     parameters["iterations"] = p.kmeans_iterations;
   }
-  if (p.algorithm == PoseIndexAlgorithm::autotuned) {
+  if (p.algorithm == PoseIndexAlgorithm::Autotuned) {
     parameters["target_precision"] = p.autotuned_target_precision;
     parameters["tuned"] = info.tuned;
   }
@@ -86,7 +86,7 @@ int run_build(const Context& context, const BuildOptions& options) {
     context.error("index build: " + valid.error().message);
     return kExitUsage;
   }
-  auto library = context.open_library(OpenMode::read_only);
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return kExitFailure;
   auto view = workflow::pose_library_view(*library);
   if (!view) {
@@ -139,7 +139,7 @@ int run_build(const Context& context, const BuildOptions& options) {
 }
 
 int run_status(const Context& context) {
-  auto library = context.open_library(OpenMode::read_only);
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return kExitFailure;
   auto view = workflow::pose_library_view(*library);
   if (!view) {
@@ -147,10 +147,10 @@ int run_status(const Context& context) {
     return kExitFailure;
   }
   const PoseIndexStatus status = pose_index_status(*view);
-  const bool current = status.state == PoseIndexState::current;
+  const bool current = status.state == PoseIndexState::Current;
   if (context.json) {
     nlohmann::ordered_json document = {{"path", status.path.string()},
-                                       {"exists", status.state != PoseIndexState::missing},
+                                       {"exists", status.state != PoseIndexState::Missing},
                                        {"state", pose_index_state_name(status.state)},
                                        {"stale", !current},
                                        {"reason", status.reason}};
@@ -177,7 +177,7 @@ int run_status(const Context& context) {
   }
   std::ostream& out = *context.out;
   out << "Pose index: " << status.path.string();
-  if (status.state == PoseIndexState::missing) {
+  if (status.state == PoseIndexState::Missing) {
     out << " (none yet: 'motionwave index build' makes it, or the first query)\n";
     return kExitOk;
   }

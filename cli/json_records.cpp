@@ -60,7 +60,7 @@ nlohmann::ordered_json to_json(const ClipRecord& clip, double frame_rate) {
 }
 
 nlohmann::ordered_json to_json(const SearchHit& hit) {
-  return {{"kind", hit.kind == SearchHit::Kind::dance ? "dance" : "take"},
+  return {{"kind", hit.kind == SearchHit::Kind::Dance ? "dance" : "take"},
           {"id", hit.id},
           {"title", hit.title},
           {"name", hit.source_name},

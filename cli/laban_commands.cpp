@@ -35,7 +35,7 @@ struct Target {
 Result<workflow::LibraryItem> resolve(const Library& library, const Target& target) {
   const auto id = parse_id(target.id);
   if (!id) return Error{"'" + target.id + "' is not a " + target.kind + " id (a positive whole number)"};
-  const auto kind = target.kind == "take" ? ScoreOwner::Kind::take : ScoreOwner::Kind::clip;
+  const auto kind = target.kind == "take" ? ScoreOwner::Kind::Take : ScoreOwner::Kind::Clip;
   return workflow::find_library_item(library, ScoreOwner{kind, *id});
 }
 
@@ -53,7 +53,7 @@ Result<Score> generate_for(const Context& context, const Target& target, const G
     if (!parsed) return parsed.error();
     return generate_score(parsed->skeleton, parsed->motion, options, &warnings);
   }
-  library = context.open_library(OpenMode::must_exist);
+  library = context.open_library(OpenMode::MustExist);
   if (!library) return Error{"cannot open the library"};
   auto found = resolve(*library, target);
   if (!found) return found.error();
@@ -202,7 +202,7 @@ int run_import_score(const Context& context, const ImportScoreCommand& command) 
     context.error(score.error().message);
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto resolved = resolve(*library, target);
   if (!resolved) {
@@ -210,7 +210,7 @@ int run_import_score(const Context& context, const ImportScoreCommand& command) 
     return kExitFailure;
   }
   score->take_id = resolved->take_id;
-  if (resolved->owner.kind == ScoreOwner::Kind::clip) score->clip_id = resolved->owner.id;
+  if (resolved->owner.kind == ScoreOwner::Kind::Clip) score->clip_id = resolved->owner.id;
   auto id = library->save_score(resolved->owner, *score,
                                 "imported: " + std::filesystem::path(command.file).filename().string());
   if (!id) {
@@ -263,7 +263,7 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
     context.error("laban export: --format must be native or labanotationsuite");
     return kExitUsage;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto resolved = resolve(*library, command.target);
   if (!resolved) {
@@ -368,7 +368,7 @@ int run_render(const Context& context, const RenderCommand& command) {
   if (!command.target.file.empty()) {
     score = read_score_file(command.target.file);
   } else {
-    auto library = context.open_library(OpenMode::must_exist);
+    auto library = context.open_library(OpenMode::MustExist);
     if (!library) return kExitFailure;
     auto resolved = resolve(*library, command.target);
     if (!resolved) {
@@ -470,7 +470,7 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
     context.error(query.error().message);
     return kExitUsage;
   }
-  auto library = context.open_library(OpenMode::must_exist);
+  auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto stored = library->list_scores();
   if (!stored) {
@@ -482,7 +482,7 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
     QueryMatch match;
   };
   std::vector<Hit> hits;
-  QueryOptions options;
+  LabanQueryOptions options;
   options.within_s = command.within_s;
   for (const StoredScore& s : *stored) {
     for (const QueryMatch& match : match_query(*query, s.score, options)) hits.push_back({&s, match});
@@ -496,7 +496,7 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const Hit& hit : hits) {
-      const bool is_clip = hit.score->owner.kind == ScoreOwner::Kind::clip;
+      const bool is_clip = hit.score->owner.kind == ScoreOwner::Kind::Clip;
       list.push_back({{"take", hit.score->take_id},
                       {"clip", is_clip ? nlohmann::ordered_json(hit.score->owner.id) : nlohmann::ordered_json(nullptr)},
                       {"begin_s", hit.match.begin_s},
@@ -508,7 +508,7 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
   for (const Hit& hit : hits) {
     char line[160];
     std::snprintf(line, sizeof line, "take %lld%s  %.2f-%.2f s\n", static_cast<long long>(hit.score->take_id),
-                  hit.score->owner.kind == ScoreOwner::Kind::clip
+                  hit.score->owner.kind == ScoreOwner::Kind::Clip
                       ? ("  clip " + std::to_string(hit.score->owner.id)).c_str()
                       : "",
                   hit.match.begin_s, hit.match.end_s);

@@ -16,7 +16,7 @@ void add_init_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave --library archive/dance.db init");
   commands.push_back({init, [&context] {
                         const bool existed = std::filesystem::exists(context.library_path);
-                        auto library = context.open_library(OpenMode::create_if_missing);
+                        auto library = context.open_library(OpenMode::CreateIfMissing);
                         if (!library) return kExitFailure;
                         if (context.json) {
                           context.print_json({{"library", context.library_path.string()},
@@ -40,7 +40,7 @@ void add_check_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave check --json");
   commands.push_back(
       {check, [&context] {
-         auto library = context.open_library(OpenMode::must_exist);
+         auto library = context.open_library(OpenMode::MustExist);
          if (!library) return kExitFailure;
          auto problems = library->check();
          if (!problems) {

@@ -17,7 +17,7 @@ namespace mw::cli {
 
 namespace {
 
-struct QueryOptions {
+struct LabanQueryOptions {
   std::string take;
   std::filesystem::path file;
   int frame = -1;
@@ -37,8 +37,8 @@ struct Searchable {
   PoseIndex index;
 };
 
-std::optional<Searchable> open_searchable(const Context& context, const QueryOptions& options) {
-  auto library = context.open_library(OpenMode::read_only);
+std::optional<Searchable> open_searchable(const Context& context, const LabanQueryOptions& options) {
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return std::nullopt;
   auto view = workflow::pose_library_view(*library);
   if (!view) {
@@ -105,7 +105,7 @@ std::optional<int64_t> parse_optional_id(const Context& context, const std::stri
   return id;
 }
 
-int check_source(const Context& context, const QueryOptions& options, const std::string& command) {
+int check_source(const Context& context, const LabanQueryOptions& options, const std::string& command) {
   if (options.take.empty() == options.file.empty()) {
     context.error(command + ": give either --take ID or --file PATH");
     return kExitUsage;
@@ -125,7 +125,7 @@ int check_source(const Context& context, const QueryOptions& options, const std:
   return kExitOk;
 }
 
-int run_query_pose(const Context& context, const QueryOptions& options) {
+int run_query_pose(const Context& context, const LabanQueryOptions& options) {
   if (const int status = check_source(context, options, "query pose"); status != kExitOk) return status;
   if (options.frame < 0) {
     context.error("query pose: --frame N is required (a frame number, from 0)");
@@ -139,9 +139,9 @@ int run_query_pose(const Context& context, const QueryOptions& options) {
   query.k = options.k;
   query.suppression_window_s = options.window_s;
   query.exclude_take_id = parse_optional_id(context, options.exclude_take, "--exclude-take");
-  query.grouping = options.group == "take"   ? PoseGrouping::take
-                   : options.group == "clip" ? PoseGrouping::clip
-                                             : PoseGrouping::none;
+  query.grouping = options.group == "take"   ? PoseGrouping::Take
+                   : options.group == "clip" ? PoseGrouping::Clip
+                                             : PoseGrouping::None;
   query.exact = options.exact;
   auto searchable = open_searchable(context, options);
   if (!searchable) return kExitFailure;
@@ -202,7 +202,7 @@ int run_query_pose(const Context& context, const QueryOptions& options) {
   return kExitOk;
 }
 
-int run_query_clip(const Context& context, const QueryOptions& options) {
+int run_query_clip(const Context& context, const LabanQueryOptions& options) {
   if (const int status = check_source(context, options, "query clip"); status != kExitOk) return status;
   if (!options.take.empty() && options.range.empty()) {
     context.error("query clip: --take needs --range BEGIN:END (frames of the take)");
@@ -276,7 +276,7 @@ int run_query_clip(const Context& context, const QueryOptions& options) {
   return kExitOk;
 }
 
-void add_common_options(CLI::App* command, QueryOptions& options) {
+void add_common_options(CLI::App* command, LabanQueryOptions& options) {
   command->add_option("--take", options.take, "A take of the library (see 'motionwave list takes')")->type_name("ID");
   command->add_option("--file", options.file, "A BVH or AMC file, not imported")->type_name("PATH");
   command->add_option("-k", options.k, "How many results")->capture_default_str();
@@ -295,7 +295,7 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave query pose --take 3 --frame 120\n"
       "  motionwave query clip --take 3 --range 120:240 -k 5");
 
-  auto pose_options = std::make_shared<QueryOptions>();
+  auto pose_options = std::make_shared<LabanQueryOptions>();
   CLI::App* pose = query->add_subcommand("pose", "The moments most like one frame, best first, one per moment");
   add_common_options(pose, *pose_options);
   pose->add_option("--frame", pose_options->frame, "The frame (from 0) of the take or file")->required();
@@ -313,7 +313,7 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave query pose --file pose.bvh --frame 0 --group take");
   commands.push_back({pose, [&context, pose_options] { return run_query_pose(context, *pose_options); }});
 
-  auto clip_options = std::make_shared<QueryOptions>();
+  auto clip_options = std::make_shared<LabanQueryOptions>();
   CLI::App* clip = query->add_subcommand("clip", "The time spans most like a short phrase, at any speed, best first");
   add_common_options(clip, *clip_options);
   clip->add_option("--range", clip_options->range, "Frames BEGIN:END of the take or file, half-open")

@@ -70,7 +70,7 @@ std::optional<std::pair<int64_t, SegmentOptions>> parse_method_options(const Con
                   " s), so that every take can be cut into units within both");
     return std::nullopt;
   }
-  if (auto status = validate(segment_options); !status) {
+  if (auto status = check_segment_options(segment_options); !status) {
     context.error(command + ": " + status.error().message);
     return std::nullopt;
   }
@@ -87,7 +87,7 @@ int run_segment(const Context& context, const SegmentOptionsCli& options) {
   const auto parsed_options = parse_method_options(context, options, "segment");
   if (!parsed_options) return kExitUsage;
   const auto& [take_id, segment_options] = *parsed_options;
-  auto library = context.open_library(options.dry_run ? OpenMode::read_only : OpenMode::must_exist);
+  auto library = context.open_library(options.dry_run ? OpenMode::ReadOnly : OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto take = library->get_take(take_id);
   if (!take) {
@@ -168,7 +168,7 @@ int run_evaluate(const Context& context, const EvaluateOptionsCli& options) {
     context.error(labels.error().message);
     return kExitFailure;
   }
-  auto library = context.open_library(OpenMode::read_only);
+  auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return kExitFailure;
   auto take = library->get_take(take_id);
   if (!take) {

@@ -22,7 +22,7 @@ Score splice_scores(const Score& a_score, const Score& transition_score, const S
 
 Result<Score> generate_motion_score(const Skeleton& skeleton, const Motion& motion, int begin_frame, int end_frame,
                                     const std::string& title, std::vector<std::string>* warnings) {
-  auto part = cut(motion, begin_frame, end_frame);
+  auto part = extract_frames(motion, begin_frame, end_frame);
   if (!part) return part.error();
   GenerateOptions options;
   options.title = title;

@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "db/bodies_seed.h"
+#include "db/impl/bodies_seed.h"
 #include "db/impl/library_impl.h"
+#include "db/impl/sqlite_util.h"
 #include "db/sha256.h"
-#include "db/sqlite_util.h"
 
 #ifndef MW_BODIES_DIR
 #define MW_BODIES_DIR ""
@@ -16,8 +16,8 @@
 
 namespace mw {
 
-using db_internal::Statement;
-using db_internal::Transaction;
+using impl::Statement;
+using impl::Transaction;
 
 namespace {
 
@@ -88,7 +88,7 @@ std::filesystem::path bodies_dir() {
 
 }  // namespace
 
-namespace db_internal {
+namespace impl {
 
 Status insert_shipped_bodies(sqlite3* db) {
   const std::filesystem::path dir = bodies_dir();
@@ -122,7 +122,7 @@ Status insert_shipped_bodies(sqlite3* db) {
   return {};
 }
 
-}  // namespace db_internal
+}  // namespace impl
 
 Result<int64_t> Library::add_body(const BodySpec& body) {
   return impl_->run([&]() -> Result<int64_t> {
@@ -131,7 +131,7 @@ Result<int64_t> Library::add_body(const BodySpec& body) {
     if (body.licence.empty()) return Error{"body " + body.name + ": a licence is required"};
     if (body.glb.empty()) return Error{"body " + body.name + ": the GLB is empty"};
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto existing = Statement::prepare(db, "SELECT id FROM body WHERE name = ?1");
     if (!existing) return existing.error();

@@ -12,21 +12,17 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace {
@@ -171,14 +167,14 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->label = path.string();
-  impl->read_only = mode == OpenMode::read_only;
+  impl->read_only = mode == OpenMode::ReadOnly;
   const Impl& view = *impl;
   auto opened = view.run([&]() -> Status {
     std::error_code error;
     const bool exists = std::filesystem::exists(path, error);
     // A symbolic link loop, a folder we may not enter: say so, rather than "no such file".
     if (error && error != std::errc::no_such_file_or_directory) return Error{"cannot reach it: " + error.message()};
-    if (!exists && mode != OpenMode::create_if_missing) return Error{"no such library file"};
+    if (!exists && mode != OpenMode::CreateIfMissing) return Error{"no such library file"};
     if (exists && std::filesystem::is_directory(path, error)) return Error{"is a directory, not a library file"};
     if (!exists && !path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), error)) {
       return Error{"cannot create the library: the directory " + path.parent_path().string() + " does not exist"};
@@ -189,7 +185,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
     if (access.file_read_only || access.folder_read_only) impl->read_only = true;
     int flags = SQLITE_OPEN_EXRESCODE;
     flags |= impl->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
-    if (mode == OpenMode::create_if_missing && !impl->read_only) flags |= SQLITE_OPEN_CREATE;
+    if (mode == OpenMode::CreateIfMissing && !impl->read_only) flags |= SQLITE_OPEN_CREATE;
     std::string name = impl->label;
     if (impl->read_only && access.folder_read_only && !access.has_wal) {
       // WAL mode needs a -shm beside the file; in a folder nobody can write, a cleanly closed library (no -wal)
@@ -198,7 +194,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
       flags |= SQLITE_OPEN_URI;
     }
     if (sqlite3_open_v2(name.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
-      return db_internal::sqlite_error(impl->db, "cannot open");
+      return impl::sqlite_error(impl->db, "cannot open");
     }
     sqlite3* db = impl->db;
     sqlite3_busy_timeout(db, 5000);
@@ -212,10 +208,10 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
     auto objects = query_int(db, "SELECT count(*) FROM sqlite_schema");
     if (!objects) return objects.error();
     const bool empty = *application_id == 0 && *version == 0 && *objects == 0;
-    if (!empty && *application_id != db_internal::kApplicationId) {
+    if (!empty && *application_id != impl::kApplicationId) {
       return Error{"not a MotionWave library (another SQLite database)"};
     }
-    if (empty && mode != OpenMode::create_if_missing) {
+    if (empty && mode != OpenMode::CreateIfMissing) {
       return Error{"not a MotionWave library (an empty database); create it first"};
     }
     if (*version > kLibrarySchemaVersion) {
@@ -236,7 +232,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
         if (!row) return Error{"cannot switch to WAL: " + row.error().message};
         if (!*row || journal->text(0) != "wal") return Error{"cannot switch to WAL journal mode"};
       }  // the statement is finalised before the migrations begin their transactions
-      MW_TRY(db_internal::run_migrations(db, db_internal::migrations()));
+      MW_TRY(impl::run_migrations(db, impl::migrations()));
     }
     impl->schema_version = kLibrarySchemaVersion;
     return {};
@@ -252,7 +248,7 @@ Result<int64_t> Library::generation() const {
 Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) const {
   return impl_->run([&]() -> Result<std::vector<TakeRecord>> {
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     auto statement =
         Statement::prepare(db, std::string(kTakeColumns) +
@@ -271,7 +267,7 @@ Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) co
 Result<std::vector<DanceRecord>> Library::list_dances() const {
   return impl_->run([&]() -> Result<std::vector<DanceRecord>> {
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     auto statement = Statement::prepare(db, std::string(kDanceColumns) + "ORDER BY d.title, d.id");
     if (!statement) return statement.error();
@@ -301,7 +297,7 @@ Result<std::vector<ClipRecord>> Library::list_clips(const ClipFilter& filter) co
 Result<TakeRecord> Library::get_take(int64_t take_id) const {
   return impl_->run([&]() -> Result<TakeRecord> {
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     auto statement = Statement::prepare(db, std::string(kTakeColumns) + "WHERE t.id = ?1");
     if (!statement) return statement.error();
@@ -316,7 +312,7 @@ Result<TakeRecord> Library::get_take(int64_t take_id) const {
 Result<DanceRecord> Library::get_dance(int64_t dance_id) const {
   return impl_->run([&]() -> Result<DanceRecord> {
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     auto statement = Statement::prepare(db, std::string(kDanceColumns) + "WHERE d.id = ?1");
     if (!statement) return statement.error();
@@ -396,7 +392,7 @@ Result<std::string> Library::original_bytes(int64_t take_id) const {
 Result<std::vector<StoredFile>> Library::companion_files(int64_t take_id) const {
   return impl_->run([&]() -> Result<std::vector<StoredFile>> {
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     if (auto frames = take_frame_count(db, take_id); !frames) return frames.error();  // the take exists
     auto statement = Statement::prepare(

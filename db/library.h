@@ -24,9 +24,9 @@ namespace mw {
 inline constexpr int kLibrarySchemaVersion = 3;
 
 enum class OpenMode {
-  create_if_missing,  // create and initialise the file if it does not exist
-  must_exist,         // fail if it does not exist
-  read_only,          // must exist and be of the current version; nothing is ever written
+  CreateIfMissing,  // create and initialise the file if it does not exist
+  MustExist,        // fail if it does not exist
+  ReadOnly,         // must exist and be of the current version; nothing is ever written
 };
 
 class Library {

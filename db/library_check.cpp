@@ -13,21 +13,17 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace {
@@ -93,7 +89,7 @@ Result<std::vector<CheckProblem>> Library::check() const {
     std::vector<CheckProblem> problems;
     const auto problem = [&](int64_t take_id, std::string what) { problems.push_back({take_id, std::move(what)}); };
     // A write transaction (never committed) when possible, for FTS5's own integrity check, which is an INSERT.
-    auto transaction = Transaction::begin(db, impl_->read_only ? Transaction::Kind::read : Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, impl_->read_only ? Transaction::Kind::Read : Transaction::Kind::Write);
     if (!transaction) return transaction.error();
 
     {
@@ -304,7 +300,7 @@ Result<std::vector<CheckProblem>> Library::check() const {
 Result<std::string> Library::dump() const {
   return impl_->run([&]() -> Result<std::string> {
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     std::string out;
     for (const char* pragma : {"user_version", "application_id"}) {

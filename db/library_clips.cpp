@@ -13,21 +13,17 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace {
@@ -71,7 +67,7 @@ Result<int64_t> Library::add_clip(int64_t take_id, const ClipSpec& clip) {
   return impl_->run([&]() -> Result<int64_t> {
     MW_TRY(impl_->require_writable());
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto frames = take_frame_count(db, take_id);
     if (!frames) return frames.error();
@@ -93,7 +89,7 @@ Result<ClipReplacement> Library::replace_clips_made_by(int64_t take_id, std::str
       return Error{"replacing clips: method \"" + std::string(method) + "\" is not a segmenter's name"};
     }
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto frames = take_frame_count(db, take_id);
     if (!frames) return frames.error();
@@ -121,7 +117,7 @@ Result<ClipReplacement> Library::replace_clips_made_by(int64_t take_id, std::str
       if (clips[i].score) {
         Score score = *clips[i].score;
         score.clip_id = *id;
-        auto score_id = write_score(db, ScoreOwner{ScoreOwner::Kind::clip, *id}, score, clips[i].score_source);
+        auto score_id = write_score(db, ScoreOwner{ScoreOwner::Kind::Clip, *id}, score, clips[i].score_source);
         if (!score_id) return score_id.error();
       }
     }
@@ -135,7 +131,7 @@ Status Library::remove_clip(int64_t clip_id) {
   return impl_->run([&]() -> Status {
     MW_TRY(impl_->require_writable());
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto remove = Statement::prepare(db, "DELETE FROM clip WHERE id = ?1");
     if (!remove) return remove.error();

@@ -13,21 +13,17 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace {
@@ -253,7 +249,7 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
     auto known = take_with_sha256(impl_->db, *sha256);
     if (!known) return fail(known.error());
     if (*known) {
-      result.outcome = ImportOutcome::skipped;
+      result.outcome = ImportOutcome::Skipped;
       result.take_id = **known;
       return result;
     }
@@ -277,13 +273,13 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
       return {};
     };
 
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return fail(transaction.error());
     // Again inside the transaction: another process may have imported the same file meanwhile.
     auto existing = take_with_sha256(db, *sha256);
     if (!existing) return fail(existing.error());
     if (*existing) {
-      result.outcome = ImportOutcome::skipped;
+      result.outcome = ImportOutcome::Skipped;
       result.take_id = **existing;
       return result;  // the transaction rolls back: nothing was written
     }

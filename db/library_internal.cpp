@@ -13,21 +13,17 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace impl {

@@ -13,37 +13,33 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace impl {
 
 std::string owner_label(const ScoreOwner& owner) {
-  return std::string(owner.kind == ScoreOwner::Kind::take ? "take " : "clip ") + std::to_string(owner.id);
+  return std::string(owner.kind == ScoreOwner::Kind::Take ? "take " : "clip ") + std::to_string(owner.id);
 }
 
 const char* owner_column(const ScoreOwner& owner) {
-  return owner.kind == ScoreOwner::Kind::take ? "take_id" : "clip_id";
+  return owner.kind == ScoreOwner::Kind::Take ? "take_id" : "clip_id";
 }
 
 // The owner's take, and that the owner exists.
 Result<int64_t> owner_take(sqlite3* db, const ScoreOwner& owner) {
   auto statement =
-      Statement::prepare(db, owner.kind == ScoreOwner::Kind::take ? "SELECT id FROM take WHERE id = ?1"
+      Statement::prepare(db, owner.kind == ScoreOwner::Kind::Take ? "SELECT id FROM take WHERE id = ?1"
                                                                   : "SELECT take_id FROM clip WHERE id = ?1");
   if (!statement) return statement.error();
   statement->bind(1, owner.id);
@@ -95,7 +91,7 @@ Result<int64_t> write_score(sqlite3* db, const ScoreOwner& owner, const Score& s
 Result<int64_t> Library::save_score(const ScoreOwner& owner, const Score& score, std::string_view source) {
   return impl_->run([&]() -> Result<int64_t> {
     MW_TRY(impl_->require_writable());
-    auto transaction = Transaction::begin(impl_->db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(impl_->db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto score_id = write_score(impl_->db, owner, score, source);
     if (!score_id) return score_id.error();
@@ -137,8 +133,8 @@ Result<std::vector<StoredScore>> Library::list_scores() const {
       if (!*row) break;
       StoredScore stored;
       stored.id = statement->int64(0);
-      stored.owner = statement->is_null(1) ? ScoreOwner{ScoreOwner::Kind::clip, statement->int64(2)}
-                                           : ScoreOwner{ScoreOwner::Kind::take, statement->int64(1)};
+      stored.owner = statement->is_null(1) ? ScoreOwner{ScoreOwner::Kind::Clip, statement->int64(2)}
+                                           : ScoreOwner{ScoreOwner::Kind::Take, statement->int64(1)};
       stored.take_id = statement->int64(3);
       stored.source = statement->text(4);
       auto score = decode_score(statement->text(5), stored.id);
@@ -157,7 +153,7 @@ Result<int64_t> Library::save_composition(std::string_view name, std::string_vie
     if (!nlohmann::json::accept(recipe_json))
       return Error{"composition " + std::string(name) + ": the recipe is not JSON"};
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto existing = Statement::prepare(db, "SELECT id FROM composition WHERE name = ?1");
     if (!existing) return existing.error();

@@ -13,21 +13,17 @@
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
+#include "db/impl/sqlite_util.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
-#include "db/sqlite_util.h"
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
 
 namespace mw {
 
-using db_internal::exec;
-using db_internal::query_int;
-using db_internal::Statement;
-using db_internal::Transaction;
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
 namespace impl {
@@ -182,7 +178,7 @@ Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit)
     const std::string query = fts_query_from_text(text);
     if (query.empty() || limit <= 0) return hits;
     sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::read);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
     {
       auto statement = Statement::prepare(
@@ -192,7 +188,7 @@ Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit)
       if (!statement) return statement.error();
       statement->bind(1, query).bind(2, limit);
       auto rows = collect<SearchHit>(*statement, [](const Statement& s) -> Result<SearchHit> {
-        return SearchHit{SearchHit::Kind::dance, s.int64(0), s.text(1), "", s.text(2), s.real(3)};
+        return SearchHit{SearchHit::Kind::Dance, s.int64(0), s.text(1), "", s.text(2), s.real(3)};
       });
       if (!rows) return rows.error();
       hits = std::move(*rows);
@@ -206,14 +202,14 @@ Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit)
       if (!statement) return statement.error();
       statement->bind(1, query).bind(2, limit);
       auto rows = collect<SearchHit>(*statement, [](const Statement& s) -> Result<SearchHit> {
-        return SearchHit{SearchHit::Kind::take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4)};
+        return SearchHit{SearchHit::Kind::Take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4)};
       });
       if (!rows) return rows.error();
       hits.insert(hits.end(), rows->begin(), rows->end());
     }
     std::stable_sort(hits.begin(), hits.end(), [](const SearchHit& a, const SearchHit& b) {
       if (a.rank != b.rank) return a.rank < b.rank;
-      if (a.kind != b.kind) return a.kind == SearchHit::Kind::dance;
+      if (a.kind != b.kind) return a.kind == SearchHit::Kind::Dance;
       return a.id < b.id;
     });
     if (hits.size() > static_cast<size_t>(limit)) hits.resize(static_cast<size_t>(limit));

@@ -1,16 +1,16 @@
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
 
 #include <cassert>
 #include <string>
 
-#include "db/bodies_seed.h"
-#include "db/sqlite_util.h"
+#include "db/impl/bodies_seed.h"
+#include "db/impl/sqlite_util.h"
 
 #ifndef MW_VERSION
 #define MW_VERSION "unknown"
 #endif
 
-namespace mw::db_internal {
+namespace mw::impl {
 namespace {
 
 // Version 1. STRICT tables so that a wrong type is an error, not a silently converted value. Text defaults to ''
@@ -220,7 +220,7 @@ Status run_migrations(sqlite3* db, std::span<const Migration> list) {
     assert(list[i].version == static_cast<int>(i) + 1);
     const Migration& migration = list[i];
     // Read the version inside the write transaction: another process may have migrated meanwhile.
-    auto transaction = Transaction::begin(db, Transaction::Kind::write);
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     auto version = query_int(db, "PRAGMA user_version");
     if (!version) return version.error();
@@ -245,4 +245,4 @@ Status run_migrations(sqlite3* db, std::span<const Migration> list) {
   return {};
 }
 
-}  // namespace mw::db_internal
+}  // namespace mw::impl

@@ -93,10 +93,10 @@ struct ImportOptions {
   std::function<bool(std::string_view stage)> keep_going;
 };
 
-enum class ImportOutcome { imported, skipped };
+enum class ImportOutcome { Imported, Skipped };
 
 struct ImportResult {
-  ImportOutcome outcome = ImportOutcome::imported;
+  ImportOutcome outcome = ImportOutcome::Imported;
   int64_t take_id = 0;  // the new take, or the existing take with the same bytes when skipped
   std::string sha256;
   // Metadata that could not be applied, e.g. a genre that differs from the existing dance's.
@@ -142,8 +142,8 @@ struct ClipFilter {
 };
 
 struct SearchHit {
-  enum class Kind { dance, take };
-  Kind kind = Kind::take;
+  enum class Kind { Dance, Take };
+  Kind kind = Kind::Take;
   int64_t id = 0;           // dance id or take id
   std::string title;        // the dance's title (a take's dance; may be empty for a take)
   std::string source_name;  // takes only
@@ -153,8 +153,8 @@ struct SearchHit {
 
 // Whose score: a take's (the whole capture) or a clip's.
 struct ScoreOwner {
-  enum class Kind { take, clip };
-  Kind kind = Kind::take;
+  enum class Kind { Take, Clip };
+  Kind kind = Kind::Take;
   int64_t id = 0;
 };
 

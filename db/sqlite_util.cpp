@@ -1,8 +1,8 @@
-#include "db/sqlite_util.h"
+#include "db/impl/sqlite_util.h"
 
 #include <climits>
 
-namespace mw::db_internal {
+namespace mw::impl {
 
 Error sqlite_error(sqlite3* db, std::string_view what) {
   std::string message(what);
@@ -133,7 +133,7 @@ Result<int64_t> query_int(sqlite3* db, std::string_view sql) {
 }
 
 Result<Transaction> Transaction::begin(sqlite3* db, Kind kind) {
-  if (auto status = exec(db, kind == Kind::write ? "BEGIN IMMEDIATE" : "BEGIN"); !status) {
+  if (auto status = exec(db, kind == Kind::Write ? "BEGIN IMMEDIATE" : "BEGIN"); !status) {
     return Error{"beginning a transaction: " + status.error().message};
   }
   return Transaction(db);
@@ -151,4 +151,4 @@ Status Transaction::commit() {
   return {};
 }
 
-}  // namespace mw::db_internal
+}  // namespace mw::impl

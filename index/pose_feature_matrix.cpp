@@ -58,7 +58,7 @@ PoseNormalisation pose_normalisation_fit(const PoseFeatureMatrix& matrix, const 
   }
   const std::vector<PoseFeatureGroup> groups = pose_feature_groups(options);
   for (const PoseFeatureGroup group :
-       {PoseFeatureGroup::positions, PoseFeatureGroup::root_height, PoseFeatureGroup::velocities}) {
+       {PoseFeatureGroup::Positions, PoseFeatureGroup::RootHeight, PoseFeatureGroup::Velocities}) {
     double variance = 0.0;
     int count = 0;
     for (int c = 0; c < columns && c < static_cast<int>(groups.size()); ++c) {

@@ -37,11 +37,11 @@ std::span<const JointRole> pose_feature_required_roles() { return kRequiredRoles
 
 std::string_view pose_feature_group_name(PoseFeatureGroup group) {
   switch (group) {
-    case PoseFeatureGroup::positions:
+    case PoseFeatureGroup::Positions:
       return "positions";
-    case PoseFeatureGroup::root_height:
+    case PoseFeatureGroup::RootHeight:
       return "root_height";
-    case PoseFeatureGroup::velocities:
+    case PoseFeatureGroup::Velocities:
       return "velocities";
   }
   return "?";
@@ -52,9 +52,9 @@ int pose_feature_count(const PoseFeatureOptions& options) {
 }
 
 std::vector<PoseFeatureGroup> pose_feature_groups(const PoseFeatureOptions& options) {
-  std::vector<PoseFeatureGroup> groups(kPositionColumns, PoseFeatureGroup::positions);
-  groups.push_back(PoseFeatureGroup::root_height);
-  if (options.velocities) groups.insert(groups.end(), kPositionColumns, PoseFeatureGroup::velocities);
+  std::vector<PoseFeatureGroup> groups(kPositionColumns, PoseFeatureGroup::Positions);
+  groups.push_back(PoseFeatureGroup::RootHeight);
+  if (options.velocities) groups.insert(groups.end(), kPositionColumns, PoseFeatureGroup::Velocities);
   return groups;
 }
 
@@ -75,11 +75,11 @@ std::vector<std::string> pose_feature_names(const PoseFeatureOptions& options) {
 
 float pose_feature_group_weight(PoseFeatureGroup group, const PoseFeatureOptions& options) {
   switch (group) {
-    case PoseFeatureGroup::positions:
+    case PoseFeatureGroup::Positions:
       return options.position_weight;
-    case PoseFeatureGroup::root_height:
+    case PoseFeatureGroup::RootHeight:
       return options.root_height_weight;
-    case PoseFeatureGroup::velocities:
+    case PoseFeatureGroup::Velocities:
       return options.velocity_weight;
   }
   return 1.0f;

@@ -25,9 +25,9 @@ std::span<const JointRole> pose_feature_required_roles();
 
 // Columns come in groups; each group is normalised by its own spread (pose_normalisation.h).
 enum class PoseFeatureGroup : unsigned char {
-  positions,    // 9 points x (lateral, up, forward), in body heights
-  root_height,  // the root's height above Y = 0, in body heights
-  velocities,   // 9 points x (lateral, up, forward), in body heights per second (when enabled)
+  Positions,   // 9 points x (lateral, up, forward), in body heights
+  RootHeight,  // the root's height above Y = 0, in body heights
+  Velocities,  // 9 points x (lateral, up, forward), in body heights per second (when enabled)
 };
 std::string_view pose_feature_group_name(PoseFeatureGroup group);  // "positions"
 

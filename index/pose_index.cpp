@@ -39,21 +39,21 @@ void sort_neighbours(std::vector<PoseNeighbour>& neighbours) {
 
 std::string_view pose_index_algorithm_name(PoseIndexAlgorithm algorithm) {
   switch (algorithm) {
-    case PoseIndexAlgorithm::kdtree:
+    case PoseIndexAlgorithm::Kdtree:
       return "kdtree";
-    case PoseIndexAlgorithm::kmeans:
+    case PoseIndexAlgorithm::Kmeans:
       return "kmeans";
-    case PoseIndexAlgorithm::autotuned:
+    case PoseIndexAlgorithm::Autotuned:
       return "autotuned";
-    case PoseIndexAlgorithm::linear:
+    case PoseIndexAlgorithm::Linear:
       return "linear";
   }
   return "?";
 }
 
 Result<PoseIndexAlgorithm> pose_index_algorithm_parse(std::string_view name) {
-  for (const PoseIndexAlgorithm algorithm : {PoseIndexAlgorithm::kdtree, PoseIndexAlgorithm::kmeans,
-                                             PoseIndexAlgorithm::autotuned, PoseIndexAlgorithm::linear}) {
+  for (const PoseIndexAlgorithm algorithm : {PoseIndexAlgorithm::Kdtree, PoseIndexAlgorithm::Kmeans,
+                                             PoseIndexAlgorithm::Autotuned, PoseIndexAlgorithm::Linear}) {
     if (pose_index_algorithm_name(algorithm) == name) return algorithm;
   }
   return Error{"unknown index algorithm '" + std::string(name) + "' (kdtree, kmeans, autotuned or linear)"};
@@ -106,7 +106,7 @@ Result<PoseIndex> PoseIndex::build(PoseFeatureMatrix raw_features, PoseIndexSour
   info.feature_count = impl->features.feature_count;
   info.takes = impl->features.takes;
   info.built_at = utc_now();
-  if (info.row_count > 0 && params.algorithm != PoseIndexAlgorithm::linear) {
+  if (info.row_count > 0 && params.algorithm != PoseIndexAlgorithm::Linear) {
     auto created = flann_create(impl->features, flann_build_params(params), flann_algorithm(params.algorithm));
     if (!created) return created.error();
     impl->flann = std::move(*created);
@@ -115,7 +115,7 @@ Result<PoseIndex> PoseIndex::build(PoseFeatureMatrix raw_features, PoseIndexSour
       flann::seed_random(params.random_seed);
       impl->flann->buildIndex();
       info.flann_memory_bytes = impl->flann->usedMemory();
-      if (params.algorithm == PoseIndexAlgorithm::autotuned) {
+      if (params.algorithm == PoseIndexAlgorithm::Autotuned) {
         const flann::IndexParams tuned = impl->flann->getParameters();
         info.tuned = describe_flann_params(tuned);
         if (const auto search = tuned.find("search_params"); search != tuned.end()) {
@@ -187,7 +187,7 @@ Result<std::vector<PoseNeighbour>> PoseIndex::nearest_rows(std::span<const float
     flann::Matrix<size_t> index_matrix(indices.data(), 1, k);
     flann::Matrix<float> distance_matrix(distances.data(), 1, k);
     flann::SearchParams search(checks > 0 ? checks : d.info.params.checks);
-    if (d.info.params.algorithm == PoseIndexAlgorithm::autotuned && checks <= 0) {
+    if (d.info.params.algorithm == PoseIndexAlgorithm::Autotuned && checks <= 0) {
       search.checks = flann::FLANN_CHECKS_AUTOTUNED;
     }
     search.cores = 1;
@@ -274,18 +274,18 @@ Result<std::vector<PoseMatch>> PoseIndex::query(std::span<const float> query, co
       const int frame = candidate.row - take.first_row;
       const int window = window_frames(take);
       const std::optional<int64_t> clip =
-          options.grouping == PoseGrouping::clip ? clip_at(take.take_id, frame) : std::nullopt;
+          options.grouping == PoseGrouping::Clip ? clip_at(take.take_id, frame) : std::nullopt;
       bool same_moment = false;
       for (const PoseMatch& kept : matches) {
         if (kept.take_id != take.take_id) continue;
-        same_moment = options.grouping == PoseGrouping::take ||
-                      (options.grouping == PoseGrouping::clip && clip && kept.clip_id == clip) ||
+        same_moment = options.grouping == PoseGrouping::Take ||
+                      (options.grouping == PoseGrouping::Clip && clip && kept.clip_id == clip) ||
                       std::abs(kept.frame - frame) < window;
         if (same_moment) break;
       }
       if (same_moment) continue;
       if (!scan_all && candidate.distance > covered) break;
-      matches.push_back({take.take_id, options.grouping == PoseGrouping::clip ? clip : clip_at(take.take_id, frame),
+      matches.push_back({take.take_id, options.grouping == PoseGrouping::Clip ? clip : clip_at(take.take_id, frame),
                          frame, frame / take.frame_rate, candidate.distance, candidate.row});
       if (static_cast<int>(matches.size()) == options.k) break;
     }

@@ -19,17 +19,17 @@
 namespace mw {
 
 enum class PoseIndexAlgorithm : unsigned char {
-  kdtree,     // FLANN randomised kd-trees
-  kmeans,     // FLANN hierarchical k-means tree
-  autotuned,  // FLANN chooses the algorithm and its parameters on a sample at build time (slow to build)
-  linear,     // no index: every query is a brute-force scan
+  Kdtree,     // FLANN randomised kd-trees
+  Kmeans,     // FLANN hierarchical k-means tree
+  Autotuned,  // FLANN chooses the algorithm and its parameters on a sample at build time (slow to build)
+  Linear,     // no index: every query is a brute-force scan
 };
 std::string_view pose_index_algorithm_name(PoseIndexAlgorithm algorithm);  // "kdtree"
 Result<PoseIndexAlgorithm> pose_index_algorithm_parse(std::string_view name);
 
 // The defaults were measured by bench/pose_index_bench.cpp (docs/pose-index.md has the figures).
 struct PoseIndexParams {
-  PoseIndexAlgorithm algorithm = PoseIndexAlgorithm::kmeans;
+  PoseIndexAlgorithm algorithm = PoseIndexAlgorithm::Kmeans;
   int kdtree_trees = 4;                      // kdtree: randomised kd-trees searched together
   int kmeans_branching = 8;                  // kmeans: children per node
   int kmeans_iterations = 5;                 // kmeans: Lloyd iterations per node
@@ -83,14 +83,14 @@ struct PoseNeighbour {
 };
 
 // How results are grouped: none (distinct moments only), at most one per take, or at most one per clip.
-enum class PoseGrouping : unsigned char { none, take, clip };
+enum class PoseGrouping : unsigned char { None, Take, Clip };
 
 struct PoseQueryOptions {
   int k = 10;
   // Results of the same take closer in time than this to a better one are the same moment and left out.
   double suppression_window_s = 0.5;
   std::optional<int64_t> exclude_take_id;
-  PoseGrouping grouping = PoseGrouping::none;
+  PoseGrouping grouping = PoseGrouping::None;
   int checks = 0;      // 0: the index's own
   bool exact = false;  // brute force instead of FLANN
 };

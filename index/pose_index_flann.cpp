@@ -8,13 +8,13 @@ namespace mw::impl {
 
 flann::flann_algorithm_t flann_algorithm(PoseIndexAlgorithm algorithm) {
   switch (algorithm) {
-    case PoseIndexAlgorithm::kdtree:
+    case PoseIndexAlgorithm::Kdtree:
       return flann::FLANN_INDEX_KDTREE;
-    case PoseIndexAlgorithm::kmeans:
+    case PoseIndexAlgorithm::Kmeans:
       return flann::FLANN_INDEX_KMEANS;
-    case PoseIndexAlgorithm::autotuned:
+    case PoseIndexAlgorithm::Autotuned:
       return flann::FLANN_INDEX_AUTOTUNED;
-    case PoseIndexAlgorithm::linear:
+    case PoseIndexAlgorithm::Linear:
       return flann::FLANN_INDEX_LINEAR;
   }
   return flann::FLANN_INDEX_LINEAR;
@@ -22,14 +22,14 @@ flann::flann_algorithm_t flann_algorithm(PoseIndexAlgorithm algorithm) {
 
 flann::IndexParams flann_build_params(const PoseIndexParams& params) {
   switch (params.algorithm) {
-    case PoseIndexAlgorithm::kdtree:
+    case PoseIndexAlgorithm::Kdtree:
       return flann::KDTreeIndexParams(params.kdtree_trees);
-    case PoseIndexAlgorithm::kmeans:
+    case PoseIndexAlgorithm::Kmeans:
       return flann::KMeansIndexParams(params.kmeans_branching, params.kmeans_iterations, flann::FLANN_CENTERS_KMEANSPP);
-    case PoseIndexAlgorithm::autotuned:
+    case PoseIndexAlgorithm::Autotuned:
       return flann::AutotunedIndexParams(params.autotuned_target_precision, 0.01f, 0.0f,
                                          params.autotuned_sample_fraction);
-    case PoseIndexAlgorithm::linear:
+    case PoseIndexAlgorithm::Linear:
       return flann::LinearIndexParams();
   }
   return flann::LinearIndexParams();

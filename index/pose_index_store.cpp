@@ -44,13 +44,13 @@ std::filesystem::path pose_index_path_for(const std::filesystem::path& library_p
 
 std::string_view pose_index_state_name(PoseIndexState state) {
   switch (state) {
-    case PoseIndexState::missing:
+    case PoseIndexState::Missing:
       return "missing";
-    case PoseIndexState::current:
+    case PoseIndexState::Current:
       return "current";
-    case PoseIndexState::stale:
+    case PoseIndexState::Stale:
       return "stale";
-    case PoseIndexState::unreadable:
+    case PoseIndexState::Unreadable:
       return "unreadable";
   }
   return "?";
@@ -61,25 +61,25 @@ PoseIndexStatus pose_index_status(const PoseLibraryView& library) {
   status.path = pose_index_path_for(library.library_path);
   std::error_code error;
   if (!std::filesystem::exists(status.path, error)) {
-    status.state = PoseIndexState::missing;
+    status.state = PoseIndexState::Missing;
     status.reason = "there is no pose index yet";
     return status;
   }
   // A FIFO or device planted at the index's path would block or never end a read: it is unreadable.
   if (!std::filesystem::is_regular_file(status.path, error)) {
-    status.state = PoseIndexState::unreadable;
+    status.state = PoseIndexState::Unreadable;
     status.reason = status.path.string() + ": not a regular file";
     return status;
   }
   status.size_bytes = std::filesystem::file_size(status.path, error);
   auto info = pose_index_read_info(status.path);
   if (!info) {
-    status.state = PoseIndexState::unreadable;
+    status.state = PoseIndexState::Unreadable;
     status.reason = info.error().message;
     return status;
   }
   status.reason = mismatch(*info, library);
-  status.state = status.reason.empty() ? PoseIndexState::current : PoseIndexState::stale;
+  status.state = status.reason.empty() ? PoseIndexState::Current : PoseIndexState::Stale;
   status.info = std::move(*info);
   return status;
 }
@@ -124,23 +124,23 @@ Result<PoseIndex> pose_index_build(const PoseLibraryView& library, const PoseInd
 
 Result<PoseIndex> pose_index_open(const PoseLibraryView& library, const PoseIndexOpenOptions& options) {
   const PoseIndexStatus status = pose_index_status(library);
-  if (status.state == PoseIndexState::current) {
+  if (status.state == PoseIndexState::Current) {
     auto index = PoseIndex::load(status.path);
     // Another process may have replaced the file since its header was read: check what was loaded.
     if (index && mismatch(index->info(), library).empty()) return index;
   }
   std::string why;
   switch (status.state) {
-    case PoseIndexState::missing:
+    case PoseIndexState::Missing:
       why = "there is no pose index for " + library.library_path.string() + " yet";
       break;
-    case PoseIndexState::stale:
+    case PoseIndexState::Stale:
       why = "the pose index is stale (" + status.reason + ")";
       break;
-    case PoseIndexState::unreadable:
+    case PoseIndexState::Unreadable:
       why = "the pose index cannot be read (" + status.reason + ")";
       break;
-    case PoseIndexState::current:
+    case PoseIndexState::Current:
       why = "the pose index changed while it was read";
       break;
   }

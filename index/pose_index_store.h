@@ -36,16 +36,16 @@ struct PoseLibraryView {
 std::filesystem::path pose_index_path_for(const std::filesystem::path& library_path);
 
 enum class PoseIndexState : unsigned char {
-  missing,     // no index file
-  current,     // built from this library at its generation, with its takes and clips
-  stale,       // built from another generation (or another library, or other takes or clips)
-  unreadable,  // damaged, or of a format this build does not read
+  Missing,     // no index file
+  Current,     // built from this library at its generation, with its takes and clips
+  Stale,       // built from another generation (or another library, or other takes or clips)
+  Unreadable,  // damaged, or of a format this build does not read
 };
 std::string_view pose_index_state_name(PoseIndexState state);  // "current"
 
 struct PoseIndexStatus {
   std::filesystem::path path;
-  PoseIndexState state = PoseIndexState::missing;
+  PoseIndexState state = PoseIndexState::Missing;
   std::string reason;                 // why it is not current: "built for generation 3; the library is at 5"
   std::optional<PoseIndexInfo> info;  // the file's header, when it could be read
   uintmax_t size_bytes = 0;           // on disk

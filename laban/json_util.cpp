@@ -1,6 +1,6 @@
-#include "laban/json_util.h"
+#include "laban/impl/json_util.h"
 
-namespace mw::laban_detail {
+namespace mw::impl {
 
 std::pair<int, int> line_column(std::string_view text, size_t offset) {
   int line = 1, column = 1;
@@ -36,4 +36,4 @@ Result<nlohmann::ordered_json> parse_json(std::string_view text, std::string_vie
   }
 }
 
-}  // namespace mw::laban_detail
+}  // namespace mw::impl

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <optional>
 
-#include "laban/json_util.h"
+#include "laban/impl/json_util.h"
 
 namespace mw {
 namespace {
@@ -287,7 +287,7 @@ bool looks_like_labanotationsuite_json(std::string_view text) {
 
 Result<Score> read_labanotationsuite_json(std::string_view text, std::string_view file_name,
                                           std::vector<std::string>* warnings) {
-  Result<ordered_json> parsed = laban_detail::parse_json(text, file_name);
+  Result<ordered_json> parsed = impl::parse_json(text, file_name);
   if (!parsed) return parsed.error();
   const ordered_json& root = *parsed;
   if (!root.is_object()) return parse_error(file_name, 0, 0, "expected an object {\"<title>\": {keyframes}}");

@@ -2,7 +2,7 @@
 
 #include <optional>
 
-#include "laban/json_util.h"
+#include "laban/impl/json_util.h"
 
 namespace mw {
 namespace {
@@ -283,7 +283,7 @@ std::string write_native_json(const Score& score) {
 }
 
 Result<Score> read_native_json(std::string_view text, std::string_view file_name) {
-  Result<ordered_json> root = laban_detail::parse_json(text, file_name);
+  Result<ordered_json> root = impl::parse_json(text, file_name);
   if (!root) return root.error();
   try {
     return score_from_json(*root, file_name);

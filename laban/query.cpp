@@ -215,7 +215,7 @@ Result<Query> parse_query(std::string_view text) {
   return Parser(std::move(*tokens)).parse(text);
 }
 
-std::vector<QueryMatch> match_query(const Query& query, const Score& score, const QueryOptions& options) {
+std::vector<QueryMatch> match_query(const Query& query, const Score& score, const LabanQueryOptions& options) {
   // A partial match: where it began, the last step's interval, the gaps so far.
   struct Partial {
     double begin, last_begin, last_end, end, gap;
@@ -262,7 +262,7 @@ std::vector<QueryMatch> match_query(const Query& query, const Score& score, cons
 }
 
 std::vector<QueryMatch> match_query(const Query& query, std::span<const Score* const> scores,
-                                    const QueryOptions& options) {
+                                    const LabanQueryOptions& options) {
   std::vector<QueryMatch> out;
   for (size_t i = 0; i < scores.size(); ++i) {
     for (QueryMatch m : match_query(query, *scores[i], options)) {
@@ -280,7 +280,8 @@ std::vector<QueryMatch> match_query(const Query& query, std::span<const Score* c
   return out;
 }
 
-std::vector<QueryMatch> match_query(const Query& query, std::span<const Score> scores, const QueryOptions& options) {
+std::vector<QueryMatch> match_query(const Query& query, std::span<const Score> scores,
+                                    const LabanQueryOptions& options) {
   std::vector<const Score*> pointers;
   for (const Score& score : scores) pointers.push_back(&score);
   return match_query(query, std::span<const Score* const>(pointers), options);

@@ -33,7 +33,7 @@ struct Query {
 // Errors point at the offending token: "query:1:17: unknown direction 'fwd' (expected place, forward, ...)".
 Result<Query> parse_query(std::string_view text);
 
-struct QueryOptions {
+struct LabanQueryOptions {
   double within_s = 1.0;  // the longest gap from the end of one step to the start of the next
 };
 
@@ -46,12 +46,12 @@ struct QueryMatch {
 };
 
 // Spans of one score where the query holds, in time order.
-std::vector<QueryMatch> match_query(const Query& query, const Score& score, const QueryOptions& options = {});
+std::vector<QueryMatch> match_query(const Query& query, const Score& score, const LabanQueryOptions& options = {});
 
 // Matches over several scores, best first: smallest gap, then longest span, then score index and time.
 std::vector<QueryMatch> match_query(const Query& query, std::span<const Score> scores,
-                                    const QueryOptions& options = {});
+                                    const LabanQueryOptions& options = {});
 std::vector<QueryMatch> match_query(const Query& query, std::span<const Score* const> scores,
-                                    const QueryOptions& options = {});
+                                    const LabanQueryOptions& options = {});
 
 }  // namespace mw

@@ -478,18 +478,18 @@ float median_lowest_point(const Skeleton& skeleton, const Motion& motion) {
 // Y = 0), not an OFFSET's height above or below it. An OFFSET with hardly any height cannot move the feet; then the
 // first frame decides: displacements when it lies much nearer zero than the offset.
 RootReading choose_root_reading(const Skeleton& skeleton, const Motion& motion) {
-  if (motion.frame_count == 0 || !skeleton.joints[0].has_position_channels()) return RootReading::absolute;
+  if (motion.frame_count == 0 || !skeleton.joints[0].has_position_channels()) return RootReading::Absolute;
   const Eigen::Vector3f offset = skeleton.joints[0].offset;
-  if (offset.norm() == 0.0f) return RootReading::absolute;
+  if (offset.norm() == 0.0f) return RootReading::Absolute;
   const float body_height = std::max(static_cast<float>(skeleton.rest_height()), 1e-6f);
   if (std::abs(offset.y()) > 0.05f * body_height) {
     const float floor_if_absolute = median_lowest_point(skeleton, motion);
     const float floor_if_displaced = floor_if_absolute + offset.y();
-    return std::abs(floor_if_displaced) < std::abs(floor_if_absolute) ? RootReading::displacement
-                                                                      : RootReading::absolute;
+    return std::abs(floor_if_displaced) < std::abs(floor_if_absolute) ? RootReading::Displacement
+                                                                      : RootReading::Absolute;
   }
   const Eigen::Vector3f first = motion.root_position(0);
-  return first.norm() < 0.25f * (first - offset).norm() ? RootReading::displacement : RootReading::absolute;
+  return first.norm() < 0.25f * (first - offset).norm() ? RootReading::Displacement : RootReading::Absolute;
 }
 
 Result<ParsedMotion> Parser::run(const ReadOptions& options) {
@@ -511,7 +511,7 @@ Result<ParsedMotion> Parser::run(const ReadOptions& options) {
   Skeleton& skeleton = parsed.skeleton;
   Motion& motion = parsed.motion;
   parsed.root_reading = choose_root_reading(skeleton, motion);
-  if (parsed.root_reading == RootReading::displacement) {
+  if (parsed.root_reading == RootReading::Displacement) {
     for (int f = 0; f < motion.frame_count; ++f) motion.root_position(f) += skeleton.joints[0].offset;
   }
   double metres_per_source_unit = 1.0;
@@ -530,7 +530,7 @@ Result<ParsedMotion> Parser::run(const ReadOptions& options) {
   }
   // Recorded with the take (the library keeps unit_source), so which reading was chosen can be seen later.
   if (skeleton.joints[0].has_position_channels()) {
-    parsed.unit_source += parsed.root_reading == RootReading::displacement
+    parsed.unit_source += parsed.root_reading == RootReading::Displacement
                               ? "; root positions: displacements from the root OFFSET"
                               : "; root positions: absolute";
   }

@@ -19,14 +19,14 @@ struct ReadOptions {
 };
 
 // How a BVH root's position channels were read: as absolute positions, or as displacements from its OFFSET.
-enum class RootReading { absolute, displacement };
+enum class RootReading { Absolute, Displacement };
 
 // What a reader returns: the skeleton and motion in metres, and how the unit was decided.
 struct ParsedMotion {
   Skeleton skeleton;
   Motion motion;
   std::string unit_source;  // "inferred from height 1.71 m", "given", "ASF units"; BVH adds the root reading
-  RootReading root_reading = RootReading::absolute;
+  RootReading root_reading = RootReading::Absolute;
 };
 
 // Reads the whole file into memory; error messages name the path. Only a regular file of at most `max_bytes` is

@@ -32,7 +32,7 @@ Result<Motion> resample(const Motion& motion, double frame_rate) {
   return out;
 }
 
-Result<Motion> cut(const Motion& motion, int begin, int end) {
+Result<Motion> extract_frames(const Motion& motion, int begin, int end) {
   if (begin < 0 || end > motion.frame_count || begin >= end) {
     return Error{"frame range " + std::to_string(begin) + ":" + std::to_string(end) + " is not within [0, " +
                  std::to_string(motion.frame_count) + ") or is empty"};

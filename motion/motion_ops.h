@@ -11,6 +11,6 @@ namespace mw {
 Result<Motion> resample(const Motion& motion, double frame_rate);
 
 // Frames [begin, end): 0 <= begin < end <= frame_count.
-Result<Motion> cut(const Motion& motion, int begin, int end);
+Result<Motion> extract_frames(const Motion& motion, int begin, int end);
 
 }  // namespace mw

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <deque>
 
-#include "segment/detectors.h"
+#include "segment/impl/detectors.h"
 
-namespace mw::detail {
+namespace mw::impl {
 namespace {
 
 // out[t] = max of values over [t - radius, t] (left) or [t, t + radius] (right), clipped to the range.
@@ -68,4 +68,4 @@ std::vector<float> energy_cut_costs(const BodySignals& signals, const SegmentOpt
   return costs;
 }
 
-}  // namespace mw::detail
+}  // namespace mw::impl

@@ -18,9 +18,9 @@
 #include <cmath>
 #include <limits>
 
-#include "segment/detectors.h"
+#include "segment/impl/detectors.h"
 
-namespace mw::detail {
+namespace mw::impl {
 namespace {
 
 struct Moments {
@@ -154,4 +154,4 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
   return costs;
 }
 
-}  // namespace mw::detail
+}  // namespace mw::impl

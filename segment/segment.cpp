@@ -6,7 +6,7 @@
 #include <deque>
 #include <limits>
 
-#include "segment/detectors.h"
+#include "segment/impl/detectors.h"
 
 namespace mw {
 namespace {
@@ -41,31 +41,31 @@ void box_pass(const std::vector<float>& in, std::vector<float>& out, int radius)
 
 std::string_view segment_method_name(SegmentMethod method) {
   switch (method) {
-    case SegmentMethod::energy:
+    case SegmentMethod::Energy:
       return "energy";
-    case SegmentMethod::ppca:
+    case SegmentMethod::Ppca:
       return "ppca";
   }
   return "energy";
 }
 
 std::optional<SegmentMethod> parse_segment_method(std::string_view name) {
-  if (name == "energy") return SegmentMethod::energy;
-  if (name == "ppca") return SegmentMethod::ppca;
+  if (name == "energy") return SegmentMethod::Energy;
+  if (name == "ppca") return SegmentMethod::Ppca;
   return std::nullopt;
 }
 
 SegmentOptions default_segment_options(SegmentMethod method) {
   SegmentOptions options;
   options.method = method;
-  if (method == SegmentMethod::ppca) {
+  if (method == SegmentMethod::Ppca) {
     options.min_length_s = 2.0;
     options.max_length_s = 60.0;
   }
   return options;
 }
 
-Status validate(const SegmentOptions& options) {
+Status check_segment_options(const SegmentOptions& options) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(options.min_length_s)) return Error{field_error("min_length_s", "> 0", options.min_length_s)};
   if (!std::isfinite(options.max_length_s) || options.max_length_s < 2.0 * options.min_length_s) {
@@ -105,7 +105,7 @@ std::string to_json(const SegmentOptions& options) {
   add("min_length_s", options.min_length_s);
   add("max_length_s", options.max_length_s);
   add("smoothing_s", options.energy.smoothing_s);
-  if (options.method == SegmentMethod::energy) {
+  if (options.method == SegmentMethod::Energy) {
     add("window_s", options.energy.window_s);
     add("min_depth", options.energy.min_depth);
     add("activity_floor", options.energy.activity_floor);
@@ -174,11 +174,11 @@ std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_f
 }
 
 Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOptions& options) {
-  if (auto status = validate(options); !status) return status.error();
+  if (auto status = check_segment_options(options); !status) return status.error();
   Segmentation segmentation;
-  const std::vector<float> costs = options.method == SegmentMethod::energy
-                                       ? detail::energy_cut_costs(signals, options, segmentation.curve)
-                                       : detail::ppca_cut_costs(signals, options, segmentation.curve);
+  const std::vector<float> costs = options.method == SegmentMethod::Energy
+                                       ? impl::energy_cut_costs(signals, options, segmentation.curve)
+                                       : impl::ppca_cut_costs(signals, options, segmentation.curve);
   // The minimum rounded up and the maximum down, so that every unit is within both in seconds; only when that
   // leaves less than the slack choose_boundaries needs does the maximum give way, by a frame.
   const int min_frames = std::max(1, static_cast<int>(std::ceil(options.min_length_s * signals.frame_rate - 1e-9)));
@@ -189,13 +189,13 @@ Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOp
 }
 
 Result<Segmentation> segment_motion(const Skeleton& skeleton, const Motion& motion, const SegmentOptions& options) {
-  if (auto status = validate(options); !status) return status.error();
+  if (auto status = check_segment_options(options); !status) return status.error();
   auto signals = body_signals(skeleton, motion);
   if (!signals) return signals.error();
   return segment_signals(*signals, options);
 }
 
-namespace detail {
+namespace impl {
 
 int frames_from_seconds(double seconds, double frame_rate, int at_least) {
   return std::max(at_least, static_cast<int>(std::lround(seconds * frame_rate)));
@@ -211,5 +211,5 @@ std::vector<float> forced_cut_costs(const std::vector<float>& smoothed_energy) {
   return costs;
 }
 
-}  // namespace detail
+}  // namespace impl
 }  // namespace mw

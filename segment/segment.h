@@ -18,7 +18,7 @@
 
 namespace mw {
 
-enum class SegmentMethod { energy, ppca };
+enum class SegmentMethod { Energy, Ppca };
 
 std::string_view segment_method_name(SegmentMethod method);  // "energy", "ppca"
 std::optional<SegmentMethod> parse_segment_method(std::string_view name);
@@ -44,7 +44,7 @@ struct PpcaOptions {
 };
 
 struct SegmentOptions {
-  SegmentMethod method = SegmentMethod::energy;
+  SegmentMethod method = SegmentMethod::Energy;
   // No unit is shorter (unless the whole take is) nor longer; in frames the minimum is rounded up and the maximum
   // down. max_length_s is at least twice min_length_s (only when that leaves less than a frame of slack does the
   // maximum give way, by a frame).
@@ -58,7 +58,7 @@ struct SegmentOptions {
 SegmentOptions default_segment_options(SegmentMethod method);
 
 // Every field within its range; the message names the field and the constraint.
-Status validate(const SegmentOptions& options);
+Status check_segment_options(const SegmentOptions& options);
 
 // The options as one JSON object, every field of the method in use (what a clip records of how it was made).
 std::string to_json(const SegmentOptions& options);

@@ -18,9 +18,9 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 
 add_subdirectory(motion)
 add_subdirectory(laban)
-# Every public header compiled on its own (tests/headers); about 130 compilations, so asked for by name:
-# -DMW_CHECK_HEADERS=ON.
-option(MW_CHECK_HEADERS "Register the test that compiles every public header on its own" OFF)
+# Every public header compiled on its own (tests/headers), about 130 syntax-only compilations in parallel;
+# -DMW_CHECK_HEADERS=OFF leaves the test out.
+option(MW_CHECK_HEADERS "Register the test that compiles every public header on its own" ON)
 if(MW_CHECK_HEADERS)
   add_subdirectory(headers)
 endif()

@@ -34,13 +34,13 @@ namespace {
 
 const char* kind_name(OwnerKind kind) {
   switch (kind) {
-    case OwnerKind::take:
+    case OwnerKind::Take:
       return "take";
-    case OwnerKind::clip:
+    case OwnerKind::Clip:
       return "clip";
-    case OwnerKind::composition:
+    case OwnerKind::Composition:
       return "composition";
-    case OwnerKind::result:
+    case OwnerKind::Result:
       return "result";
   }
   return "take";
@@ -87,19 +87,19 @@ LibraryApi::LibraryApi(Library library) : library_(std::move(library)) {}
 LibraryApi::~LibraryApi() = default;
 
 Result<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::filesystem::path& library_path) {
-  auto library = Library::open(library_path, OpenMode::must_exist);
+  auto library = Library::open(library_path, OpenMode::MustExist);
   if (!library) return library.error();
   return std::unique_ptr<LibraryApi>(new LibraryApi(std::move(*library)));
 }
 
 Result<LibraryApi::LoadedMotion> LibraryApi::load(OwnerKind kind, int64_t id) {
-  if (kind == OwnerKind::composition || kind == OwnerKind::result) {
+  if (kind == OwnerKind::Composition || kind == OwnerKind::Result) {
     auto composed_motion = composed(kind, id);
     if (!composed_motion) return composed_motion.error();
     return LoadedMotion{(*composed_motion)->skeleton, (*composed_motion)->motion, (*composed_motion)->name,
                         std::nullopt};
   }
-  const ScoreOwner owner{kind == OwnerKind::clip ? ScoreOwner::Kind::clip : ScoreOwner::Kind::take, id};
+  const ScoreOwner owner{kind == OwnerKind::Clip ? ScoreOwner::Kind::Clip : ScoreOwner::Kind::Take, id};
   auto item = workflow::find_library_item(library_, owner);
   if (!item) return item.error();
   auto parsed = workflow::load_item_motion(library_, *item);
@@ -109,7 +109,7 @@ Result<LibraryApi::LoadedMotion> LibraryApi::load(OwnerKind kind, int64_t id) {
 }
 
 Result<const ComposedMotion*> LibraryApi::composed(OwnerKind kind, int64_t id) {
-  if (kind == OwnerKind::composition) return composition_motion(id);
+  if (kind == OwnerKind::Composition) return composition_motion(id);
   const auto found = results_.find(id);
   if (found == results_.end()) {
     return Error{"no result " + std::to_string(id) + " (compose results are kept until the server stops; at most 16)"};
@@ -162,7 +162,7 @@ Reply LibraryApi::take(std::string_view id_text) {
   std::lock_guard lock(mutex_);
   auto take = library_.get_take(*id);
   if (!take) return library_error(take.error(), library_);
-  auto score = library_.load_score(ScoreOwner{ScoreOwner::Kind::take, *id});
+  auto score = library_.load_score(ScoreOwner{ScoreOwner::Kind::Take, *id});
   nlohmann::ordered_json document = cli::to_json(*take);
   document["has_score"] = score && score->has_value();
   return json_reply(document);
@@ -202,7 +202,7 @@ Reply LibraryApi::clip(std::string_view id_text) {
   nlohmann::ordered_json document = cli::to_json(*clip, take->frame_rate);
   document["frame_rate"] = take->frame_rate;
   document["frames"] = clip->end_frame - clip->begin_frame;
-  auto item = workflow::find_library_item(library_, ScoreOwner{ScoreOwner::Kind::clip, *id});
+  auto item = workflow::find_library_item(library_, ScoreOwner{ScoreOwner::Kind::Clip, *id});
   auto score = item ? workflow::find_item_score(library_, *item) : Result<std::optional<Score>>(item.error());
   document["has_score"] = score && score->has_value();
   return json_reply(document);
@@ -274,7 +274,7 @@ Reply LibraryApi::score(OwnerKind kind, std::string_view id_text, std::string_vi
   }
   if (format != "json" && format != "svg") return error_reply(400, "score format must be json or svg");
   std::lock_guard lock(mutex_);
-  if (kind == OwnerKind::composition || kind == OwnerKind::result) {
+  if (kind == OwnerKind::Composition || kind == OwnerKind::Result) {
     auto composed_motion = composed(kind, *id);
     if (!composed_motion) return library_error(composed_motion.error(), library_);
     if (!(*composed_motion)->score) {
@@ -282,7 +282,7 @@ Reply LibraryApi::score(OwnerKind kind, std::string_view id_text, std::string_vi
     }
     return score_reply(*(*composed_motion)->score, (*composed_motion)->motion.duration_s(), format);
   }
-  const ScoreOwner owner{kind == OwnerKind::clip ? ScoreOwner::Kind::clip : ScoreOwner::Kind::take, *id};
+  const ScoreOwner owner{kind == OwnerKind::Clip ? ScoreOwner::Kind::Clip : ScoreOwner::Kind::Take, *id};
   auto item = workflow::find_library_item(library_, owner);
   if (!item) return library_error(item.error(), library_);
   // A clip's own score, else its take's cut to the clip (what compose and laban use).

@@ -33,7 +33,7 @@ Reply json_reply(const nlohmann::ordered_json& document, int status = 200);
 
 // A motion's owner: a take, a clip (its take's frame range), a stored composition, or a result of POST /api/compose
 // (kept in memory until the server stops).
-enum class OwnerKind { take, clip, composition, result };
+enum class OwnerKind { Take, Clip, Composition, Result };
 
 // A composed motion as the viewer keeps it: the motion, its spliced score, and where A, the transitions and B lie.
 struct ComposedMotion {

@@ -25,7 +25,7 @@ std::optional<double> parse_number(std::string_view text) {
 
 Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::string_view frame_text,
                              std::string_view k_text) {
-  if (kind == OwnerKind::composition) return error_reply(400, "pose queries start from a take or a clip");
+  if (kind == OwnerKind::Composition) return error_reply(400, "pose queries start from a take or a clip");
   const auto id = parse_positive_id(id_text);
   if (!id) return error_reply(400, "'" + std::string(id_text) + "' is not an id (a positive whole number)");
   const auto frame = parse_number(frame_text);
@@ -37,7 +37,7 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
   std::lock_guard lock(mutex_);
   int64_t take_id = *id;
   int take_frame = static_cast<int>(*frame);
-  if (kind == OwnerKind::clip) {
+  if (kind == OwnerKind::Clip) {
     auto clip = library_.get_clip(*id);
     if (!clip) return error_reply(404, clip.error().message);
     take_id = clip->take_id;
@@ -76,7 +76,7 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
 Reply LibraryApi::laban_query(const std::string& text, std::string_view within_text) {
   auto query = parse_query(text);
   if (!query) return error_reply(400, query.error().message);
-  QueryOptions options;
+  LabanQueryOptions options;
   if (!within_text.empty()) {
     const auto within = parse_number(within_text);
     if (!within || *within < 0) return error_reply(400, "within must be a number of seconds >= 0");
@@ -95,7 +95,7 @@ Reply LibraryApi::laban_query(const std::string& text, std::string_view within_t
   for (const QueryMatch& match : match_query(*query, std::span<const Score* const>(scores), options)) {
     if (list.size() >= 100) break;
     const StoredScore& score = (*stored)[match.score];
-    const bool is_clip = score.owner.kind == ScoreOwner::Kind::clip;
+    const bool is_clip = score.owner.kind == ScoreOwner::Kind::Clip;
     list.push_back({{"owner", is_clip ? "clip" : "take"},
                     {"id", score.owner.id},
                     {"take", score.take_id},

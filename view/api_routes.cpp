@@ -18,10 +18,10 @@ void send(httplib::Response& response, Reply reply) {
 }
 
 OwnerKind owner_of(const std::string& plural) {
-  if (plural == "clips") return OwnerKind::clip;
-  if (plural == "compositions") return OwnerKind::composition;
-  if (plural == "results") return OwnerKind::result;
-  return OwnerKind::take;
+  if (plural == "clips") return OwnerKind::Clip;
+  if (plural == "compositions") return OwnerKind::Composition;
+  if (plural == "results") return OwnerKind::Result;
+  return OwnerKind::Take;
 }
 
 std::optional<std::string> parameter(const httplib::Request& request, const char* name) {
@@ -92,7 +92,7 @@ void add_query_routes(httplib::Server& server, LibraryApi& api) {
     const auto id = parameter(req, clip ? "clip" : "take");
     const auto frame = parameter(req, "frame");
     if (!id || !frame) return send(res, error_reply(400, "pose query needs ?take=ID (or clip=ID) and frame=N"));
-    send(res, api.pose_query(clip ? OwnerKind::clip : OwnerKind::take, *id, *frame, parameter(req, "k").value_or("")));
+    send(res, api.pose_query(clip ? OwnerKind::Clip : OwnerKind::Take, *id, *frame, parameter(req, "k").value_or("")));
   });
   server.Get("/api/query/laban", [&api](const httplib::Request& req, httplib::Response& res) {
     const auto text = parameter(req, "q");

@@ -53,9 +53,9 @@ Result<SourceClip> load_clip_source(const ClipRef& ref, const LibraryAccess& lib
   const Library* library = library_access ? library_access() : nullptr;
   if (!library) return Error{"no library"};
   Result<LibraryItem> item = ref.kind == ClipRef::Kind::Clip
-                                 ? find_library_item(*library, ScoreOwner{ScoreOwner::Kind::clip, ref.id})
+                                 ? find_library_item(*library, ScoreOwner{ScoreOwner::Kind::Clip, ref.id})
                              : ref.range ? find_take_range(*library, ref.id, *ref.range)
-                                         : find_library_item(*library, ScoreOwner{ScoreOwner::Kind::take, ref.id});
+                                         : find_library_item(*library, ScoreOwner{ScoreOwner::Kind::Take, ref.id});
   if (!item) return item.error();
   auto parsed = load_item_motion(*library, *item);
   if (!parsed) {

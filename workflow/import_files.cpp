@@ -154,7 +154,7 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
   if (auto sha = sha256_hex(*bytes)) {
     auto existing = library.find_take_by_sha256(*sha);
     if (existing && existing->has_value()) {
-      out.outcome = ImportOutcome::skipped;
+      out.outcome = ImportOutcome::Skipped;
       out.take_id = **existing;
       return out;
     }
@@ -169,7 +169,7 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
   if (!result) return fail(result.error());
   out.outcome = result->outcome;
   out.take_id = result->take_id;
-  if (result->outcome == ImportOutcome::skipped) return out;
+  if (result->outcome == ImportOutcome::Skipped) return out;
   out.frames = read->parsed.motion.frame_count;
   out.frame_rate = read->parsed.motion.frame_rate;
   out.joints = read->parsed.skeleton.joint_count();

@@ -64,7 +64,7 @@ struct ImportFileOptions {
 };
 
 struct ImportedFile {
-  ImportOutcome outcome = ImportOutcome::imported;
+  ImportOutcome outcome = ImportOutcome::Imported;
   int64_t take_id = 0;  // the new take, or the take that already holds the same bytes
   std::string name;     // the file's name
   int frames = 0;       // imported only

@@ -36,7 +36,7 @@ Result<SegmentedTake> segment_take_into_clips(Library& library, const TakeRecord
   if (dry_run) return out;
   // A take with a score gives each clip its slice of it, from the clip's start; written with the clips.
   MW_ASSIGN_OR_RETURN(const std::optional<Score> score,
-                      library.load_score(ScoreOwner{ScoreOwner::Kind::take, take.id}));
+                      library.load_score(ScoreOwner{ScoreOwner::Kind::Take, take.id}));
   if (score) {
     for (ClipSpec& clip : out.clips) {
       clip.score = trim_score(*score, clip.begin_frame / take.frame_rate, clip.end_frame / take.frame_rate);

@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "db/impl/sqlite_util.h"
 #include "db/records.h"
-#include "db/sqlite_util.h"
 #include "laban/score.h"
 #include "motion/result.h"
 
@@ -27,7 +27,7 @@ Result<int> take_frame_count(sqlite3* db, int64_t take_id);  // and that the tak
 
 // Steps `statement` to the end, converting every row with `convert`.
 template <class T, class Convert>
-Result<std::vector<T>> collect(db_internal::Statement& statement, Convert&& convert) {
+Result<std::vector<T>> collect(impl::Statement& statement, Convert&& convert) {
   std::vector<T> items;
   for (;;) {
     auto row = statement.step();

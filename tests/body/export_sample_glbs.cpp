@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       ++failures;
       continue;
     }
-    auto cut = mw::cut(parsed->motion, 0, std::min(parsed->motion.frame_count, 600));
+    auto cut = mw::extract_frames(parsed->motion, 0, std::min(parsed->motion.frame_count, 600));
     auto retargeted = mw::retarget_to_standard(parsed->skeleton, *cut, {}, take.filename().string());
     if (!retargeted.ok()) {
       std::cerr << retargeted.error().message << "\n";

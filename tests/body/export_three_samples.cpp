@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       std::cerr << parsed.error().message << "\n";
       return 1;
     }
-    auto cut = mw::cut(parsed->motion, 0, std::min(parsed->motion.frame_count, kFrames));
+    auto cut = mw::extract_frames(parsed->motion, 0, std::min(parsed->motion.frame_count, kFrames));
     if (!cut.ok()) {
       std::cerr << cut.error().message << "\n";
       return 1;

@@ -7,7 +7,7 @@
 #include <functional>
 
 #include "body/body_model.h"
-#include "body/gltf_io.h"
+#include "body/impl/gltf_io.h"
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
 #include "common/test_data.h"

@@ -90,7 +90,7 @@ void round_trip(const std::string& label, const fs::path& path) {
   auto parsed = read_motion_file(path);
   ASSERT_TRUE(parsed.ok()) << parsed.error().message;
   // The first 2,000 frames of each take (all of the shorter ones).
-  auto take = cut(parsed->motion, 0, std::min(parsed->motion.frame_count, 2000));
+  auto take = extract_frames(parsed->motion, 0, std::min(parsed->motion.frame_count, 2000));
   ASSERT_TRUE(take.ok());
   auto standard = retarget_to_standard(parsed->skeleton, *take, {}, path.filename().string());
   ASSERT_TRUE(standard.ok()) << standard.error().message;

@@ -26,7 +26,7 @@ class ArchiveCli : public mw::testing::LibraryCliTest {
     before_ = dump();
   }
   std::string dump() {
-    auto library = Library::open(library_, OpenMode::read_only);
+    auto library = Library::open(library_, OpenMode::ReadOnly);
     EXPECT_TRUE(library.ok()) << (library.ok() ? "" : library.error().message);
     if (!library) return {};
     auto text = library->dump();

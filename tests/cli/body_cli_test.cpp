@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "body/gltf_io.h"
+#include "body/impl/gltf_io.h"
 #include "cli_support.h"
 #include "motion/bvh.h"
 

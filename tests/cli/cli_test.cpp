@@ -21,7 +21,7 @@ class Cli : public mw::testing::LibraryCliTest {
  protected:
   void SetUp() override { LibraryCliTest::SetUp(); }
   std::string dump() {
-    auto library = Library::open(library_, OpenMode::must_exist);
+    auto library = Library::open(library_, OpenMode::MustExist);
     EXPECT_TRUE(library.ok());
     if (!library) return {};
     auto text = library->dump();

@@ -29,7 +29,7 @@ class HostileCli : public mw::testing::LibraryCliTest {
     before_ = dump();
   }
   std::string dump() {
-    auto library = Library::open(library_, OpenMode::read_only);
+    auto library = Library::open(library_, OpenMode::ReadOnly);
     EXPECT_TRUE(library.ok()) << (library.ok() ? "" : library.error().message);
     if (!library) return {};
     auto text = library->dump();
@@ -68,7 +68,7 @@ TEST_F(HostileCli, AnOutputNeverReplacesTheLibraryOrItsFiles) {
   expect_refused({"laban", "generate", "take", "1", "--out", "lib.db", "--force"}, "is the library");
   expect_refused({"compose", "take:1:0-100", "take:1:100-200", "--join", "end", "--out", "lib.db", "--force"},
                  "is the library");
-  EXPECT_TRUE(Library::open(library_, OpenMode::must_exist).ok());
+  EXPECT_TRUE(Library::open(library_, OpenMode::MustExist).ok());
 }
 
 TEST_F(HostileCli, AnExistingOutputNeedsForceAndSpecialOnesAreRefused) {
@@ -201,7 +201,7 @@ class ReadOnlyLibrary : public HostileCli {
   void make_read_only(bool folder_too) {
     // A read-write open and close checkpoints and removes the -wal and -shm the read-only dumps may have left, as a
     // cleanly closed library has none. Exports go to a folder anyone may write.
-    ASSERT_TRUE(Library::open(library_, OpenMode::must_exist).ok());
+    ASSERT_TRUE(Library::open(library_, OpenMode::MustExist).ok());
     ASSERT_FALSE(fs::exists(library_ + "-wal"));
     fs::create_directory(dir_ / "out");
     ASSERT_EQ(::chmod((dir_ / "out").c_str(), 0777), 0);

@@ -20,7 +20,7 @@ inline ParsedMotion load_sample(const std::string& relative) {
 }
 
 inline Motion cut_or_die(const Motion& motion, int begin, int end) {
-  auto part = cut(motion, begin, end);
+  auto part = extract_frames(motion, begin, end);
   EXPECT_TRUE(part.ok());
   return part.ok() ? std::move(*part) : Motion{};
 }

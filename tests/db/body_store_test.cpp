@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include "db/impl/migrations.h"
 #include "db/library.h"
-#include "db/migrations.h"
 #include "db/sha256.h"
 #include "db_test_support.h"
 
@@ -54,12 +54,12 @@ TEST(BodyStore, AVersion2LibraryIsMigratedWithTheShippedBodies) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
-    const Status status = db_internal::run_migrations(db, db_internal::migrations().first(2));
+    const Status status = impl::run_migrations(db, impl::migrations().first(2));
     sqlite3_close(db);
     ASSERT_TRUE(status) << status.error().message;
   }
   EXPECT_NE(test::raw_sql_error(path, "SELECT * FROM body"), "");  // no body table at version 2
-  auto library = Library::open(path, OpenMode::must_exist);
+  auto library = Library::open(path, OpenMode::MustExist);
   ASSERT_TRUE(library.ok()) << library.error().message;
   EXPECT_EQ(library->schema_version(), 3);
   expect_shipped_bodies(*library);

@@ -107,7 +107,7 @@ void raw_exec(const std::filesystem::path& path, std::string_view sql) {
 }
 
 Library create_library(const std::filesystem::path& path) {
-  auto library = Library::open(path, OpenMode::create_if_missing);
+  auto library = Library::open(path, OpenMode::CreateIfMissing);
   if (!library) ADD_FAILURE() << library.error().message;
   return std::move(library).value();
 }

@@ -22,7 +22,7 @@ class CheckTest : public ::testing::Test {
 
   // Reopens the library and returns check()'s problems.
   std::vector<CheckProblem> problems() {
-    auto library = Library::open(path_, OpenMode::must_exist);
+    auto library = Library::open(path_, OpenMode::MustExist);
     EXPECT_TRUE(library) << library.error().message;
     if (!library) return {};
     auto found = library->check();
@@ -53,7 +53,7 @@ TEST_F(CheckTest, FindsACorruptedMotionBlob) {
   const auto found = problems();
   ASSERT_EQ(found.size(), 1u) << describe(found);
   EXPECT_TRUE(mentions(found, 2, "CRC mismatch")) << describe(found);
-  auto library = Library::open(path_, OpenMode::must_exist).value();
+  auto library = Library::open(path_, OpenMode::MustExist).value();
   auto loaded = library.load_motion(2);
   ASSERT_FALSE(loaded);
   EXPECT_NE(loaded.error().message.find("CRC"), std::string::npos);
@@ -72,7 +72,7 @@ TEST_F(CheckTest, FindsAChangedOriginalByte) {
   const auto found = problems();
   ASSERT_EQ(found.size(), 1u) << describe(found);
   EXPECT_TRUE(mentions(found, 1, "the original bytes hash to")) << describe(found);
-  auto library = Library::open(path_, OpenMode::must_exist).value();
+  auto library = Library::open(path_, OpenMode::MustExist).value();
   auto bytes = library.original_bytes(1);
   ASSERT_FALSE(bytes);  // damaged bytes are never handed out as the original
   EXPECT_NE(bytes.error().message.find("do not match their SHA-256"), std::string::npos);
@@ -83,7 +83,7 @@ TEST_F(CheckTest, FindsAChangedCompanionByte) {
   const auto found = problems();
   ASSERT_EQ(found.size(), 1u) << describe(found);
   EXPECT_TRUE(mentions(found, 2, "companion file b.asf bytes hash to")) << describe(found);
-  auto library = Library::open(path_, OpenMode::must_exist).value();
+  auto library = Library::open(path_, OpenMode::MustExist).value();
   EXPECT_FALSE(library.companion_files(2));
   EXPECT_TRUE(library.original_bytes(2));  // the imported file itself is intact
 }

@@ -39,7 +39,7 @@ TEST_F(ImportTest, ReimportOfTheSameBytesIsSkipped) {
   other.performers = {"Someone Else"};
   auto again = library_->import_take(other, "renamed.bvh", "first bytes", synthetic_motion(3, 2, 5));
   ASSERT_TRUE(again) << again.error().message;
-  EXPECT_EQ(again->outcome, ImportOutcome::skipped);
+  EXPECT_EQ(again->outcome, ImportOutcome::Skipped);
   EXPECT_EQ(again->take_id, 1);
   EXPECT_EQ(again->sha256, library_->get_take(1).value().sha256);
   EXPECT_EQ(dump(), before_);
@@ -142,7 +142,7 @@ TEST_F(ImportTest, AConstraintViolationMidwayChangesNothing) {
   library_.reset();
   test::raw_exec(path_,
                  "CREATE TRIGGER refuse_motion BEFORE INSERT ON motion BEGIN SELECT RAISE(ABORT, 'disk on fire'); END");
-  library_.emplace(Library::open(path_, OpenMode::must_exist).value());
+  library_.emplace(Library::open(path_, OpenMode::MustExist).value());
   const std::string before = dump();
   TakeMetadata metadata = sample_metadata();
   metadata.dance.title = "Giselle";
@@ -229,7 +229,7 @@ TEST_F(ImportTest, KilledProcessMidImportLeavesTheLibraryAsItWas) {
   GTEST_FLAG_SET(death_test_style, "fast");
   EXPECT_EXIT(
       {
-        auto library = Library::open(path, OpenMode::must_exist);
+        auto library = Library::open(path, OpenMode::MustExist);
         if (!library) _exit(1);
         ImportOptions options;
         options.keep_going = [](std::string_view stage) {
@@ -245,7 +245,7 @@ TEST_F(ImportTest, KilledProcessMidImportLeavesTheLibraryAsItWas) {
   const std::filesystem::path wal = path.string() + "-wal";
   ASSERT_TRUE(std::filesystem::exists(wal));
   EXPECT_GT(std::filesystem::file_size(wal), 4u << 20);
-  library_.emplace(Library::open(path_, OpenMode::must_exist).value());
+  library_.emplace(Library::open(path_, OpenMode::MustExist).value());
   EXPECT_EQ(dump(), before_);
   EXPECT_TRUE(library_->check().value().empty());
 }

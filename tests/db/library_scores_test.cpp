@@ -35,7 +35,7 @@ class Scores : public ::testing::Test {
 };
 
 TEST_F(Scores, SaveLoadAndReplace) {
-  const ScoreOwner take{ScoreOwner::Kind::take, take_};
+  const ScoreOwner take{ScoreOwner::Kind::Take, take_};
   EXPECT_FALSE(library_->load_score(take).value().has_value());
   auto id = library_->save_score(take, two_symbol_score(), "generated");
   ASSERT_TRUE(id) << id.error().message;
@@ -65,27 +65,27 @@ TEST_F(Scores, AnInvalidScoreOrAMissingOwnerChangesNothing) {
   const std::string before = library_->dump().value();
   Score overlapping = two_symbol_score();
   overlapping.symbols.push_back({BodyPart::ArmUpperRight, Direction::Left, Level::Low, 0.25, 0.5});
-  auto refused = library_->save_score({ScoreOwner::Kind::take, take_}, overlapping, "x");
+  auto refused = library_->save_score({ScoreOwner::Kind::Take, take_}, overlapping, "x");
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.error().message.find("overlap"), std::string::npos) << refused.error().message;
-  EXPECT_FALSE(library_->save_score({ScoreOwner::Kind::clip, 999}, two_symbol_score(), "x"));
+  EXPECT_FALSE(library_->save_score({ScoreOwner::Kind::Clip, 999}, two_symbol_score(), "x"));
   EXPECT_EQ(library_->dump().value(), before);
 }
 
 TEST_F(Scores, ClipScoresGoWithTheirClipAndListByTake) {
-  ASSERT_TRUE(library_->save_score({ScoreOwner::Kind::clip, clip_}, two_symbol_score(), "segmented"));
-  ASSERT_TRUE(library_->save_score({ScoreOwner::Kind::take, take_}, two_symbol_score(), "generated"));
+  ASSERT_TRUE(library_->save_score({ScoreOwner::Kind::Clip, clip_}, two_symbol_score(), "segmented"));
+  ASSERT_TRUE(library_->save_score({ScoreOwner::Kind::Take, take_}, two_symbol_score(), "generated"));
   auto scores = library_->list_scores().value();
   ASSERT_EQ(scores.size(), 2u);
-  EXPECT_EQ(scores[0].owner.kind, ScoreOwner::Kind::take);
-  EXPECT_EQ(scores[1].owner.kind, ScoreOwner::Kind::clip);
+  EXPECT_EQ(scores[0].owner.kind, ScoreOwner::Kind::Take);
+  EXPECT_EQ(scores[1].owner.kind, ScoreOwner::Kind::Clip);
   EXPECT_EQ(scores[1].take_id, take_);
   ASSERT_TRUE(library_->remove_clip(clip_));
   EXPECT_EQ(library_->list_scores().value().size(), 1u);  // the clip's score went with it
 }
 
 TEST_F(Scores, CheckFindsSymbolRowsOutOfStep) {
-  ASSERT_TRUE(library_->save_score({ScoreOwner::Kind::take, take_}, two_symbol_score(), "generated"));
+  ASSERT_TRUE(library_->save_score({ScoreOwner::Kind::Take, take_}, two_symbol_score(), "generated"));
   test::raw_exec(path_, "DELETE FROM score_symbol WHERE id = (SELECT min(id) FROM score_symbol)");
   const auto problems = library_->check().value();
   ASSERT_EQ(problems.size(), 1u);

@@ -30,7 +30,7 @@ class SearchTest : public ::testing::Test {
     std::vector<int64_t> ids;
     if (!hits) return ids;
     for (const SearchHit& hit : *hits) {
-      if (hit.kind == SearchHit::Kind::take) ids.push_back(hit.id);
+      if (hit.kind == SearchHit::Kind::Take) ids.push_back(hit.id);
     }
     std::sort(ids.begin(), ids.end());
     return ids;
@@ -62,12 +62,12 @@ TEST_F(SearchTest, FindsDancesWithASnippet) {
   ASSERT_TRUE(hits);
   ASSERT_EQ(hits->size(), 2u);
   const auto dance =
-      std::find_if(hits->begin(), hits->end(), [](const SearchHit& hit) { return hit.kind == SearchHit::Kind::dance; });
+      std::find_if(hits->begin(), hits->end(), [](const SearchHit& hit) { return hit.kind == SearchHit::Kind::Dance; });
   ASSERT_NE(dance, hits->end());
   EXPECT_EQ(dance->title, "Swan Lake");
   EXPECT_EQ(dance->snippet, "Marius [Petipa]");
   const auto take =
-      std::find_if(hits->begin(), hits->end(), [](const SearchHit& hit) { return hit.kind == SearchHit::Kind::take; });
+      std::find_if(hits->begin(), hits->end(), [](const SearchHit& hit) { return hit.kind == SearchHit::Kind::Take; });
   ASSERT_NE(take, hits->end());
   EXPECT_EQ(take->title, "Swan Lake");
   EXPECT_EQ(take->source_name, "swan_01.bvh");

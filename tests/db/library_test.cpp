@@ -40,18 +40,18 @@ TEST(Library, CreatesANewFileInWalMode) {
 
 TEST(Library, MustExistRefusesAMissingFile) {
   const auto path = temp_library_path();
-  auto library = Library::open(path, OpenMode::must_exist);
+  auto library = Library::open(path, OpenMode::MustExist);
   ASSERT_FALSE(library);
   EXPECT_NE(library.error().message.find("no such library file"), std::string::npos) << library.error().message;
   EXPECT_NE(library.error().message.find(path.string()), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(path));
-  EXPECT_FALSE(Library::open(path, OpenMode::read_only));
+  EXPECT_FALSE(Library::open(path, OpenMode::ReadOnly));
 }
 
 TEST(Library, RefusesFilesThatAreNotLibraries) {
   const auto text = temp_library_path("-text");
   std::ofstream(text) << "HIERARCHY\nROOT Hips\n{\n}\n";
-  auto library = Library::open(text, OpenMode::create_if_missing);
+  auto library = Library::open(text, OpenMode::CreateIfMissing);
   ASSERT_FALSE(library);
   EXPECT_NE(library.error().message.find("not a SQLite database"), std::string::npos) << library.error().message;
   EXPECT_EQ(test::read_bytes(text), "HIERARCHY\nROOT Hips\n{\n}\n");
@@ -59,18 +59,18 @@ TEST(Library, RefusesFilesThatAreNotLibraries) {
   const auto other = temp_library_path("-other");
   { std::ofstream touch(other); }
   test::raw_exec(other, "CREATE TABLE songs (title TEXT)");
-  auto foreign = Library::open(other, OpenMode::create_if_missing);
+  auto foreign = Library::open(other, OpenMode::CreateIfMissing);
   ASSERT_FALSE(foreign);
   EXPECT_NE(foreign.error().message.find("not a MotionWave library"), std::string::npos) << foreign.error().message;
 
   const auto empty = temp_library_path("-empty");
   { std::ofstream touch(empty); }
-  EXPECT_FALSE(Library::open(empty, OpenMode::must_exist));
-  EXPECT_TRUE(Library::open(empty, OpenMode::create_if_missing));  // an empty file is initialised on request
+  EXPECT_FALSE(Library::open(empty, OpenMode::MustExist));
+  EXPECT_TRUE(Library::open(empty, OpenMode::CreateIfMissing));  // an empty file is initialised on request
 
-  EXPECT_FALSE(Library::open(std::filesystem::path(MW_TEST_TMP), OpenMode::create_if_missing));  // a directory
+  EXPECT_FALSE(Library::open(std::filesystem::path(MW_TEST_TMP), OpenMode::CreateIfMissing));  // a directory
   auto nowhere =
-      Library::open(std::filesystem::path(MW_TEST_TMP) / "no/such/dir/lib.sqlite", OpenMode::create_if_missing);
+      Library::open(std::filesystem::path(MW_TEST_TMP) / "no/such/dir/lib.sqlite", OpenMode::CreateIfMissing);
   ASSERT_FALSE(nowhere);
   EXPECT_NE(nowhere.error().message.find("does not exist"), std::string::npos) << nowhere.error().message;
 }
@@ -85,7 +85,7 @@ TEST(Library, ReopensWhatItWrote) {
     ASSERT_TRUE(imported) << imported.error().message;
     take_id = imported->take_id;
   }
-  auto library = Library::open(path, OpenMode::must_exist);
+  auto library = Library::open(path, OpenMode::MustExist);
   ASSERT_TRUE(library) << library.error().message;
   EXPECT_EQ(library->get_take(take_id).value().source_name, "synthetic.bvh");
   EXPECT_EQ(library->generation().value(), 1);
@@ -98,7 +98,7 @@ TEST(Library, ImportsARealFileAndReadsItBack) {
   Library library = create_library(temp_library_path());
   auto imported = library.import_take(test::sample_metadata(), "walk.bvh", bytes, *parsed);
   ASSERT_TRUE(imported) << imported.error().message;
-  EXPECT_EQ(imported->outcome, ImportOutcome::imported);
+  EXPECT_EQ(imported->outcome, ImportOutcome::Imported);
   EXPECT_EQ(imported->sha256, "cf56db43157acc3d200b3d4215523f54d354a8926bea67e1f6c8031bd335ba7e");
   EXPECT_TRUE(imported->warnings.empty());
 
@@ -253,7 +253,7 @@ TEST(Library, ReadOnlyReadsButNeverWrites) {
     Library library = create_library(path);
     ASSERT_TRUE(library.import_take(test::sample_metadata(), "a.bvh", "a", test::synthetic_motion(5, 2)));
   }
-  auto library = Library::open(path, OpenMode::read_only);
+  auto library = Library::open(path, OpenMode::ReadOnly);
   ASSERT_TRUE(library) << library.error().message;
   const std::string before = library->dump().value();
   EXPECT_EQ(library->list_takes().value().size(), 1u);
@@ -268,7 +268,7 @@ TEST(Library, ReadOnlyReadsButNeverWrites) {
 TEST(Library, TwoConnectionsSeeEachOthersCommits) {
   const auto path = temp_library_path();
   Library writer = create_library(path);
-  auto reader = Library::open(path, OpenMode::must_exist);
+  auto reader = Library::open(path, OpenMode::MustExist);
   ASSERT_TRUE(reader);
   ASSERT_TRUE(writer.import_take({}, "a.bvh", "a", test::synthetic_motion(5, 2)));
   EXPECT_EQ(reader->list_takes().value().size(), 1u);

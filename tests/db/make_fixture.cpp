@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   if (std::filesystem::exists(out)) return fail(out.string() + " exists; remove it first");
   const std::filesystem::path data_dir = MW_DATA_DIR;
   {
-    auto library = mw::Library::open(out, mw::OpenMode::create_if_missing);
+    auto library = mw::Library::open(out, mw::OpenMode::CreateIfMissing);
     if (!library) return fail(library.error().message);
 
     const std::string walk60 = mw::test::walk_bvh_prefix(data_dir, 60);

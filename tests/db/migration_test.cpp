@@ -1,6 +1,6 @@
 // Schema versions: new files migrate from 0, the version-1 fixture opens and reads back, newer files are refused,
 // and each migration is its own transaction.
-#include "db/migrations.h"
+#include "db/impl/migrations.h"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -69,7 +69,7 @@ TEST(Migration, TheVersionOneFixtureIsSmall) {
 }
 
 TEST(Migration, OpensTheVersionOneFixtureAndReadsItBack) {
-  auto library = Library::open(copy_of_fixture(), OpenMode::must_exist);
+  auto library = Library::open(copy_of_fixture(), OpenMode::MustExist);
   ASSERT_TRUE(library) << library.error().message;
   EXPECT_EQ(library->schema_version(), kLibrarySchemaVersion);
   auto problems = library->check();
@@ -176,12 +176,12 @@ TEST(Migration, OpensTheVersionOneFixtureAndReadsItBack) {
 TEST(Migration, ReadOnlyRefusesTheOldFixtureUntilItIsMigrated) {
   const auto path = copy_of_fixture();
   const std::string bytes = test::read_bytes(path);
-  auto refused = Library::open(path, OpenMode::read_only);
+  auto refused = Library::open(path, OpenMode::ReadOnly);
   ASSERT_FALSE(refused);
   EXPECT_TRUE(test::read_bytes(path) == bytes);
-  { ASSERT_TRUE(Library::open(path, OpenMode::must_exist)); }
+  { ASSERT_TRUE(Library::open(path, OpenMode::MustExist)); }
   EXPECT_EQ(raw_user_version(path), kLibrarySchemaVersion);
-  auto library = Library::open(path, OpenMode::read_only);
+  auto library = Library::open(path, OpenMode::ReadOnly);
   ASSERT_TRUE(library) << library.error().message;
   EXPECT_EQ(library->list_takes().value().size(), 3u);
 }
@@ -191,7 +191,7 @@ TEST(Migration, AFileNewerThanTheCodeIsRefusedAndLeftAlone) {
   { Library library = test::create_library(path); }
   test::raw_exec(path, "PRAGMA user_version = " + std::to_string(kLibrarySchemaVersion + 1));
   const std::string bytes = test::read_bytes(path);
-  for (OpenMode mode : {OpenMode::must_exist, OpenMode::create_if_missing, OpenMode::read_only}) {
+  for (OpenMode mode : {OpenMode::MustExist, OpenMode::CreateIfMissing, OpenMode::ReadOnly}) {
     auto library = Library::open(path, mode);
     ASSERT_FALSE(library);
     EXPECT_NE(library.error().message.find("schema version " + std::to_string(kLibrarySchemaVersion + 1) +
@@ -235,11 +235,11 @@ class RawDatabase {
 
 TEST(Migration, EachMigrationIsOneTransaction) {
   const auto path = temp_library_path();
-  const db_internal::Migration real = db_internal::migrations()[0];
-  const db_internal::Migration list[] = {real, {2, "era", &add_era_column}, {3, "broken", &half_then_fail}};
+  const impl::Migration real = impl::migrations()[0];
+  const impl::Migration list[] = {real, {2, "era", &add_era_column}, {3, "broken", &half_then_fail}};
   {
     RawDatabase db(path);
-    const Status status = db_internal::run_migrations(db.get(), list);
+    const Status status = impl::run_migrations(db.get(), list);
     ASSERT_FALSE(status);
     EXPECT_NE(status.error().message.find("migrating to schema version 3 (broken): something went wrong"),
               std::string::npos)
@@ -252,13 +252,13 @@ TEST(Migration, EachMigrationIsOneTransaction) {
   {
     // Running the first two again changes nothing.
     RawDatabase db(path);
-    EXPECT_TRUE(db_internal::run_migrations(db.get(), std::span(list, 2)));
+    EXPECT_TRUE(impl::run_migrations(db.get(), std::span(list, 2)));
   }
   EXPECT_EQ(raw_user_version(path), 2);
   {
     // This build knows only version 1: the version-2 file is refused.
     RawDatabase db(path);
-    const Status status = db_internal::run_migrations(db.get(), std::span(list, 1));
+    const Status status = impl::run_migrations(db.get(), std::span(list, 1));
     ASSERT_FALSE(status);
     EXPECT_NE(status.error().message.find("newer"), std::string::npos);
   }
@@ -267,10 +267,10 @@ TEST(Migration, EachMigrationIsOneTransaction) {
 TEST(Migration, AnOlderFileIsMigratedOnOpen) {
   // A version-1 file under a build whose list has a version 2: opening runs only the missing migration.
   const auto path = copy_of_fixture();
-  const db_internal::Migration list[] = {db_internal::migrations()[0], {2, "era", &add_era_column}};
+  const impl::Migration list[] = {impl::migrations()[0], {2, "era", &add_era_column}};
   {
     RawDatabase db(path);
-    ASSERT_TRUE(db_internal::run_migrations(db.get(), list));
+    ASSERT_TRUE(impl::run_migrations(db.get(), list));
   }
   EXPECT_EQ(raw_user_version(path), 2);
   EXPECT_EQ(test::raw_sql_error(path, "SELECT era FROM dance"), "");

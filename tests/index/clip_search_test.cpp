@@ -56,7 +56,7 @@ class ClipSearch : public ::testing::Test {
   // and the features of that phrase, normalised like the index.
   static std::vector<float> phrase(const std::string& file, int begin, int end, double stretch, double* rate) {
     ParsedMotion parsed = read_data_motion(file);
-    auto part = cut(parsed.motion, begin, end);
+    auto part = extract_frames(parsed.motion, begin, end);
     EXPECT_TRUE(part.ok());
     parsed.motion = std::move(*part);
     const double frame_rate = parsed.motion.frame_rate;
@@ -116,7 +116,7 @@ TEST_F(ClipSearch, APhraseStretchedByTwentyPercentIsFoundAtItsTruePlace) {
 TEST_F(ClipSearch, APhraseAtAnotherFrameRateAndHeadingIsFound) {
   // 86_01 frames 3000:3300 at 120 fps, turned and resampled to 30 fps: 75 frames.
   ParsedMotion parsed = read_data_motion("amc/cmu86/86_01.amc");
-  auto part = cut(parsed.motion, 3000, 3300);
+  auto part = extract_frames(parsed.motion, 3000, 3300);
   ASSERT_TRUE(part.ok());
   parsed.motion = std::move(*part);
   const ParsedMotion other = parsed_resampled(parsed_turned(parsed, -2.5f, Eigen::Vector3f(-4, 0, 2)), 30.0);

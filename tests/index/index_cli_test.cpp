@@ -80,7 +80,7 @@ TEST_F(IndexCli, QueryPoseAnswersInTheIssuesShape) {
 
 TEST_F(IndexCli, QueryPoseReportsTheClipOfAMatch) {
   {
-    auto library = Library::open(library_, OpenMode::must_exist);
+    auto library = Library::open(library_, OpenMode::MustExist);
     ASSERT_TRUE(library.ok());
     ClipSpec clip;
     clip.begin_frame = 100;
@@ -141,7 +141,7 @@ TEST_F(IndexCli, AMissingIndexIsBuiltOnFirstQuery) {
 TEST_F(IndexCli, AStretchedPhraseIsFoundByQueryClipAtItsTruePlace) {
   // 86_01 frames 2400:2760 (3 s at 120 fps), played 20% slower: 3.6 s.
   ParsedMotion parsed = read_data_motion("amc/cmu86/86_01.amc");
-  auto part = cut(parsed.motion, 2400, 2760);
+  auto part = extract_frames(parsed.motion, 2400, 2760);
   ASSERT_TRUE(part.ok());
   parsed.motion = std::move(*part);
   ParsedMotion slower = mw::testing::parsed_resampled(parsed, 120.0 * 1.2);

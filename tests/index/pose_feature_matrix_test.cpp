@@ -58,7 +58,7 @@ TEST(PoseNormalisation, EachGroupHasTheSpreadItsWeightSays) {
   pose_normalisation_apply(normalisation, matrix.values);
   const auto groups = pose_feature_groups(options);
   const std::pair<PoseFeatureGroup, double> expected_spreads[] = {
-      {PoseFeatureGroup::positions, 1.0}, {PoseFeatureGroup::root_height, 1.0}, {PoseFeatureGroup::velocities, 0.5}};
+      {PoseFeatureGroup::Positions, 1.0}, {PoseFeatureGroup::RootHeight, 1.0}, {PoseFeatureGroup::Velocities, 0.5}};
   for (const auto& [group, weight] : expected_spreads) {
     double variance = 0.0, mean = 0.0;
     int columns = 0;

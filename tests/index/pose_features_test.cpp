@@ -33,7 +33,7 @@ TEST(PoseFeatures, LayoutHasPointsRootHeightAndVelocities) {
   EXPECT_EQ(names[27], "root.y");
   EXPECT_EQ(names[28], "left_wrist.vx");
   const auto groups = pose_feature_groups(options);
-  EXPECT_EQ(std::count(groups.begin(), groups.end(), PoseFeatureGroup::velocities), 27);
+  EXPECT_EQ(std::count(groups.begin(), groups.end(), PoseFeatureGroup::Velocities), 27);
   options.velocities = false;
   EXPECT_EQ(pose_feature_count(options), 28);
 }

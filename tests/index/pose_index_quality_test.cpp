@@ -24,7 +24,7 @@ class PoseIndexQuality : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const auto dir = scratch_dir("library");
-    auto library = Library::open(dir / "lib.db", OpenMode::create_if_missing);
+    auto library = Library::open(dir / "lib.db", OpenMode::CreateIfMissing);
     ASSERT_TRUE(library.ok()) << library.error().message;
     library_ = new Library(std::move(*library));
     const auto ids = import_data_files(

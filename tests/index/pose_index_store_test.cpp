@@ -19,7 +19,7 @@ class PoseIndexStore : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = scratch_dir("store");
-    auto library = Library::open(dir_ / "lib.db", OpenMode::create_if_missing);
+    auto library = Library::open(dir_ / "lib.db", OpenMode::CreateIfMissing);
     ASSERT_TRUE(library.ok());
     library_.emplace(std::move(*library));
     takes_ = import_data_files(*library_, {"bvh/cmu05/005_11.bvh", "bvh/wspr/walk.bvh"});
@@ -35,7 +35,7 @@ TEST_F(PoseIndexStore, LivesBesideTheLibrary) {
 
 TEST_F(PoseIndexStore, AMissingIndexIsBuiltOnFirstUse) {
   const PoseLibraryView view = library_view(*library_);
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::missing);
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Missing);
   std::vector<std::string> notices;
   PoseIndexOpenOptions options;
   options.notice = [&](const std::string& message) { notices.push_back(message); };
@@ -45,7 +45,7 @@ TEST_F(PoseIndexStore, AMissingIndexIsBuiltOnFirstUse) {
   EXPECT_NE(notices[0].find("no pose index"), std::string::npos) << notices[0];
   EXPECT_EQ(index->info().row_count, 296 + 344);
   const PoseIndexStatus status = pose_index_status(view);
-  EXPECT_EQ(status.state, PoseIndexState::current) << status.reason;
+  EXPECT_EQ(status.state, PoseIndexState::Current) << status.reason;
   EXPECT_GT(status.size_bytes, 0u);
   // The second use loads it, silently.
   notices.clear();
@@ -58,7 +58,7 @@ TEST_F(PoseIndexStore, AnImportMakesItStaleAndItIsRebuiltOrRefused) {
   import_data_files(*library_, {"bvh/cmu05/005_06.bvh"});
   const PoseLibraryView view = library_view(*library_);
   const PoseIndexStatus status = pose_index_status(view);
-  EXPECT_EQ(status.state, PoseIndexState::stale);
+  EXPECT_EQ(status.state, PoseIndexState::Stale);
   EXPECT_NE(status.reason.find("generation"), std::string::npos) << status.reason;
 
   PoseIndexOpenOptions refuse;
@@ -67,7 +67,7 @@ TEST_F(PoseIndexStore, AnImportMakesItStaleAndItIsRebuiltOrRefused) {
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("stale"), std::string::npos) << refused.error().message;
   EXPECT_NE(refused.error().message.find("motionwave index build"), std::string::npos);
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::stale);  // refusing changes nothing
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Stale);  // refusing changes nothing
 
   std::string notice;
   PoseIndexOpenOptions rebuild;
@@ -76,7 +76,7 @@ TEST_F(PoseIndexStore, AnImportMakesItStaleAndItIsRebuiltOrRefused) {
   ASSERT_TRUE(index.ok());
   EXPECT_NE(notice.find("stale"), std::string::npos) << notice;
   EXPECT_EQ(index->info().takes.size(), 3u);
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::current);
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Current);
 }
 
 TEST_F(PoseIndexStore, AClipChangeMakesItStale) {
@@ -88,7 +88,7 @@ TEST_F(PoseIndexStore, AClipChangeMakesItStale) {
   auto clip_id = library_->add_clip(takes_[0], clip);
   ASSERT_TRUE(clip_id.ok());
   const PoseLibraryView view = library_view(*library_);
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::stale);
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Stale);
   auto index = pose_index_open(view, {});
   ASSERT_TRUE(index.ok());
   EXPECT_EQ(index->clip_at(takes_[0], 50), *clip_id);
@@ -101,23 +101,23 @@ TEST_F(PoseIndexStore, AnIndexOfAnotherLibraryOrOtherTakesDoesNotAnswer) {
   PoseLibraryView copy = library_view(*library_);
   copy.library_path = dir_ / "copy.db";
   const PoseIndexStatus copied = pose_index_status(copy);
-  EXPECT_EQ(copied.state, PoseIndexState::stale);
+  EXPECT_EQ(copied.state, PoseIndexState::Stale);
   EXPECT_NE(copied.reason.find("built for the library"), std::string::npos) << copied.reason;
   // The same path and generation but other takes (as if the file had been replaced).
   PoseLibraryView other = library_view(*library_);
   other.takes.pop_back();
-  EXPECT_EQ(pose_index_status(other).state, PoseIndexState::stale);
+  EXPECT_EQ(pose_index_status(other).state, PoseIndexState::Stale);
 }
 
 TEST_F(PoseIndexStore, ADamagedIndexIsUnreadableAndRebuilt) {
   std::ofstream(dir_ / "lib.db.poseindex") << "garbage";
   const PoseLibraryView view = library_view(*library_);
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::unreadable);
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Unreadable);
   PoseIndexOpenOptions refuse;
   refuse.rebuild = false;
   EXPECT_FALSE(pose_index_open(view, refuse).ok());
   ASSERT_TRUE(pose_index_open(view, {}).ok());
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::current);
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Current);
 }
 
 TEST_F(PoseIndexStore, TakesThatCannotBeMappedAreLeftOutByName) {
@@ -137,12 +137,12 @@ TEST_F(PoseIndexStore, TakesThatCannotBeMappedAreLeftOutByName) {
   EXPECT_EQ(index->features().find_take(odd_id), nullptr);
   // A skipped take still belongs to the library the index was built for: the index is current.
   ASSERT_TRUE(index->save(pose_index_path_for(view.library_path)).ok());
-  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::current);
+  EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Current);
 }
 
 TEST_F(PoseIndexStore, ARebuildKeepsTheParametersItWasBuiltWith) {
   PoseIndexBuildOptions kmeans;
-  kmeans.params.algorithm = PoseIndexAlgorithm::kmeans;
+  kmeans.params.algorithm = PoseIndexAlgorithm::Kmeans;
   kmeans.params.checks = 64;
   auto index = pose_index_build(library_view(*library_), kmeans);
   ASSERT_TRUE(index.ok());
@@ -150,7 +150,7 @@ TEST_F(PoseIndexStore, ARebuildKeepsTheParametersItWasBuiltWith) {
   import_data_files(*library_, {"bvh/cmu05/005_06.bvh"});
   auto rebuilt = pose_index_open(library_view(*library_), {});
   ASSERT_TRUE(rebuilt.ok());
-  EXPECT_EQ(rebuilt->info().params.algorithm, PoseIndexAlgorithm::kmeans);
+  EXPECT_EQ(rebuilt->info().params.algorithm, PoseIndexAlgorithm::Kmeans);
   EXPECT_EQ(rebuilt->info().params.checks, 64);
 }
 

@@ -26,7 +26,7 @@ TEST(PoseIndex, BuildKeepsRowsAndRecordsWhatItIs) {
   EXPECT_EQ(info.row_count, 562 + 443 + 1102 + 542);
   EXPECT_EQ(info.feature_count, 55);
   EXPECT_EQ(info.takes.size(), 4u);
-  EXPECT_EQ(info.params.algorithm, PoseIndexAlgorithm::kmeans);
+  EXPECT_EQ(info.params.algorithm, PoseIndexAlgorithm::Kmeans);
   EXPECT_GT(info.flann_memory_bytes, 0);
   EXPECT_FALSE(info.built_at.empty());
 }
@@ -54,7 +54,7 @@ TEST(PoseIndex, FlannAgreesWithTheExactScan) {
 
 TEST(PoseIndex, EveryAlgorithmAnswersTheFrameItself) {
   for (const PoseIndexAlgorithm algorithm :
-       {PoseIndexAlgorithm::kdtree, PoseIndexAlgorithm::kmeans, PoseIndexAlgorithm::linear}) {
+       {PoseIndexAlgorithm::Kdtree, PoseIndexAlgorithm::Kmeans, PoseIndexAlgorithm::Linear}) {
     PoseIndexParams params;
     params.algorithm = algorithm;
     const PoseIndex index = sample_index(params);
@@ -71,7 +71,7 @@ TEST(PoseIndex, EveryAlgorithmAnswersTheFrameItself) {
 TEST(PoseIndex, AutotunedRecordsWhatFlannChose) {
   // FLANN's autotuning is slow (it builds and measures many indexes): one short take.
   PoseIndexParams params;
-  params.algorithm = PoseIndexAlgorithm::autotuned;
+  params.algorithm = PoseIndexAlgorithm::Autotuned;
   params.autotuned_sample_fraction = 0.5f;
   auto index = PoseIndex::build(sample_matrix({"bvh/cmu05/005_11.bvh"}), {}, {}, params);
   ASSERT_TRUE(index.ok()) << index.error().message;
@@ -157,7 +157,7 @@ TEST(PoseIndex, ExcludesATakeAndGroupsByTakeOrClip) {
   for (const PoseMatch& match : *others) EXPECT_NE(match.take_id, 1);
 
   options.exclude_take_id.reset();
-  options.grouping = PoseGrouping::take;
+  options.grouping = PoseGrouping::Take;
   auto by_take = index.query(row_of(index, row), options);
   ASSERT_TRUE(by_take.ok());
   ASSERT_EQ(by_take->size(), 4u);  // one per take, and there are four
@@ -165,7 +165,7 @@ TEST(PoseIndex, ExcludesATakeAndGroupsByTakeOrClip) {
   for (const PoseMatch& match : *by_take) takes.insert(match.take_id);
   EXPECT_EQ(takes.size(), 4u);
 
-  options.grouping = PoseGrouping::clip;
+  options.grouping = PoseGrouping::Clip;
   options.k = 10;
   auto by_clip = index.query(row_of(index, row), options);
   ASSERT_TRUE(by_clip.ok());
@@ -208,7 +208,7 @@ TEST(PoseIndex, RejectsBadParametersAndQueries) {
   none.k = 0;
   EXPECT_FALSE(index.query(row_of(index, 0), none).ok());
   EXPECT_FALSE(pose_index_algorithm_parse("ball-tree").ok());
-  EXPECT_EQ(*pose_index_algorithm_parse("kmeans"), PoseIndexAlgorithm::kmeans);
+  EXPECT_EQ(*pose_index_algorithm_parse("kmeans"), PoseIndexAlgorithm::Kmeans);
 }
 
 }  // namespace

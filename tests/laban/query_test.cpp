@@ -70,7 +70,7 @@ TEST(QueryMatch, ThenNeedsTheNextStepWithinTheGap) {
   ASSERT_TRUE(query.ok());
   // Forward-high ends at 2 s, the head moves at 3.5 s: a gap of 1.5 s.
   EXPECT_TRUE(match_query(*query, scripted()).empty());
-  const std::vector<QueryMatch> matches = match_query(*query, scripted(), QueryOptions{2.0});
+  const std::vector<QueryMatch> matches = match_query(*query, scripted(), LabanQueryOptions{2.0});
   ASSERT_EQ(matches.size(), 1u);
   EXPECT_DOUBLE_EQ(matches[0].begin_s, 1.0);
   EXPECT_DOUBLE_EQ(matches[0].end_s, 4.0);

@@ -108,7 +108,7 @@ TEST(Supports, WalksOf86_01AreForwardSteps) {
   // The documented query example: the starting position on the left, then a step forward on the right.
   const Result<Query> query = parse_query("support.left:place then support.right:forward");
   ASSERT_TRUE(query.ok());
-  QueryOptions options;
+  LabanQueryOptions options;
   options.within_s = 0.5;
   EXPECT_FALSE(match_query(*query, *score, options).empty());
 }

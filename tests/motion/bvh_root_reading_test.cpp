@@ -49,7 +49,7 @@ TEST(BvhRootReading, ASliceCutFromTheMiddleOfAnICloneTakeReadsWhereTheWholeTakeP
   const std::string text = read_data_file("bvh/cmu05/005_02.bvh");
   auto whole = read_bvh(text, "005_02.bvh");
   ASSERT_TRUE(whole.ok()) << whole.error().message;
-  EXPECT_EQ(whole->root_reading, RootReading::displacement);
+  EXPECT_EQ(whole->root_reading, RootReading::Displacement);
   EXPECT_NE(whole->unit_source.find("displacements from the root OFFSET"), std::string::npos) << whole->unit_source;
   // The frame farthest from where the take started, on the floor plane: there the first-frame rule failed.
   int far = 0;
@@ -67,7 +67,7 @@ TEST(BvhRootReading, ASliceCutFromTheMiddleOfAnICloneTakeReadsWhereTheWholeTakeP
   const int count = std::min(240, whole->motion.frame_count - first);
   auto slice = read_bvh(cut_bvh(text, first, count), "005_02_slice.bvh");
   ASSERT_TRUE(slice.ok()) << slice.error().message;
-  EXPECT_EQ(slice->root_reading, RootReading::displacement);
+  EXPECT_EQ(slice->root_reading, RootReading::Displacement);
   for (int f = 0; f < count; ++f) {
     ASSERT_LT((slice->motion.root_position(f) - whole->motion.root_position(first + f)).norm(), 0.01f)
         << "frame " << f << " of the slice (frame " << first + f << " of the take)";
@@ -88,7 +88,7 @@ TEST(BvhRootReading, WrittenFilesHaveAZeroRootOffsetAndReadBackWhereTheyWere) {
     EXPECT_EQ(written.substr(offset, written.find('\n', offset) - offset), "OFFSET 0 0 0");
     auto again = read_bvh(written, "written.bvh");
     ASSERT_TRUE(again.ok()) << again.error().message;
-    EXPECT_EQ(again->root_reading, RootReading::absolute);
+    EXPECT_EQ(again->root_reading, RootReading::Absolute);
     for (int f = 0; f < source->motion.frame_count; f += 7) {
       ASSERT_LT((again->motion.root_position(f) - source->motion.root_position(f)).norm(), 1e-4f) << "frame " << f;
     }
@@ -108,7 +108,7 @@ TEST(BvhRootReading, TheOldWritersFirstFrameOffsetStillReadsAsAbsolute) {
   written.replace(offset, written.find('\n', offset) - offset, old_offset);
   auto again = read_bvh(written, "old.bvh");
   ASSERT_TRUE(again.ok()) << again.error().message;
-  EXPECT_EQ(again->root_reading, RootReading::absolute);
+  EXPECT_EQ(again->root_reading, RootReading::Absolute);
   EXPECT_LT((again->motion.root_position(100) - source->motion.root_position(100)).norm(), 1e-4f);
 }
 

@@ -41,14 +41,14 @@ TEST(MotionOps, ResampleRejectsBadRates) {
 
 TEST(MotionOps, CutKeepsTheHalfOpenRange) {
   const Motion motion = make_turning_motion();
-  auto part = cut(motion, 3, 7);
+  auto part = extract_frames(motion, 3, 7);
   ASSERT_TRUE(part.ok());
   EXPECT_EQ(part->frame_count, 4);
   EXPECT_NEAR(part->root_position(0).x(), 0.3f, 1e-6f);
   EXPECT_NEAR(part->root_position(3).x(), 0.6f, 1e-6f);
-  EXPECT_FALSE(cut(motion, 5, 5).ok());
-  EXPECT_FALSE(cut(motion, -1, 4).ok());
-  EXPECT_FALSE(cut(motion, 0, 12).ok());
+  EXPECT_FALSE(extract_frames(motion, 5, 5).ok());
+  EXPECT_FALSE(extract_frames(motion, -1, 4).ok());
+  EXPECT_FALSE(extract_frames(motion, 0, 12).ok());
 }
 
 }  // namespace

@@ -92,29 +92,29 @@ TEST(SegmentSmoothing, KeepsTheSumAndSpreadsAsAGaussian) {
 }
 
 TEST(SegmentOptionsCheck, NamesTheFieldAndTheConstraint) {
-  EXPECT_TRUE(validate(default_segment_options(SegmentMethod::energy)).ok());
-  EXPECT_TRUE(validate(default_segment_options(SegmentMethod::ppca)).ok());
+  EXPECT_TRUE(check_segment_options(default_segment_options(SegmentMethod::Energy)).ok());
+  EXPECT_TRUE(check_segment_options(default_segment_options(SegmentMethod::Ppca)).ok());
   SegmentOptions options;
   options.min_length_s = 2;
   options.max_length_s = 3;
-  auto status = validate(options);
+  auto status = check_segment_options(options);
   ASSERT_FALSE(status.ok());
   EXPECT_NE(status.error().message.find("max_length_s"), std::string::npos) << status.error().message;
   options = {};
   options.ppca.variance_kept = 1.5;
-  status = validate(options);
+  status = check_segment_options(options);
   ASSERT_FALSE(status.ok());
   EXPECT_NE(status.error().message.find("variance_kept"), std::string::npos);
-  EXPECT_EQ(parse_segment_method("ppca"), SegmentMethod::ppca);
+  EXPECT_EQ(parse_segment_method("ppca"), SegmentMethod::Ppca);
   EXPECT_FALSE(parse_segment_method("PCA").has_value());
 }
 
 TEST(SegmentOptionsCheck, RecordsEveryParameterOfTheMethod) {
-  const std::string energy = to_json(default_segment_options(SegmentMethod::energy));
+  const std::string energy = to_json(default_segment_options(SegmentMethod::Energy));
   EXPECT_EQ(energy,
             "{\"method\":\"energy\",\"min_length_s\":0.4,\"max_length_s\":4,\"smoothing_s\":0.1,\"window_s\":0.6,"
             "\"min_depth\":0.4,\"activity_floor\":0.01}");
-  const std::string ppca = to_json(default_segment_options(SegmentMethod::ppca));
+  const std::string ppca = to_json(default_segment_options(SegmentMethod::Ppca));
   for (const char* key : {"\"method\":\"ppca\"", "\"window_s\":1.25", "\"variance_kept\":0.95", "\"threshold\":2",
                           "\"rise_fraction\":0.75", "\"noise_floor\":0.02", "\"min_length_s\":2"}) {
     EXPECT_NE(ppca.find(key), std::string::npos) << key << " in " << ppca;

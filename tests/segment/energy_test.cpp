@@ -42,7 +42,7 @@ TEST(SegmentEnergy, CutsInTheMiddleOfEachPause) {
                               {stand(), 1.0}},
                              kRate);
   std::vector<int> boundaries;
-  const SegmentOptions options = default_segment_options(SegmentMethod::energy);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Energy);
   segment(motion, options, &boundaries);
   // The pauses between bursts; the still ends of the take are no boundaries.
   const std::vector<double> pause_middles_s = {0.8 + 1.5 + 0.4, 3.1 + 2.0 + 0.3, 5.7 + 1.2 + 0.5};
@@ -54,7 +54,7 @@ TEST(SegmentEnergy, CutsInTheMiddleOfEachPause) {
 
 TEST(SegmentEnergy, MaximumLengthCutsALongMovement) {
   const Motion motion = join({{stand(), 0.5}, {arm_circles(13.0, 0.7), 13.0}, {stand(), 0.5}}, kRate);
-  const SegmentOptions options = default_segment_options(SegmentMethod::energy);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Energy);
   const auto units = segment(motion, options);
   EXPECT_GE(units.size(), 4u);  // 14 s in units of at most 4 s
   expect_lengths_within(units, options, kRate);
@@ -73,7 +73,7 @@ TEST(SegmentEnergy, MinimumLengthSkipsPausesThatComeTooSoon) {
     t += 0.2;
   }
   const Motion motion = join(pieces, kRate);
-  SegmentOptions options = default_segment_options(SegmentMethod::energy);
+  SegmentOptions options = default_segment_options(SegmentMethod::Energy);
   options.min_length_s = 1.2;
   options.max_length_s = 3.0;
   std::vector<int> boundaries;
@@ -93,7 +93,7 @@ TEST(SegmentEnergy, LengthsHoldForManyOptions) {
            kRate, nullptr, 0.2);
   for (double min_s : {0.2, 0.4, 0.75, 1.5}) {
     for (double factor : {2.0, 2.5, 5.0}) {
-      SegmentOptions options = default_segment_options(SegmentMethod::energy);
+      SegmentOptions options = default_segment_options(SegmentMethod::Energy);
       options.min_length_s = min_s;
       options.max_length_s = min_s * factor;
       expect_lengths_within(segment(motion, options), options, kRate);
@@ -102,7 +102,7 @@ TEST(SegmentEnergy, LengthsHoldForManyOptions) {
 }
 
 TEST(SegmentEnergy, StillOrShortTakesAreOneUnit) {
-  const SegmentOptions options = default_segment_options(SegmentMethod::energy);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Energy);
   EXPECT_EQ(segment(join({{stand(), 3.0}}, kRate), options).size(), 1u);
   EXPECT_EQ(segment(join({{arm_circles(0.3), 0.3}}, kRate), options).size(), 1u);
   Motion empty;
@@ -112,7 +112,7 @@ TEST(SegmentEnergy, StillOrShortTakesAreOneUnit) {
 }
 
 TEST(SegmentEnergy, RejectsBadOptions) {
-  SegmentOptions options = default_segment_options(SegmentMethod::energy);
+  SegmentOptions options = default_segment_options(SegmentMethod::Energy);
   options.energy.min_depth = 1.5;
   auto result = segment_motion(humanoid(), join({{stand(), 1.0}}, kRate), options);
   ASSERT_FALSE(result.ok());

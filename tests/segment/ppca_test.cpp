@@ -16,7 +16,7 @@ TEST(SegmentPpca, CutsWhereTheBehaviourChanges) {
     const Motion motion =
         join({{arm_circles(6.0, 0.8), 6.0}, {squats(0.6), 6.0}, {side_bends(0.5), 6.0}, {march(1.5), 6.0}}, rate,
              &joins, 0.3);
-    auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::ppca));
+    auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::Ppca));
     ASSERT_TRUE(result.ok()) << result.error().message;
     ASSERT_EQ(result->boundaries.size(), joins.size()) << "at " << rate << " fps";
     for (size_t i = 0; i < joins.size(); ++i) {
@@ -27,7 +27,7 @@ TEST(SegmentPpca, CutsWhereTheBehaviourChanges) {
 
 TEST(SegmentPpca, OneBehaviourIsOneUnit) {
   const Motion motion = join({{squats(0.6), 20.0}}, 120.0);
-  auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::ppca));
+  auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::Ppca));
   ASSERT_TRUE(result.ok());
   EXPECT_TRUE(result->boundaries.empty());
 }
@@ -39,7 +39,7 @@ TEST(SegmentPpca, KeepsUnitsWithinTheLengths) {
                               {march(1.5), 25.0},
                               {arm_circles(1.0, 0.8), 1.0}},
                              120.0, nullptr, 0.2);
-  SegmentOptions options = default_segment_options(SegmentMethod::ppca);
+  SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
   options.min_length_s = 2.0;
   options.max_length_s = 12.0;
   auto result = segment_motion(humanoid(), motion, options);
@@ -53,7 +53,7 @@ TEST(SegmentPpca, KeepsUnitsWithinTheLengths) {
 
 TEST(SegmentPpca, IsDeterministic) {
   const Motion motion = join({{arm_circles(5.0), 5.0}, {squats(), 5.0}, {side_bends(), 5.0}}, 60.0, nullptr, 0.3);
-  const SegmentOptions options = default_segment_options(SegmentMethod::ppca);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
   auto first = segment_motion(humanoid(), motion, options);
   auto second = segment_motion(humanoid(), motion, options);
   ASSERT_TRUE(first.ok() && second.ok());

@@ -21,7 +21,7 @@ ParsedMotion read(const std::string& relative) {
 
 TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
   const ParsedMotion take = read("amc/cmu86/86_01.amc");
-  const SegmentOptions options = default_segment_options(SegmentMethod::ppca);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
   auto segmentation = segment_motion(take.skeleton, take.motion, options);
   ASSERT_TRUE(segmentation.ok()) << segmentation.error().message;
   auto labels = read_boundary_labels(data_path("amc/cmu86/86_01.segments.csv"));
@@ -41,7 +41,7 @@ TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
 }
 
 TEST(SegmentRealTakes, FineLevelOnCmuSubject5Dances) {
-  const SegmentOptions options = default_segment_options(SegmentMethod::energy);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Energy);
   for (const char* name : {"005_02", "005_06", "005_11"}) {
     const ParsedMotion take = read(std::string("bvh/cmu05/") + name + ".bvh");
     auto segmentation = segment_motion(take.skeleton, take.motion, options);
@@ -65,7 +65,7 @@ TEST(SegmentRealTakes, DefaultsKeepUnitsWithinTheLengths) {
                          "amc/cmu86/86_01.amc"};
   for (const char* path : takes) {
     const ParsedMotion take = read(path);
-    for (SegmentMethod method : {SegmentMethod::energy, SegmentMethod::ppca}) {
+    for (SegmentMethod method : {SegmentMethod::Energy, SegmentMethod::Ppca}) {
       const SegmentOptions options = default_segment_options(method);
       auto segmentation = segment_motion(take.skeleton, take.motion, options);
       ASSERT_TRUE(segmentation.ok()) << path << ": " << segmentation.error().message;

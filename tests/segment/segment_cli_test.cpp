@@ -24,7 +24,7 @@ class SegmentCli : public mw::testing::LibraryCliTest {
     ASSERT_EQ(result.status, 0) << result.err;
   }
   std::vector<ClipRecord> clips(int64_t take) {
-    auto library = Library::open(library_, OpenMode::must_exist);
+    auto library = Library::open(library_, OpenMode::MustExist);
     EXPECT_TRUE(library.ok());
     if (!library) return {};
     ClipFilter filter;
@@ -34,7 +34,7 @@ class SegmentCli : public mw::testing::LibraryCliTest {
     return list.ok() ? *list : std::vector<ClipRecord>{};
   }
   std::string dump() {
-    auto library = Library::open(library_, OpenMode::must_exist);
+    auto library = Library::open(library_, OpenMode::MustExist);
     if (!library) return {};
     auto text = library->dump();
     return text.ok() ? *text : std::string();
@@ -72,7 +72,7 @@ TEST_F(SegmentCli, WritesClipsThatCoverTheTake) {
 TEST_F(SegmentCli, ResegmentingReplacesItsOwnClipsAndKeepsManualOnes) {
   import("bvh/cmu05/005_06.bvh");
   {
-    auto library = Library::open(library_, OpenMode::must_exist);
+    auto library = Library::open(library_, OpenMode::MustExist);
     ASSERT_TRUE(library.ok());
     ClipSpec manual;
     manual.begin_frame = 10;

@@ -67,7 +67,7 @@ TEST_F(ClipSourceTest, AClipBringsItsFramesAndItsTakesScoreCutToIt) {
   EXPECT_FALSE(none->score);
   const ParsedMotion parsed = library_->load_motion(take_id_).value();
   const Score take_score = generate_score(parsed.skeleton, parsed.motion).value();
-  ASSERT_TRUE(library_->save_score(ScoreOwner{ScoreOwner::Kind::take, take_id_}, take_score, "generated"));
+  ASSERT_TRUE(library_->save_score(ScoreOwner{ScoreOwner::Kind::Take, take_id_}, take_score, "generated"));
   auto clip = resolve_clip_source("clip:" + std::to_string(clip_id_), access_);
   ASSERT_TRUE(clip.ok()) << clip.error().message;
   ASSERT_TRUE(clip->score);
@@ -97,8 +97,8 @@ TEST_F(ClipSourceTest, APartOfATakeIsCutAndABadRangeNamesTheReference) {
 TEST_F(ClipSourceTest, AClipsOwnScoreWinsAndTheItemScoreFollowsTheSameRule) {
   const ParsedMotion parsed = library_->load_motion(take_id_).value();
   const Score take_score = generate_score(parsed.skeleton, parsed.motion).value();
-  ASSERT_TRUE(library_->save_score(ScoreOwner{ScoreOwner::Kind::take, take_id_}, take_score, "generated"));
-  auto item = find_library_item(*library_, ScoreOwner{ScoreOwner::Kind::clip, clip_id_});
+  ASSERT_TRUE(library_->save_score(ScoreOwner{ScoreOwner::Kind::Take, take_id_}, take_score, "generated"));
+  auto item = find_library_item(*library_, ScoreOwner{ScoreOwner::Kind::Clip, clip_id_});
   ASSERT_TRUE(item.ok());
   EXPECT_EQ(item->frames, (FrameRange{100, 400}));
   auto own = generate_item_score(*library_, *item, {});

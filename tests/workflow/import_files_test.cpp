@@ -53,10 +53,10 @@ TEST(ImportFiles, AnAmcIsArchivedWithItsAsfAndTheSameBytesAreSkipped) {
   item.path = mw::testing::data_path("amc/cmu86/86_01.amc");
   item.fields["dance"] = "Walks";
   ImportFileOptions options;
-  options.segment = SegmentMethod::energy;
+  options.segment = SegmentMethod::Energy;
   auto imported = import_file(library, item, options);
   ASSERT_TRUE(imported.ok()) << imported.error().message;
-  EXPECT_EQ(imported->outcome, ImportOutcome::imported);
+  EXPECT_EQ(imported->outcome, ImportOutcome::Imported);
   EXPECT_GT(imported->frames, 0);
   EXPECT_EQ(imported->joints, library.load_motion(imported->take_id).value().skeleton.joint_count());
   ASSERT_TRUE(imported->clips);
@@ -73,7 +73,7 @@ TEST(ImportFiles, AnAmcIsArchivedWithItsAsfAndTheSameBytesAreSkipped) {
   const std::string before = library.dump().value();
   auto again = import_file(library, item, {});
   ASSERT_TRUE(again.ok());
-  EXPECT_EQ(again->outcome, ImportOutcome::skipped);
+  EXPECT_EQ(again->outcome, ImportOutcome::Skipped);
   EXPECT_EQ(again->take_id, imported->take_id);
   EXPECT_EQ(library.dump().value(), before);
 }

@@ -21,12 +21,12 @@ class SegmentTakeTest : public ::testing::Test {
     auto score = generate_score(parsed_.skeleton, parsed_.motion);
     ASSERT_TRUE(score.ok()) << score.error().message;
     ASSERT_FALSE(score->symbols.empty());
-    ASSERT_TRUE(library_->save_score(ScoreOwner{ScoreOwner::Kind::take, take_id_}, *score, "generated"));
+    ASSERT_TRUE(library_->save_score(ScoreOwner{ScoreOwner::Kind::Take, take_id_}, *score, "generated"));
   }
 
   Result<SegmentedTake> segment() {
     const TakeRecord take = library_->get_take(take_id_).value();
-    return segment_take_into_clips(*library_, take, parsed_, default_segment_options(SegmentMethod::energy), false);
+    return segment_take_into_clips(*library_, take, parsed_, default_segment_options(SegmentMethod::Energy), false);
   }
 
   std::optional<Library> library_;
@@ -41,7 +41,7 @@ TEST_F(SegmentTakeTest, WritesTheClipsWithTheirSlicesOfTheTakesScore) {
   EXPECT_EQ(segmented->scored, static_cast<int>(segmented->clip_ids.size()));
   EXPECT_EQ(segmented->replaced, 0);
   for (size_t i = 0; i < segmented->clip_ids.size(); ++i) {
-    auto score = library_->load_score(ScoreOwner{ScoreOwner::Kind::clip, segmented->clip_ids[i]});
+    auto score = library_->load_score(ScoreOwner{ScoreOwner::Kind::Clip, segmented->clip_ids[i]});
     ASSERT_TRUE(score.ok()) << score.error().message;
     ASSERT_TRUE(score->has_value()) << "clip " << segmented->clip_ids[i] << " has no score";
     EXPECT_EQ((*score)->clip_id, segmented->clip_ids[i]);
@@ -65,7 +65,7 @@ TEST_F(SegmentTakeTest, AFailingScoreWriteHalfWayLeavesTheLibraryUnchanged) {
                      "CREATE TRIGGER fail_second_clip_score BEFORE INSERT ON score WHEN NEW.clip_id IS NOT NULL AND "
                      "(SELECT count(*) FROM score WHERE clip_id IS NOT NULL) >= 1 "
                      "BEGIN SELECT RAISE(ABORT, 'injected score failure'); END;");
-  library_.emplace(Library::open(path, OpenMode::must_exist).value());
+  library_.emplace(Library::open(path, OpenMode::MustExist).value());
   const std::string before = library_->dump().value();
   const auto clips_before = library_->list_clips({.take_id = take_id_}).value();
 
@@ -77,14 +77,14 @@ TEST_F(SegmentTakeTest, AFailingScoreWriteHalfWayLeavesTheLibraryUnchanged) {
   ASSERT_EQ(clips_after.size(), clips_before.size());
   for (size_t i = 0; i < clips_after.size(); ++i) {
     EXPECT_EQ(clips_after[i].id, clips_before[i].id);
-    EXPECT_TRUE(library_->load_score(ScoreOwner{ScoreOwner::Kind::clip, clips_after[i].id}).value().has_value());
+    EXPECT_TRUE(library_->load_score(ScoreOwner{ScoreOwner::Kind::Clip, clips_after[i].id}).value().has_value());
   }
 }
 
 TEST_F(SegmentTakeTest, ADryRunWritesNothing) {
   const std::string before = library_->dump().value();
   const TakeRecord take = library_->get_take(take_id_).value();
-  auto dry = segment_take_into_clips(*library_, take, parsed_, default_segment_options(SegmentMethod::ppca), true);
+  auto dry = segment_take_into_clips(*library_, take, parsed_, default_segment_options(SegmentMethod::Ppca), true);
   ASSERT_TRUE(dry.ok()) << dry.error().message;
   EXPECT_FALSE(dry->clips.empty());
   EXPECT_TRUE(dry->clip_ids.empty());

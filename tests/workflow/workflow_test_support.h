@@ -23,7 +23,7 @@ inline int64_t import_data_file(Library& library, const std::string& relative) {
 
 inline Library open_new_library(const std::string& name) {
   const std::filesystem::path path = scratch_dir(name) / "library.db";
-  auto library = Library::open(path, OpenMode::create_if_missing);
+  auto library = Library::open(path, OpenMode::CreateIfMissing);
   EXPECT_TRUE(library.ok()) << (library.ok() ? "" : library.error().message);
   return std::move(library).value();
 }

@@ -5,10 +5,10 @@
 
 struct sqlite3;
 
-namespace mw::db_internal {
+namespace mw::impl {
 
 // Inserts every body listed in bodies.json of the shipped bodies folder ($MOTIONWAVE_BODIES_DIR, else the source
 // tree's data/bodies) that the library does not have yet, by name. Does nothing when the folder is absent.
 Status insert_shipped_bodies(sqlite3* db);
 
-}  // namespace mw::db_internal
+}  // namespace mw::impl

@@ -13,7 +13,7 @@
 
 struct sqlite3;
 
-namespace mw::db_internal {
+namespace mw::impl {
 
 // 'MWLB' in the file header's application_id, so that other SQLite files are told apart from libraries.
 inline constexpr int kApplicationId = 0x4D574C42;
@@ -31,4 +31,4 @@ std::span<const Migration> migrations();
 // migration. Fails, changing nothing, when the file's version is newer than the last of `list`.
 Status run_migrations(sqlite3* db, std::span<const Migration> list);
 
-}  // namespace mw::db_internal
+}  // namespace mw::impl

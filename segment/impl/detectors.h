@@ -7,7 +7,7 @@
 #include "segment/features.h"
 #include "segment/segment.h"
 
-namespace mw::detail {
+namespace mw::impl {
 
 // Forced-cut costs from the smoothed energy curve: 1 at the quietest frame up to 2 at the most active, so a cut
 // the maximum length forces falls where the body moves least.
@@ -23,4 +23,4 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
 // Frames from seconds, at least `at_least`.
 int frames_from_seconds(double seconds, double frame_rate, int at_least);
 
-}  // namespace mw::detail
+}  // namespace mw::impl

@@ -11,7 +11,7 @@
 
 #include "motion/result.h"
 
-namespace mw::db_internal {
+namespace mw::impl {
 
 // "what: sqlite's message" for the last failure on `db`.
 Error sqlite_error(sqlite3* db, std::string_view what);
@@ -76,7 +76,7 @@ Result<int64_t> query_int(sqlite3* db, std::string_view sql);
 // was. Writers begin IMMEDIATE so that two writers fail at BEGIN (busy) instead of deadlocking at the first write.
 class Transaction {
  public:
-  enum class Kind { read, write };
+  enum class Kind { Read, Write };
   static Result<Transaction> begin(sqlite3* db, Kind kind);
 
   Transaction(Transaction&& other) noexcept : db_(std::exchange(other.db_, nullptr)) {}
@@ -92,4 +92,4 @@ class Transaction {
   sqlite3* db_ = nullptr;  // null once committed or rolled back
 };
 
-}  // namespace mw::db_internal
+}  // namespace mw::impl
