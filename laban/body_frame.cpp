@@ -26,13 +26,16 @@ std::optional<BodyFrame> chest_frame(const Eigen::Vector3f& shoulder_left, const
 }
 
 std::optional<BodyFrame> pelvis_frame(const Eigen::Vector3f& hip_left, const Eigen::Vector3f& hip_right) {
-  Eigen::Vector3f left = hip_left - hip_right;
-  left.y() = 0;
-  if (left.norm() < 1e-6f) return std::nullopt;
+  const std::optional<BodyHeading> heading = heading_from_across(hip_left - hip_right);
+  if (!heading) return std::nullopt;
+  return pelvis_frame(*heading);
+}
+
+BodyFrame pelvis_frame(const BodyHeading& heading) {
   BodyFrame frame;
-  frame.left = left.normalized();
+  frame.left = heading.left;
   frame.up = Eigen::Vector3f::UnitY();
-  frame.forward = frame.left.cross(frame.up);
+  frame.forward = heading.forward();
   return frame;
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "laban/score.h"
+#include "motion/body_frame.h"
 
 namespace mw {
 
@@ -24,8 +25,11 @@ struct BodyFrame {
 std::optional<BodyFrame> chest_frame(const Eigen::Vector3f& shoulder_left, const Eigen::Vector3f& shoulder_right,
                                      const Eigen::Vector3f& spine);
 
-// The pelvis frame: up is world +Y, left is the hip line made horizontal; it turns with the pelvis, never tilts.
+// The pelvis frame: up is world +Y, left is the hip line made horizontal (the body's heading, motion/body_frame.h);
+// it turns with the pelvis, never tilts. nullopt edge-on.
 std::optional<BodyFrame> pelvis_frame(const Eigen::Vector3f& hip_left, const Eigen::Vector3f& hip_right);
+// The pelvis frame of a heading.
+BodyFrame pelvis_frame(const BodyHeading& heading);
 
 // Spherical angles of a body-frame vector (x forward, y left, z up): zenith from up in [0, pi], azimuth from forward
 // towards the left in (-pi, pi] (atan2: no wrap error at +/-pi, and x < 0, y = 0 is backward).

@@ -3,10 +3,10 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <optional>
 
 #include "laban/body_frame.h"
+#include "motion/body_frame.h"
 #include "motion/kinematics.h"
 
 namespace mw {
@@ -23,6 +23,9 @@ class Positions {
     const float* p = &data_[3 * (static_cast<size_t>(frame) * joints_ + joint)];
     return {p[0], p[1], p[2]};
   }
+
+  std::span<const float> data() const { return data_; }
+  int joints() const { return joints_; }
 
  private:
   std::span<const float> data_;
@@ -46,13 +49,6 @@ std::vector<float> absolute_trajectory(const Positions& positions, int frames, i
     for (int c = 0; c < 3; ++c) out[3 * f + c] = v[c];
   }
   return out;
-}
-
-float percentile(std::vector<float> values, double q) {
-  if (values.empty()) return 0.0f;
-  const size_t k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
-  return values[k];
 }
 
 std::string role_list(const std::vector<JointRole>& roles) {
@@ -115,11 +111,10 @@ std::vector<int> sign_changes(const std::vector<Sign>& signs) {
 }
 
 // The support columns (steps, holds, jumps: laban/supports.h), the leg gestures of a foot off the floor long
-// enough to be more than a swing (thigh and lower leg in the pelvis frame), and the pelvis heading for turns.
+// enough to be more than a swing (thigh and lower leg in the pelvis frame).
 void add_leg_columns(const Positions& positions, const JointRoleMap& roles, int frames, double frame_rate,
                      const std::vector<BodyFrame>& pelvis, const GenerateOptions& options,
-                     std::vector<std::vector<Sign>>& signs, std::vector<bool>& active, Supports& supports,
-                     std::vector<double>& yaw) {
+                     std::vector<std::vector<Sign>>& signs, std::vector<bool>& active, Supports& supports) {
   auto at = [&](int f, JointRole role) { return positions.at(f, roles[role]); };
   struct Foot {
     JointRole hip, knee, ankle, toe;
@@ -133,15 +128,10 @@ void add_leg_columns(const Positions& positions, const JointRoleMap& roles, int 
   input.centre.resize(frames);
   input.pelvis = pelvis;
   const double sigma_s = options.supports.contact_smoothing_s;
-  std::vector<float> leg_lengths;
   for (int f = 0; f < frames; ++f) {
     input.centre[f] = roles.has(R::Root) ? at(f, R::Root) : 0.5f * (at(f, R::LeftHip) + at(f, R::RightHip));
-    for (const Foot& foot : feet) {
-      leg_lengths.push_back((at(f, foot.knee) - at(f, foot.hip)).norm() +
-                            (at(f, foot.ankle) - at(f, foot.knee)).norm());
-    }
   }
-  input.leg_length_m = percentile(leg_lengths, 0.5);
+  input.leg_length_m = static_cast<float>(posed_leg_length_m(positions.data(), positions.joints(), roles));
   for (int k = 0; k < 2; ++k) {
     const Foot& foot = feet[k];
     FootTrack& track = input.feet[k];
@@ -179,13 +169,6 @@ void add_leg_columns(const Positions& positions, const JointRoleMap& roles, int 
       }
       f = end;
     }
-  }
-
-  // Heading of the pelvis about +Y (counter-clockwise seen from above is positive), unwrapped.
-  yaw.resize(frames);
-  for (int f = 0; f < frames; ++f) {
-    const double a = std::atan2(pelvis[f].forward.x(), pelvis[f].forward.z());
-    yaw[f] = f == 0 ? a : yaw[f - 1] + std::remainder(a - yaw[f - 1], 2 * std::numbers::pi);
   }
 }
 
@@ -229,7 +212,7 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
   const bool head = roles.has(R::Neck) && roles.has(R::Head);
   if (!head) warn("generate: no head column: the skeleton has no joint for neck or head");
 
-  // Frames, per frame; a degenerate frame keeps the previous one.
+  // Frames, per frame; a degenerate frame keeps the previous one (the pelvis: the body's heading from the hips).
   std::vector<BodyFrame> chest(frames), pelvis(frames);
   for (int f = 0; f < frames; ++f) {
     if (auto frame = chest_frame(at(f, R::LeftShoulder), at(f, R::RightShoulder), positions.at(f, spine))) {
@@ -237,13 +220,11 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
     } else if (f > 0) {
       chest[f] = chest[f - 1];
     }
-    if (legs) {
-      if (auto frame = pelvis_frame(at(f, R::LeftHip), at(f, R::RightHip))) {
-        pelvis[f] = *frame;
-      } else if (f > 0) {
-        pelvis[f] = pelvis[f - 1];
-      }
-    }
+  }
+  std::vector<BodyHeading> pelvis_headings;
+  if (legs) {
+    pelvis_headings = body_headings(positions_data, joint_count, roles, HeadingLine::Hips);
+    for (int f = 0; f < frames; ++f) pelvis[f] = pelvis_frame(pelvis_headings[f]);
   }
 
   std::vector<std::vector<Sign>> signs(kBodyPartCount, std::vector<Sign>(frames));
@@ -269,7 +250,6 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
   add_limb(roles[R::RightWrist], roles[R::RightShoulder]);
   if (head) add_limb(roles[R::Head], roles[R::Neck]);
 
-  std::vector<double> yaw;
   Supports score_supports;
   if (legs) {
     // Torso: root (or the hips' midpoint) to neck (or the shoulders' midpoint), in the pelvis frame.
@@ -284,7 +264,7 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
     }
     if (roles.has(R::Neck)) add_limb(roles[R::Neck], roles.has(R::Root) ? roles[R::Root] : roles[R::LeftHip]);
 
-    add_leg_columns(positions, roles, frames, frame_rate, pelvis, options, signs, active, score_supports, yaw);
+    add_leg_columns(positions, roles, frames, frame_rate, pelvis, options, signs, active, score_supports);
     for (JointRole ankle : {R::LeftAnkle, R::RightAnkle}) {
       add_limb(roles[ankle], roles[ankle == R::LeftAnkle ? R::LeftHip : R::RightHip]);
     }
@@ -316,7 +296,11 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
 
   score.symbols.insert(score.symbols.end(), score_supports.steps.begin(), score_supports.steps.end());
   score.holds = score_supports.holds;
-  if (!yaw.empty()) score.turns = notate_turns(yaw, score_supports.contact, frame_rate, options.supports);
+  // Turns from the pelvis heading about +Y (counter-clockwise seen from above is positive), unwrapped.
+  if (legs) {
+    score.turns =
+        notate_turns(unwrap_headings_rad(pelvis_headings), score_supports.contact, frame_rate, options.supports);
+  }
 
   score.normalize();
   if (Status valid = validate_score(score); !valid) return Error{"generate: " + valid.error().message};

@@ -3,38 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
-namespace mw {
+#include "motion/smoothing.h"
 
-std::vector<float> gaussian_smooth(std::span<const float> signal, double sigma_frames) {
-  const int n = static_cast<int>(signal.size());
-  if (sigma_frames <= 0 || n == 0) return {signal.begin(), signal.end()};
-  // Past the signal's length a wider kernel only repeats the end samples; bounding it here also keeps a huge
-  // sigma (an absurd frame rate) from overflowing the int (issue 16).
-  const int radius = static_cast<int>(std::min<double>(std::ceil(3 * sigma_frames), n));
-  std::vector<double> kernel(2 * radius + 1);
-  for (int k = -radius; k <= radius; ++k) kernel[k + radius] = std::exp(-0.5 * k * k / (sigma_frames * sigma_frames));
-  std::vector<float> out(n);
-  for (int i = 0; i < n; ++i) {
-    double sum = 0, weight = 0;
-    for (int k = -radius; k <= radius; ++k) {
-      const int j = std::clamp(i + k, 0, n - 1);
-      sum += kernel[k + radius] * signal[j];
-      weight += kernel[k + radius];
-    }
-    out[i] = static_cast<float>(sum / weight);
-  }
-  return out;
-}
+namespace mw {
 
 std::vector<float> smoothed_speed(std::span<const float> trajectory, int frame_count, double frame_rate,
                                   double sigma_s) {
-  std::vector<float> smoothed(3 * frame_count);
-  std::vector<float> channel(frame_count);
-  for (int c = 0; c < 3; ++c) {
-    for (int f = 0; f < frame_count; ++f) channel[f] = trajectory[3 * f + c];
-    const std::vector<float> s = gaussian_smooth(channel, sigma_s * frame_rate);
-    for (int f = 0; f < frame_count; ++f) smoothed[3 * f + c] = s[f];
-  }
+  const std::vector<float> smoothed =
+      smooth_gaussian_channels(trajectory.first(3 * static_cast<size_t>(frame_count)), 3, sigma_s * frame_rate);
   std::vector<float> speed(frame_count, 0.0f);
   for (int f = 0; f < frame_count; ++f) {
     const int a = std::max(f - 1, 0), b = std::min(f + 1, frame_count - 1);

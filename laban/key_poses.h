@@ -21,10 +21,8 @@ struct KeyPoseOptions {
   double min_sign_hold_s = 0.10;
 };
 
-// Gaussian smoothing with edge clamping; sigma in frames (0 leaves the signal as it is).
-std::vector<float> gaussian_smooth(std::span<const float> signal, double sigma_frames);
-
-// Speed (m/s) of a trajectory [frames x 3] after Gaussian smoothing of each coordinate; central differences.
+// Speed (m/s) of a trajectory [frames x 3] after Gaussian smoothing of each coordinate (motion/smoothing.h);
+// central differences.
 std::vector<float> smoothed_speed(std::span<const float> trajectory, int frame_count, double frame_rate,
                                   double sigma_s);
 

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "laban/key_poses.h"
+#include "motion/smoothing.h"
 
 namespace mw {
 namespace {
@@ -190,7 +191,7 @@ std::vector<Turn> notate_turns(const std::vector<double>& yaw_rad, const std::ar
   std::vector<Turn> out;
   if (frames < 3) return out;
   std::vector<float> yaw(yaw_rad.begin(), yaw_rad.end());
-  yaw = gaussian_smooth(yaw, 0.05 * frame_rate);
+  yaw = smooth_gaussian(yaw, 0.05 * frame_rate);
   // +1 turning left, -1 right, 0 still, per frame.
   std::vector<int> way(frames, 0);
   for (int f = 0; f < frames; ++f) {

@@ -17,6 +17,8 @@ add_library(mw_motion STATIC
   amc_reader.cpp
   joint_roles.cpp
   body_root.cpp
+  body_frame.cpp
+  smoothing.cpp
   utf8.cpp
 )
 mw_install_module(mw_motion motion)

@@ -12,4 +12,6 @@ mw_add_gtest(motion_tests
     input_limits_test.cpp
     file_io_test.cpp
     bvh_root_reading_test.cpp
+    body_frame_test.cpp
+    smoothing_test.cpp
   LIBS mw_motion)
