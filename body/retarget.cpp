@@ -371,7 +371,7 @@ Result<RetargetedMotion> retarget_to_standard(const Skeleton& skeleton, const Mo
       std::string names;
       for (JointRole role : missing_required) names += (names.empty() ? "" : ", ") + std::string(joint_role_name(role));
       return Error{std::string(source_name) + ": cannot retarget onto the standard skeleton: the rig lacks " + names +
-                   (roles.has(R::Root) ? " (--allow-partial holds those limbs at rest)" : "")};
+                   (roles.has(R::Root) ? " (a partial retarget, allow_partial, holds those limbs at rest)" : "")};
     }
     report.partial = true;
   }

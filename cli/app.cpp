@@ -30,6 +30,47 @@ std::filesystem::path default_library_path() {
   return "motionwave.db";
 }
 
+// `motionwave help [COMMAND]`, or the overview when no command was given.
+int print_help(const Context& context, CLI::App& app, const Commands& commands, const std::string& topic,
+               const std::string& overview_help, bool asked) {
+  if (topic.empty()) {
+    std::cout << overview_help;
+    return asked ? kExitOk : kExitUsage;
+  }
+  for (const Command& command : commands) {
+    if (command.app->get_name() == topic) {
+      std::cout << command.app->help();
+      return kExitOk;
+    }
+  }
+  for (CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == topic) {
+      std::cout << sub->help();
+      return kExitOk;
+    }
+  }
+  context.error("no command '" + topic + "'; run 'motionwave help' for the list");
+  return kExitUsage;
+}
+
+// Runs a parsed command; what escapes it is still one clear line and exit status 1.
+int run_command(const Context& context, const Command& command) {
+  try {
+    return command.run();
+  } catch (const std::bad_alloc&) {
+    // A reader's limits should make this unreachable; if it is not, it is still one clear line.
+    context.error(command.app->get_name() + ": out of memory (an input is too large for this machine)");
+    return kExitFailure;
+  } catch (const std::filesystem::filesystem_error& e) {
+    const std::string path = e.path1().empty() ? std::string() : e.path1().string() + ": ";
+    context.error(path + e.code().message());
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    context.error(std::string("internal error: ") + e.what());
+    return kExitFailure;
+  }
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -76,43 +117,11 @@ int run(int argc, char** argv) {
   context.library_path = library_option.empty() ? default_library_path() : std::filesystem::path(library_option);
 
   if (help->parsed() || app.get_subcommands().empty()) {
-    if (help_topic.empty()) {
-      std::cout << overview_help;
-      return help->parsed() ? kExitOk : kExitUsage;
-    }
-    for (const Command& command : commands) {
-      if (command.app->get_name() == help_topic) {
-        std::cout << command.app->help();
-        return kExitOk;
-      }
-    }
-    for (CLI::App* sub : app.get_subcommands({})) {
-      if (sub->get_name() == help_topic) {
-        std::cout << sub->help();
-        return kExitOk;
-      }
-    }
-    context.error("no command '" + help_topic + "'; run 'motionwave help' for the list");
-    return kExitUsage;
+    return print_help(context, app, commands, help_topic, overview_help, help->parsed());
   }
   for (const Command& command : commands) {
     // A command with subcommands of its own (list takes) is run through the innermost parsed one.
-    if (command.app->parsed()) {
-      try {
-        return command.run();
-      } catch (const std::bad_alloc&) {
-        // A reader's limits should make this unreachable; if it is not, it is still one clear line.
-        context.error(command.app->get_name() + ": out of memory (an input is too large for this machine)");
-        return kExitFailure;
-      } catch (const std::filesystem::filesystem_error& e) {
-        const std::string path = e.path1().empty() ? std::string() : e.path1().string() + ": ";
-        context.error(path + e.code().message());
-        return kExitFailure;
-      } catch (const std::exception& e) {
-        context.error(std::string("internal error: ") + e.what());
-        return kExitFailure;
-      }
-    }
+    if (command.app->parsed()) return run_command(context, command);
   }
   std::cout << overview_help;
   return kExitUsage;

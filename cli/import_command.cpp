@@ -39,7 +39,10 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
             ImportReport& report) {
   const std::string path = item.path.string();
   if (!result) {
-    report.failed.push_back({path, result.error().message});
+    std::string message = result.error().message;
+    // The library says what it lacks; the command says which option gives it.
+    if (message.find("no ASF skeleton found") != std::string::npos) message += " (give it with --asf)";
+    report.failed.push_back({path, std::move(message)});
     return;
   }
   if (result->outcome == ImportOutcome::Skipped) {
@@ -49,6 +52,7 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
     return;
   }
   for (const std::string& warning : result->warnings) context.error("warning: " + path + ": " + warning);
+  if (result->unit_in_doubt) context.error("warning: " + path + ": check the length unit, or give it with --unit");
   report.imported.push_back({{"take", result->take_id},
                              {"name", result->name},
                              {"path", path},

@@ -71,6 +71,49 @@ void print_skipped(const Context& context, const PoseIndexInfo& info) {
   }
 }
 
+// The library's view for the pose index, opened read-only; nullopt (and said why) when it cannot be read.
+std::optional<PoseLibraryView> open_pose_view(const Context& context) {
+  auto library = context.open_library(OpenMode::ReadOnly);
+  if (!library) return std::nullopt;
+  auto view = workflow::pose_library_view(*library);
+  if (!view) {
+    context.error(view.error().message);
+    return std::nullopt;
+  }
+  return std::move(*view);
+}
+
+void print_built(const Context& context, const PoseIndexInfo& info, const std::filesystem::path& path) {
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  print_skipped(context, info);
+  if (context.json) {
+    context.print_json({{"path", path.string()},
+                        {"library", info.source.library_path},
+                        {"generation", info.source.library_generation},
+                        {"frames", info.row_count},
+                        {"takes", info.takes.size()},
+                        {"features", info.feature_count},
+                        {"algorithm", pose_index_algorithm_name(info.params.algorithm)},
+                        {"parameters", parameters_json(info)},
+                        {"build_s", info.build_s},
+                        {"size_bytes", size},
+                        {"skipped", skipped_json(info)}});
+    return;
+  }
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%.2f s", info.build_s);
+  *context.out << "Built the pose index: " << info.row_count << " frames of " << info.takes.size() << " take"
+               << (info.takes.size() == 1 ? "" : "s") << ", " << info.feature_count << " features ("
+               << parameters_text(info) << ") in " << seconds << '\n'
+               << "Saved " << path.string() << " (" << megabytes(size) << ") for library generation "
+               << info.source.library_generation << '\n';
+  if (!info.source.skipped_takes.empty()) {
+    *context.out << info.source.skipped_takes.size() << " take" << (info.source.skipped_takes.size() == 1 ? "" : "s")
+                 << " left out (see above)\n";
+  }
+}
+
 int run_build(const Context& context, const BuildOptions& options) {
   auto algorithm = pose_index_algorithm_parse(options.algorithm);
   if (!algorithm) {
@@ -86,13 +129,8 @@ int run_build(const Context& context, const BuildOptions& options) {
     context.error("index build: " + valid.error().message);
     return kExitUsage;
   }
-  auto library = context.open_library(OpenMode::ReadOnly);
-  if (!library) return kExitFailure;
-  auto view = workflow::pose_library_view(*library);
-  if (!view) {
-    context.error(view.error().message);
-    return kExitFailure;
-  }
+  const std::optional<PoseLibraryView> view = open_pose_view(context);
+  if (!view) return kExitFailure;
   Progress progress("Indexing", view->takes.size());
   build.progress = [&progress](size_t done, size_t, const std::string& name) { progress.update(done, name); };
   auto index = pose_index_build(*view, build);
@@ -106,46 +144,13 @@ int run_build(const Context& context, const BuildOptions& options) {
     context.error(saved.error().message);
     return kExitFailure;
   }
-  std::error_code error;
-  const uintmax_t size = std::filesystem::file_size(path, error);
-  const PoseIndexInfo& info = index->info();
-  print_skipped(context, info);
-  if (context.json) {
-    context.print_json({{"path", path.string()},
-                        {"library", info.source.library_path},
-                        {"generation", info.source.library_generation},
-                        {"frames", info.row_count},
-                        {"takes", info.takes.size()},
-                        {"features", info.feature_count},
-                        {"algorithm", pose_index_algorithm_name(info.params.algorithm)},
-                        {"parameters", parameters_json(info)},
-                        {"build_s", info.build_s},
-                        {"size_bytes", size},
-                        {"skipped", skipped_json(info)}});
-    return kExitOk;
-  }
-  char seconds[32];
-  std::snprintf(seconds, sizeof seconds, "%.2f s", info.build_s);
-  *context.out << "Built the pose index: " << info.row_count << " frames of " << info.takes.size() << " take"
-               << (info.takes.size() == 1 ? "" : "s") << ", " << info.feature_count << " features ("
-               << parameters_text(info) << ") in " << seconds << '\n'
-               << "Saved " << path.string() << " (" << megabytes(size) << ") for library generation "
-               << info.source.library_generation << '\n';
-  if (!info.source.skipped_takes.empty()) {
-    *context.out << info.source.skipped_takes.size() << " take" << (info.source.skipped_takes.size() == 1 ? "" : "s")
-                 << " left out (see above)\n";
-  }
+  print_built(context, index->info(), path);
   return kExitOk;
 }
 
 int run_status(const Context& context) {
-  auto library = context.open_library(OpenMode::ReadOnly);
-  if (!library) return kExitFailure;
-  auto view = workflow::pose_library_view(*library);
-  if (!view) {
-    context.error(view.error().message);
-    return kExitFailure;
-  }
+  const std::optional<PoseLibraryView> view = open_pose_view(context);
+  if (!view) return kExitFailure;
   const PoseIndexStatus status = pose_index_status(*view);
   const bool current = status.state == PoseIndexState::Current;
   if (context.json) {

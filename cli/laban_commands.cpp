@@ -11,7 +11,6 @@
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "laban/generate.h"
-#include "laban/kinect_csv.h"
 #include "laban/query.h"
 #include "laban/score_file.h"
 #include "laban/splice.h"
@@ -42,17 +41,7 @@ Result<workflow::LibraryItem> resolve(const Library& library, const Target& targ
 Result<Score> generate_for(const Context& context, const Target& target, const GenerateOptions& options,
                            std::vector<std::string>& warnings, std::optional<Library>& library,
                            std::optional<workflow::LibraryItem>& resolved) {
-  if (!target.file.empty()) {
-    const std::filesystem::path path = target.file;
-    if (lower_extension(path) == ".csv") {
-      auto capture = read_kinect_csv_file(path);
-      if (!capture) return capture.error();
-      return generate_score(*capture, options, &warnings);
-    }
-    auto parsed = read_motion_file(path);
-    if (!parsed) return parsed.error();
-    return generate_score(parsed->skeleton, parsed->motion, options, &warnings);
-  }
+  if (!target.file.empty()) return generate_file_score(target.file, options, &warnings);
   library = context.open_library(OpenMode::MustExist);
   if (!library) return Error{"cannot open the library"};
   auto found = resolve(*library, target);
@@ -95,6 +84,62 @@ void print_warnings(const Context& context, const std::vector<std::string>& warn
   }
 }
 
+// The generation options the command's flags give.
+GenerateOptions generate_options(const GenerateCommand& command, ScoreFormat format) {
+  GenerateOptions options;
+  if (command.every_n_frames > 0) {
+    options.key_pose_mode = KeyPoseMode::EveryNFrames;
+    options.every_n_frames = command.every_n_frames;
+  }
+  options.whole_body = !command.arms_only && format != ScoreFormat::LabanotationSuite;
+  options.title = command.target.file.empty() ? command.target.kind + " " + command.target.id
+                                              : std::filesystem::path(command.target.file).stem().string();
+  return options;
+}
+
+// Writes the score's text, saves the score when asked, then publishes the output (after the save, so that a failed
+// save leaves no file). The id of the saved score, if saved.
+Result<std::optional<int64_t>> publish_generated(std::optional<OutputFile>& output, const std::string& text,
+                                                 Library* library, const workflow::LibraryItem* resolved,
+                                                 const Score& score) {
+  if (output) MW_TRY(output->write(text));
+  std::optional<int64_t> saved;
+  if (library != nullptr) {
+    MW_ASSIGN_OR_RETURN(saved, library->save_score(resolved->owner, score, "generated"));
+  }
+  if (output) {
+    if (Status committed = output->commit(); !committed) {
+      return Error{(saved ? "saved as score " + std::to_string(*saved) + ", but " : std::string()) +
+                   committed.error().message};
+    }
+  }
+  return saved;
+}
+
+void print_generated(const Context& context, const GenerateCommand& command, const Score& score,
+                     const std::string& text, const std::optional<OutputFile>& output, std::optional<int64_t> saved,
+                     const std::vector<std::string>& warnings) {
+  std::ostream& report = output && output->to_stdout() ? *context.err : *context.out;
+  print_warnings(context, warnings);
+  if (context.json) {
+    context.print_json(
+        {{"symbols", score.symbols.size()},
+         {"turns", score.turns.size()},
+         {"duration_s", score.duration_s()},
+         {"out", command.out.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(command.out)},
+         {"score", saved ? nlohmann::ordered_json(*saved) : nlohmann::ordered_json(nullptr)},
+         {"warnings", warnings}});
+  } else if (command.out.empty() && !command.save) {
+    *context.out << text;
+  } else {
+    report << "Generated " << score.symbols.size() << " symbols and " << score.turns.size() << " turns over "
+           << score.duration_s() << " s";
+    if (output) report << ", written to " << output->name();
+    if (saved) report << ", saved with " << command.target.kind << " " << command.target.id;
+    report << '\n';
+  }
+}
+
 int run_generate(const Context& context, const GenerateCommand& command) {
   if (auto problem = target_error(command.target, true)) {
     context.error("laban generate: " + *problem);
@@ -119,68 +164,19 @@ int run_generate(const Context& context, const GenerateCommand& command) {
     }
     output = std::move(*opened);
   }
-  GenerateOptions options;
-  if (command.every_n_frames > 0) {
-    options.key_pose_mode = KeyPoseMode::EveryNFrames;
-    options.every_n_frames = command.every_n_frames;
-  }
-  options.whole_body = !command.arms_only && *format != ScoreFormat::LabanotationSuite;
-  options.title = command.target.file.empty() ? command.target.kind + " " + command.target.id
-                                              : std::filesystem::path(command.target.file).stem().string();
   std::vector<std::string> warnings;
   std::optional<Library> library;
   std::optional<workflow::LibraryItem> resolved;
-  auto score = generate_for(context, command.target, options, warnings, library, resolved);
-  if (!score) {
-    context.error(score.error().message);
+  auto score = generate_for(context, command.target, generate_options(command, *format), warnings, library, resolved);
+  Result<std::string> text = score ? write_score(*score, *format) : Result<std::string>(score.error());
+  auto saved = text ? publish_generated(output, *text, command.save ? &*library : nullptr,
+                                        resolved ? &*resolved : nullptr, *score)
+                    : Result<std::optional<int64_t>>(text.error());
+  if (!saved) {
+    context.error(saved.error().message);
     return kExitFailure;
   }
-  auto text = write_score(*score, *format);
-  if (!text) {
-    context.error(text.error().message);
-    return kExitFailure;
-  }
-  if (output) {
-    if (Status written = output->write(*text); !written) {
-      context.error(written.error().message);
-      return kExitFailure;
-    }
-  }
-  std::optional<int64_t> saved;
-  if (command.save) {
-    auto id = library->save_score(resolved->owner, *score, "generated");
-    if (!id) {
-      context.error(id.error().message);
-      return kExitFailure;
-    }
-    saved = *id;
-  }
-  if (output) {
-    if (Status committed = output->commit(); !committed) {
-      context.error((saved ? "saved as score " + std::to_string(*saved) + ", but " : std::string()) +
-                    committed.error().message);
-      return kExitFailure;
-    }
-  }
-  std::ostream& report = output && output->to_stdout() ? *context.err : *context.out;
-  print_warnings(context, warnings);
-  if (context.json) {
-    context.print_json(
-        {{"symbols", score->symbols.size()},
-         {"turns", score->turns.size()},
-         {"duration_s", score->duration_s()},
-         {"out", command.out.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(command.out)},
-         {"score", saved ? nlohmann::ordered_json(*saved) : nlohmann::ordered_json(nullptr)},
-         {"warnings", warnings}});
-  } else if (command.out.empty() && !command.save) {
-    *context.out << *text;
-  } else {
-    report << "Generated " << score->symbols.size() << " symbols and " << score->turns.size() << " turns over "
-           << score->duration_s() << " s";
-    if (output) report << ", written to " << output->name();
-    if (saved) report << ", saved with " << command.target.kind << " " << command.target.id;
-    report << '\n';
-  }
+  print_generated(context, command, *score, *text, output, *saved, warnings);
   return kExitOk;
 }
 
@@ -340,6 +336,24 @@ Result<std::string> svg_to_png(const std::string& svg) {
   return read_regular_file(png_file->path(), uint64_t{1} << 30);
 }
 
+void print_rendered(const Context& context, const std::string& out, const std::string& format,
+                    const RenderSummary& drawn, size_t svg_bytes, bool to_stdout) {
+  if (context.json) {
+    context.print_json({{"out", out},
+                        {"format", format},
+                        {"symbols", drawn.symbols},
+                        {"turns", drawn.turns},
+                        {"holds", drawn.holds},
+                        {"marks", drawn.marks},
+                        {"columns", drawn.columns},
+                        {"bytes", svg_bytes}});
+  } else {
+    (to_stdout ? *context.err : *context.out)
+        << "Rendered " << drawn.symbols << " symbols, " << drawn.turns << " turns and " << drawn.holds << " holds in "
+        << drawn.columns << " column" << (drawn.columns == 1 ? "" : "s") << " to " << out << '\n';
+  }
+}
+
 int run_render(const Context& context, const RenderCommand& command) {
   if (auto problem = target_error(command.target, true)) {
     context.error("laban render: " + *problem);
@@ -394,20 +408,7 @@ int run_render(const Context& context, const RenderCommand& command) {
     context.error(status.error().message);
     return kExitFailure;
   }
-  if (context.json) {
-    context.print_json({{"out", command.out},
-                        {"format", format},
-                        {"symbols", drawn.symbols},
-                        {"turns", drawn.turns},
-                        {"holds", drawn.holds},
-                        {"marks", drawn.marks},
-                        {"columns", drawn.columns},
-                        {"bytes", svg.size()}});
-  } else {
-    (output->to_stdout() ? *context.err : *context.out)
-        << "Rendered " << drawn.symbols << " symbols, " << drawn.turns << " turns and " << drawn.holds << " holds in "
-        << drawn.columns << " column" << (drawn.columns == 1 ? "" : "s") << " to " << command.out << '\n';
-  }
+  print_rendered(context, command.out, format, drawn, svg.size(), output->to_stdout());
   return kExitOk;
 }
 
@@ -477,41 +478,33 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
     context.error(stored.error().message);
     return kExitFailure;
   }
-  struct Hit {
-    const StoredScore* score;
-    QueryMatch match;
-  };
-  std::vector<Hit> hits;
+  // Best first (laban/query.h): the tightest sequence, then the longest hold, then by score and time.
+  std::vector<const Score*> scores;
+  for (const StoredScore& stored_score : *stored) scores.push_back(&stored_score.score);
   LabanQueryOptions options;
   options.within_s = command.within_s;
-  for (const StoredScore& s : *stored) {
-    for (const QueryMatch& match : match_query(*query, s.score, options)) hits.push_back({&s, match});
-  }
-  // Best first: the tightest sequence (least gap between its steps), then the longest hold, then by place.
-  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
-    if (a.match.gap_s != b.match.gap_s) return a.match.gap_s < b.match.gap_s;
-    return (a.match.end_s - a.match.begin_s) > (b.match.end_s - b.match.begin_s);
-  });
+  std::vector<QueryMatch> hits = match_query(*query, std::span<const Score* const>(scores), options);
   if (static_cast<int>(hits.size()) > command.limit) hits.resize(command.limit);
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Hit& hit : hits) {
-      const bool is_clip = hit.score->owner.kind == ScoreOwner::Kind::Clip;
-      list.push_back({{"take", hit.score->take_id},
-                      {"clip", is_clip ? nlohmann::ordered_json(hit.score->owner.id) : nlohmann::ordered_json(nullptr)},
-                      {"begin_s", hit.match.begin_s},
-                      {"end_s", hit.match.end_s}});
+    for (const QueryMatch& hit : hits) {
+      const StoredScore& score = (*stored)[hit.score];
+      const bool is_clip = score.owner.kind == ScoreOwner::Kind::Clip;
+      list.push_back({{"take", score.take_id},
+                      {"clip", is_clip ? nlohmann::ordered_json(score.owner.id) : nlohmann::ordered_json(nullptr)},
+                      {"begin_s", hit.begin_s},
+                      {"end_s", hit.end_s}});
     }
     context.print_json(list);
     return kExitOk;
   }
-  for (const Hit& hit : hits) {
+  for (const QueryMatch& hit : hits) {
+    const StoredScore& score = (*stored)[hit.score];
     char line[160];
-    std::snprintf(line, sizeof line, "take %lld%s  %.2f-%.2f s\n", static_cast<long long>(hit.score->take_id),
-                  hit.score->owner.kind == ScoreOwner::Kind::Clip
-                      ? ("  clip " + std::to_string(hit.score->owner.id)).c_str()
-                      : "",
-                  hit.match.begin_s, hit.match.end_s);
+    std::snprintf(
+        line, sizeof line, "take %lld%s  %.2f-%.2f s\n", static_cast<long long>(score.take_id),
+        score.owner.kind == ScoreOwner::Kind::Clip ? ("  clip " + std::to_string(score.owner.id)).c_str() : "",
+        hit.begin_s, hit.end_s);
     *context.out << line;
   }
   *context.out << hits.size() << " match" << (hits.size() == 1 ? "" : "es") << " in " << stored->size() << " score"
@@ -520,6 +513,18 @@ int run_query_laban(const Context& context, const QueryLabanCommand& command) {
 }
 
 }  // namespace
+
+// --out (required unless `out_help` says it defaults), --force and, when `format` is given, --format.
+void add_output_options(CLI::App* sub, std::string& out, bool& force, const std::string& out_help, bool required,
+                        std::string* format, const std::string& format_help) {
+  CLI::Option* option = sub->add_option("--out,-o", out, out_help);
+  if (required) option->required();
+  add_force_flag(sub, force);
+  if (format != nullptr) {
+    CLI::Option* format_option = sub->add_option("--format", *format, format_help);
+    if (!format->empty()) format_option->capture_default_str();
+  }
+}
 
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   CLI::App* laban = app.add_subcommand("laban", "Labanotation scores: generate, import, export, render, convert");
@@ -535,9 +540,9 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto generate = std::make_shared<GenerateCommand>();
   CLI::App* gen = laban->add_subcommand("generate", "Generate a score from a take, a clip or a file's motion");
   add_target(gen, generate->target, true);
-  gen->add_option("--out,-o", generate->out, "Write the score to this file (default, or -: standard output)");
-  add_force_flag(gen, generate->force);
-  gen->add_option("--format", generate->format, "native or labanotationsuite")->capture_default_str();
+  add_output_options(gen, generate->out, generate->force,
+                     "Write the score to this file (default, or -: standard output)", false, &generate->format,
+                     "native or labanotationsuite");
   gen->add_flag("--save", generate->save, "Store the score with the take or clip");
   gen->add_option("--every", generate->every_n_frames, "Key poses every N frames instead of at limb rests");
   gen->add_flag("--arms-only", generate->arms_only, "Only the arm and head columns");
@@ -563,9 +568,8 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto export_score = std::make_shared<ExportScoreCommand>();
   CLI::App* exp = laban->add_subcommand("export", "Write a take's or clip's score to a file");
   add_target(exp, export_score->target, false);
-  exp->add_option("--out,-o", export_score->out, "The file to write (- for standard output)")->required();
-  add_force_flag(exp, export_score->force);
-  exp->add_option("--format", export_score->format, "native or labanotationsuite")->capture_default_str();
+  add_output_options(exp, export_score->out, export_score->force, "The file to write (- for standard output)", true,
+                     &export_score->format, "native or labanotationsuite");
   exp->footer(
       "Examples:\n"
       "  motionwave laban export take 1 --out take1.json\n"
@@ -575,9 +579,8 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto render = std::make_shared<RenderCommand>();
   CLI::App* ren = laban->add_subcommand("render", "Draw a score as a Labanotation staff (SVG or PNG)");
   add_target(ren, render->target, true);
-  ren->add_option("--out,-o", render->out, "The SVG or PNG file to write (- for standard output)")->required();
-  add_force_flag(ren, render->force);
-  ren->add_option("--format", render->format, "svg or png (default: from the --out extension)");
+  add_output_options(ren, render->out, render->force, "The SVG or PNG file to write (- for standard output)", true,
+                     &render->format, "svg or png (default: from the --out extension)");
   ren->add_option("--from", render->from_s, "Start time in seconds");
   ren->add_option("--to", render->to_s, "End time in seconds (default: the end)");
   ren->add_option("--bars-per-column", render->bars_per_column, "Bars in each column of the staff")
@@ -593,9 +596,8 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
   auto convert = std::make_shared<ConvertCommand>();
   CLI::App* con = laban->add_subcommand("convert", "Convert a score file to another format (no library)");
   con->add_option("in", convert->in, "Native, LabanotationSuite or MoRTE JSON, or LED .lbn")->required();
-  con->add_option("--out,-o", convert->out, "The file to write (- for standard output)")->required();
-  add_force_flag(con, convert->force);
-  con->add_option("--format", convert->format, "native or labanotationsuite")->capture_default_str();
+  add_output_options(con, convert->out, convert->force, "The file to write (- for standard output)", true,
+                     &convert->format, "native or labanotationsuite");
   con->footer(
       "Examples:\n"
       "  motionwave laban convert duet.lbn --out duet.json\n"

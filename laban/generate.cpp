@@ -8,6 +8,8 @@
 #include "laban/body_frame.h"
 #include "motion/body_frame.h"
 #include "motion/kinematics.h"
+#include "motion/motion_file.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
@@ -321,6 +323,16 @@ Result<Score> generate_score(const PositionCapture& capture, const GenerateOptio
   const std::vector<float> positions = resample_positions(capture, kRate, frames);
   return generate_score(positions, frames, capture.joint_count(), kRate, map_joint_roles(capture.joint_names), options,
                         warnings);
+}
+
+Result<Score> generate_file_score(const std::filesystem::path& path, const GenerateOptions& options,
+                                  std::vector<std::string>* warnings) {
+  if (lower_extension(path) == ".csv") {
+    MW_ASSIGN_OR_RETURN(const PositionCapture capture, read_kinect_csv_file(path));
+    return generate_score(capture, options, warnings);
+  }
+  MW_ASSIGN_OR_RETURN(const ParsedMotion parsed, read_motion_file(path));
+  return generate_score(parsed.skeleton, parsed.motion, options, warnings);
 }
 
 }  // namespace mw

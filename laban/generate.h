@@ -1,6 +1,7 @@
 // Generation of a Labanotation score from global joint positions (any skeleton, through a joint-role map).
 #pragma once
 
+#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,5 +59,10 @@ Result<Score> generate_score(const Skeleton& skeleton, const Motion& motion, con
 // A Kinect capture resampled at 30 fps (times from its first sample) through the Kinect v2 role map.
 Result<Score> generate_score(const PositionCapture& capture, const GenerateOptions& options = {},
                              std::vector<std::string>* warnings = nullptr);
+
+// The score of a file: a Kinect CSV capture (.csv), else a motion file (.bvh, or .amc with the ASF beside it:
+// motion/motion_file.h).
+Result<Score> generate_file_score(const std::filesystem::path& path, const GenerateOptions& options = {},
+                                  std::vector<std::string>* warnings = nullptr);
 
 }  // namespace mw

@@ -8,6 +8,7 @@
 #include "motion/file_io.h"
 #include "motion/joint_roles.h"
 #include "motion/motion.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
@@ -29,14 +30,10 @@ Result<PositionCapture> read_kinect_csv(std::string_view text, std::string_view 
   PositionCapture capture;
   for (std::string_view name : kinect_v2_joint_names()) capture.joint_names.emplace_back(name);
   double first_stamp = 0, last_stamp = 0;
-  int line_number = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
+  LineCursor cursor(text);
+  std::string_view line;
+  while (cursor.next(line)) {
+    const int line_number = cursor.line_number();
     if (line.find_first_not_of(" \t\r") == std::string_view::npos) continue;
 
     int field_index = 0;

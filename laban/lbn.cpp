@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 
+#include "motion/text_scan.h"
 #include "motion/utf8.h"
 
 namespace mw {
@@ -224,11 +225,7 @@ int resolve_overlaps(std::vector<Symbol>& symbols) {
 bool looks_like_lbn(std::string_view text) {
   // The first line that is not blank or a comment.
   std::string_view line;
-  for (size_t pos = 0; pos < text.size();) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    line = text.substr(pos, end - pos);
-    pos = end + 1;
+  for (LineCursor cursor(text); cursor.next(line);) {
     line = line.substr(0, line.find('#'));
     if (line.find_first_not_of(" \t\r") != std::string_view::npos) break;
     line = {};
@@ -243,14 +240,10 @@ bool looks_like_lbn(std::string_view text) {
 // One item a line; `#` starts a comment. Syntax errors name the line and column.
 static Result<std::vector<Item>> parse_items(std::string_view text, std::string_view file_name) {
   std::vector<Item> items;
-  int line_number = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
+  LineCursor cursor(text);
+  std::string_view line;
+  while (cursor.next(line)) {
+    const int line_number = cursor.line_number();
     const size_t hash = line.find('#');
     if (hash != std::string_view::npos) line = line.substr(0, hash);
     const auto fields = fields_of(line);
@@ -291,11 +284,9 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
   // so), so that its texts are valid wherever they go (JSON refuses anything else).
   std::string converted;
   if (const auto bad = first_invalid_utf8(text)) {
-    const size_t line_start = *bad == 0 ? std::string_view::npos : text.rfind('\n', *bad - 1);
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + *bad, '\n'));
-    const size_t column = *bad - (line_start == std::string_view::npos ? 0 : line_start + 1) + 1;
+    const TextPosition at = text_position(text, *bad);
     if (warnings) {
-      warnings->push_back(std::string(file_name) + ":" + std::to_string(line) + ":" + std::to_string(column) +
+      warnings->push_back(std::string(file_name) + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
                           ": not UTF-8; the file is read as Latin-1");
     }
     converted = latin1_to_utf8(text);

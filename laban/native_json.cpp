@@ -129,7 +129,8 @@ Result<Score> score_from_json(const ordered_json& root, std::string_view file_na
       if (auto e = get_number(item, "start_s", turn.start_s); !e.empty()) return field_error(file_name, field, e);
       if (auto e = get_number(item, "duration_s", turn.duration_s); !e.empty()) return field_error(file_name, field, e);
       if (const auto support = item.find("support"); support != item.end()) {
-        const auto parsed = support->is_string() ? parse_turn_support(support->get<std::string>()) : std::nullopt;
+        const Result<TurnSupport> parsed =
+            support->is_string() ? parse_turn_support(support->get<std::string>()) : Result<TurnSupport>(Error{});
         if (!parsed) return field_error(file_name, field + ".support", "expected 'both', 'left', 'right' or 'air'");
         turn.support = *parsed;
       }
@@ -170,7 +171,8 @@ Result<Score> score_from_json(const ordered_json& root, std::string_view file_na
       if (auto e = get_number(item, "code", code); !e.empty()) return field_error(file_name, field, e);
       mark.code = static_cast<int>(code);
       if (const auto part = item.find("part"); part != item.end() && !part->is_null()) {
-        const auto p = part->is_string() ? parse_body_part(part->get<std::string>()) : std::nullopt;
+        const Result<BodyPart> p =
+            part->is_string() ? parse_body_part(part->get<std::string>()) : Result<BodyPart>(Error{});
         if (!p || body_part_name(*p) != part->get<std::string>()) {
           return field_error(file_name, field + ".part", "unknown body part " + part->dump());
         }

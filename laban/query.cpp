@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 
+#include "motion/text_scan.h"
+
 namespace mw {
 namespace {
 
@@ -39,8 +41,7 @@ Result<std::vector<Token>> tokenize(std::string_view text) {
       size_t end = i;
       while (end < text.size() && word_char(text[end])) ++end;
       std::string word(text.substr(i, end - i));
-      std::string lower = word;
-      for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      const std::string lower = to_lower_ascii(word);
       tokens.push_back({lower == "then" ? Token::Then : Token::Word, lower, column});
       i = end;
     } else {
@@ -142,8 +143,9 @@ class Parser {
     }
     term.text += ":" + direction.text;
     if (direction.text != "*") {
-      term.direction = parse_direction(direction.text);
-      if (!term.direction) {
+      const Result<Direction> parsed = parse_direction(direction.text);
+      if (parsed) term.direction = *parsed;
+      if (!parsed) {
         return query_error(direction.column, "unknown direction '" + direction.text + "' (expected " +
                                                  known<Direction>(kDirectionCount, direction_name) + " or *)");
       }
@@ -154,8 +156,9 @@ class Parser {
       if (level.kind != Token::Word) return query_error(level.column, "expected a level after ':'");
       term.text += ":" + level.text;
       if (level.text != "*") {
-        term.level = parse_level(level.text);
-        if (!term.level) {
+        const Result<Level> parsed = parse_level(level.text);
+        if (parsed) term.level = *parsed;
+        if (!parsed) {
           return query_error(level.column, "unknown level '" + level.text + "' (expected high, middle, low or *)");
         }
       }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "motion/text_scan.h"
+
 namespace mw {
 namespace {
 
@@ -32,12 +34,14 @@ constexpr std::array<std::string_view, kDirectionCount> kDirectionNames = {
 
 constexpr std::array<std::string_view, 3> kLevelNames = {"high", "middle", "low"};
 
+constexpr std::array<std::string_view, 4> kTurnSupportNames = {"both", "left", "right", "air"};
+
 template <class E, size_t N>
-std::optional<E> find_name(const std::array<std::string_view, N>& names, std::string_view name) {
+Result<E> find_name(const std::array<std::string_view, N>& names, std::string_view what, std::string_view name) {
   for (size_t i = 0; i < N; ++i) {
     if (names[i] == name) return static_cast<E>(i);
   }
-  return std::nullopt;
+  return unknown_name_error(what, name, names);
 }
 
 std::string seconds(double t) {
@@ -55,22 +59,22 @@ std::string_view body_part_name(BodyPart part) { return kPartNames[static_cast<i
 std::string_view direction_name(Direction direction) { return kDirectionNames[static_cast<int>(direction)]; }
 std::string_view level_name(Level level) { return kLevelNames[static_cast<int>(level)]; }
 
-std::optional<BodyPart> parse_body_part(std::string_view name) {
-  if (auto part = find_name<BodyPart>(kPartNames, name)) return part;
-  // Shorthands: "arm.left" is the upper arm (the arm's main direction), "leg.left" the thigh, "body" the right
-  // body column (the one generation writes first).
+Result<BodyPart> parse_body_part(std::string_view name) {
+  // Shorthands: "arm.left" is the upper arm (the arm's main direction), "leg.left" the thigh.
   if (name == "arm.left") return P::ArmUpperLeft;
   if (name == "arm.right") return P::ArmUpperRight;
   if (name == "leg.left") return P::LegUpperLeft;
   if (name == "leg.right") return P::LegUpperRight;
-  return std::nullopt;
+  return find_name<BodyPart>(kPartNames, "body part", name);
 }
 
-std::optional<Direction> parse_direction(std::string_view name) { return find_name<Direction>(kDirectionNames, name); }
+Result<Direction> parse_direction(std::string_view name) {
+  return find_name<Direction>(kDirectionNames, "direction", name);
+}
 
-std::optional<Level> parse_level(std::string_view name) {
+Result<Level> parse_level(std::string_view name) {
   if (name == "mid" || name == "normal") return Level::Middle;
-  return find_name<Level>(kLevelNames, name);
+  return find_name<Level>(kLevelNames, "level", name);
 }
 
 bool is_left(BodyPart part) {
@@ -113,25 +117,10 @@ double Score::duration_s() const {
   return end;
 }
 
-std::string_view turn_support_name(TurnSupport support) {
-  switch (support) {
-    case TurnSupport::Left:
-      return "left";
-    case TurnSupport::Right:
-      return "right";
-    case TurnSupport::Air:
-      return "air";
-    case TurnSupport::Both:
-      break;
-  }
-  return "both";
-}
+std::string_view turn_support_name(TurnSupport support) { return kTurnSupportNames[static_cast<int>(support)]; }
 
-std::optional<TurnSupport> parse_turn_support(std::string_view name) {
-  for (TurnSupport s : {TurnSupport::Both, TurnSupport::Left, TurnSupport::Right, TurnSupport::Air}) {
-    if (turn_support_name(s) == name) return s;
-  }
-  return std::nullopt;
+Result<TurnSupport> parse_turn_support(std::string_view name) {
+  return find_name<TurnSupport>(kTurnSupportNames, "turn support", name);
 }
 
 void Score::normalize() {

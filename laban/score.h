@@ -56,9 +56,11 @@ std::span<const BodyPart> staff_order();
 std::string_view body_part_name(BodyPart part);
 std::string_view direction_name(Direction direction);
 std::string_view level_name(Level level);
-std::optional<BodyPart> parse_body_part(std::string_view name);
-std::optional<Direction> parse_direction(std::string_view name);
-std::optional<Level> parse_level(std::string_view name);
+// The parsers also take the shorthands "arm.left" (the upper arm), "leg.left" (the thigh) and "mid" or "normal"
+// (middle); their errors list the names.
+Result<BodyPart> parse_body_part(std::string_view name);
+Result<Direction> parse_direction(std::string_view name);
+Result<Level> parse_level(std::string_view name);
 
 bool is_left(BodyPart part);
 bool is_support(BodyPart part);
@@ -89,7 +91,7 @@ enum class TurnDirection : unsigned char { Left, Right };  // counter-clockwise,
 // both, a turn in the air (during a jump) between them.
 enum class TurnSupport : unsigned char { Both, Left, Right, Air };
 std::string_view turn_support_name(TurnSupport support);  // "both", "left", "right", "air"
-std::optional<TurnSupport> parse_turn_support(std::string_view name);
+Result<TurnSupport> parse_turn_support(std::string_view name);
 
 // A turn sign in the support columns: the whole body turns by angle_rad (> 0) in the given direction.
 struct Turn {

@@ -7,6 +7,7 @@
 #include "laban/lbn.h"
 #include "laban/native_json.h"
 #include "motion/file_io.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 
@@ -22,11 +23,12 @@ std::string_view score_format_name(ScoreFormat format) {
   return "native";
 }
 
-std::optional<ScoreFormat> parse_score_format(std::string_view name) {
+Result<ScoreFormat> parse_score_format(std::string_view name) {
+  static constexpr std::string_view kNames[] = {"native", "labanotationsuite", "lbn"};
   for (ScoreFormat format : {ScoreFormat::Native, ScoreFormat::LabanotationSuite, ScoreFormat::Lbn}) {
     if (score_format_name(format) == name) return format;
   }
-  return std::nullopt;
+  return unknown_name_error("score format", name, kNames);
 }
 
 std::optional<ScoreFormat> detect_score_format(std::string_view text) {

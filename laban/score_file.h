@@ -18,8 +18,8 @@ enum class ScoreFormat : unsigned char {
   Lbn,                // LED/LINTEL .lbn (read only)
 };
 
-std::string_view score_format_name(ScoreFormat format);  // "native", "labanotationsuite", "lbn"
-std::optional<ScoreFormat> parse_score_format(std::string_view name);
+std::string_view score_format_name(ScoreFormat format);         // "native", "labanotationsuite", "lbn"
+Result<ScoreFormat> parse_score_format(std::string_view name);  // the error lists the three names
 
 // From the content, not the file name: a JSON object with "format": "motionwave-laban" is native, one of
 // "Position<n>" keyframes LabanotationSuite, LED item lines .lbn.

@@ -13,15 +13,11 @@
 namespace mw::impl {
 
 bool LineReader::next(Line& line) {
-  if (pos_ >= text_.size()) return false;
-  size_t end = text_.find('\n', pos_);
-  if (end == std::string_view::npos) end = text_.size();
-  line.number = ++number_;
-  line.text = text_.substr(pos_, end - pos_);
+  if (!cursor_.next(line.text)) return false;
+  line.number = cursor_.line_number();
   if (!line.text.empty() && line.text.back() == '\r') line.text.remove_suffix(1);  // CRLF, as CMU and HDM05 write
   line.comment = {};
   line.tokens.clear();
-  pos_ = end + 1;
   size_t i = 0;
   const std::string_view s = line.text;
   while (i < s.size()) {
@@ -79,10 +75,8 @@ std::optional<Error> check_text(std::string_view text, std::string_view file, st
   }
   const size_t nul = text.find('\0');
   if (nul == std::string_view::npos) return std::nullopt;
-  const size_t line_start = text.rfind('\n', nul);
-  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
-  const int column = static_cast<int>(line_start == std::string_view::npos ? nul : nul - line_start - 1) + 1;
-  return parse_error(file, line, column, "binary data (a NUL byte); expected " + std::string(kind) + " as text");
+  const TextPosition at = text_position(text, nul);
+  return parse_error(file, at.line, at.column, "binary data (a NUL byte); expected " + std::string(kind) + " as text");
 }
 
 std::optional<Dof> parse_dof(std::string_view token) {

@@ -337,6 +337,7 @@ Result<ParsedMotion> read_asf_amc(std::string_view asf_text, std::string_view as
     std::snprintf(note, sizeof note, "; rest height %.2f m is outside a standing human's %.1f-%.1f m", height_m,
                   kMinHumanHeightM, kMaxHumanHeightM);
     parsed.unit_source += note;
+    parsed.unit_in_doubt = !options.unit;
   }
   return parsed;
 }

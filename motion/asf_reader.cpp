@@ -197,7 +197,7 @@ class AsfParser {
     }
     if (iequals(key.text, "axis")) {
       if (line.tokens.size() < 2) return fail(line.number, line.end_column(), "expected an order such as XYZ");
-      const std::optional<EulerOrder> order = parse_euler_order(line.tokens[1].text);
+      const Result<EulerOrder> order = parse_euler_order(line.tokens[1].text);
       if (!order) {
         return fail(line, line.tokens[1],
                     "unknown axis order " + in_quotes(line.tokens[1].text) + "; expected e.g. XYZ");
@@ -263,7 +263,7 @@ class AsfParser {
       if (line.tokens.size() < 5) {
         return fail(line.number, line.end_column(), "expected an axis order such as XYZ after the three angles");
       }
-      const std::optional<EulerOrder> order = parse_euler_order(line.tokens[4].text);
+      const Result<EulerOrder> order = parse_euler_order(line.tokens[4].text);
       if (!order) {
         return fail(line, line.tokens[4],
                     "unknown axis order " + in_quotes(line.tokens[4].text) + "; expected e.g. XYZ");

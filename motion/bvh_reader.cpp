@@ -14,6 +14,7 @@
 
 #include "motion/bvh.h"
 #include "motion/kinematics.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
@@ -101,16 +102,8 @@ class Parser {
  private:
   // The error at byte `at`: line and column counted from the start of the text.
   Error error_at(size_t at, std::string_view what) const {
-    at = std::min(at, text_.size());
-    int line = 1;
-    size_t line_start = 0;
-    for (size_t i = 0; i < at; ++i) {
-      if (text_[i] == '\n') {
-        ++line;
-        line_start = i + 1;
-      }
-    }
-    return parse_error(file_, line, static_cast<int>(at - line_start) + 1, what);
+    const TextPosition position = text_position(text_, at);
+    return parse_error(file_, position.line, position.column, what);
   }
   Error error_here(std::string_view what) const { return error_at(pos_, what); }
 
@@ -525,8 +518,9 @@ Result<ParsedMotion> Parser::run(const ReadOptions& options) {
     char buffer[160];
     std::snprintf(buffer, sizeof buffer, "inferred: %s (standing height %.2f m%s)",
                   std::string(length_unit_name(guess.unit)).c_str(), guess.height_m,
-                  guess.plausible ? "" : "; outside 1.4-2.1 m, check it or give --unit");
+                  guess.plausible ? "" : "; outside 1.4-2.1 m: check the unit");
     parsed.unit_source = buffer;
+    parsed.unit_in_doubt = !guess.plausible;
   }
   // Recorded with the take (the library keeps unit_source), so which reading was chosen can be seen later.
   if (skeleton.joints[0].has_position_channels()) {

@@ -1,7 +1,8 @@
 #include "motion/euler.h"
 
-#include <cctype>
 #include <cmath>
+
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
@@ -34,15 +35,11 @@ std::optional<EulerOrder> euler_order_from_axes(Axis a0, Axis a1, Axis a2) {
   return std::nullopt;
 }
 
-std::optional<EulerOrder> parse_euler_order(std::string_view text) {
-  if (text.size() != 3) return std::nullopt;
-  std::array<Axis, 3> axes{};
-  for (int k = 0; k < 3; ++k) {
-    const char c = static_cast<char>(std::toupper(static_cast<unsigned char>(text[k])));
-    if (c < 'X' || c > 'Z') return std::nullopt;
-    axes[k] = Axis(c - 'X');
+Result<EulerOrder> parse_euler_order(std::string_view text) {
+  for (size_t i = 0; i < kOrderNames.size(); ++i) {
+    if (iequals(text, kOrderNames[i])) return EulerOrder(i);
   }
-  return euler_order_from_axes(axes[0], axes[1], axes[2]);
+  return unknown_name_error("Euler order", text, kOrderNames);
 }
 
 std::string_view euler_order_name(EulerOrder order) { return kOrderNames[static_cast<int>(order)]; }

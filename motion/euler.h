@@ -7,6 +7,8 @@
 #include <optional>
 #include <string_view>
 
+#include "motion/result.h"
+
 namespace mw {
 
 enum class Axis : unsigned char { X = 0, Y = 1, Z = 2 };
@@ -15,8 +17,8 @@ enum class EulerOrder : unsigned char { XYZ, XZY, YXZ, YZX, ZXY, ZYX };
 
 std::array<Axis, 3> euler_axes(EulerOrder order);
 std::optional<EulerOrder> euler_order_from_axes(Axis a0, Axis a1, Axis a2);
-// "XYZ", "zyx": case-insensitive, as in ASF `axis` and `order` lines.
-std::optional<EulerOrder> parse_euler_order(std::string_view text);
+// "XYZ", "zyx": case-insensitive, as in ASF `axis` and `order` lines. The error lists the six orders.
+Result<EulerOrder> parse_euler_order(std::string_view text);
 std::string_view euler_order_name(EulerOrder order);
 
 // angles_rad[k] is the angle about the k-th axis of the order.

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <optional>
 
+#include "motion/text_scan.h"
+
 namespace mw {
 namespace {
 
@@ -164,17 +166,11 @@ const std::vector<Convention>& conventions() {
   return table;
 }
 
-std::string lower(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
 // "mixamorig:LeftArm" -> "leftarm"; "Bip01 L UpperArm" keeps its words.
 std::string bare_name(std::string_view name) {
   const auto colon = name.rfind(':');
   if (colon != std::string_view::npos) name.remove_prefix(colon + 1);
-  return lower(name);
+  return to_lower_ascii(name);
 }
 
 enum class Side { None, Left, Right };
@@ -245,7 +241,7 @@ JointRoleMap map_from_names(std::span<const std::string> names, const std::vecto
   bare.reserve(names.size());
   for (const std::string& name : names) bare.push_back(bare_name(name));
   auto find = [&](std::string_view wanted) {
-    const std::string w = lower(wanted);
+    const std::string w = to_lower_ascii(wanted);
     for (size_t i = 0; i < bare.size(); ++i) {
       if (bare[i] == w) return static_cast<int>(i);
     }

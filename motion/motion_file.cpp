@@ -8,17 +8,9 @@
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/file_io.h"
+#include "motion/text_scan.h"
 
 namespace mw {
-namespace {
-
-std::string lower_extension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
-}  // namespace
 
 Result<std::string> read_file_bytes(const std::filesystem::path& path, uint64_t max_bytes) {
   return read_regular_file(path, max_bytes);
@@ -43,7 +35,7 @@ Result<std::filesystem::path> find_asf_for(const std::filesystem::path& amc_path
   }
   if (best) return *best;
   return Error{amc_path.string() + ": no ASF skeleton found beside it (" + std::to_string(candidates.size()) +
-               " .asf files in " + folder.string() + "); give one with --asf"};
+               " .asf files in " + folder.string() + "); name the ASF to read it with"};
 }
 
 Result<ParsedMotion> read_motion_file(const std::filesystem::path& path, const ReadOptions& options,

@@ -27,6 +27,9 @@ struct ParsedMotion {
   Motion motion;
   std::string unit_source;  // "inferred from height 1.71 m", "given", "ASF units"; BVH adds the root reading
   RootReading root_reading = RootReading::Absolute;
+  // The unit was inferred or read from the ASF and gives a body outside a standing human's height (unit_source says
+  // by how much): the caller may want the unit given.
+  bool unit_in_doubt = false;
 };
 
 // Reads the whole file into memory; error messages name the path. Only a regular file of at most `max_bytes` is

@@ -22,6 +22,46 @@ std::string trim(std::string_view text) {
   return std::string(text.substr(first, last - first + 1));
 }
 
+Error unknown_name_error(std::string_view what, std::string_view given, std::span<const std::string_view> accepted) {
+  std::string message = "unknown " + std::string(what) + " '" + std::string(given) + "': expected ";
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    if (i > 0) message += i + 1 == accepted.size() ? " or " : ", ";
+    message += accepted[i];
+  }
+  return Error{std::move(message)};
+}
+
+std::string to_lower_ascii(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(), ascii_lower);
+  return out;
+}
+
+TextPosition text_position(std::string_view text, size_t offset) {
+  offset = std::min(offset, text.size());
+  TextPosition position;
+  size_t line_start = 0;
+  for (size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++position.line;
+      line_start = i + 1;
+    }
+  }
+  position.column = static_cast<int>(offset - line_start) + 1;
+  return position;
+}
+
+bool LineCursor::next(std::string_view& line) {
+  if (pos_ >= text_.size()) return false;
+  size_t end = text_.find('\n', pos_);
+  if (end == std::string_view::npos) end = text_.size();
+  line_start_ = pos_;
+  line = text_.substr(pos_, end - pos_);
+  pos_ = end + 1;
+  ++number_;
+  return true;
+}
+
 bool iequals(std::string_view a, std::string_view b) {
   return a.size() == b.size() &&
          std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return ascii_lower(x) == ascii_lower(y); });

@@ -1,9 +1,13 @@
 // Small text helpers shared by every reader of the library: one definition each.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
+
+#include "motion/result.h"
 
 namespace mw {
 
@@ -15,5 +19,40 @@ std::string trim(std::string_view text);
 
 // Equal when compared case-insensitively for ASCII.
 bool iequals(std::string_view a, std::string_view b);
+
+// The error of a parse_X given a name it does not know, listing the names it accepts:
+// "unknown length unit 'furlong': expected m, cm, mm, inch or cmu".
+Error unknown_name_error(std::string_view what, std::string_view given, std::span<const std::string_view> accepted);
+
+// `text` in ASCII lower case ("DANCE" -> "dance"); other bytes unchanged.
+std::string to_lower_ascii(std::string_view text);
+
+// Where a byte of a text is, as an editor shows it: line and column, both 1-based; the column counts bytes.
+struct TextPosition {
+  int line = 1;
+  int column = 1;
+};
+// The position of byte `offset` (the end of the text when past it), counting the '\n's before it.
+TextPosition text_position(std::string_view text, size_t offset);
+
+// The lines of a text one at a time, each without its '\n'. A '\r' before the '\n' stays on the line: readers that
+// accept CRLF strip it or take it for white space. A final '\n' starts no empty line.
+class LineCursor {
+ public:
+  explicit LineCursor(std::string_view text) : text_(text) {}
+
+  // The next line into `line`; false at the end of the text.
+  bool next(std::string_view& line);
+  // 1-based number of the line next() returned last; 0 before the first.
+  int line_number() const { return number_; }
+  // The byte offset of that line in the text.
+  size_t line_offset() const { return line_start_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  size_t line_start_ = 0;
+  int number_ = 0;
+};
 
 }  // namespace mw

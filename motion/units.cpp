@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "motion/kinematics.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
@@ -22,7 +23,7 @@ Result<LengthUnit> parse_length_unit(std::string_view text) {
     if (text == kNames[i]) return kUnits[i];
   }
   if (text == "in") return LengthUnit::Inch;
-  return Error{"unknown length unit '" + std::string(text) + "': expected m, cm, mm, inch or cmu"};
+  return unknown_name_error("length unit", text, kNames);
 }
 
 std::string_view length_unit_name(LengthUnit unit) { return kNames[static_cast<int>(unit)]; }

@@ -174,6 +174,7 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
   out.frame_rate = read->parsed.motion.frame_rate;
   out.joints = read->parsed.skeleton.joint_count();
   out.unit = read->parsed.unit_source;
+  out.unit_in_doubt = read->parsed.unit_in_doubt;
   out.warnings = std::move(result->warnings);
   if (options.segment) {
     // A second transaction: if it fails, the take stays imported without clips and the failure is reported.

@@ -70,7 +70,8 @@ struct ImportedFile {
   int frames = 0;       // imported only
   double frame_rate = 0.0;
   int joints = 0;
-  std::string unit;  // how the unit was decided
+  std::string unit;            // how the unit was decided
+  bool unit_in_doubt = false;  // ParsedMotion::unit_in_doubt
   std::vector<std::string> warnings;
   std::optional<size_t> clips;  // segmented: the clips written
   std::string segment_error;    // segmenting failed (the take stays imported without clips)

@@ -70,14 +70,6 @@ Result<std::vector<CsvRecord>> parse_csv(std::string_view text, const std::strin
   return records;
 }
 
-// Header names in any case: "Path", "DANCE".
-std::string lower_ascii(std::string s) {
-  for (char& c : s) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return s;
-}
-
 }  // namespace
 
 const std::vector<std::string>& manifest_columns() {
@@ -103,7 +95,8 @@ Result<std::vector<ManifestRow>> parse_manifest(std::string_view text, const std
   if (records->empty()) return parse_error(name, 1, 0, "empty manifest: expected a header row with a 'path' column");
   std::vector<std::string> header;
   // Header names in any case: "Path", "DANCE" and "path", "dance" are the same columns.
-  for (std::string& column : records->front().fields) header.push_back(lower_ascii(trim(column)));
+  for (std::string& column : records->front().fields)
+    header.push_back(to_lower_ascii(trim(column)));  // header names in any case: "Path", "DANCE"
   const auto& known = manifest_columns();
   int path_column = -1;
   for (size_t c = 0; c < header.size(); ++c) {

@@ -25,6 +25,7 @@
 #include "motion/motion.h"
 #include "motion/result.h"
 #include "motion/skeleton.h"
+#include "motion/text_scan.h"
 
 namespace mw::impl {
 
@@ -55,17 +56,15 @@ inline bool is_separator(char c) {
 
 class LineReader {
  public:
-  explicit LineReader(std::string_view text) : text_(text) {}
+  explicit LineReader(std::string_view text) : cursor_(text) {}
 
   // Splits the next line into `line`; false at the end of the text.
   bool next(Line& line);
 
-  int lines_read() const { return number_; }
+  int lines_read() const { return cursor_.line_number(); }
 
  private:
-  std::string_view text_;
-  size_t pos_ = 0;
-  int number_ = 0;
+  LineCursor cursor_;
 };
 
 // Case-insensitive (ASCII) prefix test.

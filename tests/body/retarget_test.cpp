@@ -194,7 +194,8 @@ TEST(Retarget, MissingArmsAreNamedOrHeldAtRest) {
   EXPECT_NE(message.find("131_03.bvh"), std::string::npos) << message;
   EXPECT_NE(message.find("left_wrist"), std::string::npos) << message;
   EXPECT_NE(message.find("right_wrist"), std::string::npos) << message;
-  EXPECT_NE(message.find("--allow-partial"), std::string::npos) << message;
+  EXPECT_NE(message.find("allow_partial"), std::string::npos) << message;
+  EXPECT_EQ(message.find("--"), std::string::npos) << message;  // the library names no command-line flag
 
   RetargetOptions options;
   options.allow_partial = true;

@@ -6,13 +6,29 @@ namespace mw {
 namespace {
 
 TEST(Score, NamesRoundTripForEveryPartDirectionAndLevel) {
-  for (BodyPart part : all_body_parts()) EXPECT_EQ(parse_body_part(body_part_name(part)), part);
+  for (BodyPart part : all_body_parts()) EXPECT_EQ(*parse_body_part(body_part_name(part)), part);
   for (int d = 0; d < kDirectionCount; ++d) {
-    EXPECT_EQ(parse_direction(direction_name(static_cast<Direction>(d))), static_cast<Direction>(d));
+    EXPECT_EQ(*parse_direction(direction_name(static_cast<Direction>(d))), static_cast<Direction>(d));
   }
-  for (Level level : {Level::High, Level::Middle, Level::Low}) EXPECT_EQ(parse_level(level_name(level)), level);
-  EXPECT_FALSE(parse_direction("up").has_value());
+  for (Level level : {Level::High, Level::Middle, Level::Low}) EXPECT_EQ(*parse_level(level_name(level)), level);
+  for (TurnSupport support : {TurnSupport::Both, TurnSupport::Left, TurnSupport::Right, TurnSupport::Air}) {
+    EXPECT_EQ(*parse_turn_support(turn_support_name(support)), support);
+  }
+  EXPECT_EQ(*parse_body_part("arm.left"), BodyPart::ArmUpperLeft);
+  EXPECT_EQ(*parse_level("mid"), Level::Middle);
   EXPECT_EQ(staff_order().size(), static_cast<size_t>(kBodyPartCount));
+}
+
+TEST(Score, ParseErrorsListTheAcceptedNames) {
+  EXPECT_EQ(parse_direction("up").error().message,
+            "unknown direction 'up': expected place, forward, backward, left, right, left-forward, right-forward, "
+            "left-backward or right-backward");
+  EXPECT_EQ(parse_level("top").error().message, "unknown level 'top': expected high, middle or low");
+  EXPECT_EQ(parse_turn_support("hands").error().message,
+            "unknown turn support 'hands': expected both, left, right or air");
+  const std::string part = parse_body_part("tail").error().message;
+  EXPECT_EQ(part.rfind("unknown body part 'tail': expected support.left, support.right, ", 0), 0u) << part;
+  EXPECT_NE(part.find(", arm.lower.right or head"), std::string::npos) << part;
 }
 
 TEST(Score, MirroredSwapsSidesAndKeepsTheHead) {

@@ -14,4 +14,5 @@ mw_add_gtest(motion_tests
     bvh_root_reading_test.cpp
     body_frame_test.cpp
     smoothing_test.cpp
+    text_scan_test.cpp
   LIBS mw_motion)

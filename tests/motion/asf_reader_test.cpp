@@ -65,6 +65,7 @@ TEST_F(AsfAmcCmu86, GivenUnitOverridesTheAsfUnits) {
   EXPECT_EQ(result->motion.frame_count, 5);
   EXPECT_DOUBLE_EQ(result->skeleton.unit_scale, 0.01);
   EXPECT_EQ(result->unit_source.rfind("given", 0), 0u);
+  EXPECT_FALSE(result->unit_in_doubt);  // given: the caller chose it
   EXPECT_NEAR(result->skeleton.rest_height(), skeleton().rest_height() * 0.01 / kCmuMetresPerUnit, 1e-4);
   EXPECT_NEAR(result->motion.root_position(0).y(), 18.0959 * 0.01, 1e-6);
 }
@@ -74,6 +75,8 @@ TEST_F(AsfAmcHdm05, ImplausibleHeightIsReported) {
   ASSERT_TRUE(result.ok()) << result.error().message;
   EXPECT_NEAR(result->skeleton.rest_height(), 0.79, 0.01);
   EXPECT_NE(result->unit_source.find("outside"), std::string::npos) << result->unit_source;
+  EXPECT_TRUE(result->unit_in_doubt);
+  EXPECT_EQ(result->unit_source.find("--"), std::string::npos) << result->unit_source;  // no command-line flag
 }
 
 TEST(AsfAmcSynthetic, LengthFactorGivesMetresPerUnit) {

@@ -109,6 +109,7 @@ TEST(BvhReader, CmuUnitsAreInferredForTheWalk) {
   ASSERT_TRUE(parsed.ok());
   EXPECT_NEAR(parsed->skeleton.unit_scale, 0.0254 / 0.45, 1e-9);
   EXPECT_DOUBLE_EQ(parsed->motion.frame_rate, 120.0);
+  EXPECT_FALSE(parsed->unit_in_doubt);
   auto forced = read_motion_file(data_path("bvh/wspr/walk.bvh"), ReadOptions{LengthUnit::Inch});
   ASSERT_TRUE(forced.ok());
   EXPECT_DOUBLE_EQ(forced->skeleton.unit_scale, 0.0254);

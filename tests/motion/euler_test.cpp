@@ -11,11 +11,13 @@ constexpr EulerOrder kOrders[] = {EulerOrder::XYZ, EulerOrder::XZY, EulerOrder::
                                   EulerOrder::YZX, EulerOrder::ZXY, EulerOrder::ZYX};
 
 TEST(Euler, ParsesOrderNamesCaseInsensitively) {
-  EXPECT_EQ(parse_euler_order("xyz"), EulerOrder::XYZ);
-  EXPECT_EQ(parse_euler_order("ZXY"), EulerOrder::ZXY);
-  EXPECT_FALSE(parse_euler_order("XXY").has_value());
-  EXPECT_FALSE(parse_euler_order("XY").has_value());
-  for (EulerOrder order : kOrders) EXPECT_EQ(parse_euler_order(euler_order_name(order)), order);
+  EXPECT_EQ(*parse_euler_order("xyz"), EulerOrder::XYZ);
+  EXPECT_EQ(*parse_euler_order("ZXY"), EulerOrder::ZXY);
+  EXPECT_FALSE(parse_euler_order("XY").ok());
+  const Result<EulerOrder> bad = parse_euler_order("XXY");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message, "unknown Euler order 'XXY': expected XYZ, XZY, YXZ, YZX, ZXY or ZYX");
+  for (EulerOrder order : kOrders) EXPECT_EQ(*parse_euler_order(euler_order_name(order)), order);
 }
 
 TEST(Euler, IntrinsicProductInListedOrder) {

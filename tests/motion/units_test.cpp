@@ -11,7 +11,7 @@ TEST(Units, ParsesNamesAndRejectsOthers) {
   EXPECT_EQ(*parse_length_unit("cmu"), LengthUnit::Cmu);
   auto bad = parse_length_unit("furlong");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find("expected m, cm, mm, inch or cmu"), std::string::npos);
+  EXPECT_EQ(bad.error().message, "unknown length unit 'furlong': expected m, cm, mm, inch or cmu");
 }
 
 TEST(Units, InfersTheUnitThatMakesAStandingHuman) {
