@@ -13,6 +13,10 @@ add_library(mw_db STATIC
   library_clips.cpp
   library_scores.cpp
   library_check.cpp
+  library_dump.cpp
+  library_compositions.cpp
+  library_delete.cpp
+  library_edit.cpp
   bodies.cpp
 )
 mw_install_module(mw_db db)

@@ -110,6 +110,9 @@ Result<TakeRecord> take_from_row(sqlite3* db, const Statement& s) {
       string_column(db, "SELECT name FROM original WHERE take_id = ?1 AND position > 0 ORDER BY position", take.id);
   if (!companions) return companions.error();
   take.companion_files = std::move(*companions);
+  auto tags = string_column(db, "SELECT tag FROM take_tag WHERE take_id = ?1 ORDER BY id", take.id);
+  if (!tags) return tags.error();
+  take.tags = std::move(*tags);
   return take;
 }
 
@@ -133,9 +136,9 @@ Result<DanceRecord> dance_from_row(sqlite3* db, const Statement& s) {
 }
 
 constexpr std::string_view kClipColumns =
-    "SELECT id, take_id, begin_frame, end_frame, label, method, parameters, created_at FROM clip ";
+    "SELECT id, take_id, begin_frame, end_frame, label, method, parameters, created_at, notes FROM clip ";
 
-ClipRecord clip_from_row(const Statement& s) {
+Result<ClipRecord> clip_from_row(sqlite3* db, const Statement& s) {
   ClipRecord clip;
   clip.id = s.int64(0);
   clip.take_id = s.int64(1);
@@ -145,6 +148,10 @@ ClipRecord clip_from_row(const Statement& s) {
   clip.method = s.text(5);
   clip.parameters_json = s.text(6);
   clip.created_at = s.text(7);
+  clip.notes = s.text(8);
+  auto tags = string_column(db, "SELECT tag FROM clip_tag WHERE clip_id = ?1 ORDER BY id", clip.id);
+  if (!tags) return tags.error();
+  clip.tags = std::move(*tags);
   return clip;
 }
 
@@ -290,8 +297,18 @@ Result<std::vector<ClipRecord>> Library::list_clips(const ClipFilter& filter) co
     }
     bind_optional(*statement, 2, filter.method);
     bind_optional(*statement, 3, filter.label);
-    return collect<ClipRecord>(*statement, [](const Statement& s) -> Result<ClipRecord> { return clip_from_row(s); });
+    return collect<ClipRecord>(*statement, [&](const Statement& s) { return clip_from_row(impl_->db, s); });
   });
+}
+
+Result<TakeRecord> impl::get_take_record(sqlite3* db, int64_t take_id) {
+  auto statement = Statement::prepare(db, std::string(kTakeColumns) + "WHERE t.id = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, take_id);
+  auto row = statement->step();
+  if (!row) return row.error();
+  if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+  return take_from_row(db, *statement);
 }
 
 Result<TakeRecord> Library::get_take(int64_t take_id) const {
@@ -299,13 +316,7 @@ Result<TakeRecord> Library::get_take(int64_t take_id) const {
     sqlite3* db = impl_->db;
     auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
-    auto statement = Statement::prepare(db, std::string(kTakeColumns) + "WHERE t.id = ?1");
-    if (!statement) return statement.error();
-    statement->bind(1, take_id);
-    auto row = statement->step();
-    if (!row) return row.error();
-    if (!*row) return Error{"no take with id " + std::to_string(take_id)};
-    return take_from_row(db, *statement);
+    return get_take_record(db, take_id);
   });
 }
 
@@ -332,7 +343,7 @@ Result<ClipRecord> Library::get_clip(int64_t clip_id) const {
     auto row = statement->step();
     if (!row) return row.error();
     if (!*row) return Error{"no clip with id " + std::to_string(clip_id)};
-    return clip_from_row(*statement);
+    return clip_from_row(impl_->db, *statement);
   });
 }
 

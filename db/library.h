@@ -21,7 +21,7 @@
 namespace mw {
 
 // The schema version this build writes; files of older versions are migrated on open.
-inline constexpr int kLibrarySchemaVersion = 3;
+inline constexpr int kLibrarySchemaVersion = 4;
 
 enum class OpenMode {
   CreateIfMissing,  // create and initialise the file if it does not exist
@@ -48,13 +48,15 @@ class Library {
 
   // Imports one take in one transaction. `source_name` is the file's name, `original_bytes` its exact content,
   // `parsed` what the reader made of it (options.companion_files: other files it was read from, kept too). If a
-  // take with the same SHA-256 (of `original_bytes`) exists, nothing changes and the outcome
-  // is `skipped` with that take's id. The dance and the performers are found by name or created; an existing
-  // dance keeps its fields (empty ones are filled in, tags are added; a differing value becomes a warning).
+  // take read from the same files exists (the same SHA-256 of `original_bytes` and of every companion file, in
+  // order: an AMC with another ASF is another take), nothing changes and the outcome is `skipped` with its id. The
+  // dance and the performers are found by name or created; an existing dance keeps its fields (empty ones are filled
+  // in, tags are added; a differing value becomes a warning).
   Result<ImportResult> import_take(const TakeMetadata& metadata, std::string_view source_name,
                                    std::string_view original_bytes, const ParsedMotion& parsed,
                                    const ImportOptions& options = {});
-  // The take whose original has this SHA-256 (lowercase hex), if any: lets a caller skip parsing a known file.
+  // The take read from this one file alone, by its SHA-256 (lowercase hex), if any: lets a caller skip parsing a
+  // known file. A take read with companion files (an AMC and its ASF) is not found by its first file's hash.
   Result<std::optional<int64_t>> find_take_by_sha256(std::string_view sha256) const;
 
   Result<std::vector<TakeRecord>> list_takes(const TakeFilter& filter = {}) const;  // by id
@@ -80,10 +82,29 @@ class Library {
   Result<int64_t> add_clip(int64_t take_id, const ClipSpec& clip);
   // Replaces, in one transaction, the take's clips made by `method` (not "manual") with `clips`, whose method
   // must all be `method`, and writes each clip's score when it has one (ClipSpec::score). Other methods' clips and
-  // manual clips are kept. On any error, a score that does not validate included, nothing changes.
+  // manual clips are kept. New clips get new ids: an id is never handed out twice.
+  // Saved work is kept and reported: a hand-made score (any whose source does not start "segmented from") of a
+  // removed clip moves to the new clip of the same frames, or stays with its clip, kept as a manual clip. Stored
+  // compositions that name a removed clip are listed; a pinned one still replays exactly, an unpinned one (saved
+  // before schema 4) would be orphaned, so the replacement fails naming it unless `orphan_unpinned`.
+  // On any error, a score that does not validate included, nothing changes.
   Result<ClipReplacement> replace_clips_made_by(int64_t take_id, std::string_view method,
-                                                const std::vector<ClipSpec>& clips);
+                                                const std::vector<ClipSpec>& clips, bool orphan_unpinned = false);
   Status remove_clip(int64_t clip_id);
+
+  // Deletions, each one transaction (db/library_delete.cpp). A take or clip still referenced (a take's clips,
+  // scores and compositions; a clip's score and the unpinned compositions naming it) is refused, naming what refers
+  // to it, unless `cascade`: then those go with it and Deletion::removed lists them. A composition pinned to a clip
+  // does not need the clip. Original files are deleted with their take, never changed.
+  Result<Deletion> delete_take(int64_t take_id, bool cascade);
+  Result<Deletion> delete_clip(int64_t clip_id, bool cascade);
+  Result<Deletion> delete_score(int64_t score_id);
+  Result<Deletion> delete_composition(int64_t composition_id);
+
+  // Changes a take's catalogue fields in one transaction (db/library_edit.cpp); its original files, skeleton and
+  // motion stay as imported. Returns one line per change ("place: \"\" -> \"Leeds\""); fails, changing nothing,
+  // on a bad value or an unknown tag to remove.
+  Result<std::vector<std::string>> edit_take(int64_t take_id, const TakeEdit& edit);
 
   // The Labanotation score of a take or clip: stored as native JSON and as symbol rows, replacing the owner's
   // previous score, in one transaction. The score must validate. Returns the score's id.
@@ -93,8 +114,14 @@ class Library {
   // Every stored score with its owner, ordered by take, then the take's own score before its clips'.
   Result<std::vector<StoredScore>> list_scores() const;
 
-  // A composition: a recipe (JSON) that reproduces a composed motion, under a unique name.
-  Result<int64_t> save_composition(std::string_view name, std::string_view recipe_json);
+  // A composition: a recipe (JSON) that reproduces a composed motion, under a unique name, with what each step
+  // read pinned (`sources`, one per step, in order; db/library_compositions.cpp), in one transaction.
+  Result<int64_t> save_composition(std::string_view name, std::string_view recipe_json,
+                                   const std::vector<CompositionSource>& sources = {});
+  // The composition's pinned sources in step order; empty for a composition saved before schema 4.
+  Result<std::vector<CompositionSource>> composition_sources(int64_t composition_id) const;
+  // The stored compositions that name the clip, or the take (directly or through one of its clips).
+  Result<std::vector<CompositionUse>> find_compositions_using(const ScoreOwner& item) const;
   Result<CompositionRecord> get_composition(int64_t composition_id) const;
   Result<std::vector<CompositionRecord>> list_compositions() const;
 
@@ -104,9 +131,11 @@ class Library {
   Result<BodyRecord> get_body(std::string_view name) const;
   Result<std::string> body_glb(std::string_view name) const;
 
-  // Verifies the whole file: SQLite's integrity and foreign-key checks, every original's SHA-256, every skeleton
-  // and motion decoding with sizes matching its take, every clip inside its take, the search index in step with
-  // the records. An empty list means the library is sound; an error means the check itself could not run.
+  // Verifies the whole file: SQLite's integrity and foreign-key checks, every original's SHA-256 and each take's
+  // dedup key, every skeleton and motion decoding with sizes matching its take, every clip inside its take, the
+  // search index in step with the records, every score, and every composition's references: a pinned source whose
+  // take is gone or whose frames no longer hash to the pin (changed), an unpinned step naming a clip or take that
+  // is gone (dangling). An empty list means the library is sound; an error means the check itself could not run.
   Result<std::vector<CheckProblem>> check() const;
 
   // Every table's rows as text, in a deterministic order (blobs longer than 32 bytes as size and SHA-256). Two
@@ -118,6 +147,10 @@ class Library {
   explicit Library(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// The hash a composition pins for what a step read (CompositionSource::motion_sha256): the SHA-256 of the
+// skeleton as the library encodes it (db/skeleton_json.h), a newline, and the frames' motion blob (db/motion_blob.h).
+Result<std::string> motion_content_sha256(const Skeleton& skeleton, const Motion& motion);
 
 // The FTS5 query that search() runs for `text`: every word as a quoted string ("" for a quote inside),
 // a trailing '*' kept outside the quotes as a prefix marker, control characters as separators. Empty when the

@@ -26,9 +26,7 @@ namespace mw {
 
 using namespace impl;  // the helpers shared by the files of Library (db/impl/library_internal.h)
 
-namespace {
-
-using nlohmann::json;
+namespace impl {
 
 // ---- text checks -------------------------------------------------------------------------------------------
 
@@ -194,10 +192,15 @@ Result<int64_t> find_or_create_performer(sqlite3* db, const std::string& name) {
   return find->int64(0);
 }
 
-Result<std::optional<int64_t>> take_with_sha256(sqlite3* db, std::string_view sha256) {
-  auto find = Statement::prepare(db, "SELECT id FROM take WHERE sha256 = ?1");
+}  // namespace impl
+
+namespace {
+
+// The take whose dedup key (migrations.h, take_files_key) is `files_sha256`.
+Result<std::optional<int64_t>> take_with_files_key(sqlite3* db, std::string_view files_sha256) {
+  auto find = Statement::prepare(db, "SELECT id FROM take WHERE files_sha256 = ?1");
   if (!find) return find.error();
-  find->bind(1, sha256);
+  find->bind(1, files_sha256);
   auto row = find->step();
   if (!row) return row.error();
   if (!*row) return std::optional<int64_t>();
@@ -207,7 +210,7 @@ Result<std::optional<int64_t>> take_with_sha256(sqlite3* db, std::string_view sh
 }  // namespace
 
 Result<std::optional<int64_t>> Library::find_take_by_sha256(std::string_view sha256) const {
-  return impl_->run([&] { return take_with_sha256(impl_->db, sha256); });
+  return impl_->run([&] { return take_with_files_key(impl_->db, sha256); });
 }
 
 Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::string_view source_name,
@@ -245,8 +248,12 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
     }
     ImportResult result;
     result.sha256 = *sha256;
-    // A known file is skipped before the costly encoding and without taking the write lock.
-    auto known = take_with_sha256(impl_->db, *sha256);
+    std::vector<std::string> file_hashes{*sha256};
+    for (const Companion& companion : companions) file_hashes.push_back(companion.sha256);
+    auto files_key = take_files_key(file_hashes);
+    if (!files_key) return fail(files_key.error());
+    // Known files are skipped before the costly encoding and without taking the write lock.
+    auto known = take_with_files_key(impl_->db, *files_key);
     if (!known) return fail(known.error());
     if (*known) {
       result.outcome = ImportOutcome::Skipped;
@@ -276,7 +283,7 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
     auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return fail(transaction.error());
     // Again inside the transaction: another process may have imported the same file meanwhile.
-    auto existing = take_with_sha256(db, *sha256);
+    auto existing = take_with_files_key(db, *files_key);
     if (!existing) return fail(existing.error());
     if (*existing) {
       result.outcome = ImportOutcome::Skipped;
@@ -306,8 +313,8 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
       auto insert = Statement::prepare(
           db,
           "INSERT INTO take (dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count, "
-          "joint_count, height_m, source_name, source_format, original_size, sha256, unit_scale, unit_source) "
-          "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
+          "joint_count, height_m, source_name, source_format, original_size, sha256, unit_scale, unit_source, "
+          "files_sha256) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
       if (!insert) return fail(insert.error());
       if (dance_id) {
         insert->bind(1, *dance_id);
@@ -319,6 +326,7 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
       insert->bind(9, parsed.skeleton.joint_count()).bind(10, height_m).bind(11, name);
       insert->bind(12, parsed.skeleton.source_format).bind(13, static_cast<int64_t>(original_bytes.size()));
       insert->bind(14, *sha256).bind(15, parsed.skeleton.unit_scale).bind(16, parsed.unit_source);
+      insert->bind(17, *files_key);
       if (auto status = insert->run(); !status) return fail(status.error());
       result.take_id = sqlite3_last_insert_rowid(db);
       auto link =

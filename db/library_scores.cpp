@@ -146,7 +146,8 @@ Result<std::vector<StoredScore>> Library::list_scores() const {
   });
 }
 
-Result<int64_t> Library::save_composition(std::string_view name, std::string_view recipe_json) {
+Result<int64_t> Library::save_composition(std::string_view name, std::string_view recipe_json,
+                                          const std::vector<CompositionSource>& sources) {
   return impl_->run([&]() -> Result<int64_t> {
     MW_TRY(impl_->require_writable());
     if (name.empty()) return Error{"a composition needs a name"};
@@ -169,6 +170,7 @@ Result<int64_t> Library::save_composition(std::string_view name, std::string_vie
     insert->bind(1, name).bind(2, recipe_json);
     MW_TRY(insert->run());
     const int64_t id = sqlite3_last_insert_rowid(db);
+    MW_TRY(write_composition_sources(db, id, sources));
     MW_TRY(transaction->commit());
     return id;
   });

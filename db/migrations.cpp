@@ -2,9 +2,11 @@
 
 #include <cassert>
 #include <string>
+#include <vector>
 
 #include "db/impl/bodies_seed.h"
 #include "db/impl/sqlite_util.h"
+#include "db/sha256.h"
 
 #ifndef MW_VERSION
 #define MW_VERSION "unknown"
@@ -204,17 +206,208 @@ Status migrate_to_v3(sqlite3* db) {
   return insert_shipped_bodies(db);
 }
 
+// Version 4: saved work never silently changes.
+// - take, clip and composition ids are never reused (AUTOINCREMENT): a clip:ID or take:ID written down stays the
+//   one it named or names nothing. The tables are rebuilt (created anew, rows copied with their ids, the old ones
+//   dropped, the new ones renamed) with foreign keys off, as SQLite's ALTER TABLE procedure prescribes. The clip
+//   counter starts above every clip id a stored recipe names, so an id freed before this version is not handed out.
+// - a take's dedup key, files_sha256, covers every file it was read from (an AMC with another ASF is another
+//   take); take.sha256 (the imported file's own hash) is no longer unique.
+// - tags and notes on takes and clips, as dances have them.
+// - composition_source: what each step of a stored composition read (its take, frames, the hash of the skeleton
+//   and motion it read, the score it used), so that replaying writes the same bytes or refuses by name.
+constexpr std::string_view kSchemaV4 = R"sql(
+DROP TRIGGER clip_inside_take_insert;
+DROP TRIGGER clip_inside_take_update;
+
+CREATE TABLE take_v4 (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  dance_id INTEGER REFERENCES dance(id),
+  date TEXT NOT NULL DEFAULT '',
+  place TEXT NOT NULL DEFAULT '',
+  capture_system TEXT NOT NULL DEFAULT '',
+  licence TEXT NOT NULL DEFAULT '',
+  notes TEXT NOT NULL DEFAULT '',
+  frame_rate REAL NOT NULL CHECK (frame_rate > 0),
+  frame_count INTEGER NOT NULL CHECK (frame_count > 0),
+  joint_count INTEGER NOT NULL CHECK (joint_count > 0),
+  height_m REAL NOT NULL,
+  source_name TEXT NOT NULL CHECK (source_name <> ''),
+  source_format TEXT NOT NULL,
+  original_size INTEGER NOT NULL CHECK (original_size >= 0),
+  sha256 TEXT NOT NULL CHECK (length(sha256) = 64 AND sha256 NOT GLOB '*[^0-9a-f]*'),
+  files_sha256 TEXT NOT NULL UNIQUE CHECK (length(files_sha256) = 64 AND files_sha256 NOT GLOB '*[^0-9a-f]*'),
+  unit_scale REAL NOT NULL CHECK (unit_scale > 0),
+  unit_source TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+INSERT INTO take_v4 (id, dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count,
+  joint_count, height_m, source_name, source_format, original_size, sha256, files_sha256, unit_scale,
+  unit_source, created_at)
+SELECT id, dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count, joint_count, height_m,
+  source_name, source_format, original_size, sha256, sha256, unit_scale, unit_source, created_at FROM take;
+DROP TABLE take;
+ALTER TABLE take_v4 RENAME TO take;
+CREATE INDEX take_by_dance ON take(dance_id);
+CREATE INDEX take_by_sha256 ON take(sha256);
+
+CREATE TABLE clip_v4 (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  take_id INTEGER NOT NULL REFERENCES take(id) ON DELETE CASCADE,
+  begin_frame INTEGER NOT NULL CHECK (begin_frame >= 0),
+  end_frame INTEGER NOT NULL CHECK (end_frame > begin_frame),
+  label TEXT NOT NULL DEFAULT '',
+  method TEXT NOT NULL CHECK (method <> ''),
+  parameters TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(parameters) AND json_type(parameters) = 'object'),
+  notes TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+INSERT INTO clip_v4 (id, take_id, begin_frame, end_frame, label, method, parameters, created_at)
+SELECT id, take_id, begin_frame, end_frame, label, method, parameters, created_at FROM clip;
+DROP TABLE clip;
+ALTER TABLE clip_v4 RENAME TO clip;
+CREATE INDEX clip_by_take ON clip(take_id, method);
+CREATE TRIGGER clip_inside_take_insert BEFORE INSERT ON clip
+WHEN NEW.end_frame > (SELECT frame_count FROM take WHERE id = NEW.take_id)
+BEGIN SELECT RAISE(ABORT, 'clip ends after the last frame of its take'); END;
+CREATE TRIGGER clip_inside_take_update BEFORE UPDATE OF take_id, begin_frame, end_frame ON clip
+WHEN NEW.end_frame > (SELECT frame_count FROM take WHERE id = NEW.take_id)
+BEGIN SELECT RAISE(ABORT, 'clip ends after the last frame of its take'); END;
+
+CREATE TABLE composition_v4 (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL COLLATE NOCASE UNIQUE CHECK (name <> ''),
+  recipe TEXT NOT NULL CHECK (json_valid(recipe)),
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+INSERT INTO composition_v4 (id, name, recipe, created_at) SELECT id, name, recipe, created_at FROM composition;
+DROP TABLE composition;
+ALTER TABLE composition_v4 RENAME TO composition;
+
+-- The highest clip id any stored recipe names: a clip deleted before this version keeps its id retired.
+INSERT INTO sqlite_sequence (name, seq) SELECT 'clip', 0 WHERE NOT EXISTS
+  (SELECT 1 FROM sqlite_sequence WHERE name = 'clip');
+UPDATE sqlite_sequence SET seq = max(seq, ifnull((SELECT max(CAST(substr(json_extract(j.value, '$.ref'), 6) AS INTEGER))
+  FROM composition c, json_each(c.recipe, '$.clips') j
+  WHERE json_valid(c.recipe) AND json_extract(j.value, '$.ref') LIKE 'clip:%'), 0)) WHERE name = 'clip';
+
+CREATE TABLE take_tag (
+  id INTEGER PRIMARY KEY,
+  take_id INTEGER NOT NULL REFERENCES take(id) ON DELETE CASCADE,
+  tag TEXT NOT NULL COLLATE NOCASE CHECK (tag <> ''),
+  UNIQUE (take_id, tag)
+) STRICT;
+
+CREATE TABLE clip_tag (
+  id INTEGER PRIMARY KEY,
+  clip_id INTEGER NOT NULL REFERENCES clip(id) ON DELETE CASCADE,
+  tag TEXT NOT NULL COLLATE NOCASE CHECK (tag <> ''),
+  UNIQUE (clip_id, tag)
+) STRICT;
+
+-- One row per step of a stored composition: what it read. take_id has no cascade: a take a composition used is
+-- not deleted under it. clip_id (the clip a clip:ID step named) is no foreign key: the clip may be re-segmented
+-- away while the pin, and so the composition, stays exact.
+CREATE TABLE composition_source (
+  composition_id INTEGER NOT NULL REFERENCES composition(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  ref TEXT NOT NULL CHECK (ref <> ''),
+  take_id INTEGER NOT NULL REFERENCES take(id),
+  clip_id INTEGER,
+  begin_frame INTEGER NOT NULL CHECK (begin_frame >= 0),
+  end_frame INTEGER NOT NULL CHECK (end_frame > begin_frame),
+  motion_sha256 TEXT NOT NULL CHECK (length(motion_sha256) = 64 AND motion_sha256 NOT GLOB '*[^0-9a-f]*'),
+  score TEXT CHECK (score IS NULL OR json_valid(score)),
+  PRIMARY KEY (composition_id, position)
+) STRICT, WITHOUT ROWID;
+CREATE INDEX composition_source_by_take ON composition_source(take_id);
+CREATE INDEX composition_source_by_clip ON composition_source(clip_id);
+)sql";
+
+// The dedup key of the takes read from more than one file, which the SQL above set to the first file's hash.
+Status key_takes_by_all_their_files(sqlite3* db) {
+  auto takes = Statement::prepare(db, "SELECT DISTINCT take_id FROM original WHERE position > 0 ORDER BY take_id");
+  if (!takes) return takes.error();
+  std::vector<int64_t> ids;
+  for (;;) {
+    auto row = takes->step();
+    if (!row) return row.error();
+    if (!*row) break;
+    ids.push_back(takes->int64(0));
+  }
+  auto files = Statement::prepare(db, "SELECT sha256 FROM original WHERE take_id = ?1 ORDER BY position");
+  auto update = Statement::prepare(db, "UPDATE take SET files_sha256 = ?1 WHERE id = ?2");
+  if (!files) return files.error();
+  if (!update) return update.error();
+  for (const int64_t id : ids) {
+    files->reset();
+    files->bind(1, id);
+    std::vector<std::string> hashes;
+    for (;;) {
+      auto row = files->step();
+      if (!row) return row.error();
+      if (!*row) break;
+      hashes.push_back(files->text(0));
+    }
+    MW_ASSIGN_OR_RETURN(const std::string key, take_files_key(hashes));
+    update->reset();
+    update->bind(1, key).bind(2, id);
+    MW_TRY(update->run());
+  }
+  return {};
+}
+
+Status migrate_to_v4(sqlite3* db) {
+  // Dropping a table with foreign keys on would delete its children (ON DELETE CASCADE): run_migrations turns
+  // them off; refuse rather than lose rows if they are on.
+  MW_ASSIGN_OR_RETURN(const int64_t foreign_keys, query_int(db, "PRAGMA foreign_keys"));
+  if (foreign_keys != 0) return Error{"rebuilding tables needs foreign keys off"};
+  MW_TRY(exec(db, kSchemaV4));
+  MW_TRY(key_takes_by_all_their_files(db));
+  for (const char* table : {"take", "clip", "composition", "take_performer", "original", "skeleton", "motion", "score",
+                            "clip_tag", "take_tag", "composition_source"}) {
+    MW_ASSIGN_OR_RETURN(const int64_t broken,
+                        query_int(db, std::string("SELECT count(*) FROM pragma_foreign_key_check('") + table + "')"));
+    if (broken != 0) {
+      return Error{std::to_string(broken) + " rows of " + table + " refer to missing rows after rebuilding"};
+    }
+  }
+  return {};
+}
+
 constexpr Migration kMigrations[] = {
     {1, "catalogue, originals, skeletons, motions, clips, search index", &migrate_to_v1},
     {2, "Labanotation scores and their symbols; compositions", &migrate_to_v2},
     {3, "body models, with the shipped ones", &migrate_to_v3},
+    {4, "ids never reused, dedup over all files, take and clip tags, composition pins", &migrate_to_v4},
 };
 
 }  // namespace
 
+Result<std::string> take_files_key(const std::vector<std::string>& file_sha256s) {
+  if (file_sha256s.empty()) return Error{"a take is read from at least one file"};
+  if (file_sha256s.size() == 1) return file_sha256s.front();
+  std::string list;
+  for (const std::string& hash : file_sha256s) list += hash + "\n";
+  return sha256_hex(list);
+}
+
 std::span<const Migration> migrations() { return kMigrations; }
 
 Status run_migrations(sqlite3* db, std::span<const Migration> list) {
+  // Foreign keys are off while migrating (a rebuilt table is dropped and renamed; each migration checks what it
+  // rebuilt), and back as they were after, whatever happens. The pragma is a no-op inside a transaction.
+  auto foreign_keys = query_int(db, "PRAGMA foreign_keys");
+  if (!foreign_keys) return foreign_keys.error();
+  MW_TRY(exec(db, "PRAGMA foreign_keys = OFF"));
+  Status status = run_migrations_in_order(db, list);
+  if (*foreign_keys != 0) {
+    if (auto restored = exec(db, "PRAGMA foreign_keys = ON"); !restored && status) return restored;
+  }
+  return status;
+}
+
+Status run_migrations_in_order(sqlite3* db, std::span<const Migration> list) {
   const int latest = list.empty() ? 0 : list.back().version;
   for (size_t i = 0; i < list.size(); ++i) {
     assert(list[i].version == static_cast<int>(i) + 1);

@@ -59,6 +59,7 @@ struct TakeRecord {
   int64_t original_size = 0;                 // bytes
   std::string sha256;                        // of the original bytes, lowercase hex
   std::vector<std::string> companion_files;  // names of the other files kept with it (an AMC's ASF)
+  std::vector<std::string> tags;             // the take's own tags (its dance's are in DanceRecord)
   double unit_scale = 1.0;                   // metres per unit of the source file
   std::string unit_source;                   // how the unit was decided ("inferred from height 1.71 m")
   std::string created_at;                    // UTC, "2025-01-31T12:00:00Z"
@@ -118,12 +119,6 @@ struct ClipSpec {
   std::string score_source{};
 };
 
-// What replace_clips_made_by did: the new clips' ids in order, and how many clips it removed.
-struct ClipReplacement {
-  std::vector<int64_t> ids;
-  int replaced = 0;
-};
-
 struct ClipRecord {
   int64_t id = 0;
   int64_t take_id = 0;
@@ -132,6 +127,8 @@ struct ClipRecord {
   std::string label;
   std::string method;
   std::string parameters_json;
+  std::string notes;
+  std::vector<std::string> tags;
   std::string created_at;
 };
 
@@ -171,6 +168,65 @@ struct CompositionRecord {
   std::string name;
   std::string recipe_json;
   std::string created_at;
+};
+
+// What one step of a stored composition read (the composition_source table): replaying it reads exactly this or
+// refuses. A composition saved before schema version 4 has none (it is "unpinned": its references are resolved
+// as the library is now).
+struct CompositionSource {
+  int position = 0;                  // the step's index in the recipe
+  std::string ref;                   // the step's reference as written ("clip:7", "take:3:0-240")
+  int64_t take_id = 0;               // the take it read
+  std::optional<int64_t> clip_id{};  // the clip a clip:ID step named; it may since have been re-segmented
+  int begin_frame = 0;               // the frames read, [begin, end) of the take
+  int end_frame = 0;
+  std::string motion_sha256;              // motion_content_sha256 of the skeleton and those frames
+  std::optional<std::string> score_json;  // the score the step used, native JSON; nullopt when it had none
+};
+
+// A stored composition that names a clip or take: through its pin (which keeps it exact whatever happens to the
+// clip) or, when unpinned, only through its recipe's reference (which a removed clip would orphan).
+struct CompositionUse {
+  int64_t composition_id = 0;
+  std::string name;
+  std::string ref;      // the step's reference
+  bool pinned = false;  // has its sources pinned (schema 4 and later)
+};
+
+// A hand-made score of a clip that segmenting replaced: moved to the new clip of the same frames, or, when no new
+// clip has them, kept with its clip (which becomes a manual clip, so that segmenting keeps it from then on).
+struct ScoreMove {
+  int64_t score_id = 0;  // the score's id after the move
+  int64_t from_clip = 0;
+  std::optional<int64_t> to_clip{};  // nullopt: kept on from_clip
+  std::string source;
+};
+
+// What replace_clips_made_by did: the new clips' ids in order, how many clips it removed, the compositions that
+// name a removed clip, and the hand-made scores of removed clips (moved or kept).
+struct ClipReplacement {
+  std::vector<int64_t> ids;
+  int replaced = 0;
+  std::vector<CompositionUse> compositions;
+  std::vector<ScoreMove> scores;
+};
+
+// What a deletion removed (or, refused, would remove), one line per row: "clip 4 [0, 30) of take 1".
+struct Deletion {
+  std::vector<std::string> removed;
+  std::vector<std::string> notes;  // what stays and why ("composition 2 (phrase) keeps its pin of clip 4")
+};
+
+// Changes to a take's catalogue fields; unset fields stay. Its files, skeleton and motion are never changed.
+struct TakeEdit {
+  std::optional<std::string> dance{};                    // the dance's title (found or created); "" for none
+  std::optional<std::vector<std::string>> performers{};  // the whole list, in credit order
+  std::optional<std::string> date{};
+  std::optional<std::string> place{};
+  std::optional<std::string> licence{};
+  std::optional<std::string> notes{};
+  std::vector<std::string> add_tags{};
+  std::vector<std::string> remove_tags{};
 };
 
 // A body model: a GLB whose skin carries the standard joint names (checked by body/ before it is stored).

@@ -13,6 +13,7 @@
 #include "db/impl/sqlite_util.h"
 #include "db/records.h"
 #include "laban/score.h"
+#include "motion/motion_file.h"
 #include "motion/result.h"
 
 namespace mw::impl {
@@ -24,6 +25,9 @@ Result<std::vector<std::string>> string_column(sqlite3* db, std::string_view sql
 Result<std::vector<std::string>> dance_tags(sqlite3* db, int64_t dance_id);
 Result<std::vector<std::string>> take_performers(sqlite3* db, int64_t take_id);
 Result<int> take_frame_count(sqlite3* db, int64_t take_id);  // and that the take exists
+
+// library.cpp: the take's record, inside the caller's transaction.
+Result<TakeRecord> get_take_record(sqlite3* db, int64_t take_id);
 
 // Steps `statement` to the end, converting every row with `convert`.
 template <class T, class Convert>
@@ -40,6 +44,15 @@ Result<std::vector<T>> collect(impl::Statement& statement, Convert&& convert) {
   return items;
 }
 
+// library_import.cpp: metadata checks, and finding or creating a dance (filling its empty fields, adding tags;
+// `changed` when its text changed) or a performer by name.
+Status check_date(std::string_view date);
+Result<TakeMetadata> normalise(const TakeMetadata& given);
+Status check_parsed(const ParsedMotion& parsed);
+Result<int64_t> find_or_create_dance(sqlite3* db, const DanceInfo& dance, std::vector<std::string>& warnings,
+                                     bool& changed);
+Result<int64_t> find_or_create_performer(sqlite3* db, const std::string& name);
+
 // library_search.cpp: the search rows of a dance or take, as they should be and as they are stored.
 Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id);
 Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id);
@@ -49,5 +62,20 @@ Result<std::optional<std::vector<std::string>>> stored_fts_row(sqlite3* db, std:
 
 // library_scores.cpp: writes the owner's score (replacing its previous one); the score must validate.
 Result<int64_t> write_score(sqlite3* db, const ScoreOwner& owner, const Score& score, std::string_view source);
+
+// library_compositions.cpp
+Status write_composition_sources(sqlite3* db, int64_t composition_id, const std::vector<CompositionSource>& sources);
+Result<std::vector<CompositionSource>> read_composition_sources(sqlite3* db, int64_t composition_id);
+// The compositions naming any of `clip_ids` (pinned: through composition_source.clip_id; unpinned: through the
+// recipe's clip:ID references), and, when `take_id` is set, those naming the take (take:ID, or pinned to it).
+Result<std::vector<CompositionUse>> compositions_naming(sqlite3* db, const std::vector<int64_t>& clip_ids,
+                                                        std::optional<int64_t> take_id);
+// A reference's kind and id: "clip:7" -> {Clip, 7}, "take:3:0-10" -> {Take, 3}; nullopt for a file.
+std::optional<ScoreOwner> parse_library_ref(std::string_view ref);
+// The "ref" of every step of a recipe (JSON); empty when it is not one.
+std::vector<std::string> recipe_refs(std::string_view recipe_json);
+Result<CompositionRecord> read_composition_record(sqlite3* db, int64_t composition_id);
+// "composition 4 (phrase)"
+std::string composition_label(int64_t id, std::string_view name);
 
 }  // namespace mw::impl

@@ -7,7 +7,9 @@
 #pragma once
 
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "motion/result.h"
 
@@ -30,5 +32,12 @@ std::span<const Migration> migrations();
 // Brings the file from its user_version up to the last of `list` (versions 1..n in order), one transaction per
 // migration. Fails, changing nothing, when the file's version is newer than the last of `list`.
 Status run_migrations(sqlite3* db, std::span<const Migration> list);
+
+// run_migrations without turning foreign keys off (they must already be: a rebuilt table's drop would cascade).
+Status run_migrations_in_order(sqlite3* db, std::span<const Migration> list);
+
+// A take's dedup key from the SHA-256 of every file it was read from, in position order (the imported file
+// first): that hash itself for a single file, else the SHA-256 of the hashes, one per line.
+Result<std::string> take_files_key(const std::vector<std::string>& file_sha256s);
 
 }  // namespace mw::impl

@@ -9,6 +9,8 @@ mw_add_gtest(db_tests
     library_search_test.cpp
     library_check_test.cpp
     migration_test.cpp
+    migration_v4_test.cpp
+    library_saved_work_test.cpp
     library_scores_test.cpp
     body_store_test.cpp
     db_test_support.cpp

@@ -61,7 +61,7 @@ TEST(BodyStore, AVersion2LibraryIsMigratedWithTheShippedBodies) {
   EXPECT_NE(test::raw_sql_error(path, "SELECT * FROM body"), "");  // no body table at version 2
   auto library = Library::open(path, OpenMode::MustExist);
   ASSERT_TRUE(library.ok()) << library.error().message;
-  EXPECT_EQ(library->schema_version(), 3);
+  EXPECT_EQ(library->schema_version(), kLibrarySchemaVersion);
   expect_shipped_bodies(*library);
   auto takes = library->list_takes();
   ASSERT_TRUE(takes.ok());
