@@ -11,6 +11,7 @@ add_library(mw_cli STATIC
   export_command.cpp
   export_original.cpp
   maintenance_commands.cpp
+  archive_commands.cpp
   segment_command.cpp
   index_commands.cpp
   query_commands.cpp

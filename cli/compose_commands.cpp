@@ -286,7 +286,11 @@ int run_compose(const Context& context, const ComposeOptions& options) {
   const std::optional<Recipe> recipe = requested_recipe(context, options, status);
   if (!recipe) return status;
   LibrarySource source(context);
-  auto composed = workflow::compose_recipe(*recipe, source.access());
+  // A stored composition is made again from its pins (what it read), or refused by name.
+  const Library* stored_library = options.stored ? source.get() : nullptr;
+  if (options.stored && !stored_library) return kExitFailure;
+  auto composed = options.stored ? workflow::replay_composition(*stored_library, *options.stored)
+                                 : workflow::compose_recipe(*recipe, source.access());
   if (!composed) {
     context.error(composed.error().message);
     return kExitFailure;

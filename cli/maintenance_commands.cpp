@@ -32,7 +32,7 @@ void add_init_command(CLI::App& app, Context& context, Commands& commands) {
 
 void add_check_command(CLI::App& app, Context& context, Commands& commands) {
   CLI::App* check = app.add_subcommand(
-      "check", "Verify the library: SQLite integrity, every original's SHA-256, every motion decodes");
+      "check", "Verify the library: integrity, every original's SHA-256, every motion, compositions' references");
   check->footer(
       "Exit status 1 when anything is wrong; each problem is listed.\n"
       "Examples:\n"

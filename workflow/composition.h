@@ -32,20 +32,28 @@ Result<ComposedRecipe> compose_recipe(const Recipe& recipe, const LibraryAccess&
 // The seam quality of every join, measured on the pair as it was joined (compose/seam_quality.h).
 std::vector<SeamQuality> measure_composition_seams(const ComposedRecipe& composed);
 
-// Stores the recipe with its joins pinned (compose/recipe.h) as composition `name`; every step must be a library
-// reference (a file may change or vanish). Returns the composition's id.
+// Stores the recipe with its joins pinned (compose/recipe.h) as composition `name`, and what each step reads pinned
+// in the library (its take, frames, the hash of its skeleton and frames, the score it uses: pin_recipe_sources), so
+// that replaying it makes the same motion or refuses. Every step must be a library reference (a file may change or
+// vanish). Returns the composition's id.
 Result<int64_t> save_composed_recipe(Library& library, std::string_view name, const Recipe& recipe,
                                      const Composition& composition);
 
+// What each step of `recipe` reads from the library now, as a composition pins it (db/records.h).
+Result<std::vector<CompositionSource>> pin_recipe_sources(const Recipe& recipe, const Library& library);
+
 struct StoredRecipe {
   Recipe recipe;
-  std::string label;  // "composition 4 (phrase)", for messages and as the motion's name
+  std::string label;                    // "composition 4 (phrase)", for messages and as the motion's name
+  std::vector<CompositionSource> pins;  // one per step; empty for a composition saved before schema 4
 };
 
 // A stored composition's recipe.
 Result<StoredRecipe> load_composition_recipe(const Library& library, int64_t composition_id);
 
-// Re-composes a stored composition from its pinned recipe, its sources read from `library`.
+// Re-composes a stored composition from its pinned recipe. A pinned composition reads exactly the frames it pinned
+// (whatever became of the clips it named) and refuses, naming the step, when its take is gone or those frames no
+// longer hash to the pin; an unpinned one resolves its references as the library is now.
 Result<ComposedRecipe> replay_composition(const Library& library, const StoredRecipe& stored);
 
 }  // namespace mw::workflow

@@ -1,7 +1,7 @@
 # The `motionwave` command, run as a user runs it.
 mw_add_gtest(cli_tests
   SOURCES cli_test.cpp laban_cli_test.cpp hostile_cli_test.cpp body_cli_test.cpp
-          archive_cli_test.cpp threejs_bvh_test.cpp
+          archive_cli_test.cpp threejs_bvh_test.cpp saved_work_cli_test.cpp
   LIBS mw_cli mw_db mw_laban mw_motion mw_body nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_compile_definitions(cli_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:motionwave>")
 add_dependencies(cli_tests motionwave)
@@ -9,7 +9,7 @@ add_dependencies(cli_tests motionwave)
 # Expected output and expected failures, checked by CTest itself.
 add_test(NAME cli.help_lists_commands COMMAND motionwave help)
 set_tests_properties(cli.help_lists_commands PROPERTIES PASS_REGULAR_EXPRESSION "import.*export.*check")
-foreach(command init import list show search export check laban body)
+foreach(command init import list show search export check laban body delete edit segment)
   add_test(NAME cli.help_${command}_has_examples COMMAND motionwave help ${command})
   set_tests_properties(cli.help_${command}_has_examples PROPERTIES PASS_REGULAR_EXPRESSION "Examples:\n  motionwave")
 endforeach()

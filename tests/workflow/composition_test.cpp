@@ -59,6 +59,54 @@ TEST_F(CompositionTest, ASavedCompositionReplaysToTheSameMotion) {
   EXPECT_FALSE(load_composition_recipe(*library_, 999).ok());
 }
 
+// A composition of clips pins what it read: replacing the clips (new ids, other frames) leaves its replay exact,
+// and a pin that no longer matches the take is refused by name.
+TEST_F(CompositionTest, APinnedCompositionOutlivesItsClips) {
+  auto clips = library_->replace_clips_made_by(a_, "energy", {{0, 200, "one", "energy"}, {200, 400, "two", "energy"}});
+  ASSERT_TRUE(clips.ok()) << clips.error().message;
+  JoinSettings settings;
+  settings.join = JoinMode::End;
+  const Recipe recipe =
+      recipe_of_pair("clip:" + std::to_string(clips->ids[0]), "clip:" + std::to_string(clips->ids[1]), settings);
+  auto composed = compose_recipe(recipe, access_);
+  ASSERT_TRUE(composed.ok()) << composed.error().message;
+  auto id = save_composed_recipe(*library_, "clips", recipe, composed->composition);
+  ASSERT_TRUE(id.ok()) << id.error().message;
+  auto stored = load_composition_recipe(*library_, *id);
+  ASSERT_TRUE(stored.ok()) << stored.error().message;
+  ASSERT_EQ(stored->pins.size(), 2u);
+  EXPECT_EQ(stored->pins[1].ref, "clip:" + std::to_string(clips->ids[1]));
+  EXPECT_EQ(stored->pins[1].take_id, a_);
+  EXPECT_EQ(stored->pins[1].begin_frame, 200);
+  EXPECT_EQ(stored->pins[1].end_frame, 400);
+  EXPECT_EQ(*stored->pins[1].clip_id, clips->ids[1]);
+
+  auto replaced = library_->replace_clips_made_by(a_, "energy", {{0, 100, "x", "energy"}, {100, 400, "y", "energy"}});
+  ASSERT_TRUE(replaced.ok()) << replaced.error().message;
+  EXPECT_GT(replaced->ids[0], clips->ids[1]);
+  ASSERT_EQ(replaced->compositions.size(), 2u);
+  EXPECT_TRUE(replaced->compositions[0].pinned);
+  auto replayed = replay_composition(*library_, *load_composition_recipe(*library_, *id));
+  ASSERT_TRUE(replayed.ok()) << replayed.error().message;
+  EXPECT_EQ(replayed->composition.motion.local_rotations, composed->composition.motion.local_rotations);
+  EXPECT_EQ(replayed->composition.motion.root_positions, composed->composition.motion.root_positions);
+
+  StoredRecipe altered = *stored;
+  altered.pins[1].motion_sha256 = std::string(64, '0');
+  auto refused = replay_composition(*library_, altered);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find(
+                "composition " + std::to_string(*id) + " (clips), step 2 (clip:" + std::to_string(clips->ids[1]) +
+                "): frames 200-400 of take " + std::to_string(a_) + " changed since it was saved"),
+            std::string::npos)
+      << refused.error().message;
+  altered.pins[1].take_id = 999;
+  auto gone = replay_composition(*library_, altered);
+  ASSERT_FALSE(gone.ok());
+  EXPECT_NE(gone.error().message.find("take 999, which it read, is no longer"), std::string::npos)
+      << gone.error().message;
+}
+
 TEST_F(CompositionTest, EncodesTheComposedMotionAsBvhAndOnABody) {
   JoinSettings settings;
   settings.join = JoinMode::End;

@@ -1,0 +1,148 @@
+// `motionwave delete take|clip|score|composition ID [--cascade]` and `motionwave edit take ID ...`: correcting
+// mistakes in the archive. The rules (what refers to what, one transaction each) are in db/library_delete.cpp and
+// db/library_edit.cpp; this file parses and prints.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "cli/context.h"
+
+namespace mw::cli {
+namespace {
+
+struct DeleteOptions {
+  std::string kind;
+  std::string id;
+  bool cascade = false;
+};
+
+struct EditOptions {
+  std::string kind;
+  std::string id;
+  std::string dance, date, place, licence, notes;
+  std::vector<std::string> performers, tags, untags;
+  CLI::Option *dance_option = nullptr, *date_option = nullptr, *place_option = nullptr;
+  CLI::Option *licence_option = nullptr, *notes_option = nullptr, *performer_option = nullptr;
+};
+
+Result<Deletion> delete_record(Library& library, const std::string& kind, int64_t id, bool cascade) {
+  if (kind == "take") return library.delete_take(id, cascade);
+  if (kind == "clip") return library.delete_clip(id, cascade);
+  if (kind == "score") return library.delete_score(id);
+  return library.delete_composition(id);
+}
+
+int run_delete(const Context& context, const DeleteOptions& options) {
+  const auto id = parse_id(options.id);
+  if (!id) {
+    context.error("delete " + options.kind + ": '" + options.id + "' is not an id (a positive whole number)");
+    return kExitUsage;
+  }
+  auto library = context.open_library(OpenMode::MustExist);
+  if (!library) return kExitFailure;
+  auto deletion = delete_record(*library, options.kind, *id, options.cascade);
+  if (!deletion) {
+    const bool referenced = deletion.error().message.find("still referenced") != std::string::npos;
+    context.error("delete " + options.kind + " " + options.id + ": " + deletion.error().message +
+                  (referenced ? "; --cascade deletes them with it, listing each" : ""));
+    return kExitFailure;
+  }
+  if (context.json) {
+    context.print_json({{"deleted", {{"kind", options.kind}, {"id", *id}}},
+                        {"removed", deletion->removed},
+                        {"notes", deletion->notes}});
+    return kExitOk;
+  }
+  std::ostream& out = *context.out;
+  for (const std::string& line : deletion->removed) out << "removed " << line << '\n';
+  for (const std::string& note : deletion->notes) out << "kept: " << note << '\n';
+  out << "deleted " << options.kind << ' ' << *id << '\n';
+  return kExitOk;
+}
+
+std::optional<std::string> given(const CLI::Option* option, const std::string& value) {
+  return option && option->count() > 0 ? std::optional<std::string>(value) : std::nullopt;
+}
+
+int run_edit(const Context& context, const EditOptions& options) {
+  const auto id = parse_id(options.id);
+  if (!id) {
+    context.error("edit take: '" + options.id + "' is not a take id (a positive whole number)");
+    return kExitUsage;
+  }
+  TakeEdit edit;
+  edit.dance = given(options.dance_option, options.dance);
+  edit.date = given(options.date_option, options.date);
+  edit.place = given(options.place_option, options.place);
+  edit.licence = given(options.licence_option, options.licence);
+  edit.notes = given(options.notes_option, options.notes);
+  if (options.performer_option && options.performer_option->count() > 0) edit.performers = options.performers;
+  edit.add_tags = options.tags;
+  edit.remove_tags = options.untags;
+  auto library = context.open_library(OpenMode::MustExist);
+  if (!library) return kExitFailure;
+  auto changes = library->edit_take(*id, edit);
+  if (!changes) {
+    context.error("edit take " + options.id + ": " + changes.error().message);
+    return kExitFailure;
+  }
+  if (context.json) {
+    context.print_json({{"take", *id}, {"changes", *changes}});
+    return kExitOk;
+  }
+  std::ostream& out = *context.out;
+  for (const std::string& change : *changes) out << "take " << *id << ": " << change << '\n';
+  if (changes->empty()) out << "take " << *id << ": nothing changed\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_delete_command(CLI::App& app, Context& context, Commands& commands) {
+  auto options = std::make_shared<DeleteOptions>();
+  CLI::App* remove = app.add_subcommand("delete", "Delete a take, clip, score or composition (refused while used)");
+  remove->add_option("kind", options->kind, "What to delete: take, clip, score or composition")
+      ->required()
+      ->check(CLI::IsMember({"take", "clip", "score", "composition"}));
+  remove->add_option("id", options->id, "Its id (see 'motionwave list')")->required();
+  remove->add_flag("--cascade", options->cascade, "Delete what refers to it too, listing each row that goes");
+  remove->footer(
+      "One transaction. A take with clips, scores or compositions that use it, and a clip with a score or named by a\n"
+      "composition saved without a pin, are refused (the message says what refers to them) unless --cascade. A\n"
+      "pinned composition does not need the clip it named: it keeps its pin and still exports the same. A take's\n"
+      "original files go with it; nothing else is ever changed in place. Deleted ids are never handed out again.\n"
+      "Examples:\n"
+      "  motionwave delete composition 2\n"
+      "  motionwave delete clip 14\n"
+      "  motionwave delete take 3 --cascade\n"
+      "  motionwave delete score 5 --json");
+  commands.push_back({remove, [&context, options] { return run_delete(context, *options); }});
+}
+
+void add_edit_command(CLI::App& app, Context& context, Commands& commands) {
+  auto options = std::make_shared<EditOptions>();
+  CLI::App* edit = app.add_subcommand("edit", "Correct a take's catalogue fields (never its files or motion)");
+  edit->add_option("kind", options->kind, "What to edit: take")->required()->check(CLI::IsMember({"take"}));
+  edit->add_option("id", options->id, "The take's id")->required();
+  options->dance_option =
+      edit->add_option("--dance", options->dance, "The dance's title (found or created); '' for none");
+  options->performer_option = edit->add_option("--performer", options->performers,
+                                               "The performers, in credit order (repeat; replaces the list)");
+  options->date_option = edit->add_option("--date", options->date, "YYYY, YYYY-MM or YYYY-MM-DD; '' for unknown");
+  options->place_option = edit->add_option("--place", options->place, "Where it was captured");
+  options->licence_option = edit->add_option("--licence", options->licence, "Licence and provenance");
+  options->notes_option = edit->add_option("--notes", options->notes, "Notes about this session");
+  edit->add_option("--tag", options->tags, "Add a tag to the take (repeat for more)");
+  edit->add_option("--untag", options->untags, "Remove a tag from the take (repeat for more)");
+  edit->footer(
+      "One transaction; the search index follows. The take's original files, skeleton and motion stay as imported,\n"
+      "so compositions that use it export the same. Each change is printed as 'field: \"before\" -> \"after\"'.\n"
+      "Examples:\n"
+      "  motionwave edit take 3 --place \"Leeds, Stage 2\" --date 2024-05-11\n"
+      "  motionwave edit take 3 --dance \"Morris: Bean Setting\" --performer \"A. Dancer\" --performer \"B. Dancer\"\n"
+      "  motionwave edit take 3 --tag solo --untag rehearsal --json");
+  commands.push_back({edit, [&context, options] { return run_edit(context, *options); }});
+}
+
+}  // namespace mw::cli
