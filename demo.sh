@@ -2,7 +2,7 @@
 # Builds MotionWave and runs it on the sample data in data/: creates a library, imports the takes with their
 # catalogue data, lists and searches them, exports takes (BVH, original, GLB on a body), segments them, generates
 # and renders their scores, builds the pose index, runs a pose query and a Laban query, composes a dance from two
-# clips with each policy (BVH and GLB on the female body), then serves the library with `motionwave view` and prints
+# of the clips segment made (clip:ID) with each policy (BVH and GLB on the female body), then serves the library with `motionwave view` and prints
 # its address. `./demo.sh --no-view` stops before serving (for scripts and CI).
 # Installs the Debian packages it needs first.
 # The library is demo/motionwave.db (made anew each run); your own ./motionwave.db is never touched.
@@ -16,7 +16,12 @@ for arg in "$@"; do
   esac
 done
 scripts/install-deps.sh
-cmake -S . -B build-release -DCMAKE_BUILD_TYPE=Release -DMW_BUILD_TESTS=OFF -DMW_BUILD_BENCH=OFF >/dev/null
+# ccache, when installed, makes a second run (or one after another Release build) quick.
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S . -B build-release -DCMAKE_BUILD_TYPE=Release -DMW_BUILD_TESTS=OFF -DMW_BUILD_BENCH=OFF "${launcher[@]}" >/dev/null
 cmake --build build-release -j"$(nproc 2>/dev/null || echo 2)" --target motionwave
 mw="$PWD/build-release/cli/motionwave"
 mkdir -p demo
@@ -56,10 +61,20 @@ step laban render take 5 --out demo/86_01-staff.png --force
 step index build
 step query pose --take 5 --frame 120 -k 5
 step query laban "support.left:place then support.right:forward"
+# Two of the clips segment made: the longest of 86_01 (take 5: walk, jump, punch, kick) and of 131_03 (take 4:
+# start, hop, stop). Their rigs differ, so compose retargets both onto the standard skeleton.
+longest_clip() {
+  "$mw" list clips --take "$1" --json |
+    python3 -c 'import json,sys; print(max(json.load(sys.stdin), key=lambda c: c["end_frame"] - c["begin_frame"])["id"])'
+}
+clip_a=$(longest_clip 5)
+clip_b=$(longest_clip 4)
+step show clip "$clip_a"
+step show clip "$clip_b"
 for policy in front back add; do
-  step compose take:5:0-600 take:4:0-600 --policy "$policy" --out "demo/walk-hop-$policy.bvh" --force --report
+  step compose "clip:$clip_a" "clip:$clip_b" --policy "$policy" --out "demo/walk-hop-$policy.bvh" --force --report
 done
-step compose take:5:0-600 take:4:0-600 --policy front --save "walk then hop"
+step compose "clip:$clip_a" "clip:$clip_b" --policy front --save "walk then hop"
 step export composition 1 --format glb --body female --out demo/walk-hop-female.glb --force
 step export composition 1 --out demo/walk-hop.bvh --force
 step check

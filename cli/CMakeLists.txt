@@ -4,7 +4,6 @@ add_library(mw_cli STATIC
   app.cpp
   context.cpp
   output_file.cpp
-  json_records.cpp
   progress.cpp
   import_command.cpp
   catalogue_commands.cpp

@@ -6,7 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
-#include "cli/json_records.h"
+#include "workflow/json_records.h"
 
 namespace mw::cli {
 namespace {

@@ -6,11 +6,11 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
-#include "cli/json_records.h"
 #include "cli/progress.h"
 #include "index/clip_search.h"
 #include "index/pose_index_store.h"
 #include "motion/motion_file.h"
+#include "workflow/json_records.h"
 #include "workflow/pose_library_view.h"
 
 namespace mw::cli {

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -27,13 +28,33 @@ bool is_loopback(const std::string& host) {
   return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
 
-// Opens the address in the desktop's browser, when there is one (xdg-open); the server runs either way.
-void open_in_browser(const Context& context, const std::string& url) {
-  char* argv[] = {const_cast<char*>("xdg-open"), const_cast<char*>(url.c_str()), nullptr};
+// The program --open runs: $BROWSER when set (its first entry, if a colon-separated list), else xdg-open.
+std::string browser_command() {
+  const char* browser = std::getenv("BROWSER");
+  const std::string wanted = browser ? std::string(browser).substr(0, std::string(browser).find(':')) : "";
+  return wanted.empty() ? "xdg-open" : wanted;
+}
+
+// Opens the address in the desktop's browser (`PROGRAM URL`, PROGRAM from browser_command()); the server runs
+// either way. Returns the child's id, or 0 when it could not be started.
+pid_t open_in_browser(const Context& context, const std::string& url) {
+  const std::string program = browser_command();
+  char* argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(url.c_str()), nullptr};
+  // The browser gets the usual signals back (the server blocks SIGINT and SIGTERM for its own threads).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  if (posix_spawnp(&pid, "xdg-open", nullptr, nullptr, argv, environ) != 0) {
-    context.error("view --open: xdg-open is not available; open " + url + " yourself");
+  const int failed = posix_spawnp(&pid, program.c_str(), nullptr, &attributes, argv, environ);
+  posix_spawnattr_destroy(&attributes);
+  if (failed != 0) {
+    context.error("view --open: cannot run " + program + "; open " + url + " yourself");
+    return 0;
   }
+  return pid;
 }
 
 int run_view(const Context& context, const ViewOptions& options) {
@@ -56,7 +77,7 @@ int run_view(const Context& context, const ViewOptions& options) {
   *context.out << (*server)->url() << std::endl;
   *context.err << "motionwave: serving " << context.library_path.string() << " at " << (*server)->url()
                << " (Ctrl-C stops)" << std::endl;
-  if (options.open) open_in_browser(context, (*server)->url());
+  const pid_t browser = options.open ? open_in_browser(context, (*server)->url()) : 0;
   view::ViewServer* running = server->get();
   std::thread stopper([running, stop_signals] {
     int signal_number = 0;
@@ -65,6 +86,7 @@ int run_view(const Context& context, const ViewOptions& options) {
   });
   running->run();
   stopper.join();
+  if (browser > 0) waitpid(browser, nullptr, WNOHANG);  // reaped if done; a browser still open is left running
   *context.err << "motionwave: view stopped" << std::endl;
   return kExitOk;
 }
@@ -80,12 +102,14 @@ void add_view_command(CLI::App& app, Context& context, Commands& commands) {
   view->add_option("--port", options->port, "Port (0 picks a free one)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  view->add_flag("--open", options->open, "Open the address in the desktop's browser (xdg-open)");
+  view->add_flag("--open", options->open,
+                 "Open the address in the desktop's browser: runs $BROWSER URL, else xdg-open URL");
   view->footer(
       "Examples:\n"
       "  motionwave view\n"
       "  motionwave view --library demo/motionwave.db --port 0\n"
       "  motionwave view --host 0.0.0.0 --port 8080\n"
+      "  motionwave view --open            # runs $BROWSER URL, or xdg-open URL\n"
       "The first line of standard output is the address, e.g. http://127.0.0.1:8470/; Ctrl-C stops the server.");
   commands.push_back({view, [&context, options] { return run_view(context, *options); }});
 }

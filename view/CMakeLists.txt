@@ -41,4 +41,4 @@ add_library(mw_view STATIC
   ${mw_view_embedded}
 )
 target_include_directories(mw_view PUBLIC ${MW_INCLUDE_ROOT})
-target_link_libraries(mw_view PUBLIC mw_workflow mw_db mw_laban mw_body mw_index mw_cli PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(mw_view PUBLIC mw_workflow mw_db mw_laban mw_body mw_index PRIVATE PkgConfig::CPP_HTTPLIB Threads::Threads nlohmann_json::nlohmann_json)

@@ -6,10 +6,10 @@
 
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
-#include "cli/json_records.h"
 #include "laban/native_json.h"
 #include "laban/svg_render.h"
 #include "motion/kinematics.h"
+#include "workflow/json_records.h"
 #include "workflow/library_item.h"
 #include "workflow/motion_encoding.h"
 
@@ -152,7 +152,7 @@ Reply LibraryApi::takes() {
   auto takes = library_.list_takes();
   if (!takes) return library_error(takes.error(), library_);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const TakeRecord& take : *takes) list.push_back(cli::to_json(take));
+  for (const TakeRecord& take : *takes) list.push_back(to_json(take));
   return json_reply({{"takes", list}});
 }
 
@@ -163,7 +163,7 @@ Reply LibraryApi::take(std::string_view id_text) {
   auto take = library_.get_take(*id);
   if (!take) return library_error(take.error(), library_);
   auto score = library_.load_score(ScoreOwner{ScoreOwner::Kind::Take, *id});
-  nlohmann::ordered_json document = cli::to_json(*take);
+  nlohmann::ordered_json document = to_json(*take);
   document["has_score"] = score && score->has_value();
   return json_reply(document);
 }
@@ -184,7 +184,7 @@ Reply LibraryApi::clips(const std::optional<std::string>& take_id_text) {
   for (const TakeRecord& take : *takes) rates[take.id] = take.frame_rate;
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const ClipRecord& clip : *clips) {
-    nlohmann::ordered_json item = cli::to_json(clip, rates[clip.take_id]);
+    nlohmann::ordered_json item = to_json(clip, rates[clip.take_id]);
     item["frame_rate"] = rates[clip.take_id];
     list.push_back(item);
   }
@@ -199,7 +199,7 @@ Reply LibraryApi::clip(std::string_view id_text) {
   if (!clip) return library_error(clip.error(), library_);
   auto take = library_.get_take(clip->take_id);
   if (!take) return library_error(take.error(), library_);
-  nlohmann::ordered_json document = cli::to_json(*clip, take->frame_rate);
+  nlohmann::ordered_json document = to_json(*clip, take->frame_rate);
   document["frame_rate"] = take->frame_rate;
   document["frames"] = clip->end_frame - clip->begin_frame;
   auto item = workflow::find_library_item(library_, ScoreOwner{ScoreOwner::Kind::Clip, *id});
@@ -213,7 +213,7 @@ Reply LibraryApi::dances() {
   auto dances = library_.list_dances();
   if (!dances) return library_error(dances.error(), library_);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const DanceRecord& dance : *dances) list.push_back(cli::to_json(dance));
+  for (const DanceRecord& dance : *dances) list.push_back(to_json(dance));
   return json_reply({{"dances", list}});
 }
 
@@ -261,7 +261,7 @@ Reply LibraryApi::search(const std::string& text) {
   if (!hits) return library_error(hits.error(), library_);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const SearchHit& hit : *hits) {
-    list.push_back(cli::to_json(hit));
+    list.push_back(to_json(hit));
   }
   return json_reply({{"query", text}, {"hits", list}});
 }

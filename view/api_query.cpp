@@ -1,10 +1,10 @@
 // The viewer's queries: "find moments like this pose" (the pose index) and the Laban query box (stored scores).
 #include <nlohmann/json.hpp>
 
-#include "cli/json_records.h"
 #include "index/pose_index_store.h"
 #include "laban/query.h"
 #include "view/api.h"
+#include "workflow/json_records.h"
 #include "workflow/pose_library_view.h"
 
 namespace mw::view {
@@ -68,7 +68,7 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
   if (!matches) return error_reply(500, matches.error().message);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const PoseMatch& match : *matches) {
-    list.push_back(cli::to_json(match));
+    list.push_back(to_json(match));
   }
   return json_reply({{"take", take_id}, {"frame", take_frame}, {"matches", list}});
 }

@@ -19,7 +19,7 @@ ViewServer::ViewServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ViewServer::~ViewServer() = default;
 
 Result<std::unique_ptr<ViewServer>> ViewServer::start(const ServerOptions& options) {
-  if (options.port < 0 || options.port > 65535) return Error{"--port must be 0-65535"};
+  if (options.port < 0 || options.port > 65535) return Error{"the port must be 0-65535"};
   auto api = LibraryApi::open(options.library);
   if (!api) return api.error();
   auto impl = std::make_unique<Impl>();
@@ -32,7 +32,7 @@ Result<std::unique_ptr<ViewServer>> ViewServer::start(const ServerOptions& optio
   } else {
     if (!impl->http.bind_to_port(options.host, options.port)) {
       return Error{"cannot listen on " + options.host + ":" + std::to_string(options.port) +
-                   " (in use, or not an address of this machine); --port 0 picks a free port"};
+                   " (in use, or not an address of this machine); port 0 picks a free one"};
     }
     impl->port = options.port;
   }

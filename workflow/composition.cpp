@@ -12,6 +12,12 @@ Recipe recipe_of_pair(std::string_view a, std::string_view b, const JoinSettings
   return recipe;
 }
 
+std::string composition_title(const Recipe& recipe) {
+  std::string sources;
+  for (const RecipeStep& step : recipe.steps) sources += (sources.empty() ? "" : " + ") + step.ref;
+  return "composition: " + (recipe.title.empty() ? sources : recipe.title + " (" + sources + ")");
+}
+
 Result<ComposedRecipe> compose_recipe(const Recipe& recipe, const LibraryAccess& library) {
   ComposedRecipe out;
   std::vector<JoinSettings> joins;
@@ -25,6 +31,7 @@ Result<ComposedRecipe> compose_recipe(const Recipe& recipe, const LibraryAccess&
   }
   MW_ASSIGN_OR_RETURN(out.retarget_note, retarget_mixed_rigs(out.clips));
   MW_ASSIGN_OR_RETURN(out.composition, compose_sequence(out.clips, joins));
+  if (out.composition.score) out.composition.score->title = composition_title(recipe);
   return out;
 }
 

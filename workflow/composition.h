@@ -25,8 +25,12 @@ struct ComposedRecipe {
 // The recipe of two references joined with `settings` (what `compose REF_A REF_B` makes).
 Recipe recipe_of_pair(std::string_view a, std::string_view b, const JoinSettings& settings);
 
+// What a composed score is called: "composition: clip:3 + clip:7", or with the recipe's title
+// "composition: phrase (clip:3 + clip:7)".
+std::string composition_title(const Recipe& recipe);
+
 // Resolves every step (a step's score file replaces the source's score), retargets sources of different rigs onto
-// the standard skeleton, and composes them in order.
+// the standard skeleton, and composes them in order; the spliced score is titled composition_title(recipe).
 Result<ComposedRecipe> compose_recipe(const Recipe& recipe, const LibraryAccess& library);
 
 // The seam quality of every join, measured on the pair as it was joined (compose/seam_quality.h).

@@ -2,8 +2,10 @@
 // motionwave command, serves it with `motionwave view --port 0`, and checks what issue 11 asks of the page:
 // stepping (forward 3, back 1 = +2 exactly), playing 1 s (the frame advances at the take's rate within 20%),
 // reversing (the frame decreases), all four bodies drawn (the canvas shows the figure; one screenshot each), the
-// staff cursor moving up with time, URL state, the skeleton's credit line, and no console errors; then the API's
-// errors and path traversal, sent raw. Screenshots go to $MW_SCREENSHOTS.
+// staff cursor moving up with time, URL state, the skeleton's credit line, the library browser's search, "find
+// moments like this pose" and Laban query (each result clicked: the page jumps to that take or clip and frame),
+// the compose panel composing two clip:IDs and playing the result, the page fitting a 1280x800 window, and no
+// console errors; then the API's errors and path traversal, sent raw. Screenshots go to $MW_SCREENSHOTS.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import http from 'node:http';
@@ -62,6 +64,9 @@ motionwave('import', path.join(data, 'bvh/wspr/walk.bvh'), '--dance', 'Walk');
 motionwave('laban', 'generate', 'take', '1', '--save');
 motionwave('import', path.join(data, 'bvh/cmu131/131_03.bvh'), '--dance', 'Start, hop, stop');
 motionwave('laban', 'generate', 'take', '2', '--save');
+motionwave('segment', 'take', '1');
+motionwave('segment', 'take', '2');
+motionwave('index', 'build');
 const take = JSON.parse(motionwave('show', 'take', '1', '--json'));
 const fps = take.frame_rate ?? take.take?.frame_rate;
 
@@ -74,7 +79,8 @@ const browser = await chromium.launch({
   args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader'],
 });
 const consoleErrors = [];
-const page = await browser.newPage({ viewport: { width: 1400, height: 860 } });
+const viewport = { width: 1280, height: 800 };
+const page = await browser.newPage({ viewport });
 page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
 page.on('pageerror', (error) => consoleErrors.push(String(error)));
 
@@ -84,6 +90,22 @@ const ready = (body) => page.waitForFunction((b) => window.motionwave && window.
 const cursorY = () => page.evaluate(() => Number(document.querySelector('[data-role="staff-cursor"]').getAttribute('y1')));
 const button = (name) => page.getByRole('button', { name, exact: true });
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const at = (kind, id, frame) => page.waitForFunction(([k, i, f]) => window.motionwave.ready &&
+    window.motionwave.kind === k && window.motionwave.id === i && window.motionwave.frame === f,
+    [kind, id, frame], { timeout: 180000 });
+// Clicks link `index` of a result list and checks that the page jumps where the link says (its data-kind,
+// data-id and data-frame, which the page sets from the API's answer).
+async function clickResult(list, what, index = 0) {
+  const link = page.locator(list + ' li a').nth(index);
+  await link.waitFor({ timeout: 60000 });
+  const target = await link.evaluate((a) => ({ kind: a.dataset.kind, id: Number(a.dataset.id), frame: Number(a.dataset.frame) }));
+  await link.click();
+  const jumped = await at(target.kind, target.id, target.frame).then(() => true, () => false);
+  const s = await state();
+  check(jumped, what + ': clicking result ' + (index + 1) + ' opens ' + target.kind + ' ' + target.id + ' at frame ' + target.frame,
+        'now ' + s.kind + ' ' + s.id + ' frame ' + s.frame);
+  return target;
+}
 
 try {
   await page.goto(url + '?take=1&body=female&frame=0');
@@ -158,11 +180,47 @@ try {
   s = await state();
   check(s.frame === beforeKey - 1, 'the left arrow steps back one frame', beforeKey + ' -> ' + s.frame);
 
-  // Compose two clips in the panel: the result plays, its timeline and staff mark A, the transition and B; Save
-  // stores it as a composition, which the URL then names.
+  // The library browser, in the page: search (a word of take 2's dance title), then its hit clicked.
+  await page.locator('#search').fill('hop');
+  await page.locator('#search').press('Enter');
+  const searched = await clickResult('#search-results', 'search "hop"');
+  check(searched.kind === 'take' && searched.id === 2, 'search "hop" finds take 2 (dance "Start, hop, stop")',
+        JSON.stringify(searched));
+
+  // "Find moments like this pose" from take 1's frame 100: the pose itself comes first; a result clicked jumps.
+  await page.goto(url + '?take=1&body=stick&frame=100');
+  await ready('stick');
+  await page.locator('#pose-panel summary').click();
+  await page.locator('#find-pose').click();
+  await page.locator('#pose-results li a').first().waitFor({ timeout: 60000 });
+  const poseResults = await page.locator('#pose-results li a').allTextContents();
+  check(poseResults.length > 1 && /^take 1 frame 100 \(distance 0\.000\)/.test(poseResults[0]),
+        'the pose query lists moments, the pose itself first', poseResults.slice(0, 3).join(' | '));
+  await clickResult('#pose-results', 'find moments like this pose', poseResults.length - 1);
+
+  // The Laban query box: a symbol of take 2's score, as "part:direction"; the first match clicked jumps there.
+  const query = await page.evaluate(async () => {
+    const score = await (await fetch('/api/takes/2/score.json')).json();
+    const symbol = score.symbols.find((x) => x.part && x.direction);
+    return symbol.part + ':' + symbol.direction;
+  });
+  await page.locator('#laban-panel summary').click();
+  await page.getByLabel('Query', { exact: true }).fill(query);
+  await page.getByRole('button', { name: 'Find', exact: true }).click();
+  const labanTarget = await clickResult('#laban-results', 'Laban query "' + query + '"');
+  check(['take', 'clip'].includes(labanTarget.kind), 'the Laban query lists takes or clips', labanTarget.kind);
+
+  // Compose two clips (clip:IDs that segment made) in the panel: the result plays, its timeline and staff mark
+  // A, the transition and B, the timeline fits the 1280x800 window; Save stores it as a composition, which the
+  // URL then names.
+  const clips = await page.evaluate(async () => (await (await fetch('/api/clips')).json()).clips);
+  const clipA = clips.find((c) => c.take === 1 && c.end_frame - c.begin_frame >= 60);
+  const clipB = clips.find((c) => c.take === 2 && c.end_frame - c.begin_frame >= 60) ||
+                clips.find((c) => c.take === 1 && c !== clipA && c.end_frame - c.begin_frame >= 60);
+  check(clipA && clipB, 'segment made clips to compose', clips.map((c) => c.id + ':' + c.take).join(' '));
   await page.locator('#compose-panel summary').click();
-  await page.getByLabel('A', { exact: true }).fill('take:1:0-300');
-  await page.getByLabel('B', { exact: true }).fill('take:2:0-600');
+  await page.getByLabel('A', { exact: true }).fill('clip:' + clipA.id);
+  await page.getByLabel('B', { exact: true }).fill('clip:' + clipB.id);
   await page.getByLabel('Policy', { exact: true }).selectOption('front');
   await page.getByLabel('Frames', { exact: true }).fill('20');
   await page.getByLabel('Body', { exact: true }).selectOption('female');
@@ -172,8 +230,18 @@ try {
   const parts = await page.locator('#timeline .timeline-part').allTextContents();
   check(parts.length === 3 && /^A /.test(parts[0]) && /^transition/.test(parts[1]) && /^B /.test(parts[2]),
         'the composition\'s timeline marks A, the transition and B', parts.join(' | '));
+  check(parts[0] === 'A clip:' + clipA.id && parts[2] === 'B clip:' + clipB.id, 'the timeline names the two clips',
+        parts.join(' | '));
   const marks = await page.locator('[data-role="staff-mark"]').count();
   check(marks === 3, 'the composition\'s staff marks A, the transition and B', marks + ' marks');
+  const timeline = await page.locator('#timeline').boundingBox();
+  check(timeline && timeline.y >= 0 && timeline.x >= 0 && timeline.y + timeline.height <= viewport.height &&
+        timeline.x + timeline.width <= viewport.width, 'the timeline is inside the 1280x800 window',
+        JSON.stringify(timeline));
+  const composedTitle = await page.evaluate(async (id) => (await (await fetch('/api/results/' + id + '/score.json')).json()).title,
+                                            s.id);
+  check(composedTitle === 'composition: clip:' + clipA.id + ' + clip:' + clipB.id,
+        'the composed score is titled as a composition', composedTitle);
   await button('Play').click();
   await sleep(600);
   check((await state()).frame > s.frame, 'the composition plays');

@@ -172,6 +172,23 @@ TEST_F(ViewApiTest, AnswersLabanQueries) {
   expect_error("/api/query/laban", 400);
 }
 
+TEST_F(ViewApiTest, ComposesWithoutSavingAndTitlesTheScore) {
+  const std::string request = R"({"a": "take:1:0-150", "b": "take:1:180-344", "policy": "front", "frames": 20})";
+  const HttpReply reply = http_request(server_->port(), "POST", "/api/compose", request);
+  ASSERT_EQ(reply.status, 200) << reply.body;
+  const nlohmann::json result = json_of(reply);
+  EXPECT_EQ(result["kind"], "result");
+  EXPECT_TRUE(result["saved_composition"].is_null());
+  ASSERT_EQ(result["marks"].size(), 3u);
+  EXPECT_EQ(result["marks"][1]["kind"], "transition");
+  EXPECT_EQ(json_of(get("/api/compositions"))["compositions"].size(), 0u);  // not saved unless asked
+  // The spliced score says what it is, not A's title.
+  const std::string id = std::to_string(result["id"].get<int>());
+  const nlohmann::json score = json_of(get("/api/results/" + id + "/score.json"));
+  EXPECT_EQ(score["title"], "composition: take:1:0-150 + take:1:180-344");
+  expect_error("/api/results/" + id + "/score.png", 404);
+}
+
 TEST_F(ViewApiTest, ErrorsAreJson) {
   expect_error("/api/takes/abc", 400);
   expect_error("/api/takes/0", 400);

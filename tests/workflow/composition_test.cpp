@@ -80,5 +80,12 @@ TEST_F(CompositionTest, EncodesTheComposedMotionAsBvhAndOnABody) {
   EXPECT_FALSE(encode_motion(nullptr, c.skeleton, c.motion, {.format = "glb", .body = bodies[0].name}, "x").ok());
 }
 
+TEST(CompositionTitle, SaysWhatTheScoreIs) {
+  Recipe recipe = recipe_of_pair("clip:3", "clip:7", JoinSettings{});
+  EXPECT_EQ(composition_title(recipe), "composition: clip:3 + clip:7");
+  recipe.title = "phrase";
+  EXPECT_EQ(composition_title(recipe), "composition: phrase (clip:3 + clip:7)");
+}
+
 }  // namespace
 }  // namespace mw::workflow

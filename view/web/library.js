@@ -2,11 +2,18 @@
 // pose", a Laban query box and the compose panel. Each list item opens its motion in the player.
 const $ = (id) => document.getElementById(id);
 
-function item(text, onClick) {
+// A list item whose link runs onClick; `target` ({kind, id, frame}) is kept on the link as data-kind, data-id
+// and data-frame, saying where it jumps.
+function item(text, onClick, target) {
   const li = document.createElement('li');
   const link = document.createElement('a');
   link.href = '#';
   link.textContent = text;
+  if (target) {
+    link.dataset.kind = target.kind;
+    link.dataset.id = String(target.id);
+    link.dataset.frame = String(target.frame);
+  }
   link.addEventListener('click', (e) => { e.preventDefault(); onClick(); });
   li.appendChild(link);
   return li;
@@ -56,9 +63,8 @@ export class LibraryPanel {
       const text = $('search').value.trim();
       if (!text) return;
       const result = await this.json('/api/search?q=' + encodeURIComponent(text));
-      $('search-results').replaceChildren(...result.hits.map((hit) => hit.kind === 'take'
-          ? item('take ' + hit.id + ' ' + hit.name + ' ' + hit.snippet, () => this.open('take', hit.id, 0))
-          : Object.assign(document.createElement('li'), { textContent: 'dance: ' + hit.title })));
+      $('search-results').replaceChildren(...(result.hits.length ? result.hits.map((hit) => this.searchHit(hit))
+          : [Object.assign(document.createElement('li'), { textContent: 'nothing found' })]));
     });
     $('find-pose').addEventListener('click', () => this.findPose().catch((e) => this.say('pose-results', e)));
     $('compose-form').addEventListener('submit', (e) => {
@@ -76,6 +82,18 @@ export class LibraryPanel {
     });
   }
 
+  // A take opens; a dance opens its first take.
+  searchHit(hit) {
+    if (hit.kind === 'take') {
+      return item('take ' + hit.id + ' ' + hit.name + ' ' + hit.snippet, () => this.open('take', hit.id, 0),
+                  { kind: 'take', id: hit.id, frame: 0 });
+    }
+    const first = this.takes.find((t) => t.dance_id === hit.id);
+    if (!first) return Object.assign(document.createElement('li'), { textContent: 'dance: ' + hit.title + ' (no takes)' });
+    return item('dance: ' + hit.title + ' (take ' + first.id + ')', () => this.open('take', first.id, 0),
+                { kind: 'take', id: first.id, frame: 0 });
+  }
+
   say(listId, error) {
     const li = document.createElement('li');
     li.className = 'error';
@@ -88,7 +106,7 @@ export class LibraryPanel {
     const result = await this.json('/api/query/pose?' + at.kind + '=' + at.id + '&frame=' + at.frame + '&k=10');
     $('pose-results').replaceChildren(...result.matches.map((m) => item(
         'take ' + m.take + ' frame ' + m.frame + ' (distance ' + m.distance.toFixed(3) + ')',
-        () => this.open('take', m.take, m.frame))));
+        () => this.open('take', m.take, m.frame), { kind: 'take', id: m.take, frame: m.frame })));
   }
 
   // Composes A and B with the panel's settings and plays the result; with a name, also saves it.
@@ -118,6 +136,8 @@ export class LibraryPanel {
     const result = await this.json('/api/query/laban?q=' + encodeURIComponent(text));
     $('laban-results').replaceChildren(...result.matches.map((m) => item(
         m.owner + ' ' + m.id + ' at ' + m.begin_s.toFixed(2) + '-' + m.end_s.toFixed(2) + ' s',
-        () => this.open(m.owner, m.id, m.begin_frame))));
+        () => this.open(m.owner, m.id, m.begin_frame), { kind: m.owner, id: m.id, frame: m.begin_frame })));
+    if (!result.matches.length) $('laban-results').replaceChildren(Object.assign(document.createElement('li'),
+        { textContent: 'no match in ' + result.scores + ' score(s)' }));
   }
 }

@@ -1,6 +1,6 @@
-#include "cli/json_records.h"
+#include "workflow/json_records.h"
 
-namespace mw::cli {
+namespace mw {
 
 nlohmann::ordered_json to_json(const TakeRecord& take) {
   return {
@@ -76,4 +76,4 @@ nlohmann::ordered_json to_json(const PoseMatch& match) {
           {"distance", match.distance}};
 }
 
-}  // namespace mw::cli
+}  // namespace mw

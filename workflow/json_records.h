@@ -1,4 +1,5 @@
-// Catalogue records and query results as JSON objects, for --json output and the viewer's API.
+// Catalogue records and query results as JSON objects, shared by the command's --json output and the viewer's API
+// (one encoder, so both print the same fields).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -6,7 +7,7 @@
 #include "db/records.h"
 #include "index/pose_index.h"
 
-namespace mw::cli {
+namespace mw {
 
 nlohmann::ordered_json to_json(const TakeRecord& take);
 nlohmann::ordered_json to_json(const DanceRecord& dance);
@@ -16,4 +17,4 @@ nlohmann::ordered_json to_json(const SearchHit& hit);
 // A pose-query match (`query pose --json`, the viewer's pose query).
 nlohmann::ordered_json to_json(const PoseMatch& match);
 
-}  // namespace mw::cli
+}  // namespace mw
