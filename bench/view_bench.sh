@@ -24,7 +24,7 @@ ms_of() { local start end; start=$(now_ms); "$@" >/dev/null 2>&1; end=$(now_ms);
 mwl() { "$mw" --library "$library" "$@"; }
 
 if [ ! -f "$work/done" ]; then
-  rm -rf "$work" && mkdir -p "$work/takes"
+  rm -f "$library" "$library"-* && mkdir -p "$work/takes"
   shared="$here/../shared/data/bvh"
   if [ -d "$shared/cmu131" ]; then
     bases=("$shared"/cmu131/131_0{1,2,3}.bvh "$shared/wspr/louise.bvh" "$shared/wspr/walk.bvh")
@@ -32,7 +32,10 @@ if [ ! -f "$work/done" ]; then
     bases=("$here"/data/bvh/cmu131/131_03.bvh "$here/data/bvh/wspr/walk.bvh")
   fi
   start=$(now_ms)
-  python3 "$here/bench/view_library.py" "$work/takes" "$files" "$frames" "${bases[@]}"
+  # Files written by an interrupted run are kept (the script writes them all again only when some are missing).
+  if [ "$(find "$work/takes" -name '*.bvh' | wc -l)" -ne "$files" ]; then
+    python3 "$here/bench/view_library.py" "$work/takes" "$files" "$frames" "${bases[@]}"
+  fi
   written=$(now_ms)
   mwl init >/dev/null
   mwl import "$work/takes" --dance "viewer benchmark" >/dev/null

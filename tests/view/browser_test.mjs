@@ -81,6 +81,9 @@ const browser = await chromium.launch({
 const consoleErrors = [];
 const viewport = { width: 1280, height: 800 };
 const page = await browser.newPage({ viewport });
+// The machine may be loaded (CTest runs tests in parallel): generous waits, as the checks measure rates, not times.
+page.setDefaultNavigationTimeout(180000);
+page.setDefaultTimeout(120000);
 page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
 page.on('pageerror', (error) => consoleErrors.push(String(error)));
 
