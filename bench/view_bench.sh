@@ -90,7 +90,7 @@ const { chromium } = createRequire(process.env.MW_NODE_MODULES + '/')('playwrigh
     args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader'] });
   for (const [width, height] of [[1280, 800], [640, 400]]) {
     const page = await browser.newPage({ viewport: { width, height } });
-    await page.goto(url + '?take=' + take + '&body=female&frame=0');
+    await page.goto(url + '?take=' + take + '&body=female&frame=0', { timeout: 300000 });
     await page.waitForFunction(() => window.motionwave && window.motionwave.ready, null, { timeout: 300000 });
     await page.getByRole('button', { name: 'Play', exact: true }).click();
     await new Promise((r) => setTimeout(r, 6000));

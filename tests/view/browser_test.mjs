@@ -134,11 +134,15 @@ try {
   const yAfter = await cursorY();
   check(yAfter < yBefore, 'the staff cursor moves up as time goes on', 'y ' + yBefore + ' -> ' + yAfter);
 
+  // Loop off while reversing, so that a stall of the loaded machine stops the motion at frame 0 instead of
+  // wrapping it round to the end.
+  await page.getByLabel('Loop').uncheck();
   await button('Reverse').click();
   const r0 = await state();
   await sleep(400);
   const r1 = await state();
   check(r1.direction === -1 && r1.frame < r0.frame, 'Reverse: the frame decreases', r0.frame + ' -> ' + r1.frame);
+  await page.getByLabel('Loop').check();
 
   // The bodies, switched while playing: each drawn (the figure changes the canvas) and screenshotted.
   await button('Play').click();
