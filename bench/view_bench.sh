@@ -88,7 +88,7 @@ const { chromium } = createRequire(process.env.MW_NODE_MODULES + '/')('playwrigh
   const [url, take] = process.argv.slice(2);
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium',
     args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader'] });
-  for (const [width, height] of [[1280, 800], [640, 400]]) {
+  for (const [width, height] of [[1280, 800]]) {
     const page = await browser.newPage({ viewport: { width, height } });
     await page.goto(url + '?take=' + take + '&body=female&frame=0', { timeout: 300000 });
     await page.waitForFunction(() => window.motionwave && window.motionwave.ready, null, { timeout: 300000 });
