@@ -24,6 +24,7 @@ Result<ComposedRecipe> compose_sources(std::vector<SourceClip> clips, const Reci
   for (size_t k = 1; k < recipe.steps.size(); ++k) joins.push_back(recipe.steps[k].join);
   MW_ASSIGN_OR_RETURN(out.retarget_note, retarget_mixed_rigs(out.clips));
   MW_ASSIGN_OR_RETURN(out.composition, compose_sequence(out.clips, joins));
+  if (out.composition.score) out.composition.score->title = composition_title(recipe);
   return out;
 }
 
@@ -56,6 +57,12 @@ Recipe recipe_of_pair(std::string_view a, std::string_view b, const JoinSettings
   recipe.steps.push_back({std::string(a), "", {}});
   recipe.steps.push_back({std::string(b), "", settings});
   return recipe;
+}
+
+std::string composition_title(const Recipe& recipe) {
+  std::string sources;
+  for (const RecipeStep& step : recipe.steps) sources += (sources.empty() ? "" : " + ") + step.ref;
+  return "composition: " + (recipe.title.empty() ? sources : recipe.title + " (" + sources + ")");
 }
 
 Result<ComposedRecipe> compose_recipe(const Recipe& recipe, const LibraryAccess& library) {
