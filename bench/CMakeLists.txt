@@ -37,3 +37,9 @@ target_compile_definitions(segment_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(body_bench body_bench.cpp)
 target_link_libraries(body_bench PRIVATE mw_body mw_motion)
 target_compile_definitions(body_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Retrieval across styles: precision@5 and mAP of query by example clip on the labelled Bandai Namco takes in
+# ../shared/data, per configuration (docs/pose-index.md). Build it in Release like pose_index_bench.
+add_executable(clip_retrieval_bench clip_retrieval_bench.cpp)
+target_link_libraries(clip_retrieval_bench PRIVATE mw_index mw_motion)
+target_compile_definitions(clip_retrieval_bench PRIVATE MW_BENCH_SHARED_DATA_DIR="${MW_BENCH_SHARED_DATA_DIR}")

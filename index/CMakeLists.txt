@@ -11,6 +11,7 @@ add_library(mw_index STATIC
   pose_index_file.cpp
   pose_index_flann.cpp
   clip_search.cpp
+  clip_retrieval.cpp
   pose_index_store.cpp
 )
 mw_install_module(mw_index index)

@@ -44,12 +44,115 @@ struct SpanCost {
   float distance = kInfinity;
 };
 
-// Subsequence DTW of the phrase (n rows) against a take's rows seen every `stride` frames: the match may start
-// anywhere in [start_lo, start_hi] (in steps), and at each phrase row i the matched length so far must lie within
-// [i / ratio - band, i * ratio + band]. Returns the span whose cost per unit of path weight is least.
-SpanCost subsequence_dtw(const std::vector<float>& phrase, int columns, const PoseFeatureMatrix& features,
-                         int first_row, int take_steps, int stride, int start_lo, int start_hi, double ratio,
-                         int band) {
+// A phrase as it is compared: the frames kept (its still ends left out), normalised like the index, and the
+// square roots of the columns' weights, by which the weighted rows are multiplied.
+struct PreparedPhrase {
+  std::vector<float> rows;           // [frames x columns], unweighted: what the pose index is asked
+  std::vector<float> weighted_rows;  // rows x column_scale: what the DTW compares
+  Eigen::VectorXf column_scale;
+  int frames = 0;
+  bool mirrored = false;
+};
+
+// Frames [begin, end) of the phrase outside its still ends: where the body points' cumulative path (positions
+// only) lies between `fraction` and 1 - `fraction` of its whole length.
+std::pair<int, int> moving_frames(std::span<const float> phrase, int columns, const std::vector<bool>& is_position,
+                                  double fraction) {
+  const int frames = static_cast<int>(phrase.size() / columns);
+  if (!(fraction > 0.0) || frames <= 2) return {0, frames};
+  std::vector<double> path(frames, 0.0);
+  for (int f = 1; f < frames; ++f) {
+    double step = 0.0;
+    for (int c = 0; c < columns; ++c) {
+      if (!is_position[c]) continue;
+      const double d = phrase[static_cast<size_t>(f) * columns + c] - phrase[static_cast<size_t>(f - 1) * columns + c];
+      step += d * d;
+    }
+    path[f] = path[f - 1] + std::sqrt(step);
+  }
+  const double total = path.back();
+  if (!(total > 0.0)) return {0, frames};
+  int begin = 0, end = frames;
+  while (begin + 1 < frames && path[begin + 1] <= fraction * total) ++begin;
+  while (end - 1 > begin + 1 && path[end - 2] >= (1.0 - fraction) * total) --end;
+  return {begin, end};
+}
+
+// The square roots of the columns' weights: each body point's spread over the phrase (its position columns'
+// standard deviations, root mean square) over the mean spread, to the exponent, normalised to a mean of 1.
+Eigen::VectorXf active_limb_scale(std::span<const float> rows, int columns, const std::vector<int>& points,
+                                  const std::vector<bool>& is_position, double exponent) {
+  Eigen::VectorXf scale = Eigen::VectorXf::Ones(columns);
+  const int frames = static_cast<int>(rows.size() / columns);
+  if (!(exponent > 0.0) || frames < 2) return scale;
+  const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> m(rows.data(), frames,
+                                                                                                  columns);
+  const Eigen::RowVectorXf mean = m.colwise().mean();
+  const Eigen::RowVectorXf variance = (m.rowwise() - mean).colwise().squaredNorm() / static_cast<float>(frames);
+  std::vector<double> spread(kPoseFeaturePointCount, 0.0);
+  for (int c = 0; c < columns; ++c) {
+    if (is_position[c]) spread[points[c]] += variance[c];
+  }
+  double mean_spread = 0.0;
+  for (double& value : spread) mean_spread += (value = std::sqrt(value)) / kPoseFeaturePointCount;
+  if (!(mean_spread > 1e-9)) return scale;
+  std::vector<double> weight(kPoseFeaturePointCount);
+  double mean_weight = 0.0;
+  for (int p = 0; p < kPoseFeaturePointCount; ++p) {
+    weight[p] = std::pow(spread[p] / mean_spread, exponent);
+    mean_weight += weight[p] / kPoseFeaturePointCount;
+  }
+  for (int c = 0; c < columns; ++c) {
+    if (points[c] >= 0) scale[c] = static_cast<float>(std::sqrt(weight[points[c]] / mean_weight));
+  }
+  return scale;
+}
+
+// The phrase's rows mirrored (left and right exchanged): back to raw features, mirrored, normalised again.
+std::vector<float> mirrored_rows(const PoseIndex& index, std::span<const float> phrase) {
+  const PoseNormalisation& normalisation = index.normalisation();
+  const size_t columns = normalisation.offsets.size();
+  std::vector<float> raw(phrase.begin(), phrase.end());
+  for (size_t i = 0; i < raw.size(); ++i) {
+    raw[i] = raw[i] * normalisation.scales[i % columns] + normalisation.offsets[i % columns];
+  }
+  pose_features_mirror(raw, index.info().features);
+  pose_normalisation_apply(normalisation, raw);
+  return raw;
+}
+
+PreparedPhrase prepare_phrase(const PoseIndex& index, std::span<const float> phrase, const ClipQueryOptions& options,
+                              bool mirrored) {
+  const PoseFeatureOptions& feature_options = index.info().features;
+  const int columns = index.features().feature_count;
+  const std::vector<int> points = pose_feature_points(feature_options);
+  const std::vector<PoseFeatureGroup> groups = pose_feature_groups(feature_options);
+  std::vector<bool> is_position(columns, false);
+  for (int c = 0; c < columns && c < static_cast<int>(groups.size()); ++c) {
+    is_position[c] = groups[c] == PoseFeatureGroup::Positions;
+  }
+  PreparedPhrase prepared;
+  prepared.mirrored = mirrored;
+  const auto [begin, end] = moving_frames(phrase, columns, is_position, options.still_end_fraction);
+  const std::span<const float> kept =
+      phrase.subspan(static_cast<size_t>(begin) * columns, static_cast<size_t>(end - begin) * columns);
+  prepared.rows = mirrored ? mirrored_rows(index, kept) : std::vector<float>(kept.begin(), kept.end());
+  prepared.frames = end - begin;
+  prepared.column_scale = active_limb_scale(prepared.rows, columns, points, is_position, options.active_limb_exponent);
+  prepared.weighted_rows = prepared.rows;
+  for (size_t i = 0; i < prepared.weighted_rows.size(); ++i)
+    prepared.weighted_rows[i] *= prepared.column_scale[i % columns];
+  return prepared;
+}
+
+// Subsequence DTW of the phrase (n rows, already multiplied by column_scale) against a take's rows seen every `stride`
+// frames: the match may start anywhere in [start_lo, start_hi] (in steps), and at each phrase row i the matched length
+// so far must lie within [i / ratio - band, i * ratio + band]. Returns the span whose cost per unit of path weight is
+// least.
+SpanCost subsequence_dtw(const std::vector<float>& phrase, const Eigen::VectorXf& column_scale,
+                         const PoseFeatureMatrix& features, int first_row, int take_steps, int stride, int start_lo,
+                         int start_hi, double ratio, int band) {
+  const int columns = static_cast<int>(column_scale.size());
   const int n = static_cast<int>(phrase.size() / columns);
   const int min_span = std::max(2, static_cast<int>(std::floor(n / ratio)));
   const int max_span = static_cast<int>(std::ceil(n * ratio));
@@ -63,7 +166,7 @@ SpanCost subsequence_dtw(const std::vector<float>& phrase, int columns, const Po
   auto cost = [&](int i, int j) {
     const ConstRow a(phrase.data() + static_cast<size_t>(i) * columns, columns);
     const ConstRow b(features.row(first_row + j * stride), columns);
-    return (a - b).norm();
+    return (a - b.cwiseProduct(column_scale)).norm();
   };
   auto in_band = [&](int i, int j, int start) {
     const int length = j - start;
@@ -108,6 +211,120 @@ SpanCost subsequence_dtw(const std::vector<float>& phrase, int columns, const Po
   return best;
 }
 
+using RegionsByTake = std::map<int64_t, std::vector<Region>>;
+
+// Seeds: where do the anchors' poses occur? Each occurrence puts the match's start in an interval (the anchor may
+// be reached faster or slower than in the phrase); the intervals of one take are merged into regions.
+Result<RegionsByTake> seed_regions(const PoseIndex& index, const PreparedPhrase& phrase, double frame_rate,
+                                   const ClipQueryOptions& options) {
+  const PoseFeatureMatrix& features = index.features();
+  const int columns = features.feature_count;
+  const double ratio = options.max_speed_ratio;
+  const double phrase_s = (phrase.frames - 1) / frame_rate;
+  const int anchors = std::clamp(options.anchor_count, 1, phrase.frames);
+  RegionsByTake regions_by_take;
+  PoseQueryOptions seed_options;
+  seed_options.suppression_window_s = options.seed_window_s;
+  seed_options.exclude_take_id = options.exclude_take_id;
+  for (int a = 0; a < anchors; ++a) {
+    const int anchor = anchors == 1 ? 0 : static_cast<int>(std::lround(a * (phrase.frames - 1.0) / (anchors - 1)));
+    const double anchor_s = anchor / frame_rate;
+    const std::span<const float> pose(phrase.rows.data() + static_cast<size_t>(anchor) * columns, columns);
+    std::vector<PoseMatch> seeds;
+    for (const auto& [grouping, k] : {std::pair{PoseGrouping::None, options.seeds_per_anchor},
+                                      std::pair{PoseGrouping::Take, options.seed_takes_per_anchor}}) {
+      if (k <= 0) continue;
+      seed_options.k = k;
+      seed_options.grouping = grouping;
+      MW_ASSIGN_OR_RETURN(std::vector<PoseMatch> found, index.query(pose, seed_options));
+      seeds.insert(seeds.end(), found.begin(), found.end());
+    }
+    for (const PoseMatch& seed : seeds) {
+      const PoseTakeRows* take = features.find_take(seed.take_id);
+      const double rate = take->frame_rate;
+      const double slack_s = options.band_fraction * phrase_s * ratio;
+      const double lo_s = seed.time_s - anchor_s * ratio - slack_s;
+      const double hi_s = seed.time_s - anchor_s / ratio + slack_s;
+      const int lo = std::clamp(static_cast<int>(std::floor(lo_s * rate)), 0, take->frame_count - 1);
+      const int hi = std::clamp(static_cast<int>(std::ceil(hi_s * rate)), 0, take->frame_count - 1);
+      regions_by_take[seed.take_id].push_back({lo, hi});
+    }
+  }
+  for (auto& [take_id, regions] : regions_by_take) {
+    std::sort(regions.begin(), regions.end(), [](const Region& a, const Region& b) { return a.start_lo < b.start_lo; });
+    std::vector<Region> merged;
+    for (const Region& region : regions) {
+      if (!merged.empty() && region.start_lo <= merged.back().start_hi + 1) {
+        merged.back().start_hi = std::max(merged.back().start_hi, region.start_hi);
+      } else {
+        merged.push_back(region);
+      }
+    }
+    regions = std::move(merged);
+  }
+  return regions_by_take;
+}
+
+// Verification: banded subsequence DTW over each region at each take's own rate (the phrase resampled to it).
+void verify_regions(const PoseIndex& index, const PreparedPhrase& phrase, double frame_rate,
+                    const RegionsByTake& regions_by_take, const ClipQueryOptions& options,
+                    std::vector<ClipMatch>& matches) {
+  const PoseFeatureMatrix& features = index.features();
+  const int columns = features.feature_count;
+  const double phrase_s = (phrase.frames - 1) / frame_rate;
+  std::map<double, std::vector<float>> phrase_at_rate;
+  for (const auto& [take_id, regions] : regions_by_take) {
+    const PoseTakeRows* take = features.find_take(take_id);
+    const double phrase_frames_at_rate = phrase_s * take->frame_rate + 1.0;
+    const int stride = std::max(1, static_cast<int>(std::ceil(phrase_frames_at_rate / options.max_dtw_frames)));
+    const double step_rate = take->frame_rate / stride;
+    auto cached = phrase_at_rate.find(step_rate);
+    if (cached == phrase_at_rate.end()) {
+      cached =
+          phrase_at_rate.emplace(step_rate, resample_rows(phrase.weighted_rows, columns, frame_rate, step_rate)).first;
+    }
+    const std::vector<float>& steps = cached->second;
+    const int n = static_cast<int>(steps.size() / columns);
+    const int band = std::max(2, static_cast<int>(std::lround(options.band_fraction * n)));
+    const int take_steps = (take->frame_count - 1) / stride + 1;
+    for (const Region& region : regions) {
+      const SpanCost span =
+          subsequence_dtw(steps, phrase.column_scale, features, take->first_row, take_steps, stride,
+                          region.start_lo / stride, region.start_hi / stride, options.max_speed_ratio, band);
+      if (!std::isfinite(span.distance)) continue;
+      const int begin = span.begin * stride;
+      const int end = std::min(take->frame_count, (span.end - 1) * stride + 1);
+      matches.push_back({take_id, begin, end, span.distance, phrase.mirrored});
+    }
+  }
+}
+
+// The k best of the matches, best first, leaving out those that overlap a better one of the same take.
+std::vector<ClipMatch> distinct_matches(std::vector<ClipMatch> matches, const ClipQueryOptions& options) {
+  std::sort(matches.begin(), matches.end(), [](const ClipMatch& a, const ClipMatch& b) {
+    if (a.distance != b.distance) return a.distance < b.distance;
+    if (a.take_id != b.take_id) return a.take_id < b.take_id;
+    return a.begin_frame != b.begin_frame ? a.begin_frame < b.begin_frame : a.mirrored < b.mirrored;
+  });
+  std::vector<ClipMatch> distinct;
+  for (const ClipMatch& match : matches) {
+    bool same = false;
+    for (const ClipMatch& kept : distinct) {
+      if (kept.take_id != match.take_id) continue;
+      const int overlap = std::min(kept.end_frame, match.end_frame) - std::max(kept.begin_frame, match.begin_frame);
+      const int shorter = std::min(kept.end_frame - kept.begin_frame, match.end_frame - match.begin_frame);
+      if (options.one_per_take || overlap > options.max_overlap * shorter) {
+        same = true;
+        break;
+      }
+    }
+    if (same) continue;
+    distinct.push_back(match);
+    if (static_cast<int>(distinct.size()) == options.k) break;
+  }
+  return distinct;
+}
+
 }  // namespace
 
 float window_distance_dtw(std::span<const float> a, std::span<const float> b, int columns, int band_frames) {
@@ -144,96 +361,23 @@ Result<std::vector<ClipMatch>> pose_index_query_clip(const PoseIndex& index, std
   if (options.k <= 0) return Error{"k must be at least 1"};
   if (!(options.max_speed_ratio >= 1.0)) return Error{"the speed ratio must be at least 1"};
   if (!(frame_rate > 0.0)) return Error{"the phrase's frame rate must be positive"};
+  if (!(options.still_end_fraction >= 0.0 && options.still_end_fraction < 0.5)) {
+    return Error{"the share of the still ends must lie in [0, 0.5)"};
+  }
+  if (!(options.active_limb_exponent >= 0.0)) return Error{"the active-limb exponent must not be negative"};
   if (columns == 0 || phrase.size() % columns != 0) {
     return Error{"the phrase's features are not [frames x " + std::to_string(columns) + "]"};
   }
-  const int phrase_frames = static_cast<int>(phrase.size() / columns);
-  if (phrase_frames < 2) return Error{"a phrase needs at least 2 frames"};
+  if (phrase.size() / columns < 2) return Error{"a phrase needs at least 2 frames"};
   std::vector<ClipMatch> matches;
   if (features.row_count() == 0) return matches;
-  const double ratio = options.max_speed_ratio;
-  const double phrase_s = (phrase_frames - 1) / frame_rate;
-
-  // Seeds: where do the anchors' poses occur? Each occurrence puts the match's start in an interval (the anchor
-  // may be reached faster or slower than in the phrase); the intervals of one take are merged into regions.
-  const int anchors = std::clamp(options.anchor_count, 1, phrase_frames);
-  std::map<int64_t, std::vector<Region>> regions_by_take;
-  PoseQueryOptions seed_options;
-  seed_options.k = options.seeds_per_anchor;
-  seed_options.suppression_window_s = options.seed_window_s;
-  seed_options.exclude_take_id = options.exclude_take_id;
-  for (int a = 0; a < anchors; ++a) {
-    const int anchor = anchors == 1 ? 0 : static_cast<int>(std::lround(a * (phrase_frames - 1.0) / (anchors - 1)));
-    const double anchor_s = anchor / frame_rate;
-    auto seeds = index.query(phrase.subspan(static_cast<size_t>(anchor) * columns, columns), seed_options);
-    if (!seeds) return seeds.error();
-    for (const PoseMatch& seed : *seeds) {
-      const PoseTakeRows* take = features.find_take(seed.take_id);
-      const double rate = take->frame_rate;
-      const double slack_s = options.band_fraction * phrase_s * ratio;
-      const double lo_s = seed.time_s - anchor_s * ratio - slack_s;
-      const double hi_s = seed.time_s - anchor_s / ratio + slack_s;
-      const int lo = std::clamp(static_cast<int>(std::floor(lo_s * rate)), 0, take->frame_count - 1);
-      const int hi = std::clamp(static_cast<int>(std::ceil(hi_s * rate)), 0, take->frame_count - 1);
-      regions_by_take[seed.take_id].push_back({lo, hi});
-    }
+  for (const bool mirrored : {false, true}) {
+    if (mirrored && !options.mirrored) continue;
+    const PreparedPhrase prepared = prepare_phrase(index, phrase, options, mirrored);
+    MW_ASSIGN_OR_RETURN(const RegionsByTake regions, seed_regions(index, prepared, frame_rate, options));
+    verify_regions(index, prepared, frame_rate, regions, options, matches);
   }
-
-  // Verification: banded subsequence DTW at each take's own rate (the phrase resampled to it).
-  std::map<double, std::vector<float>> phrase_at_rate;
-  for (auto& [take_id, regions] : regions_by_take) {
-    const PoseTakeRows* take = features.find_take(take_id);
-    std::sort(regions.begin(), regions.end(), [](const Region& a, const Region& b) { return a.start_lo < b.start_lo; });
-    std::vector<Region> merged;
-    for (const Region& region : regions) {
-      if (!merged.empty() && region.start_lo <= merged.back().start_hi + 1) {
-        merged.back().start_hi = std::max(merged.back().start_hi, region.start_hi);
-      } else {
-        merged.push_back(region);
-      }
-    }
-    const double phrase_frames_at_rate = phrase_s * take->frame_rate + 1.0;
-    const int stride = std::max(1, static_cast<int>(std::ceil(phrase_frames_at_rate / options.max_dtw_frames)));
-    const double step_rate = take->frame_rate / stride;
-    auto cached = phrase_at_rate.find(step_rate);
-    if (cached == phrase_at_rate.end()) {
-      cached = phrase_at_rate.emplace(step_rate, resample_rows(phrase, columns, frame_rate, step_rate)).first;
-    }
-    const std::vector<float>& steps = cached->second;
-    const int n = static_cast<int>(steps.size() / columns);
-    const int band = std::max(2, static_cast<int>(std::lround(options.band_fraction * n)));
-    const int take_steps = (take->frame_count - 1) / stride + 1;
-    for (const Region& region : merged) {
-      const SpanCost span = subsequence_dtw(steps, columns, features, take->first_row, take_steps, stride,
-                                            region.start_lo / stride, region.start_hi / stride, ratio, band);
-      if (!std::isfinite(span.distance)) continue;
-      const int begin = span.begin * stride;
-      const int end = std::min(take->frame_count, (span.end - 1) * stride + 1);
-      matches.push_back({take_id, begin, end, span.distance});
-    }
-  }
-
-  std::sort(matches.begin(), matches.end(), [](const ClipMatch& a, const ClipMatch& b) {
-    if (a.distance != b.distance) return a.distance < b.distance;
-    return a.take_id != b.take_id ? a.take_id < b.take_id : a.begin_frame < b.begin_frame;
-  });
-  std::vector<ClipMatch> distinct;
-  for (const ClipMatch& match : matches) {
-    bool same = false;
-    for (const ClipMatch& kept : distinct) {
-      if (kept.take_id != match.take_id) continue;
-      const int overlap = std::min(kept.end_frame, match.end_frame) - std::max(kept.begin_frame, match.begin_frame);
-      const int shorter = std::min(kept.end_frame - kept.begin_frame, match.end_frame - match.begin_frame);
-      if (overlap > options.max_overlap * shorter) {
-        same = true;
-        break;
-      }
-    }
-    if (same) continue;
-    distinct.push_back(match);
-    if (static_cast<int>(distinct.size()) == options.k) break;
-  }
-  return distinct;
+  return distinct_matches(std::move(matches), options);
 }
 
 }  // namespace mw

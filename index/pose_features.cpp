@@ -85,6 +85,16 @@ float pose_feature_group_weight(PoseFeatureGroup group, const PoseFeatureOptions
   return 1.0f;
 }
 
+std::vector<int> pose_feature_points(const PoseFeatureOptions& options) {
+  std::vector<int> points;
+  for (int c = 0; c < kPositionColumns; ++c) points.push_back(c / 3);
+  points.push_back(-1);
+  if (options.velocities) {
+    for (int c = 0; c < kPositionColumns; ++c) points.push_back(c / 3);
+  }
+  return points;
+}
+
 std::string pose_feature_missing_roles(const JointRoleMap& roles) {
   const std::vector<JointRole> missing = roles.missing(pose_feature_required_roles());
   if (missing.empty()) return {};

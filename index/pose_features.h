@@ -44,6 +44,8 @@ int pose_feature_count(const PoseFeatureOptions& options);
 std::vector<PoseFeatureGroup> pose_feature_groups(const PoseFeatureOptions& options);
 std::vector<std::string> pose_feature_names(const PoseFeatureOptions& options);
 float pose_feature_group_weight(PoseFeatureGroup group, const PoseFeatureOptions& options);
+// The body point of each column: its index in kPoseFeaturePoints for positions and velocities, -1 for the root.
+std::vector<int> pose_feature_points(const PoseFeatureOptions& options);
 
 // The roles of pose_feature_required_roles() that `roles` lacks, as one message naming them ("no joint for
 // left_knee, right_knee (rig convention: guessed)"); empty when nothing is missing.

@@ -1,0 +1,137 @@
+// Retrieval across styles: precision@5 and mean average precision of query by example clip on a labelled set of
+// single-action takes (by default the Bandai Namco Research Motiondataset 1 takes in ../shared/data), for the
+// default configuration and the variants it was chosen from. It reports; it never asserts. docs/pose-index.md
+// records the figures.
+//
+//   clip_retrieval_bench [--folder DIR] [--only NAME] [--queries]
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "index/clip_retrieval.h"
+
+namespace mw {
+namespace {
+
+struct NamedConfig {
+  std::string name;
+  std::function<void(ClipRetrievalConfig&)> change;
+};
+
+// The variants measured, each a change from the defaults.
+std::vector<NamedConfig> configurations() {
+  auto all = [](ClipRetrievalConfig& c) {
+    c.clip.max_speed_ratio = 3.0;
+    c.clip.seed_takes_per_anchor = 16;
+    c.clip.still_end_fraction = 0.05;
+    c.clip.active_limb_exponent = 1.0;
+  };
+  return {
+      {"defaults", [](ClipRetrievalConfig&) {}},
+      {"speed ratio 2", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 2.0; }},
+      {"speed ratio 3", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 3.0; }},
+      {"no velocities", [](ClipRetrievalConfig& c) { c.features.velocities = false; }},
+      {"seed takes 16", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; }},
+      {"still ends 0.05", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.05; }},
+      {"still ends 0.1", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.1; }},
+      {"active limbs 0.5", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.5; }},
+      {"active limbs 1", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; }},
+      {"active limbs 2", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 2.0; }},
+      {"mirrored", [](ClipRetrievalConfig& c) { c.clip.mirrored = true; }},
+      {"all four", all},
+      {"all four + mirrored",
+       [&](ClipRetrievalConfig& c) {
+         all(c);
+         c.clip.mirrored = true;
+       }},
+      {"all four, no velocities",
+       [&](ClipRetrievalConfig& c) {
+         all(c);
+         c.features.velocities = false;
+       }},
+      {"all four, active 2",
+       [&](ClipRetrievalConfig& c) {
+         all(c);
+         c.clip.active_limb_exponent = 2.0;
+       }},
+      {"all four, still 0.1",
+       [&](ClipRetrievalConfig& c) {
+         all(c);
+         c.clip.still_end_fraction = 0.1;
+       }},
+      {"all four, speed 2",
+       [&](ClipRetrievalConfig& c) {
+         all(c);
+         c.clip.max_speed_ratio = 2.0;
+       }},
+  };
+}
+
+void print_per_label(const ClipRetrievalScores& scores) {
+  std::map<std::string, std::pair<double, double>> sums;
+  std::map<std::string, int> counts;
+  for (const ClipRetrievalQuery& query : scores.queries) {
+    sums[query.label].first += query.precision_at_5;
+    sums[query.label].second += query.average_precision;
+    ++counts[query.label];
+  }
+  std::printf("   ");
+  for (const auto& [label, sum] : sums) {
+    std::printf(" content %s (%d): %.2f/%.2f", label.c_str(), counts[label], sum.first / counts[label],
+                sum.second / counts[label]);
+  }
+  std::printf("\n");
+}
+
+int run(int argc, char** argv) {
+  std::string folder = std::string(MW_BENCH_SHARED_DATA_DIR) + "/bvh/bandai-dataset1";
+  std::string only;
+  bool per_query = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--folder") && i + 1 < argc) {
+      folder = argv[++i];
+    } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
+      only = argv[++i];
+    } else if (!std::strcmp(argv[i], "--queries")) {
+      per_query = true;
+    } else {
+      std::fprintf(stderr, "usage: clip_retrieval_bench [--folder DIR] [--only NAME] [--queries]\n");
+      return 1;
+    }
+  }
+  auto takes = read_labelled_takes(folder);
+  if (!takes) {
+    std::fprintf(stderr, "clip_retrieval_bench: %s\n", takes.error().message.c_str());
+    return 1;
+  }
+  std::printf("%zu labelled takes from %s\n", takes->size(), folder.c_str());
+  std::printf("%-40s %8s %8s\n", "configuration", "P@5", "mAP");
+  for (const NamedConfig& named : configurations()) {
+    if (!only.empty() && named.name.find(only) == std::string::npos) continue;
+    ClipRetrievalConfig config;
+    named.change(config);
+    auto scores = evaluate_clip_retrieval(*takes, config);
+    if (!scores) {
+      std::printf("%-40s failed: %s\n", named.name.c_str(), scores.error().message.c_str());
+      continue;
+    }
+    std::printf("%-40s %8.3f %8.3f   (%zu queries)\n", named.name.c_str(), scores->precision_at_5,
+                scores->mean_average_precision, scores->queries.size());
+    print_per_label(*scores);
+    if (!per_query) continue;
+    for (const ClipRetrievalQuery& query : scores->queries) {
+      std::printf("    %-40s P@5 %.2f AP %.2f:", query.name.c_str(), query.precision_at_5, query.average_precision);
+      for (const std::string& name : query.top) std::printf(" %s", name.c_str());
+      std::printf("\n");
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace mw
+
+int main(int argc, char** argv) { return mw::run(argc, argv); }
