@@ -21,52 +21,45 @@ struct NamedConfig {
   std::function<void(ClipRetrievalConfig&)> change;
 };
 
-// The variants measured, each a change from the defaults.
+// The variants measured: the defaults, the previous defaults (before retrieval across styles was measured), each
+// new option added alone to the previous defaults, and each removed alone from the defaults.
 std::vector<NamedConfig> configurations() {
-  auto all = [](ClipRetrievalConfig& c) {
-    c.clip.max_speed_ratio = 3.0;
-    c.clip.seed_takes_per_anchor = 16;
-    c.clip.still_end_fraction = 0.05;
-    c.clip.active_limb_exponent = 1.0;
+  const auto previous = [](ClipRetrievalConfig& c) {
+    c.clip.max_speed_ratio = 1.5;
+    c.clip.seed_takes_per_anchor = 0;
+    c.clip.still_end_fraction = 0.0;
+    c.clip.active_limb_exponent = 0.0;
+  };
+  const auto from_previous = [previous](std::function<void(ClipRetrievalConfig&)> change) {
+    return [previous, change](ClipRetrievalConfig& c) {
+      previous(c);
+      change(c);
+    };
   };
   return {
       {"defaults", [](ClipRetrievalConfig&) {}},
-      {"speed ratio 2", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 2.0; }},
-      {"speed ratio 3", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 3.0; }},
-      {"no velocities", [](ClipRetrievalConfig& c) { c.features.velocities = false; }},
-      {"seed takes 16", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; }},
-      {"still ends 0.05", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.05; }},
-      {"still ends 0.1", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.1; }},
-      {"active limbs 0.5", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.5; }},
-      {"active limbs 1", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; }},
-      {"active limbs 2", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 2.0; }},
-      {"mirrored", [](ClipRetrievalConfig& c) { c.clip.mirrored = true; }},
-      {"all four", all},
-      {"all four + mirrored",
-       [&](ClipRetrievalConfig& c) {
-         all(c);
-         c.clip.mirrored = true;
-       }},
-      {"all four, no velocities",
-       [&](ClipRetrievalConfig& c) {
-         all(c);
-         c.features.velocities = false;
-       }},
-      {"all four, active 2",
-       [&](ClipRetrievalConfig& c) {
-         all(c);
-         c.clip.active_limb_exponent = 2.0;
-       }},
-      {"all four, still 0.1",
-       [&](ClipRetrievalConfig& c) {
-         all(c);
-         c.clip.still_end_fraction = 0.1;
-       }},
-      {"all four, speed 2",
-       [&](ClipRetrievalConfig& c) {
-         all(c);
-         c.clip.max_speed_ratio = 2.0;
-       }},
+      {"previous defaults", previous},
+      {"previous + speed ratio 3", from_previous([](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 3.0; })},
+      {"previous + seed takes 16", from_previous([](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; })},
+      {"previous + still ends 0.05", from_previous([](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.05; })},
+      {"previous + active limbs 1", from_previous([](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; })},
+      {"previous + mirrored", from_previous([](ClipRetrievalConfig& c) { c.clip.mirrored = true; })},
+      {"defaults, speed ratio 1.5", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 1.5; }},
+      {"defaults, speed ratio 2", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 2.0; }},
+      {"defaults, no seed takes", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 0; }},
+      {"defaults, seed takes 8", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 8; }},
+      {"defaults, seed takes 32", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 32; }},
+      {"defaults, still ends 0", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.0; }},
+      {"defaults, still ends 0.1", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.1; }},
+      {"defaults, active limbs 0", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.0; }},
+      {"defaults, active limbs 0.5", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.5; }},
+      {"defaults, active limbs 2", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 2.0; }},
+      {"defaults + mirrored", [](ClipRetrievalConfig& c) { c.clip.mirrored = true; }},
+      {"defaults, band 0.05", [](ClipRetrievalConfig& c) { c.clip.band_fraction = 0.05; }},
+      {"defaults, band 0.2", [](ClipRetrievalConfig& c) { c.clip.band_fraction = 0.2; }},
+      {"defaults, no velocities", [](ClipRetrievalConfig& c) { c.features.velocities = false; }},
+      {"defaults, velocity weight 0.25", [](ClipRetrievalConfig& c) { c.features.velocity_weight = 0.25f; }},
+      {"defaults, velocity weight 1", [](ClipRetrievalConfig& c) { c.features.velocity_weight = 1.0f; }},
   };
 }
 
@@ -123,6 +116,7 @@ int run(int argc, char** argv) {
     print_per_label(*scores);
     if (!per_query) continue;
     for (const ClipRetrievalQuery& query : scores->queries) {
+      if (query.average_precision == 1.0) continue;
       std::printf("    %-40s P@5 %.2f AP %.2f:", query.name.c_str(), query.precision_at_5, query.average_precision);
       for (const std::string& name : query.top) std::printf(" %s", name.c_str());
       std::printf("\n");

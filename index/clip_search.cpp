@@ -50,7 +50,9 @@ struct PreparedPhrase {
   std::vector<float> rows;           // [frames x columns], unweighted: what the pose index is asked
   std::vector<float> weighted_rows;  // rows x column_scale: what the DTW compares
   Eigen::VectorXf column_scale;
-  int frames = 0;
+  int frames = 0;       // kept
+  int head_frames = 0;  // left out before and after them
+  int tail_frames = 0;
   bool mirrored = false;
 };
 
@@ -138,6 +140,8 @@ PreparedPhrase prepare_phrase(const PoseIndex& index, std::span<const float> phr
       phrase.subspan(static_cast<size_t>(begin) * columns, static_cast<size_t>(end - begin) * columns);
   prepared.rows = mirrored ? mirrored_rows(index, kept) : std::vector<float>(kept.begin(), kept.end());
   prepared.frames = end - begin;
+  prepared.head_frames = begin;
+  prepared.tail_frames = static_cast<int>(phrase.size() / columns) - end;
   prepared.column_scale = active_limb_scale(prepared.rows, columns, points, is_position, options.active_limb_exponent);
   prepared.weighted_rows = prepared.rows;
   for (size_t i = 0; i < prepared.weighted_rows.size(); ++i)
@@ -145,19 +149,30 @@ PreparedPhrase prepare_phrase(const PoseIndex& index, std::span<const float> phr
   return prepared;
 }
 
-// Subsequence DTW of the phrase (n rows, already multiplied by column_scale) against a take's rows seen every `stride`
-// frames: the match may start anywhere in [start_lo, start_hi] (in steps), and at each phrase row i the matched length
-// so far must lie within [i / ratio - band, i * ratio + band]. Returns the span whose cost per unit of path weight is
-// least.
-SpanCost subsequence_dtw(const std::vector<float>& phrase, const Eigen::VectorXf& column_scale,
-                         const PoseFeatureMatrix& features, int first_row, int take_steps, int stride, int start_lo,
+// A take's rows seen every `stride` frames, multiplied by the columns' scale: what a phrase is compared with.
+std::vector<float> take_steps(const PoseFeatureMatrix& features, const PoseTakeRows& take, int stride,
+                              const Eigen::VectorXf& column_scale) {
+  const int columns = features.feature_count;
+  const int steps = (take.frame_count - 1) / stride + 1;
+  std::vector<float> rows(static_cast<size_t>(steps) * columns);
+  for (int j = 0; j < steps; ++j) {
+    Eigen::Map<Eigen::VectorXf>(rows.data() + static_cast<size_t>(j) * columns, columns) =
+        ConstRow(features.row(take.first_row + j * stride), columns).cwiseProduct(column_scale);
+  }
+  return rows;
+}
+
+// Subsequence DTW of the phrase (n rows) against a longer sequence of rows (`steps`): the match may start anywhere
+// in [start_lo, start_hi] (in steps), and at each phrase row i the matched length so far must lie within
+// [i / ratio - band, i * ratio + band]. Returns the span whose cost per unit of path weight is least.
+SpanCost subsequence_dtw(std::span<const float> phrase, std::span<const float> steps, int columns, int start_lo,
                          int start_hi, double ratio, int band) {
-  const int columns = static_cast<int>(column_scale.size());
   const int n = static_cast<int>(phrase.size() / columns);
+  const int long_steps = static_cast<int>(steps.size() / columns);
   const int min_span = std::max(2, static_cast<int>(std::floor(n / ratio)));
   const int max_span = static_cast<int>(std::ceil(n * ratio));
   const int j_begin = start_lo;
-  const int j_end = std::min(take_steps, start_hi + max_span + band);
+  const int j_end = std::min(long_steps, start_hi + max_span + band);
   const int width = j_end - j_begin;
   SpanCost best;
   if (width <= 0) return best;
@@ -165,8 +180,8 @@ SpanCost subsequence_dtw(const std::vector<float>& phrase, const Eigen::VectorXf
   std::vector<int> previous_start(width, 0), current_start(width, 0);
   auto cost = [&](int i, int j) {
     const ConstRow a(phrase.data() + static_cast<size_t>(i) * columns, columns);
-    const ConstRow b(features.row(first_row + j * stride), columns);
-    return (a - b.cwiseProduct(column_scale)).norm();
+    const ConstRow b(steps.data() + static_cast<size_t>(j) * columns, columns);
+    return (a - b).norm();
   };
   auto in_band = [&](int i, int j, int start) {
     const int length = j - start;
@@ -285,16 +300,30 @@ void verify_regions(const PoseIndex& index, const PreparedPhrase& phrase, double
     }
     const std::vector<float>& steps = cached->second;
     const int n = static_cast<int>(steps.size() / columns);
+    const std::vector<float> take_rows = take_steps(features, *take, stride, phrase.column_scale);
+    const int take_n = static_cast<int>(take_rows.size() / columns);
+    if (take_n < std::max(2.0, std::floor(n / options.max_speed_ratio))) {
+      // The whole take is shorter than any match may be: the take is compared with its best span of the phrase.
+      const int band = std::max(2, static_cast<int>(std::lround(options.band_fraction * take_n)));
+      const SpanCost span = subsequence_dtw(take_rows, steps, columns, 0, n - 1, options.max_speed_ratio, band);
+      if (std::isfinite(span.distance))
+        matches.push_back({take_id, 0, take->frame_count, span.distance, phrase.mirrored});
+      continue;
+    }
     const int band = std::max(2, static_cast<int>(std::lround(options.band_fraction * n)));
-    const int take_steps = (take->frame_count - 1) / stride + 1;
     for (const Region& region : regions) {
-      const SpanCost span =
-          subsequence_dtw(steps, phrase.column_scale, features, take->first_row, take_steps, stride,
-                          region.start_lo / stride, region.start_hi / stride, options.max_speed_ratio, band);
+      const SpanCost span = subsequence_dtw(steps, take_rows, columns, region.start_lo / stride,
+                                            region.start_hi / stride, options.max_speed_ratio, band);
       if (!std::isfinite(span.distance)) continue;
+      // The span the whole phrase covers: the still ends left out, at the speed the kept frames were matched at.
       const int begin = span.begin * stride;
       const int end = std::min(take->frame_count, (span.end - 1) * stride + 1);
-      matches.push_back({take_id, begin, end, span.distance, phrase.mirrored});
+      const double speed =
+          phrase.frames > 1 ? (end - begin - 1.0) / take->frame_rate * frame_rate / (phrase.frames - 1.0) : 1.0;
+      const double to_take = speed * take->frame_rate / frame_rate;
+      matches.push_back({take_id, std::max(0, begin - static_cast<int>(std::lround(phrase.head_frames * to_take))),
+                         std::min(take->frame_count, end + static_cast<int>(std::lround(phrase.tail_frames * to_take))),
+                         span.distance, phrase.mirrored});
     }
   }
 }

@@ -13,17 +13,19 @@
 
 namespace mw {
 
+// The defaults were chosen by bench/clip_retrieval_bench.cpp on labelled takes of one action in many styles
+// (docs/pose-index.md, "Retrieval across styles").
 struct ClipQueryOptions {
   int k = 10;
   // A match may last from 1 / max_speed_ratio to max_speed_ratio times the phrase's duration.
-  double max_speed_ratio = 1.5;
+  double max_speed_ratio = 3.0;
   // Slack of the warping band: the path may stray this far (as a share of the phrase) from the nearest speed
   // within the ratio, and a seed's start this far from where the seed puts it.
   double band_fraction = 0.1;
-  int anchor_count = 5;           // phrase frames, evenly spread, that are looked up in the pose index
-  int seeds_per_anchor = 16;      // distinct moments per anchor
-  int seed_takes_per_anchor = 0;  // and the best moment of this many distinct takes per anchor
-  double seed_window_s = 0.25;    // their suppression window
+  int anchor_count = 5;            // phrase frames, evenly spread, that are looked up in the pose index
+  int seeds_per_anchor = 16;       // distinct moments per anchor
+  int seed_takes_per_anchor = 16;  // and the best moment of this many distinct takes per anchor
+  double seed_window_s = 0.25;     // their suppression window
   std::optional<int64_t> exclude_take_id;
   int max_dtw_frames = 240;  // a longer phrase is compared at a coarser step (every n-th frame)
   // Matches of one take overlapping a better one by more than this share of the shorter are the same match.
@@ -31,10 +33,10 @@ struct ClipQueryOptions {
   bool one_per_take = false;  // at most one match per take (its best)
   // The phrase's still ends are left out of the comparison: the frames before its body points have covered this
   // share of their whole path, and after they have covered 1 minus it. 0 keeps every frame.
-  double still_end_fraction = 0.0;
+  double still_end_fraction = 0.05;
   // Each body point weighs in the distance by (its spread over the phrase / the mean spread) ^ this exponent, so
   // that the limbs the action moves count most; 0 weighs every point alike.
-  double active_limb_exponent = 0.0;
+  double active_limb_exponent = 1.0;
   bool mirrored = false;  // also search for the mirrored phrase (left and right exchanged); the nearer counts
 };
 

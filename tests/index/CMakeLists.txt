@@ -7,6 +7,7 @@ mw_add_gtest(index_tests
     pose_index_test.cpp
     pose_index_file_test.cpp
     clip_search_test.cpp
+    clip_retrieval_test.cpp
     pose_index_store_test.cpp
     pose_index_quality_test.cpp
   LIBS mw_workflow mw_index mw_db mw_motion)
