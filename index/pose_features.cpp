@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motion/body_frame.h"
 #include "motion/body_root.h"
 #include "motion/kinematics.h"
 
@@ -20,16 +21,6 @@ constexpr std::array<JointRole, 14> kRequiredRoles = {
 constexpr std::array<int, kPoseFeaturePointCount> kMirrorPoint = {1, 0, 3, 2, 4, 6, 5, 8, 7};
 
 constexpr int kPositionColumns = 3 * kPoseFeaturePointCount;
-
-// Bone length along the tree from `joint` up to (not including) `ancestor`; -1 when `ancestor` is not above it.
-double chain_length_m(const Skeleton& skeleton, int joint, int ancestor) {
-  double length = 0.0;
-  while (joint >= 0 && joint != ancestor) {
-    length += skeleton.joints[joint].offset.norm();
-    joint = skeleton.joints[joint].parent;
-  }
-  return joint == ancestor ? length : -1.0;
-}
 
 }  // namespace
 
@@ -105,11 +96,7 @@ std::string pose_feature_missing_roles(const JointRoleMap& roles) {
 
 double pose_feature_body_length_m(const Skeleton& skeleton, const JointRoleMap& roles) {
   if (!roles.missing(pose_feature_required_roles()).empty()) return 0.0;
-  const double trunk = chain_length_m(skeleton, roles[R::Head], roles[R::Root]);
-  const double left_leg = chain_length_m(skeleton, roles[R::LeftAnkle], roles[R::LeftHip]);
-  const double right_leg = chain_length_m(skeleton, roles[R::RightAnkle], roles[R::RightHip]);
-  if (trunk <= 0.0 || left_leg <= 0.0 || right_leg <= 0.0) return 0.0;
-  return trunk + 0.5 * (left_leg + right_leg);
+  return rest_body_lengths(skeleton, roles).body_m();
 }
 
 Result<std::vector<float>> pose_features_from_positions(std::span<const float> global_positions, int joint_count,
@@ -134,25 +121,17 @@ Result<std::vector<float>> pose_features_from_positions(std::span<const float> g
         Eigen::Map<const Eigen::Vector3f>(&global_positions[3 * (static_cast<size_t>(frame) * joint_count + joint)]));
   };
 
-  // Heading per frame: the lateral axis (pointing to the body's left) on the floor plane.
-  std::vector<Eigen::Vector3f> laterals(frames);
-  Eigen::Vector3f previous(1.0f, 0.0f, 0.0f);  // facing +Z until a frame says otherwise
-  for (int f = 0; f < frames; ++f) {
-    Eigen::Vector3f across = (point(f, roles[R::LeftHip]) - point(f, roles[R::RightHip])) +
-                             (point(f, roles[R::LeftShoulder]) - point(f, roles[R::RightShoulder]));
-    across.y() = 0.0f;
-    const float norm = across.norm();
-    // A body seen edge-on from above (lying along the lateral axis) has no heading: keep the last one.
-    if (norm > 1e-6f && std::isfinite(norm)) previous = across / norm;
-    laterals[f] = previous;
-  }
+  // Heading per frame (motion/body_frame.h): the lateral axis on the floor from the hips and shoulders; a body seen
+  // edge-on from above keeps the last heading, and faces +Z until a frame says otherwise.
+  const std::vector<BodyHeading> headings =
+      body_headings(global_positions, joint_count, roles, HeadingLine::HipsAndShoulders);
 
   std::vector<float> features(static_cast<size_t>(frames) * columns);
   const int half_window = std::max(1, static_cast<int>(std::lround(0.5 * options.velocity_window_s * frame_rate)));
   for (int f = 0; f < frames; ++f) {
     float* row = &features[static_cast<size_t>(f) * columns];
-    const Eigen::Vector3f lateral = laterals[f];
-    const Eigen::Vector3f forward = lateral.cross(Eigen::Vector3f::UnitY());
+    const Eigen::Vector3f lateral = headings[f].left;
+    const Eigen::Vector3f forward = headings[f].forward();
     const Eigen::Vector3f root = point(f, roles[R::Root]);
     const Eigen::Vector3f origin(root.x(), 0.0f, root.z());
     for (int p = 0; p < kPoseFeaturePointCount; ++p) {
