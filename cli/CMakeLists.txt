@@ -12,6 +12,7 @@ add_library(mw_cli STATIC
   export_original.cpp
   maintenance_commands.cpp
   segment_command.cpp
+  segment_evaluate_command.cpp
   index_commands.cpp
   query_commands.cpp
   compose_commands.cpp

@@ -1,5 +1,5 @@
-// `motionwave segment take ID [--method energy|ppca] [--min-length S] [--max-length S] [--dry-run]` and
-// `motionwave segment evaluate take ID --labels FILE.csv [--tolerance S]`. The algorithms live in segment/.
+// `motionwave segment take ID [--method energy|ppca] [--min-length S] [--max-length S] [--dry-run]`; `segment
+// evaluate` is in segment_evaluate_command.cpp. The algorithms live in segment/.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -7,30 +7,14 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
-#include "segment/evaluate.h"
+#include "cli/segment_method_options.h"
 #include "workflow/segment_take.h"
 
 namespace mw::cli {
 namespace {
 
-// What both subcommands take to run the segmenter.
-struct MethodOptions {
-  std::string kind;
-  std::string id;
-  std::string method = "energy";
-  double min_length_s = 0.0;
-  double max_length_s = 0.0;
-  CLI::Option* min_length = nullptr;  // to tell a given value from the method's default
-  CLI::Option* max_length = nullptr;
-};
-
 struct SegmentOptionsCli : MethodOptions {
   bool dry_run = false;
-};
-
-struct EvaluateOptionsCli : MethodOptions {
-  std::string labels;
-  double tolerance_s = 0.5;
 };
 
 std::string fixed(double value, int digits) {
@@ -39,7 +23,28 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-// The take id and the segmenter's options from the command line; prints the error and returns nullopt.
+}  // namespace
+
+std::optional<SegmentOptions> parse_segment_options(const Context& context, const MethodOptions& options,
+                                                    const std::string& command) {
+  const auto method = parse_segment_method(options.method);
+  if (!method) {
+    context.error(command + ": --method must be energy or ppca, not '" + options.method + "'");
+    return std::nullopt;
+  }
+  SegmentOptions segment_options = default_segment_options(*method);
+  if (options.min_length && options.min_length->count() > 0) segment_options.min_length_s = options.min_length_s;
+  if (options.max_length && options.max_length->count() > 0) segment_options.max_length_s = options.max_length_s;
+  // The length rule is segment/'s (check_segment_options); the command adds which flags set the lengths.
+  if (auto status = check_segment_options(segment_options); !status) {
+    const bool lengths = status.error().message.find("length_s") != std::string::npos;
+    context.error(command + ": " + status.error().message +
+                  (lengths ? " (set with --min-length and --max-length)" : ""));
+    return std::nullopt;
+  }
+  return segment_options;
+}
+
 std::optional<std::pair<int64_t, SegmentOptions>> parse_method_options(const Context& context,
                                                                        const MethodOptions& options,
                                                                        const std::string& command) {
@@ -52,29 +57,9 @@ std::optional<std::pair<int64_t, SegmentOptions>> parse_method_options(const Con
     context.error(command + ": '" + options.id + "' is not a take id (a positive whole number)");
     return std::nullopt;
   }
-  const auto method = parse_segment_method(options.method);
-  if (!method) {
-    context.error(command + ": --method must be energy or ppca, not '" + options.method + "'");
-    return std::nullopt;
-  }
-  SegmentOptions segment_options = default_segment_options(*method);
-  if (options.min_length && options.min_length->count() > 0) segment_options.min_length_s = options.min_length_s;
-  if (options.max_length && options.max_length->count() > 0) segment_options.max_length_s = options.max_length_s;
-  if (!(segment_options.min_length_s > 0)) {
-    context.error(command + ": --min-length must be more than 0 seconds");
-    return std::nullopt;
-  }
-  if (!(segment_options.max_length_s >= 2 * segment_options.min_length_s)) {
-    context.error(command + ": --max-length (" + fixed(segment_options.max_length_s, 2) +
-                  " s) must be at least twice --min-length (" + fixed(segment_options.min_length_s, 2) +
-                  " s), so that every take can be cut into units within both");
-    return std::nullopt;
-  }
-  if (auto status = check_segment_options(segment_options); !status) {
-    context.error(command + ": " + status.error().message);
-    return std::nullopt;
-  }
-  return std::make_pair(*take_id, segment_options);
+  auto segment_options = parse_segment_options(context, options, command);
+  if (!segment_options) return std::nullopt;
+  return std::make_pair(*take_id, *segment_options);
 }
 
 nlohmann::ordered_json boundaries_json(const std::vector<int>& boundaries, double frame_rate) {
@@ -82,6 +67,8 @@ nlohmann::ordered_json boundaries_json(const std::vector<int>& boundaries, doubl
   for (int frame : boundaries) list.push_back({{"frame", frame}, {"time_s", frame / frame_rate}});
   return list;
 }
+
+namespace {
 
 int run_segment(const Context& context, const SegmentOptionsCli& options) {
   const auto parsed_options = parse_method_options(context, options, "segment");
@@ -155,90 +142,11 @@ int run_segment(const Context& context, const SegmentOptionsCli& options) {
   return kExitOk;
 }
 
-int run_evaluate(const Context& context, const EvaluateOptionsCli& options) {
-  const auto parsed_options = parse_method_options(context, options, "segment evaluate");
-  if (!parsed_options) return kExitUsage;
-  const auto& [take_id, segment_options] = *parsed_options;
-  if (!(options.tolerance_s >= 0)) {
-    context.error("segment evaluate: --tolerance must be 0 seconds or more");
-    return kExitUsage;
-  }
-  auto labels = read_boundary_labels(options.labels);
-  if (!labels) {
-    context.error(labels.error().message);
-    return kExitFailure;
-  }
-  auto library = context.open_library(OpenMode::ReadOnly);
-  if (!library) return kExitFailure;
-  auto take = library->get_take(take_id);
-  if (!take) {
-    context.error(take.error().message);
-    return kExitFailure;
-  }
-  if (labels->frame_count != take->frame_count) {
-    context.error(options.labels + ": the labels are for a take of " + std::to_string(labels->frame_count) +
-                  " frames, take " + std::to_string(take_id) + " (" + take->source_name + ") has " +
-                  std::to_string(take->frame_count));
-    return kExitFailure;
-  }
-  auto parsed = library->load_motion(take_id);
-  if (!parsed) {
-    context.error(parsed.error().message);
-    return kExitFailure;
-  }
-  auto segmentation = segment_motion(parsed->skeleton, parsed->motion, segment_options);
-  if (!segmentation) {
-    context.error("segment evaluate take " + std::to_string(take_id) + ": " + segmentation.error().message);
-    return kExitFailure;
-  }
-  auto evaluation =
-      evaluate_boundaries(segmentation->boundaries, *labels, take->frame_count, take->frame_rate, options.tolerance_s);
-  if (!evaluation) {
-    context.error(evaluation.error().message);
-    return kExitFailure;
-  }
-  if (context.json) {
-    nlohmann::ordered_json matches = nlohmann::ordered_json::array();
-    for (const BoundaryMatch& match : evaluation->matches) {
-      matches.push_back({{"label_frame", match.label_frame},
-                         {"band", {match.band_lo, match.band_hi}},
-                         {"detected_frame", match.detected_frame ? nlohmann::ordered_json(*match.detected_frame)
-                                                                 : nlohmann::ordered_json(nullptr)}});
-    }
-    context.print_json({{"take", take_id},
-                        {"method", std::string(segment_method_name(segment_options.method))},
-                        {"labels", options.labels},
-                        {"tolerance_s", options.tolerance_s},
-                        {"detected", evaluation->detected},
-                        {"labelled", evaluation->labelled},
-                        {"hits", evaluation->hits},
-                        {"precision", evaluation->precision},
-                        {"recall", evaluation->recall},
-                        {"f1", evaluation->f1},
-                        {"boundaries", boundaries_json(segmentation->boundaries, take->frame_rate)},
-                        {"matches", matches},
-                        {"false_positives", evaluation->false_positives},
-                        {"parameters", nlohmann::ordered_json::parse(to_json(segment_options))}});
-    return kExitOk;
-  }
-  std::ostream& out = *context.out;
-  out << "take " << take_id << " (" << take->source_name << "), " << segment_method_name(segment_options.method)
-      << ", against " << options.labels << ": " << evaluation->detected << " detected, " << evaluation->labelled
-      << " labelled, " << evaluation->hits << " hits\n";
-  out << "precision " << fixed(evaluation->precision, 3) << "  recall " << fixed(evaluation->recall, 3) << "  F1 "
-      << fixed(evaluation->f1, 3) << "  (the labels' bands where given, else +-" << fixed(options.tolerance_s, 2)
-      << " s)\n";
-  for (const BoundaryMatch& match : evaluation->matches) {
-    out << "  label " << match.label_frame << " (band " << match.band_lo << "-" << match.band_hi
-        << "): " << (match.detected_frame ? "hit at " + std::to_string(*match.detected_frame) : std::string("missed"))
-        << '\n';
-  }
-  for (int frame : evaluation->false_positives) out << "  false boundary at " << frame << '\n';
-  return kExitOk;
-}
+}  // namespace
 
-void add_method_options(CLI::App* command, MethodOptions& options) {
-  command->add_option("kind", options.kind, "What to segment: take")->check(CLI::IsMember({"take"}));
+void add_method_options(CLI::App* command, MethodOptions& options, const std::vector<std::string>& kinds,
+                        const std::string& kind_help) {
+  command->add_option("kind", options.kind, kind_help)->check(CLI::IsMember(kinds));
   command->add_option("id", options.id, "The take's id (see 'motionwave list takes')");
   command->add_option("--method", options.method, "energy (fine: steps, gestures) or ppca (behaviours)")
       ->check(CLI::IsMember({"energy", "ppca"}))
@@ -252,12 +160,10 @@ void add_method_options(CLI::App* command, MethodOptions& options) {
   options.max_length->type_name("S");
 }
 
-}  // namespace
-
 void add_segment_command(CLI::App& app, Context& context, Commands& commands) {
   auto segment_options = std::make_shared<SegmentOptionsCli>();
   CLI::App* segment = app.add_subcommand("segment", "Cut a take into clips (unit motions), or evaluate the cuts");
-  add_method_options(segment, *segment_options);
+  add_method_options(segment, *segment_options, {"take"}, "What to segment: take");
   segment->add_flag("--dry-run", segment_options->dry_run, "Show the clips without writing them");
   segment->footer(
       "Without --dry-run the clips are written in one transaction, replacing the clips this method made for the\n"
@@ -268,29 +174,8 @@ void add_segment_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave segment take 3 --dry-run --json\n"
       "  motionwave segment evaluate take 7 --labels data/amc/cmu86/86_01.segments.csv --method ppca");
 
-  auto evaluate_options = std::make_shared<EvaluateOptionsCli>();
-  CLI::App* evaluate =
-      segment->add_subcommand("evaluate", "Precision, recall and F1 of a method's boundaries against labels");
-  add_method_options(evaluate, *evaluate_options);
-  evaluate
-      ->add_option("--labels", evaluate_options->labels,
-                   "Labelled segments, CSV (as data/amc/cmu86/86_01.segments.csv)")
-      ->required()
-      ->type_name("FILE.csv");
-  evaluate
-      ->add_option("--tolerance", evaluate_options->tolerance_s,
-                   "Seconds either side of a label boundary that has no band of its own")
-      ->type_name("S")
-      ->capture_default_str();
-  evaluate->footer(
-      "A label boundary is a segment's end_frame (1-based), except the last segment's; a detected boundary inside\n"
-      "its end_window_lo..end_window_hi band is a hit, or within --tolerance when the row has no band. Each label\n"
-      "boundary is matched at most once. Nothing is written.\n"
-      "Examples:\n"
-      "  motionwave segment evaluate take 7 --labels data/amc/cmu86/86_01.segments.csv --method ppca\n"
-      "  motionwave segment evaluate take 7 --labels my_labels.csv --tolerance 0.25 --json");
   // The innermost parsed command runs: evaluate is listed before segment.
-  commands.push_back({evaluate, [&context, evaluate_options] { return run_evaluate(context, *evaluate_options); }});
+  add_segment_evaluate_command(segment, context, commands);
   commands.push_back({segment, [&context, segment_options] { return run_segment(context, *segment_options); }});
 }
 

@@ -63,18 +63,98 @@ std::optional<int> parse_frame(const std::string& text) {
   return value;
 }
 
+// Precision, recall and F1 from the counts (BoundaryEvaluation or EvaluationTotals).
+template <typename Counts>
+void set_scores(Counts& out) {
+  out.precision = out.detected == 0 ? 1.0 : static_cast<double>(out.hits) / out.detected;
+  out.recall = out.labelled == 0 ? 1.0 : static_cast<double>(out.hits) / out.labelled;
+  const double sum = out.precision + out.recall;
+  out.f1 = sum > 0 ? 2.0 * out.precision * out.recall / sum : 0.0;
+}
+
+// One row's frames, checked against the row before it in its trial.
+template <typename Value>
+Result<LabelledBoundary> parse_label_row(std::string_view source, int line_number, std::string_view line,
+                                         const Value& value, int previous_end) {
+  auto frame = [&](const char* name, bool required) -> Result<std::optional<int>> {
+    const Field* field = value(name);
+    if (!field || field->text.empty()) {
+      if (required) {
+        return parse_error(source, line_number, field ? field->column : static_cast<int>(line.size()) + 1,
+                           std::string("missing ") + name);
+      }
+      return std::optional<int>();
+    }
+    const auto parsed = parse_frame(field->text);
+    if (!parsed) {
+      return parse_error(source, line_number, field->column,
+                         std::string(name) + " '" + field->text + "' is not a frame number (a whole number >= 1)");
+    }
+    return std::optional<int>(*parsed);
+  };
+  auto end_frame = frame("end_frame", true);
+  if (!end_frame) return end_frame.error();
+  auto start_frame = frame("start_frame", false);
+  if (!start_frame) return start_frame.error();
+  auto lo = frame("end_window_lo", false);
+  if (!lo) return lo.error();
+  auto hi = frame("end_window_hi", false);
+  if (!hi) return hi.error();
+  const int column_of_end = value("end_frame")->column;
+  if (lo->has_value() != hi->has_value()) {
+    return parse_error(source, line_number, 1, "end_window_lo and end_window_hi must be given together");
+  }
+  if (lo->has_value() && !(**lo <= **end_frame && **end_frame <= **hi)) {
+    return parse_error(source, line_number, column_of_end,
+                       "end_frame " + std::to_string(**end_frame) + " is outside its band " + std::to_string(**lo) +
+                           ".." + std::to_string(**hi));
+  }
+  if (**end_frame <= previous_end) {
+    return parse_error(source, line_number, column_of_end,
+                       "end_frame " + std::to_string(**end_frame) + " does not follow the previous end_frame " +
+                           std::to_string(previous_end));
+  }
+  if (start_frame->has_value() && **start_frame != previous_end + 1) {
+    return parse_error(source, line_number, value("start_frame")->column,
+                       "start_frame " + std::to_string(**start_frame) + " should be " +
+                           std::to_string(previous_end + 1) + " (segments must be contiguous from frame 1)");
+  }
+  LabelledBoundary row;
+  row.frame = **end_frame;
+  row.window_lo = *lo;
+  row.window_hi = *hi;
+  if (const Field* l = value("label")) row.label = l->text;
+  row.line = line_number;
+  return row;
+}
+
 }  // namespace
 
-Result<BoundaryLabels> parse_boundary_labels(std::string_view text, std::string_view source) {
+Result<std::vector<BoundaryLabels>> parse_trial_labels(std::string_view text, std::string_view source) {
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
-  BoundaryLabels labels;
-  labels.source = std::string(source);
+  std::vector<BoundaryLabels> trials;
   std::map<std::string, int> columns;  // name -> index
+  std::set<std::string> finished;      // trials whose rows are over
+  std::vector<LabelledBoundary> rows;  // of the trial being read
   std::string trial;
   int previous_end = 0;
   int line_number = 0;
   int header_line = 0;
-  std::vector<LabelledBoundary> rows;
+  // The trial read so far becomes one entry: its last segment ends with the take.
+  auto finish_trial = [&] {
+    if (rows.empty()) return;
+    BoundaryLabels labels;
+    labels.source = std::string(source);
+    labels.trial = trial;
+    labels.line = rows.front().line;
+    labels.frame_count = rows.back().frame;
+    rows.pop_back();
+    labels.boundaries = std::move(rows);
+    rows.clear();
+    finished.insert(trial);
+    trials.push_back(std::move(labels));
+    previous_end = 0;
+  };
   size_t position = 0;
   while (position <= text.size()) {
     size_t end = text.find('\n', position);
@@ -110,73 +190,43 @@ Result<BoundaryLabels> parse_boundary_labels(std::string_view text, std::string_
       if (found == columns.end() || found->second >= static_cast<int>(fields.size())) return nullptr;
       return &fields[found->second];
     };
-    auto frame = [&](const char* name, bool required) -> Result<std::optional<int>> {
-      const Field* field = value(name);
-      if (!field || field->text.empty()) {
-        if (required) {
-          return parse_error(source, line_number, field ? field->column : static_cast<int>(line.size()) + 1,
-                             std::string("missing ") + name);
-        }
-        return std::optional<int>();
-      }
-      const auto parsed = parse_frame(field->text);
-      if (!parsed) {
-        return parse_error(source, line_number, field->column,
-                           std::string(name) + " '" + field->text + "' is not a frame number (a whole number >= 1)");
-      }
-      return std::optional<int>(*parsed);
-    };
-    auto end_frame = frame("end_frame", true);
-    if (!end_frame) return end_frame.error();
-    auto start_frame = frame("start_frame", false);
-    if (!start_frame) return start_frame.error();
-    auto lo = frame("end_window_lo", false);
-    if (!lo) return lo.error();
-    auto hi = frame("end_window_hi", false);
-    if (!hi) return hi.error();
-    const int column_of_end = value("end_frame")->column;
-    if (lo->has_value() != hi->has_value()) {
-      return parse_error(source, line_number, 1, "end_window_lo and end_window_hi must be given together");
-    }
-    if (lo->has_value() && !(**lo <= **end_frame && **end_frame <= **hi)) {
-      return parse_error(source, line_number, column_of_end,
-                         "end_frame " + std::to_string(**end_frame) + " is outside its band " + std::to_string(**lo) +
-                             ".." + std::to_string(**hi));
-    }
-    if (**end_frame <= previous_end) {
-      return parse_error(source, line_number, column_of_end,
-                         "end_frame " + std::to_string(**end_frame) + " does not follow the previous end_frame " +
-                             std::to_string(previous_end));
-    }
-    if (start_frame->has_value() && **start_frame != previous_end + 1) {
-      return parse_error(source, line_number, value("start_frame")->column,
-                         "start_frame " + std::to_string(**start_frame) + " should be " +
-                             std::to_string(previous_end + 1) + " (segments must be contiguous from frame 1)");
-    }
-    if (const Field* t = value("trial"); t && !t->text.empty()) {
-      if (trial.empty()) {
-        trial = t->text;
-      } else if (t->text != trial) {
+    // A new trial starts its frames again from 1; a trial's rows must be together.
+    if (const Field* t = value("trial"); t && !t->text.empty() && t->text != trial) {
+      if (finished.count(t->text)) {
         return parse_error(source, line_number, t->column,
-                           "trial '" + t->text + "' differs from '" + trial + "': give one trial's labels");
+                           "trial '" + t->text + "' was given before: keep each trial's rows together");
       }
+      finish_trial();
+      trial = t->text;
     }
-    LabelledBoundary row;
-    row.frame = **end_frame;
-    row.window_lo = *lo;
-    row.window_hi = *hi;
-    if (const Field* l = value("label")) row.label = l->text;
-    row.line = line_number;
-    rows.push_back(std::move(row));
-    previous_end = **end_frame;
+    auto row = parse_label_row(source, line_number, line, value, previous_end);
+    if (!row) return row.error();
+    previous_end = row->frame;
+    rows.push_back(std::move(*row));
     if (end == text.size()) break;
   }
   if (columns.empty()) return parse_error(source, 0, 0, "empty: no header and no labelled segment");
-  if (rows.empty()) return parse_error(source, header_line, 0, "no labelled segment after the header");
-  labels.frame_count = rows.back().frame;
-  rows.pop_back();  // the last segment ends with the take
-  labels.boundaries = std::move(rows);
-  return labels;
+  finish_trial();
+  if (trials.empty()) return parse_error(source, header_line, 0, "no labelled segment after the header");
+  return trials;
+}
+
+Result<BoundaryLabels> parse_boundary_labels(std::string_view text, std::string_view source) {
+  auto trials = parse_trial_labels(text, source);
+  if (!trials) return trials.error();
+  if (trials->size() > 1) {
+    const BoundaryLabels& second = (*trials)[1];
+    return parse_error(
+        source, second.line, 1,
+        "trial '" + second.trial + "' differs from '" + trials->front().trial + "': give one trial's labels");
+  }
+  return std::move(trials->front());
+}
+
+Result<std::vector<BoundaryLabels>> read_trial_labels(const std::filesystem::path& path) {
+  auto text = read_regular_file(path, kMaxTextFileBytes);
+  if (!text) return text.error();
+  return parse_trial_labels(*text, path.string());
 }
 
 Result<BoundaryLabels> read_boundary_labels(const std::filesystem::path& path) {
@@ -228,11 +278,20 @@ Result<BoundaryEvaluation> evaluate_boundaries(const std::vector<int>& detected,
     ++out.hits;
   }
   out.false_positives.assign(free.begin(), free.end());
-  out.precision = out.detected == 0 ? 1.0 : static_cast<double>(out.hits) / out.detected;
-  out.recall = out.labelled == 0 ? 1.0 : static_cast<double>(out.hits) / out.labelled;
-  const double sum = out.precision + out.recall;
-  out.f1 = sum > 0 ? 2.0 * out.precision * out.recall / sum : 0.0;
+  set_scores(out);
   return out;
+}
+
+EvaluationTotals total_evaluations(const std::vector<BoundaryEvaluation>& evaluations) {
+  EvaluationTotals totals;
+  for (const BoundaryEvaluation& e : evaluations) {
+    ++totals.trials;
+    totals.detected += e.detected;
+    totals.labelled += e.labelled;
+    totals.hits += e.hits;
+  }
+  set_scores(totals);
+  return totals;
 }
 
 }  // namespace mw

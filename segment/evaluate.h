@@ -3,10 +3,11 @@
 //
 // Labels are a CSV file with a header, one row per labelled segment, as data/amc/cmu86/86_01.segments.csv:
 //   trial,segment,label,start_frame,end_frame,end_window_lo,end_window_hi
-// Frames are 1-based and inclusive. Each segment's end_frame is a boundary except the last segment's, which is the
-// end of the take. end_window_lo/end_window_hi, when given, are the band in which a detected boundary is a hit;
-// otherwise the tolerance applies. A detected boundary is the 0-based first frame of a unit, which is the 1-based
-// last frame of the unit before it: it is compared with end_frame and the band as it stands.
+// A file may hold several trials (takes): each trial's rows together, its frames counted from 1 again
+// (docs/segmentation.md, "Labels"). Frames are 1-based and inclusive. Each segment's end_frame is a boundary except the
+// last segment's, which is the end of the take. end_window_lo/end_window_hi, when given, are the band in which a
+// detected boundary is a hit; otherwise the tolerance applies. A detected boundary is the 0-based first frame of a
+// unit, which is the 1-based last frame of the unit before it: it is compared with end_frame and the band as it stands.
 #pragma once
 
 #include <filesystem>
@@ -29,13 +30,19 @@ struct LabelledBoundary {
 
 struct BoundaryLabels {
   std::string source;                        // the file's name, for messages
+  std::string trial;                         // the trial column's value ("" when the file has none)
+  int line = 0;                              // the line of the trial's first row
   int frame_count = 0;                       // the last segment's end_frame: the take's length
   std::vector<LabelledBoundary> boundaries;  // ascending; the take's end is not one
 };
 
 // Parses the CSV text; errors name source:line:column. Columns are found by name (trial, segment, label and
-// start_frame are optional; end_frame is required). Rows must be in order, contiguous when start_frame is given,
-// and of one trial.
+// start_frame are optional; end_frame is required). Within a trial rows must be in order and contiguous when
+// start_frame is given; a trial's rows must be together. One entry per trial, in the file's order.
+Result<std::vector<BoundaryLabels>> parse_trial_labels(std::string_view text, std::string_view source);
+Result<std::vector<BoundaryLabels>> read_trial_labels(const std::filesystem::path& path);
+
+// As parse_trial_labels, for a file of one trial (a second trial is an error).
 Result<BoundaryLabels> parse_boundary_labels(std::string_view text, std::string_view source);
 Result<BoundaryLabels> read_boundary_labels(const std::filesystem::path& path);
 
@@ -65,5 +72,18 @@ struct BoundaryEvaluation {
 // earliest free detection inside it.
 Result<BoundaryEvaluation> evaluate_boundaries(const std::vector<int>& detected, const BoundaryLabels& labels,
                                                int frame_count, double frame_rate, double tolerance_s);
+
+// Several trials counted together: detections, label boundaries and hits summed over the trials, precision,
+// recall and F1 from the sums (micro-averaged), with the same rules for empty sides as one trial.
+struct EvaluationTotals {
+  int trials = 0;
+  int detected = 0;
+  int labelled = 0;
+  int hits = 0;
+  double precision = 0.0;
+  double recall = 0.0;
+  double f1 = 0.0;
+};
+EvaluationTotals total_evaluations(const std::vector<BoundaryEvaluation>& evaluations);
 
 }  // namespace mw

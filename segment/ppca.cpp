@@ -6,7 +6,8 @@
 // the cut.
 //
 // Linear time: the model's and the window's first and second moments are running sums, updated by delta frames
-// per test (O(delta D^2)); each test then costs one D x D eigen-decomposition, independent of K.
+// per test (O(delta D^2)); a test then costs O(D^2) with C^-1 kept from the last eigen-decomposition, which is
+// made again only when the model has grown by a tenth (kRefreshGrowth), independent of K.
 
 // GCC 12 at -O2 reports Eigen 3.4's tridiagonalisation as reading an uninitialised temporary (a false positive
 // inside Eigen's headers, at the lines the pragma covers).
@@ -44,6 +45,10 @@ struct Moments {
   }
 };
 
+// The model's covariance grows more certain as K grows; its eigen-decomposition (almost all of the method's time)
+// is made again only once the model has this many times the frames of the last one; the mean is always current.
+constexpr double kRefreshGrowth = 1.1;
+
 struct Test {
   int k;     // frames in the model
   double h;  // H(K) / D
@@ -59,6 +64,47 @@ int cut_frame(const std::vector<Test>& tests, size_t valley, size_t peak, double
   return tests[at].k;
 }
 
+// Where in [first, last] the behaviour changes: the frame at which the mean of the `half` frames before it (not
+// before `start`) and the mean of the `half` frames from it differ most, in the model's metric (its eigenvectors
+// covariance's inverse). The least-squares change point of a shift in mean (Truong, Oudre and Vayatis 2020,
+// "Selective review of offline change point detection methods", section 5.3, window-based detection), once the
+// PPCA test has said that a change happened.
+int localise_change(const BodySignals& s, int start, int first, int last, int half,
+                    const Eigen::MatrixXd& precision) {
+  const int n = s.frame_count;
+  const int d = s.feature_count;
+  Eigen::VectorXd left = Eigen::VectorXd::Zero(d);
+  Eigen::VectorXd right = Eigen::VectorXd::Zero(d);
+  auto add = [&](Eigen::VectorXd& sum, int f, double sign) {
+    const float* x = s.features(f);
+    for (int j = 0; j < d; ++j) sum[j] += sign * x[j];
+  };
+  int left_begin = std::max(start, first - half);
+  int right_end = std::min(n, first + half);
+  for (int f = left_begin; f < first; ++f) add(left, f, 1.0);
+  for (int f = first; f < right_end; ++f) add(right, f, 1.0);
+  int best = first;
+  double best_distance = -1.0;
+  for (int c = first; c <= last; ++c) {
+    const int left_count = c - left_begin;
+    const int right_count = right_end - c;
+    if (left_count > 0 && right_count > 0) {
+      const Eigen::VectorXd difference = left / left_count - right / right_count;
+      const double distance = difference.dot(precision * difference);
+      if (distance > best_distance) {
+        best_distance = distance;
+        best = c;
+      }
+    }
+    if (c >= n - 1) break;
+    add(left, c, 1.0);
+    add(right, c, -1.0);
+    if (c - half >= left_begin) add(left, left_begin++, -1.0);
+    if (right_end < n) add(right, right_end++, 1.0);
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptions& options,
@@ -71,13 +117,14 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
   curve.assign(n, 0.0f);
   const int window = frames_from_seconds(p.window_s, signals.frame_rate, 2);
   const int step = frames_from_seconds(p.step_s, signals.frame_rate, 1);
-  const int min_frames = static_cast<int>(std::ceil(options.min_length_s * signals.frame_rate - 1e-9));
+  const int min_frames = unit_length_frames(options, signals.frame_rate).min_frames;
   const double floor_variance = p.noise_floor * p.noise_floor;
 
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(d);
   Eigen::MatrixXd covariance(d, d);
   Eigen::MatrixXd scatter(d, d);
   Eigen::VectorXd inverse_variances(d);
+  Eigen::MatrixXd precision(d, d);  // C^-1
   std::vector<Test> tests;  // since the cut
   int start = 0;
   while (start + 2 * window <= n) {
@@ -92,35 +139,39 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
     size_t peak = 0;    // index of the highest H after the valley
     int cut = -1;
     double cut_rise = 0.0;
+    int decomposed_at = 0;  // model frames at the last decomposition
     for (int k = window; start + k + window <= n; k += step) {
       const Eigen::VectorXd mean = model.sum / model.count;
-      covariance = model.sum_outer.selfadjointView<Eigen::Lower>();
-      covariance = covariance / model.count - mean * mean.transpose();
-      solver.compute(covariance);
-      const Eigen::VectorXd& eigenvalues = solver.eigenvalues();  // ascending
-      if (kept < 0) {
-        // Step 2: r is the smallest number of components that keep tau of the variance.
-        const double total = std::max(eigenvalues.sum(), 0.0);
-        double kept_variance = 0.0;
-        kept = 0;
-        while (kept < d && kept_variance < p.variance_kept * total) kept_variance += eigenvalues[d - 1 - kept++];
-        kept = std::clamp(kept, 1, d);
+      if (kept < 0 || model.count >= kRefreshGrowth * decomposed_at) {
+        covariance = model.sum_outer.selfadjointView<Eigen::Lower>();
+        covariance = covariance / model.count - mean * mean.transpose();
+        solver.compute(covariance);
+        const Eigen::VectorXd& eigenvalues = solver.eigenvalues();  // ascending
+        if (kept < 0) {
+          // Step 2: r is the smallest number of components that keep tau of the variance.
+          const double total = std::max(eigenvalues.sum(), 0.0);
+          double kept_variance = 0.0;
+          kept = 0;
+          while (kept < d && kept_variance < p.variance_kept * total) kept_variance += eigenvalues[d - 1 - kept++];
+          kept = std::clamp(kept, 1, d);
+        }
+        // sigma^2: the mean discarded variance (the PPCA maximum-likelihood noise), never below the noise floor.
+        double discarded = 0.0;
+        for (int i = 0; i < d - kept; ++i) discarded += std::max(eigenvalues[i], 0.0);
+        const double sigma2 = std::max(kept < d ? discarded / (d - kept) : 0.0, floor_variance);
+        // C = W W^T + sigma^2 I has the kept eigenvalues along their axes and sigma^2 across them.
+        for (int i = 0; i < d; ++i)
+          inverse_variances[i] = 1.0 / (i >= d - kept ? std::max(eigenvalues[i], sigma2) : sigma2);
+        precision = solver.eigenvectors() * inverse_variances.asDiagonal() * solver.eigenvectors().transpose();
+        decomposed_at = model.count;
       }
-      // sigma^2: the mean discarded variance (the PPCA maximum-likelihood noise), never below the noise floor.
-      double discarded = 0.0;
-      for (int i = 0; i < d - kept; ++i) discarded += std::max(eigenvalues[i], 0.0);
-      const double sigma2 = std::max(kept < d ? discarded / (d - kept) : 0.0, floor_variance);
-      // C = W W^T + sigma^2 I has the kept eigenvalues along their axes and sigma^2 across them.
-      for (int i = 0; i < d; ++i)
-        inverse_variances[i] = 1.0 / (i >= d - kept ? std::max(eigenvalues[i], sigma2) : sigma2);
       // Step 3: H(K), the mean over the window of (x - mean)^T C^-1 (x - mean) = trace(C^-1 S), S the window's
       // scatter about the model's mean.
       const Eigen::VectorXd ahead_mean = ahead.sum / ahead.count;
       scatter = ahead.sum_outer.selfadjointView<Eigen::Lower>();
       scatter /= ahead.count;
       scatter -= ahead_mean * mean.transpose() + mean * ahead_mean.transpose() - mean * mean.transpose();
-      const double h =
-          (solver.eigenvectors().transpose() * scatter * solver.eigenvectors()).diagonal().dot(inverse_variances) / d;
+      const double h = precision.cwiseProduct(scatter).sum() / d;
       curve[start + k] = static_cast<float>(h);
       tests.push_back({k, h});
       const size_t now = tests.size() - 1;
@@ -137,6 +188,12 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
           valley = peak = now;  // a change too soon after the last cut: the minimum length wins; look further
         } else {
           cut = start + std::max(cut_frame(tests, valley, peak, p.rise_fraction), min_frames);
+          if (p.localise_s > 0) {
+            const int first = start + std::max(tests[valley].k, min_frames);
+            const int last = std::min(n - 1, start + tests[peak].k + window / 2);
+            cut = localise_change(signals, start, first, std::max(first, last),
+                                  frames_from_seconds(p.localise_s, signals.frame_rate, 1), precision);
+          }
           cut_rise = rise;
           break;
         }

@@ -120,6 +120,14 @@ std::string to_json(const SegmentOptions& options) {
   return out + "}";
 }
 
+UnitLengthFrames unit_length_frames(const SegmentOptions& options, double frame_rate) {
+  UnitLengthFrames out;
+  out.min_frames = std::max(1, static_cast<int>(std::ceil(options.min_length_s * frame_rate - 1e-9)));
+  out.max_frames =
+      std::max(2 * out.min_frames - 1, static_cast<int>(std::floor(options.max_length_s * frame_rate + 1e-9)));
+  return out;
+}
+
 std::vector<SegmentUnit> Segmentation::units(int frame_count) const {
   std::vector<SegmentUnit> out;
   int begin = 0;
@@ -179,12 +187,8 @@ Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOp
   const std::vector<float> costs = options.method == SegmentMethod::Energy
                                        ? impl::energy_cut_costs(signals, options, segmentation.curve)
                                        : impl::ppca_cut_costs(signals, options, segmentation.curve);
-  // The minimum rounded up and the maximum down, so that every unit is within both in seconds; only when that
-  // leaves less than the slack choose_boundaries needs does the maximum give way, by a frame.
-  const int min_frames = std::max(1, static_cast<int>(std::ceil(options.min_length_s * signals.frame_rate - 1e-9)));
-  const int max_frames =
-      std::max(2 * min_frames - 1, static_cast<int>(std::floor(options.max_length_s * signals.frame_rate + 1e-9)));
-  segmentation.boundaries = choose_boundaries(costs, min_frames, max_frames);
+  const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
+  segmentation.boundaries = choose_boundaries(costs, lengths.min_frames, lengths.max_frames);
   return segmentation;
 }
 

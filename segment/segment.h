@@ -41,6 +41,9 @@ struct PpcaOptions {
   // Lower bound on every variance of the model, as a standard deviation in heights: a direction the model has
   // (almost) not seen counts this much spread, so a few millimetres of novelty do not look like a new behaviour.
   double noise_floor = 0.02;
+  // When > 0, the cut goes where the means of this many seconds before and after it differ most, within the rise
+  // of H (a change-point localisation), rather than at rise_fraction of the rise.
+  double localise_s = 0.0;
 };
 
 struct SegmentOptions {
@@ -53,6 +56,15 @@ struct SegmentOptions {
   EnergyOptions energy;
   PpcaOptions ppca;
 };
+
+// The unit length rule in frames, the one place it is computed: the minimum rounded up and the maximum down, so that
+// every unit is within both in seconds; only when that leaves less than the slack choose_boundaries needs
+// (max >= 2 min - 1) does the maximum give way, by a frame.
+struct UnitLengthFrames {
+  int min_frames = 1;
+  int max_frames = 1;
+};
+UnitLengthFrames unit_length_frames(const SegmentOptions& options, double frame_rate);
 
 // The defaults of a method: energy 0.4..4 s (steps and gestures), ppca 2..60 s (behaviours).
 SegmentOptions default_segment_options(SegmentMethod method);

@@ -6,6 +6,7 @@ add_library(mw_workflow STATIC
   manifest.cpp
   import_files.cpp
   segment_take.cpp
+  segment_evaluation.cpp
   library_item.cpp
   clip_source.cpp
   pose_library_view.cpp

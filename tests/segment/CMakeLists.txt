@@ -6,6 +6,7 @@ mw_add_gtest(segment_tests
     energy_test.cpp
     ppca_test.cpp
     evaluate_test.cpp
+    trial_labels_test.cpp
     real_takes_test.cpp
     segment_cli_test.cpp
   LIBS mw_segment mw_db mw_motion nlohmann_json::nlohmann_json)
@@ -16,3 +17,8 @@ foreach(command segment evaluate)
   add_test(NAME cli.help_${command}_has_examples COMMAND motionwave help ${command})
   set_tests_properties(cli.help_${command}_has_examples PROPERTIES PASS_REGULAR_EXPRESSION "Examples:\n  motionwave")
 endforeach()
+
+# The spliced set from the shared takes (skipped where ../shared/data is absent).
+if(TARGET mw_spliced_sessions)
+  mw_add_gtest(segment_spliced_tests SOURCES spliced_set_test.cpp LIBS mw_spliced_sessions mw_segment mw_motion)
+endif()

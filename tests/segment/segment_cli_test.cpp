@@ -134,6 +134,47 @@ TEST_F(SegmentCli, EvaluatesCmu86_01AgainstItsLabels) {
   EXPECT_TRUE(clips(1).empty());  // evaluation writes nothing
 }
 
+// A labels file of two trials, each the take of its name: CMU 86_01's labels and 131_03 labelled as one unit.
+TEST_F(SegmentCli, EvaluatesEveryTrialOfALabelsFile) {
+  import("amc/cmu86/86_01.amc");
+  import("bvh/cmu131/131_03.bvh");
+  const std::filesystem::path labels = dir_ / "two_trials.csv";
+  std::ofstream(labels) << mw::testing::read_data_file("amc/cmu86/86_01.segments.csv")
+                        << "131_03,1,start-hop-stop,1,1102,1102,1102\n";
+  const json report = run_json({"segment", "evaluate", "trials", "--labels", labels.string(), "--method", "ppca"});
+  ASSERT_EQ(report["trials"].size(), 2u);
+  EXPECT_EQ(report["trials"][0]["trial"], "86_01");
+  EXPECT_EQ(report["trials"][0]["take"], 1);
+  EXPECT_EQ(report["trials"][0]["labelled"], 6);
+  EXPECT_EQ(report["trials"][1]["trial"], "131_03");
+  EXPECT_EQ(report["trials"][1]["take"], 2);
+  EXPECT_EQ(report["trials"][1]["labelled"], 0);
+  const json& overall = report["overall"];
+  EXPECT_EQ(overall["trials"], 2);
+  EXPECT_EQ(overall["labelled"], 6);
+  EXPECT_EQ(overall["detected"].get<int>(),
+            report["trials"][0]["detected"].get<int>() + report["trials"][1]["detected"].get<int>());
+  EXPECT_EQ(overall["hits"], report["trials"][0]["hits"]);
+  EXPECT_GE(report["trials"][0]["f1"].get<double>(), 0.9);
+  const RunResult text = run({"segment", "evaluate", "trials", "--labels", labels.string(), "--method", "ppca"});
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("trial 131_03"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("overall (2 trials)"), std::string::npos) << text.out;
+
+  // One take of a file of several trials: the trial of its name.
+  const json one = run_json({"segment", "evaluate", "take", "1", "--labels", labels.string(), "--method", "ppca"});
+  EXPECT_EQ(one["trial"], "86_01");
+  EXPECT_EQ(one["labelled"], 6);
+
+  const std::filesystem::path unknown = dir_ / "unknown.csv";
+  std::ofstream(unknown) << "trial,segment,label,start_frame,end_frame\nnobody,1,walk,1,100\n";
+  const RunResult missing = run({"segment", "evaluate", "trials", "--labels", unknown.string()});
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("no take named 'nobody'"), std::string::npos) << missing.err;
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
+  EXPECT_EQ(run({"segment", "evaluate", "trials", "3", "--labels", labels.string()}).status, 2);
+}
+
 TEST_F(SegmentCli, ImportSegmentsEachTake) {
   const json report = run_json({"import", data_path("amc/cmu86/86_01.amc").string(), "--segment", "ppca"});
   ASSERT_EQ(report["imported"].size(), 1u);
