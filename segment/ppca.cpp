@@ -6,8 +6,8 @@
 // the cut.
 //
 // Linear time: the model's and the window's first and second moments are running sums, updated by delta frames
-// per test (O(delta D^2)); a test then costs O(D^2) with C^-1 kept from the last eigen-decomposition, which is
-// made again only when the model has grown by a tenth (kRefreshGrowth), independent of K.
+// per test (O(delta D^2)); a test then costs one D x D eigen-decomposition (kRefreshGrowth) and O(D^2) for H with
+// C^-1, independent of K.
 
 // GCC 12 at -O2 reports Eigen 3.4's tridiagonalisation as reading an uninitialised temporary (a false positive
 // inside Eigen's headers, at the lines the pragma covers).
@@ -47,7 +47,8 @@ struct Moments {
 
 // The model's covariance grows more certain as K grows; its eigen-decomposition (almost all of the method's time)
 // is made again only once the model has this many times the frames of the last one; the mean is always current.
-constexpr double kRefreshGrowth = 1.1;
+// 1: at every test, as the paper does (1.1 made ppca about 3x faster but moved one 86_01 cut out of its band).
+constexpr double kRefreshGrowth = 1.0;
 
 struct Test {
   int k;     // frames in the model
@@ -69,8 +70,7 @@ int cut_frame(const std::vector<Test>& tests, size_t valley, size_t peak, double
 // covariance's inverse). The least-squares change point of a shift in mean (Truong, Oudre and Vayatis 2020,
 // "Selective review of offline change point detection methods", section 5.3, window-based detection), once the
 // PPCA test has said that a change happened.
-int localise_change(const BodySignals& s, int start, int first, int last, int half,
-                    const Eigen::MatrixXd& precision) {
+int localise_change(const BodySignals& s, int start, int first, int last, int half, const Eigen::MatrixXd& precision) {
   const int n = s.frame_count;
   const int d = s.feature_count;
   Eigen::VectorXd left = Eigen::VectorXd::Zero(d);
@@ -125,7 +125,7 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
   Eigen::MatrixXd scatter(d, d);
   Eigen::VectorXd inverse_variances(d);
   Eigen::MatrixXd precision(d, d);  // C^-1
-  std::vector<Test> tests;  // since the cut
+  std::vector<Test> tests;          // since the cut
   int start = 0;
   while (start + 2 * window <= n) {
     // Step 1: the first model is the T frames after the cut; the following window the T after those.

@@ -96,6 +96,9 @@ Status check_segment_options(const SegmentOptions& options) {
     return Error{field_error("rise_fraction", "in (0, 1]", p.rise_fraction)};
   }
   if (!positive(p.noise_floor)) return Error{field_error("noise_floor", "> 0", p.noise_floor)};
+  if (!std::isfinite(p.localise_s) || p.localise_s < 0) {
+    return Error{field_error("localise_s", ">= 0", p.localise_s)};
+  }
   return {};
 }
 
@@ -116,6 +119,7 @@ std::string to_json(const SegmentOptions& options) {
     add("threshold", options.ppca.threshold);
     add("rise_fraction", options.ppca.rise_fraction);
     add("noise_floor", options.ppca.noise_floor);
+    if (options.ppca.localise_s > 0) add("localise_s", options.ppca.localise_s);  // off by default: not recorded
   }
   return out + "}";
 }

@@ -37,7 +37,7 @@ TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
   for (int frame : score->false_positives) std::printf("  false boundary %d\n", frame);
   std::printf("  precision %.3f recall %.3f F1 %.3f (%d hits, %d detected, %d labelled)\n", score->precision,
               score->recall, score->f1, score->hits, score->detected, score->labelled);
-  EXPECT_GE(score->f1, 0.85);
+  EXPECT_GE(score->f1, 0.90);  // issue 13: at least 0.90 with the defaults
 }
 
 TEST(SegmentRealTakes, FineLevelOnCmuSubject5Dances) {

@@ -2,9 +2,11 @@
 //
 //   segment_sessions write --out DIR [--shared DIR]
 //       the sessions as DIR/spliced_NN.bvh and their labels as DIR/spliced_sessions.segments.csv
-//   segment_sessions accuracy [--shared DIR] [--method M]... [--set NAME=VALUE]... [--per-trial] [--sensitivity]
+//   segment_sessions accuracy [--shared DIR | --sessions DIR] [--method M]... [--set NAME=VALUE]... [--per-trial]
+//   [--sensitivity]
 //       precision, recall and F1 per method (both by default) over the spliced set and CMU 86_01, with the method's
-//       defaults (and the settings given); with --sensitivity, F1 when each parameter moves by -20% and +20%
+//       defaults (and the settings given), the sessions composed again or read from what `write` made in DIR
+//       (BVH, so a little less precise); with --sensitivity, F1 when each parameter moves by -20% and +20%
 //
 // Used by bench/segment_accuracy.sh; docs/segmentation.md has the figures.
 #include <algorithm>
@@ -32,7 +34,23 @@ namespace {
   std::exit(1);
 }
 
-std::vector<sessions::LabelledTake> spliced_takes(const fs::path& shared) {
+// The sessions as `write` left them in `dir` (BVH files and their labels), read rather than composed again.
+std::vector<sessions::LabelledTake> written_takes(const fs::path& dir) {
+  auto trials = read_trial_labels(dir / "spliced_sessions.segments.csv");
+  if (!trials) fail(trials.error().message);
+  std::vector<sessions::LabelledTake> takes;
+  for (BoundaryLabels& labels : *trials) {
+    auto parsed = read_motion_file(dir / (labels.trial + ".bvh"));
+    if (!parsed) fail(parsed.error().message);
+    auto signals = body_signals(parsed->skeleton, parsed->motion);
+    if (!signals) fail(labels.trial + ": " + signals.error().message);
+    takes.push_back({labels.trial, std::move(*signals), std::move(labels)});
+  }
+  return takes;
+}
+
+std::vector<sessions::LabelledTake> spliced_takes(const fs::path& shared, const fs::path& written) {
+  if (!written.empty()) return written_takes(written);
   auto spliced = sessions::splice_sessions(shared);
   if (!spliced) fail(spliced.error().message);
   std::vector<sessions::LabelledTake> takes;
@@ -130,9 +148,9 @@ SegmentOptions options_with(SegmentMethod method, const std::vector<std::string>
   return options;
 }
 
-int accuracy(const fs::path& shared, bool per_trial, bool with_sensitivity, const std::vector<SegmentMethod>& methods,
-             const std::vector<std::string>& settings) {
-  const auto spliced = spliced_takes(shared);
+int accuracy(const fs::path& shared, const fs::path& written, bool per_trial, bool with_sensitivity,
+             const std::vector<SegmentMethod>& methods, const std::vector<std::string>& settings) {
+  const auto spliced = spliced_takes(shared, written);
   const auto cmu86 = cmu86_takes();
   for (SegmentMethod method : methods) {
     for (const auto* set : {&spliced, &cmu86}) {
@@ -165,13 +183,15 @@ int main(int argc, char** argv) {
   if (argc < 2 || (std::strcmp(argv[1], "write") != 0 && std::strcmp(argv[1], "accuracy") != 0)) {
     std::printf(
         "usage: segment_sessions write --out DIR [--shared DIR]\n"
-        "       segment_sessions accuracy [--shared DIR] [--method M]... [--set NAME=VALUE]... [--per-trial]\n"
+        "       segment_sessions accuracy [--shared DIR | --sessions DIR] [--method M]... [--set NAME=VALUE]... "
+        "[--per-trial]\n"
         "                                  [--sensitivity]\n");
     return argc < 2 ? 2 : (std::strcmp(argv[1], "--help") == 0 ? 0 : 2);
   }
   const std::string command = argv[1];
   fs::path shared = sessions::shared_data_beside(MW_SOURCE_DIR);
   fs::path out;
+  fs::path written;  // --sessions DIR: what `write` made
   bool per_trial = false;
   bool with_sensitivity = false;
   std::vector<SegmentMethod> methods;
@@ -188,8 +208,8 @@ int main(int argc, char** argv) {
       settings.push_back(argv[++i]);
       continue;
     }
-    if ((arg == "--shared" || arg == "--out") && i + 1 < argc) {
-      (arg == "--shared" ? shared : out) = argv[++i];
+    if ((arg == "--shared" || arg == "--out" || arg == "--sessions") && i + 1 < argc) {
+      (arg == "--shared" ? shared : arg == "--out" ? out : written) = argv[++i];
     } else if (arg == "--per-trial") {
       per_trial = true;
     } else if (arg == "--sensitivity") {
@@ -205,5 +225,5 @@ int main(int argc, char** argv) {
     return write_sessions(shared, out);
   }
   if (methods.empty()) methods = {SegmentMethod::Energy, SegmentMethod::Ppca};
-  return accuracy(shared, per_trial, with_sensitivity, methods, settings);
+  return accuracy(shared, written, per_trial, with_sensitivity, methods, settings);
 }
