@@ -30,6 +30,54 @@ std::filesystem::path default_library_path() {
   return "motionwave.db";
 }
 
+// The subcommands the command line reached, "list clips", or "" at the top.
+std::string parsed_command_path(const CLI::App& app) {
+  std::string path;
+  const CLI::App* current = &app;
+  for (;;) {
+    const std::vector<const CLI::App*> parsed =
+        current->get_subcommands([](const CLI::App* sub) { return sub->parsed(); });
+    if (parsed.empty()) return path;
+    current = parsed.front();
+    path += (path.empty() ? "" : " ") + current->get_name();
+  }
+}
+
+// A wrong command line as one line on standard error (docs/cli.md): "motionwave: list clips: ...; see 'motionwave
+// help list clips'". CLI11's own text may hold line breaks; they become spaces.
+int report_usage_error(const Context& context, const CLI::App& app, const CLI::ParseError& e) {
+  std::string what = e.what();
+  for (char& c : what) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!what.empty() && what.back() == ' ') what.pop_back();
+  const std::string path = parsed_command_path(app);
+  context.error((path.empty() ? "" : path + ": ") + what + "; see 'motionwave help" + (path.empty() ? "" : " " + path) +
+                "'");
+  return kExitUsage;
+}
+
+// `help WORDS...`: the command those words name, from the top (`help laban` is the laban group, `help query laban`
+// the Laban query), or nullptr.
+const CLI::App* find_help_topic(const CLI::App& app, const std::vector<std::string>& words) {
+  const CLI::App* current = &app;
+  for (const std::string& word : words) {
+    const CLI::App* found = nullptr;
+    for (const CLI::App* sub : current->get_subcommands([](const CLI::App*) { return true; })) {
+      if (sub->get_name() == word) found = sub;
+    }
+    if (!found) return nullptr;
+    current = found;
+  }
+  return current;
+}
+
+std::string join_words(const std::vector<std::string>& words) {
+  std::string text;
+  for (const std::string& word : words) text += (text.empty() ? "" : " ") + word;
+  return text;
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -60,39 +108,36 @@ int run(int argc, char** argv) {
   add_body_commands(app, context, commands);
   add_view_command(app, context, commands);
 
-  std::string help_topic;
+  std::vector<std::string> help_topic;
   CLI::App* help = app.add_subcommand("help", "Show help for a command, with examples");
-  help->add_option("command", help_topic, "A command name, e.g. import");
-  help->footer("Examples:\n  motionwave help\n  motionwave help export");
+  help->add_option("command", help_topic, "A command, e.g. import, laban or query laban");
+  help->footer(
+      "Examples:\n  motionwave help\n  motionwave help export\n  motionwave help laban\n"
+      "  motionwave help query laban");
 
   // Rendered before parsing: afterwards CLI11 renders the parsed subcommand's help instead.
   const std::string overview_help = app.help();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e, std::cout, std::cerr);
-    return code == 0 ? kExitOk : kExitUsage;
+    if (e.get_exit_code() != 0) return report_usage_error(context, app, e);
+    app.exit(e, std::cout, std::cerr);  // --help, --version
+    return kExitOk;
   }
   context.library_path = library_option.empty() ? default_library_path() : std::filesystem::path(library_option);
 
   if (help->parsed() || app.get_subcommands().empty()) {
     if (help_topic.empty()) {
       std::cout << overview_help;
-      return help->parsed() ? kExitOk : kExitUsage;
+      if (help->parsed()) return kExitOk;
+      context.error("give a command; see 'motionwave help'");
+      return kExitUsage;
     }
-    for (const Command& command : commands) {
-      if (command.app->get_name() == help_topic) {
-        std::cout << command.app->help();
-        return kExitOk;
-      }
+    if (const CLI::App* topic = find_help_topic(app, help_topic)) {
+      std::cout << topic->help();
+      return kExitOk;
     }
-    for (CLI::App* sub : app.get_subcommands({})) {
-      if (sub->get_name() == help_topic) {
-        std::cout << sub->help();
-        return kExitOk;
-      }
-    }
-    context.error("no command '" + help_topic + "'; run 'motionwave help' for the list");
+    context.error("no command '" + join_words(help_topic) + "'; run 'motionwave help' for the list");
     return kExitUsage;
   }
   for (const Command& command : commands) {
@@ -114,7 +159,8 @@ int run(int argc, char** argv) {
       }
     }
   }
-  std::cout << overview_help;
+  context.error(parsed_command_path(app) + ": give a subcommand; see 'motionwave help " + parsed_command_path(app) +
+                "'");
   return kExitUsage;
 }
 

@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/json_records.h"
+#include "workflow/catalogue.h"
 
 namespace mw::cli {
 namespace {
@@ -33,15 +34,26 @@ std::string fixed(double value, int digits) {
 
 std::optional<std::string> optional_text(const std::string& s) { return s.empty() ? std::nullopt : std::optional(s); }
 
+TakeFilter take_filter(const ListOptions& options) {
+  return TakeFilter{optional_text(options.genre), optional_text(options.performer), optional_text(options.dance)};
+}
+
+// Prints the error of a failed result and says whether it failed.
+template <class T>
+bool failed(const Context& context, const Result<T>& result) {
+  if (!result) context.error(result.error().message);
+  return !result;
+}
+
+std::string plural(size_t n, const std::string& word, const std::string& plural_suffix = "s") {
+  return std::to_string(n) + " " + word + (n == 1 ? "" : plural_suffix);
+}
+
 int list_takes(const Context& context, const ListOptions& options) {
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  TakeFilter filter{optional_text(options.genre), optional_text(options.performer), optional_text(options.dance)};
-  auto takes = library->list_takes(filter);
-  if (!takes) {
-    context.error(takes.error().message);
-    return kExitFailure;
-  }
+  auto takes = library->list_takes(take_filter(options));
+  if (failed(context, takes)) return kExitFailure;
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const TakeRecord& take : *takes) list.push_back(to_json(take));
@@ -57,36 +69,27 @@ int list_takes(const Context& context, const ListOptions& options) {
                   t.dance_title.c_str());
     out << line;
   }
-  out << takes->size() << " take" << (takes->size() == 1 ? "" : "s") << '\n';
+  out << plural(takes->size(), "take") << '\n';
   return kExitOk;
 }
 
 int list_dances(const Context& context, const ListOptions& options) {
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  auto dances = library->list_dances();
-  if (!dances) {
-    context.error(dances.error().message);
-    return kExitFailure;
-  }
-  std::vector<DanceRecord> shown;
-  for (const DanceRecord& dance : *dances) {
-    if (!options.genre.empty() && dance.info.genre != options.genre) continue;
-    if (!options.dance.empty() && dance.info.title != options.dance) continue;
-    shown.push_back(dance);
-  }
+  auto dances = workflow::list_dances_matching(*library, options.genre, options.dance);
+  if (failed(context, dances)) return kExitFailure;
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const DanceRecord& dance : shown) list.push_back(to_json(dance));
+    for (const DanceRecord& dance : *dances) list.push_back(to_json(dance));
     context.print_json(list);
     return kExitOk;
   }
-  for (const DanceRecord& d : shown) {
+  for (const DanceRecord& d : *dances) {
     *context.out << d.id << "  " << d.info.title << (d.info.genre.empty() ? "" : "  [" + d.info.genre + "]") << "  "
-                 << d.take_count << " take" << (d.take_count == 1 ? "" : "s")
-                 << (d.info.tags.empty() ? "" : "  tags: " + join(d.info.tags, ", ")) << '\n';
+                 << plural(d.take_count, "take") << (d.info.tags.empty() ? "" : "  tags: " + join(d.info.tags, ", "))
+                 << '\n';
   }
-  *context.out << shown.size() << " dance" << (shown.size() == 1 ? "" : "s") << '\n';
+  *context.out << plural(dances->size(), "dance") << '\n';
   return kExitOk;
 }
 
@@ -102,41 +105,101 @@ int list_clips(const Context& context, const ListOptions& options) {
   filter.method = optional_text(options.method);
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  auto clips = library->list_clips(filter);
-  if (!clips) {
-    context.error(clips.error().message);
-    return kExitFailure;
-  }
-  // Takes' frame rates, for times in seconds; and the take filters by genre, performer or dance.
-  auto takes = library->list_takes(
-      TakeFilter{optional_text(options.genre), optional_text(options.performer), optional_text(options.dance)});
-  if (!takes) {
-    context.error(takes.error().message);
-    return kExitFailure;
-  }
-  std::map<int64_t, const TakeRecord*> take_by_id;
-  for (const TakeRecord& take : *takes) take_by_id[take.id] = &take;
-  nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  size_t count = 0;
-  for (const ClipRecord& clip : *clips) {
-    const auto take = take_by_id.find(clip.take_id);
-    if (take == take_by_id.end()) continue;
-    ++count;
-    const double rate = take->second->frame_rate;
-    if (context.json) {
-      list.push_back(to_json(clip, rate));
-    } else {
-      *context.out << clip.id << "  take " << clip.take_id << "  frames " << clip.begin_frame << ":" << clip.end_frame
-                   << "  (" << fixed(clip.begin_frame / rate, 2) << "-" << fixed(clip.end_frame / rate, 2) << " s)  "
-                   << clip.label << "  [" << clip.method << "]\n";
-    }
-  }
+  auto clips = workflow::list_clips_of_takes(*library, filter, take_filter(options));
+  if (failed(context, clips)) return kExitFailure;
   if (context.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const workflow::ClipListing& listed : *clips) list.push_back(to_json(listed.clip, listed.frame_rate));
     context.print_json(list);
-  } else {
-    *context.out << count << " clip" << (count == 1 ? "" : "s") << '\n';
+    return kExitOk;
   }
+  for (const auto& [clip, rate] : *clips) {
+    *context.out << clip.id << "  take " << clip.take_id << "  frames " << clip.begin_frame << ":" << clip.end_frame
+                 << "  (" << fixed(clip.begin_frame / rate, 2) << "-" << fixed(clip.end_frame / rate, 2) << " s)  "
+                 << clip.label << "  [" << clip.method << "]\n";
+  }
+  *context.out << plural(clips->size(), "clip") << '\n';
   return kExitOk;
+}
+
+nlohmann::ordered_json composition_json(const workflow::CompositionSummary& summary) {
+  nlohmann::ordered_json document = {{"id", summary.record.id},
+                                     {"name", summary.record.name},
+                                     {"title", summary.title},
+                                     {"refs", summary.refs},
+                                     {"created_at", summary.record.created_at}};
+  if (!summary.problem.empty()) document["problem"] = summary.problem;
+  return document;
+}
+
+int list_compositions(const Context& context) {
+  auto library = context.open_library(OpenMode::MustExist);
+  if (!library) return kExitFailure;
+  auto compositions = workflow::list_composition_summaries(*library);
+  if (failed(context, compositions)) return kExitFailure;
+  if (context.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const workflow::CompositionSummary& summary : *compositions) list.push_back(composition_json(summary));
+    context.print_json(list);
+    return kExitOk;
+  }
+  for (const workflow::CompositionSummary& c : *compositions) {
+    *context.out << c.record.id << "  " << c.record.name << "  "
+                 << (c.problem.empty() ? join(c.refs, " + ") : "unreadable recipe: " + c.problem) << "  ("
+                 << c.record.created_at << ")\n";
+  }
+  *context.out << plural(compositions->size(), "composition") << '\n';
+  return kExitOk;
+}
+
+// A record as text: one "key: value" line a field, an array of objects as one indented line a row.
+void print_document(const Context& context, const nlohmann::ordered_json& document) {
+  const auto text = [](const nlohmann::ordered_json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
+  for (const auto& [key, value] : document.items()) {
+    if (value.is_array() && !value.empty() && value.front().is_object()) {
+      *context.out << key << ":\n";
+      for (const auto& row : value) {
+        std::string line;
+        for (const auto& [k, v] : row.items()) line += (line.empty() ? "" : ", ") + k + "=" + text(v);
+        *context.out << "  " << line << '\n';
+      }
+      continue;
+    }
+    *context.out << key << ": " << text(value) << '\n';
+  }
+}
+
+Result<nlohmann::ordered_json> take_document(const Library& library, int64_t id) {
+  MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(id));
+  MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips(ClipFilter{id, {}, {}}));
+  nlohmann::ordered_json document = to_json(take);
+  document["clip_list"] = nlohmann::ordered_json::array();
+  for (const ClipRecord& clip : clips) document["clip_list"].push_back(to_json(clip, take.frame_rate));
+  return document;
+}
+
+Result<nlohmann::ordered_json> dance_document(const Library& library, int64_t id) {
+  MW_ASSIGN_OR_RETURN(const DanceRecord dance, library.get_dance(id));
+  MW_ASSIGN_OR_RETURN(const std::vector<TakeRecord> takes, library.list_takes(TakeFilter{{}, {}, dance.info.title}));
+  nlohmann::ordered_json document = to_json(dance);
+  document["take_list"] = nlohmann::ordered_json::array();
+  for (const TakeRecord& take : takes) document["take_list"].push_back({{"id", take.id}, {"name", take.source_name}});
+  return document;
+}
+
+Result<nlohmann::ordered_json> clip_document(const Library& library, int64_t id) {
+  MW_ASSIGN_OR_RETURN(const ClipRecord clip, library.get_clip(id));
+  MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(clip.take_id));
+  return to_json(clip, take.frame_rate);
+}
+
+// A composition: its summary, then the stored recipe as it is (its steps, their joins and pins).
+Result<nlohmann::ordered_json> composition_document(const Library& library, int64_t id) {
+  MW_ASSIGN_OR_RETURN(const workflow::CompositionSummary summary, workflow::find_composition_summary(library, id));
+  nlohmann::ordered_json document = composition_json(summary);
+  const auto recipe = nlohmann::ordered_json::parse(summary.record.recipe_json, nullptr, false);
+  if (!recipe.is_discarded() && recipe.is_object() && recipe.contains("clips")) document["clips"] = recipe["clips"];
+  return document;
 }
 
 int show(const Context& context, const std::string& kind, const std::string& id_text) {
@@ -147,76 +210,27 @@ int show(const Context& context, const std::string& kind, const std::string& id_
   }
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  nlohmann::ordered_json document;
-  if (kind == "take") {
-    auto take = library->get_take(*id);
-    if (!take) {
-      context.error(take.error().message);
-      return kExitFailure;
-    }
-    document = to_json(*take);
-    auto clips = library->list_clips(ClipFilter{*id, std::nullopt, std::nullopt});
-    if (clips) {
-      document["clip_list"] = nlohmann::ordered_json::array();
-      for (const ClipRecord& clip : *clips) document["clip_list"].push_back(to_json(clip, take->frame_rate));
-    }
-  } else if (kind == "dance") {
-    auto dance = library->get_dance(*id);
-    if (!dance) {
-      context.error(dance.error().message);
-      return kExitFailure;
-    }
-    document = to_json(*dance);
-    auto takes = library->list_takes(TakeFilter{std::nullopt, std::nullopt, dance->info.title});
-    if (takes) {
-      document["take_list"] = nlohmann::ordered_json::array();
-      for (const TakeRecord& take : *takes)
-        document["take_list"].push_back({{"id", take.id}, {"name", take.source_name}});
-    }
-  } else {
-    auto clip = library->get_clip(*id);
-    if (!clip) {
-      context.error(clip.error().message);
-      return kExitFailure;
-    }
-    auto take = library->get_take(clip->take_id);
-    document = to_json(*clip, take ? take->frame_rate : 0.0);
-  }
+  const auto document = kind == "take"          ? take_document(*library, *id)
+                        : kind == "dance"       ? dance_document(*library, *id)
+                        : kind == "composition" ? composition_document(*library, *id)
+                                                : clip_document(*library, *id);
+  if (failed(context, document)) return kExitFailure;
   if (context.json) {
-    context.print_json(document);
-    return kExitOk;
-  }
-  for (const auto& [key, value] : document.items()) {
-    if (value.is_array() && !value.empty() && value.front().is_object()) {
-      *context.out << key << ":\n";
-      for (const auto& row : value) {
-        std::string line;
-        for (const auto& [k, v] : row.items())
-          line += (line.empty() ? "" : ", ") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
-        *context.out << "  " << line << '\n';
-      }
-      continue;
-    }
-    *context.out << key << ": " << (value.is_string() ? value.get<std::string>() : value.dump()) << '\n';
+    context.print_json(*document);
+  } else {
+    print_document(context, *document);
   }
   return kExitOk;
 }
 
 int search(const Context& context, const std::vector<std::string>& words) {
-  std::string text;
-  for (const std::string& word : words) text += (text.empty() ? "" : " ") + word;
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  auto hits = library->search(text);
-  if (!hits) {
-    context.error(hits.error().message);
-    return kExitFailure;
-  }
+  auto hits = library->search(join(words, " "));
+  if (failed(context, hits)) return kExitFailure;
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const SearchHit& hit : *hits) {
-      list.push_back(to_json(hit));
-    }
+    for (const SearchHit& hit : *hits) list.push_back(to_json(hit));
     context.print_json(list);
     return kExitOk;
   }
@@ -225,51 +239,71 @@ int search(const Context& context, const std::vector<std::string>& words) {
                  << (hit.kind == SearchHit::Kind::Take ? hit.source_name + "  " : "") << hit.title << "\n      "
                  << hit.snippet << '\n';
   }
-  *context.out << hits->size() << " match" << (hits->size() == 1 ? "" : "es") << '\n';
+  *context.out << plural(hits->size(), "match", "es") << '\n';
   return kExitOk;
 }
 
-}  // namespace
-
-void add_catalogue_commands(CLI::App& app, Context& context, Commands& commands) {
-  auto list_options = std::make_shared<ListOptions>();
-  CLI::App* list = app.add_subcommand("list", "List takes, dances or clips");
+// `list takes|dances|clips|compositions`, each with the filters that apply to it.
+void add_list_commands(CLI::App& app, Context& context, Commands& commands) {
+  auto options = std::make_shared<ListOptions>();
+  CLI::App* list = app.add_subcommand("list", "List takes, dances, clips or compositions");
   list->require_subcommand(1);
   list->footer(
       "Examples:\n"
       "  motionwave list takes\n"
       "  motionwave list takes --genre ballet --json\n"
       "  motionwave list dances\n"
-      "  motionwave list clips --take 3");
-  auto add_filters = [&](CLI::App* sub) {
-    sub->add_option("--genre", list_options->genre, "Only this genre");
-    sub->add_option("--performer", list_options->performer, "Only takes with this performer");
-    sub->add_option("--dance", list_options->dance, "Only this dance (title)");
+      "  motionwave list clips --take 3\n"
+      "  motionwave list compositions");
+  enum Filter { Genre = 1, Performer = 2, Dance = 4, Take = 8, Method = 16 };
+  struct Kind {
+    const char* name;
+    const char* description;
+    int filters;
+    const char* examples;
+    std::function<int()> run;
   };
-  CLI::App* takes = list->add_subcommand("takes", "List takes");
-  add_filters(takes);
-  takes->footer("Examples:\n  motionwave list takes --performer \"CMU subject 5\"\n  motionwave list takes --json");
-  CLI::App* dances = list->add_subcommand("dances", "List dances");
-  dances->add_option("--genre", list_options->genre, "Only this genre");
-  dances->add_option("--dance", list_options->dance, "Only this title");
-  dances->footer("Examples:\n  motionwave list dances --genre modern");
-  CLI::App* clips = list->add_subcommand("clips", "List clips (unit motions)");
-  add_filters(clips);
-  clips->add_option("--take", list_options->take, "Only this take's clips");
-  clips->add_option("--method", list_options->method, "Only clips made by this method (manual, energy, ppca)");
-  clips->footer("Examples:\n  motionwave list clips --take 3 --json");
-  commands.push_back({takes, [&context, list_options] { return list_takes(context, *list_options); }});
-  commands.push_back({dances, [&context, list_options] { return list_dances(context, *list_options); }});
-  commands.push_back({clips, [&context, list_options] { return list_clips(context, *list_options); }});
+  const Kind kinds[] = {
+      {"takes", "List takes", Genre | Performer | Dance,
+       "  motionwave list takes --performer \"CMU subject 5\"\n  motionwave list takes --json",
+       [&context, options] { return list_takes(context, *options); }},
+      {"dances", "List dances", Genre | Dance, "  motionwave list dances --genre modern",
+       [&context, options] { return list_dances(context, *options); }},
+      {"clips", "List clips (unit motions)", Genre | Performer | Dance | Take | Method,
+       "  motionwave list clips --take 3 --json", [&context, options] { return list_clips(context, *options); }},
+      {"compositions", "List stored compositions and the references they join", 0,
+       "  motionwave list compositions\n  motionwave list compositions --json",
+       [&context] { return list_compositions(context); }},
+  };
+  for (const Kind& kind : kinds) {
+    CLI::App* sub = list->add_subcommand(kind.name, kind.description);
+    if (kind.filters & Genre) sub->add_option("--genre", options->genre, "Only this genre");
+    if (kind.filters & Performer) sub->add_option("--performer", options->performer, "Only takes with this performer");
+    if (kind.filters & Dance) sub->add_option("--dance", options->dance, "Only this dance (title)");
+    if (kind.filters & Take) sub->add_option("--take", options->take, "Only this take's clips");
+    if (kind.filters & Method) {
+      sub->add_option("--method", options->method, "Only clips made by this method (manual, energy, ppca)");
+    }
+    sub->footer(std::string("Examples:\n") + kind.examples);
+    commands.push_back({sub, kind.run});
+  }
+}
+
+}  // namespace
+
+void add_catalogue_commands(CLI::App& app, Context& context, Commands& commands) {
+  add_list_commands(app, context, commands);
 
   auto show_kind = std::make_shared<std::string>();
   auto show_id = std::make_shared<std::string>();
-  CLI::App* shower = app.add_subcommand("show", "Show one take, dance or clip in full");
-  shower->add_option("kind", *show_kind, "take, dance or clip")
+  CLI::App* shower = app.add_subcommand("show", "Show one take, dance, clip or composition in full");
+  shower->add_option("kind", *show_kind, "take, dance, clip or composition")
       ->required()
-      ->check(CLI::IsMember({"take", "dance", "clip"}));
+      ->check(CLI::IsMember({"take", "dance", "clip", "composition"}));
   shower->add_option("id", *show_id, "Its id")->required();
-  shower->footer("Examples:\n  motionwave show take 1\n  motionwave show dance 2 --json\n  motionwave show clip 5");
+  shower->footer(
+      "Examples:\n  motionwave show take 1\n  motionwave show dance 2 --json\n  motionwave show clip 5\n"
+      "  motionwave show composition 1");
   commands.push_back({shower, [&context, show_kind, show_id] { return show(context, *show_kind, *show_id); }});
 
   auto words = std::make_shared<std::vector<std::string>>();

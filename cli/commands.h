@@ -32,9 +32,9 @@ void add_export_command(CLI::App& app, Context& context, Commands& commands);
 void add_check_command(CLI::App& app, Context& context, Commands& commands);
 void add_segment_command(CLI::App& app, Context& context, Commands& commands);   // segment, segment evaluate
 void add_index_commands(CLI::App& app, Context& context, Commands& commands);    // index build, index status
-void add_query_commands(CLI::App& app, Context& context, Commands& commands);    // query pose, query clip
+void add_query_commands(CLI::App& app, Context& context, Commands& commands);    // query pose|clip|laban
 void add_compose_commands(CLI::App& app, Context& context, Commands& commands);  // compose, compose next
-// laban generate|import|export|render, and query laban (after add_query_commands: it joins `query`)
+// laban generate|import|export|render|convert
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands);
 void add_body_commands(CLI::App& app, Context& context, Commands& commands);  // body list|show|import|export
 void add_view_command(CLI::App& app, Context& context, Commands& commands);   // view (the browser viewer)

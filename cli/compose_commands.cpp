@@ -18,6 +18,7 @@
 #include "laban/splice.h"
 #include "workflow/composition.h"
 #include "workflow/motion_encoding.h"
+#include "workflow/next_candidates.h"
 
 namespace mw::cli {
 namespace {
@@ -340,17 +341,11 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
   }
   Library* library = source.get();
   if (!library) return kExitFailure;
-  auto clips = library->list_clips();
-  auto takes = library->list_takes();
-  if (!clips || !takes) {
-    context.error(!clips ? clips.error().message : takes.error().message);
+  // Every clip, and every take without clips, but none that overlaps the reference's own frames.
+  auto refs = workflow::list_next_candidates(*library, *workflow::parse_clip_ref(options.ref));
+  if (!refs) {
+    context.error(refs.error().message);
     return kExitFailure;
-  }
-  // Every clip, and every take without clips as a whole; the reference itself is left out.
-  std::vector<std::string> refs;
-  for (const ClipRecord& clip : *clips) refs.push_back("clip:" + std::to_string(clip.id));
-  for (const TakeRecord& take : *takes) {
-    if (take.clip_count == 0) refs.push_back("take:" + std::to_string(take.id));
   }
   auto settings = join_settings(compose_options);
   settings->join = JoinMode::Best;
@@ -360,8 +355,7 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
   };
   std::vector<Ranked> ranked;
   int skipped = 0;
-  for (const std::string& ref : refs) {
-    if (ref == options.ref) continue;
+  for (const std::string& ref : *refs) {
     auto b = workflow::resolve_clip_source(ref, source.access());
     if (!b) {
       context.error(b.error().message);

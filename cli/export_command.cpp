@@ -1,8 +1,6 @@
 // `motionwave export take|clip ID --out FILE [--format bvh|original|glb] [--range BEGIN:END]
 // [--skeleton source|standard] [--body NAME] [--allow-partial]`, and `export composition ID`.
 #include <CLI/CLI.hpp>
-#include <charconv>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -10,8 +8,8 @@
 #include "cli/context.h"
 #include "cli/export_original.h"
 #include "cli/output_file.h"
-#include "motion/bvh.h"
-#include "motion/motion_ops.h"
+#include "workflow/item_export.h"
+#include "workflow/library_item.h"
 #include "workflow/motion_encoding.h"
 
 namespace mw::cli {
@@ -34,48 +32,80 @@ workflow::MotionEncoding encoding_of(const ExportOptions& options) {
   return workflow::MotionEncoding{options.format, options.skeleton, options.body, options.allow_partial};
 }
 
-int run_export(const Context& context, const ExportOptions& options) {
+// The option combinations that cannot work, as one line each; nullopt when the options make sense together.
+std::optional<std::string> export_usage_problem(const ExportOptions& options) {
   if (options.format == "glb" && options.body.empty()) {
-    context.error(
-        "export --format glb: name the body to show the motion on, e.g. --body female (motionwave body list)");
-    return kExitUsage;
+    return "export --format glb: name the body to show the motion on, e.g. --body female (motionwave body list)";
   }
-  if (options.format != "glb" && !options.body.empty()) {
-    context.error("export: --body applies to --format glb");
-    return kExitUsage;
+  if (options.format != "glb" && !options.body.empty()) return "export: --body applies to --format glb";
+  if (!parse_id(options.id)) {
+    return "export " + options.kind + ": '" + options.id + "' is not a " + options.kind +
+           " id (a positive whole number)";
   }
   if (options.kind == "composition") {
-    const auto composition_id = parse_id(options.id);
-    if (!composition_id) {
-      context.error("export composition: '" + options.id + "' is not a composition id (a positive whole number)");
-      return kExitUsage;
-    }
     if (!options.range.empty() || options.format == "original") {
-      context.error(
-          "export composition: writes BVH or GLB (and --score-out); --range and --format original do not apply");
-      return kExitUsage;
+      return "export composition: writes BVH or GLB (and --score-out); --range and --format original do not apply";
     }
-    return export_composition(context, *composition_id, options.out, options.score_out, options.force,
-                              encoding_of(options));
+    return std::nullopt;
   }
   if (!options.score_out.empty()) {
-    context.error("export take: --score-out applies to compositions; use 'motionwave laban export take ID'");
-    return kExitUsage;
+    return "export " + options.kind + ": --score-out applies to compositions; use 'motionwave laban export " +
+           options.kind + " ID'";
   }
-  const auto id = parse_id(options.id);
-  if (!id) {
-    context.error("export " + options.kind + ": '" + options.id + "' is not a " + options.kind +
-                  " id (a positive whole number)");
-    return kExitUsage;
+  if (options.format == "original" && !options.range.empty()) {
+    return "export: --range applies to --format bvh and glb; the original is written whole";
   }
-  if (options.kind == "take" && options.format == "original" && names_a_folder(options.out)) {
-    if (!options.range.empty()) {
-      context.error("export: --range applies to --format bvh; the original is written whole");
-      return kExitUsage;
-    }
-    return export_original_files(context, *id, options.out, options.force);
+  if (options.kind == "clip" && options.format == "original") {
+    return "export clip: a clip is frames of its take's original file; export the take with --format original, "
+           "or the clip's frames with --format bvh or glb";
   }
-  // The output is checked (and its temporary made) before any work.
+  return std::nullopt;
+}
+
+void print_export_report(const Context& context, const ExportOptions& options, const OutputFile& output,
+                         const workflow::EncodedMotion& written) {
+  const int64_t id = *parse_id(options.id);
+  if (context.json) {
+    nlohmann::ordered_json document = {{options.kind, id},
+                                       {"out", options.out.string()},
+                                       {"format", options.format},
+                                       {"frames", written.frames},
+                                       {"bytes", written.bytes.size()}};
+    if (!options.body.empty()) document["body"] = options.body;
+    if (!written.retarget_summary.empty()) document["retargeted"] = written.retarget_summary;
+    if (!written.body_credit.empty()) document["credit"] = written.body_credit;
+    context.print_json(document);
+    return;
+  }
+  std::ostream& report = output.to_stdout() ? *context.err : *context.out;
+  report << "Wrote " << options.kind << " " << id << " (" << options.format
+         << (options.body.empty() ? "" : " on body " + options.body) << ", " << written.frames << " frames, "
+         << written.bytes.size() << " bytes) to " << output.name() << '\n';
+  if (!written.retarget_summary.empty()) {
+    report << "retargeted onto the standard skeleton: " << written.retarget_summary << '\n';
+  }
+  if (!written.body_credit.empty()) report << "credit: " << written.body_credit << '\n';
+}
+
+// The take's original file (a single --out file of its extension), or the item's motion encoded.
+Result<workflow::EncodedMotion> export_bytes(const Context& context, const Library& library,
+                                             const workflow::LibraryItem& item, const ExportOptions& options,
+                                             const std::optional<FrameRange>& range) {
+  if (options.format != "original") {
+    return workflow::export_item_motion(library, item, range, encoding_of(options), options.kind + " " + options.id);
+  }
+  MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(item.take_id));
+  if (!check_single_original_out(context, take.id, take.source_name, take.companion_files, options.out)) {
+    return Error{};  // reported
+  }
+  workflow::EncodedMotion original;
+  MW_ASSIGN_OR_RETURN(original.bytes, workflow::export_item_original(library, item));
+  original.frames = take.frame_count;
+  return original;
+}
+
+// export take|clip ID: the output is checked (and its temporary made) before any work.
+int run_export_item(const Context& context, const ExportOptions& options, int64_t id) {
   auto output = OutputFile::open(context, options.out, options.force);
   if (!output) {
     context.error(output.error().message);
@@ -83,106 +113,47 @@ int run_export(const Context& context, const ExportOptions& options) {
   }
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  // A clip is its take's frame range.
-  std::optional<std::pair<int, int>> clip_range;
-  Result<int64_t> take_id_result = *id;
-  if (options.kind == "clip") {
-    if (!options.range.empty() || options.format == "original") {
-      context.error("export clip: writes the clip's frames as BVH or GLB; --range and --format original do not apply");
-      return kExitUsage;
-    }
-    auto clip = library->get_clip(*id);
-    if (!clip) {
-      context.error(clip.error().message);
-      return kExitFailure;
-    }
-    take_id_result = clip->take_id;
-    clip_range = std::make_pair(clip->begin_frame, clip->end_frame);
-  }
-  const auto take_id = std::optional<int64_t>(*take_id_result);
-  auto take = library->get_take(*take_id);
-  if (!take) {
-    context.error(take.error().message);
+  const auto kind = options.kind == "clip" ? ScoreOwner::Kind::Clip : ScoreOwner::Kind::Take;
+  auto item = workflow::find_library_item(*library, ScoreOwner{kind, id});
+  if (!item) {
+    context.error(item.error().message);
     return kExitFailure;
   }
-  std::string bytes, retarget_summary, credit;
-  int frames = take->frame_count;
-  if (options.format == "original") {
-    if (!options.range.empty()) {
-      context.error("export: --range applies to --format bvh; the original is written whole");
+  std::optional<FrameRange> range;
+  if (!options.range.empty()) {
+    const auto frames = parse_frame_range(options.range, item->frames.frame_count());
+    if (!frames) {
+      context.error("export: --range '" + options.range + "' is not BEGIN:END in frames, e.g. 0:120");
       return kExitUsage;
     }
-    if (!check_single_original_out(context, *take_id, take->source_name, take->companion_files, options.out)) {
-      return kExitFailure;
-    }
-    auto original = library->original_bytes(*take_id);
-    if (!original) {
-      context.error(original.error().message);
-      return kExitFailure;
-    }
-    bytes = std::move(*original);
-  } else {
-    auto parsed = library->load_motion(*take_id);
-    if (!parsed) {
-      context.error(parsed.error().message);
-      return kExitFailure;
-    }
-    Motion motion = std::move(parsed->motion);
-    if (clip_range) {
-      auto part = extract_frames(motion, clip_range->first, clip_range->second);
-      if (!part) {
-        context.error("export: " + part.error().message);
-        return kExitFailure;
-      }
-      motion = std::move(*part);
-    }
-    if (!options.range.empty()) {
-      const auto range = parse_frame_range(options.range, motion.frame_count);
-      if (!range) {
-        context.error("export: --range '" + options.range + "' is not BEGIN:END in frames, e.g. 0:120");
-        return kExitUsage;
-      }
-      auto part = extract_frames(motion, range->first, range->second);
-      if (!part) {
-        context.error("export: " + part.error().message);
-        return kExitFailure;
-      }
-      motion = std::move(*part);
-    }
-    frames = motion.frame_count;
-    auto encoded = workflow::encode_motion(&*library, parsed->skeleton, motion, encoding_of(options),
-                                           options.kind + " " + options.id);
-    if (!encoded) {
-      context.error(encoded.error().message);
-      return kExitFailure;
-    }
-    bytes = std::move(encoded->bytes);
-    retarget_summary = std::move(encoded->retarget_summary);
-    credit = std::move(encoded->body_credit);
+    range = FrameRange{frames->first, frames->second};
   }
-  if (Status status = output->write(bytes); !status || !(status = output->commit())) {
+  auto written = export_bytes(context, *library, *item, options, range);
+  if (!written) {
+    if (!written.error().message.empty()) context.error("export: " + written.error().message);
+    return kExitFailure;
+  }
+  if (Status status = output->write(written->bytes); !status || !(status = output->commit())) {
     context.error(status.error().message);
     return kExitFailure;
   }
-  if (context.json) {
-    nlohmann::ordered_json document = {{options.kind, *id},
-                                       {"out", options.out.string()},
-                                       {"format", options.format},
-                                       {"frames", frames},
-                                       {"bytes", bytes.size()}};
-    if (!options.body.empty()) document["body"] = options.body;
-    if (!retarget_summary.empty()) document["retargeted"] = retarget_summary;
-    if (!credit.empty()) document["credit"] = credit;
-    context.print_json(document);
-  } else {
-    std::ostream& report = output->to_stdout() ? *context.err : *context.out;
-    report << "Wrote " << options.kind << " " << *id << " (" << options.format
-           << (options.body.empty() ? "" : " on body " + options.body) << ", " << frames << " frames, " << bytes.size()
-           << " bytes) to " << output->name() << '\n';
-    if (!retarget_summary.empty()) report << "retargeted onto the standard skeleton: " << retarget_summary << '\n';
-    if (!credit.empty()) report << "credit: " << credit << '\n';
-  }
+  print_export_report(context, options, *output, *written);
   return kExitOk;
+}
+
+int run_export(const Context& context, const ExportOptions& options) {
+  if (const auto problem = export_usage_problem(options)) {
+    context.error(*problem);
+    return kExitUsage;
+  }
+  const int64_t id = *parse_id(options.id);
+  if (options.kind == "composition") {
+    return export_composition(context, id, options.out, options.score_out, options.force, encoding_of(options));
+  }
+  if (options.kind == "take" && options.format == "original" && names_a_folder(options.out)) {
+    return export_original_files(context, id, options.out, options.force);
+  }
+  return run_export_item(context, options, id);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// `motionwave laban generate|import|export|render` and `motionwave query laban`.
+// `motionwave laban generate|import|export|render|convert` (`query laban` is with the other queries).
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -12,7 +12,6 @@
 #include "cli/output_file.h"
 #include "laban/generate.h"
 #include "laban/kinect_csv.h"
-#include "laban/query.h"
 #include "laban/score_file.h"
 #include "laban/splice.h"
 #include "laban/svg_render.h"
@@ -62,10 +61,11 @@ Result<Score> generate_for(const Context& context, const Target& target, const G
 }
 
 // Adds the take/clip positionals and --file to a subcommand; exactly one of them must be given.
-void add_target(CLI::App* sub, Target& target, bool allow_file) {
+void add_target(CLI::App* sub, Target& target, bool allow_file,
+                const char* file_help = "A motion file (.bvh, .amc) or a Kinect CSV capture") {
   sub->add_option("kind", target.kind, "take or clip")->check(CLI::IsMember({"take", "clip"}));
   sub->add_option("id", target.id, "Its id");
-  if (allow_file) sub->add_option("--file", target.file, "A motion file (.bvh, .amc) or a Kinect CSV capture");
+  if (allow_file) sub->add_option("--file", target.file, file_help);
 }
 
 std::optional<std::string> target_error(const Target& target, bool allow_file) {
@@ -458,67 +458,6 @@ int run_convert(const Context& context, const ConvertCommand& command) {
   return kExitOk;
 }
 
-struct QueryLabanCommand {
-  std::string expression;
-  double within_s = 1.0;
-  int limit = 50;
-};
-
-int run_query_laban(const Context& context, const QueryLabanCommand& command) {
-  auto query = parse_query(command.expression);
-  if (!query) {
-    context.error(query.error().message);
-    return kExitUsage;
-  }
-  auto library = context.open_library(OpenMode::MustExist);
-  if (!library) return kExitFailure;
-  auto stored = library->list_scores();
-  if (!stored) {
-    context.error(stored.error().message);
-    return kExitFailure;
-  }
-  struct Hit {
-    const StoredScore* score;
-    QueryMatch match;
-  };
-  std::vector<Hit> hits;
-  LabanQueryOptions options;
-  options.within_s = command.within_s;
-  for (const StoredScore& s : *stored) {
-    for (const QueryMatch& match : match_query(*query, s.score, options)) hits.push_back({&s, match});
-  }
-  // Best first: the tightest sequence (least gap between its steps), then the longest hold, then by place.
-  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
-    if (a.match.gap_s != b.match.gap_s) return a.match.gap_s < b.match.gap_s;
-    return (a.match.end_s - a.match.begin_s) > (b.match.end_s - b.match.begin_s);
-  });
-  if (static_cast<int>(hits.size()) > command.limit) hits.resize(command.limit);
-  if (context.json) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Hit& hit : hits) {
-      const bool is_clip = hit.score->owner.kind == ScoreOwner::Kind::Clip;
-      list.push_back({{"take", hit.score->take_id},
-                      {"clip", is_clip ? nlohmann::ordered_json(hit.score->owner.id) : nlohmann::ordered_json(nullptr)},
-                      {"begin_s", hit.match.begin_s},
-                      {"end_s", hit.match.end_s}});
-    }
-    context.print_json(list);
-    return kExitOk;
-  }
-  for (const Hit& hit : hits) {
-    char line[160];
-    std::snprintf(line, sizeof line, "take %lld%s  %.2f-%.2f s\n", static_cast<long long>(hit.score->take_id),
-                  hit.score->owner.kind == ScoreOwner::Kind::Clip
-                      ? ("  clip " + std::to_string(hit.score->owner.id)).c_str()
-                      : "",
-                  hit.match.begin_s, hit.match.end_s);
-    *context.out << line;
-  }
-  *context.out << hits.size() << " match" << (hits.size() == 1 ? "" : "es") << " in " << stored->size() << " score"
-               << (stored->size() == 1 ? "" : "s") << '\n';
-  return kExitOk;
-}
-
 }  // namespace
 
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
@@ -574,7 +513,7 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
 
   auto render = std::make_shared<RenderCommand>();
   CLI::App* ren = laban->add_subcommand("render", "Draw a score as a Labanotation staff (SVG or PNG)");
-  add_target(ren, render->target, true);
+  add_target(ren, render->target, true, "A score file: native, LabanotationSuite or MoRTE JSON, or LED .lbn");
   ren->add_option("--out,-o", render->out, "The SVG or PNG file to write (- for standard output)")->required();
   add_force_flag(ren, render->force);
   ren->add_option("--format", render->format, "svg or png (default: from the --out extension)");
@@ -601,29 +540,6 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave laban convert duet.lbn --out duet.json\n"
       "  motionwave laban convert take1.json --out take1.ls.json --format labanotationsuite");
   commands.push_back({con, [&context, convert] { return run_convert(context, *convert); }});
-
-  // `query` may already hold the pose and clip queries.
-  CLI::App* query = nullptr;
-  for (CLI::App* sub : app.get_subcommands({})) {
-    if (sub->get_name() == "query") query = sub;
-  }
-  if (!query) {
-    query = app.add_subcommand("query", "Query the library by pose, by example clip or by Laban symbol");
-    query->require_subcommand(1);
-  }
-  auto query_laban = std::make_shared<QueryLabanCommand>();
-  CLI::App* ql = query->add_subcommand("laban", "Find where scores hold Laban symbols (docs/laban_query.md)");
-  ql->add_option("expression", query_laban->expression, "e.g. \"arm.right:forward:high & support.left:place\"")
-      ->required();
-  ql->add_option("--within", query_laban->within_s, "Longest gap between the steps of a 'then' sequence, in seconds")
-      ->capture_default_str();
-  ql->add_option("-k,--limit", query_laban->limit, "At most this many results")->capture_default_str();
-  ql->footer(
-      "Examples:\n"
-      "  motionwave query laban \"arm.right:forward:high\"\n"
-      "  motionwave query laban \"arm.left:left:middle & arm.right:right:middle\" --json\n"
-      "  motionwave query laban \"support.left:place then support.right:forward\" --within 0.5");
-  commands.push_back({ql, [&context, query_laban] { return run_query_laban(context, *query_laban); }});
 }
 
 }  // namespace mw::cli

@@ -1,4 +1,5 @@
-// `motionwave query pose` and `motionwave query clip`: moments and phrases like a given one, across the library.
+// `motionwave query pose|clip|laban`: moments and phrases like a given one, or holding Laban symbols, across the
+// library.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -10,14 +11,16 @@
 #include "cli/progress.h"
 #include "index/clip_search.h"
 #include "index/pose_index_store.h"
-#include "motion/motion_file.h"
+#include "laban/query.h"
+#include "workflow/laban_search.h"
 #include "workflow/pose_library_view.h"
+#include "workflow/pose_query.h"
 
 namespace mw::cli {
 
 namespace {
 
-struct LabanQueryOptions {
+struct QueryCommandOptions {
   std::string take;
   std::filesystem::path file;
   int frame = -1;
@@ -37,7 +40,7 @@ struct Searchable {
   PoseIndex index;
 };
 
-std::optional<Searchable> open_searchable(const Context& context, const LabanQueryOptions& options) {
+std::optional<Searchable> open_searchable(const Context& context, const QueryCommandOptions& options) {
   auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return std::nullopt;
   auto view = workflow::pose_library_view(*library);
@@ -59,53 +62,8 @@ std::optional<Searchable> open_searchable(const Context& context, const LabanQue
   return Searchable{std::move(*library), std::move(*index)};
 }
 
-// The reason a take of the library is not in the index, or a message that it does not exist.
-std::string absent_take_message(const PoseIndex& index, int64_t take_id) {
-  for (const PoseSkippedTake& take : index.info().source.skipped_takes) {
-    if (take.take_id == take_id) {
-      return "take " + std::to_string(take_id) + " (" + take.name + ") is not in the pose index: " + take.reason;
-    }
-  }
-  return "no take " + std::to_string(take_id) + " in the library";
-}
-
-struct Phrase {
-  std::vector<float> features;  // normalised, [frames x features]
-  double frame_rate = 0.0;
-  int frame_count = 0;
-};
-
-// The normalised features of a motion file, whole or frames [begin, end) of it. They are computed over the whole
-// file and then cut, so that the velocities at the range's ends are those the indexed take would have.
-Result<Phrase> file_features(const PoseIndex& index, const std::filesystem::path& path, const std::string& range) {
-  auto parsed = read_motion_file(path);
-  if (!parsed) return parsed.error();
-  const Motion& motion = parsed->motion;
-  auto raw = pose_features_compute(parsed->skeleton, motion, index.info().features);
-  if (!raw) return Error{path.string() + ": cannot compute pose features: " + raw.error().message};
-  auto normalised = index.normalise(*raw);
-  if (!normalised) return normalised.error();
-  Phrase phrase{std::move(*normalised), motion.frame_rate, motion.frame_count};
-  if (range.empty()) return phrase;
-  const auto frames = parse_frame_range(range, motion.frame_count);
-  if (!frames || frames->first < 0 || frames->second > motion.frame_count || frames->second - frames->first < 1) {
-    return Error{"--range '" + range + "' is not BEGIN:END in frames within 0:" + std::to_string(motion.frame_count)};
-  }
-  const size_t columns = static_cast<size_t>(index.features().feature_count);
-  phrase.features = std::vector<float>(phrase.features.begin() + frames->first * columns,
-                                       phrase.features.begin() + frames->second * columns);
-  phrase.frame_count = frames->second - frames->first;
-  return phrase;
-}
-
-std::optional<int64_t> parse_optional_id(const Context& context, const std::string& text, const std::string& option) {
-  if (text.empty()) return std::nullopt;
-  auto id = parse_id(text);
-  if (!id) context.error(option + ": '" + text + "' is not a take id (a positive whole number)");
-  return id;
-}
-
-int check_source(const Context& context, const LabanQueryOptions& options, const std::string& command) {
+// Checks the options both queries share; prints the problem and returns kExitUsage, else kExitOk.
+int check_source(const Context& context, const QueryCommandOptions& options, const std::string& command) {
   if (options.take.empty() == options.file.empty()) {
     context.error(command + ": give either --take ID or --file PATH");
     return kExitUsage;
@@ -125,7 +83,35 @@ int check_source(const Context& context, const LabanQueryOptions& options, const
   return kExitOk;
 }
 
-int run_query_pose(const Context& context, const LabanQueryOptions& options) {
+workflow::QuerySubject subject_of(const QueryCommandOptions& options) {
+  return options.take.empty() ? workflow::QuerySubject{std::nullopt, options.file}
+                              : workflow::QuerySubject{parse_id(options.take), {}};
+}
+
+std::optional<int64_t> excluded_take(const QueryCommandOptions& options) {
+  return options.exclude_take.empty() ? std::nullopt : parse_id(options.exclude_take);
+}
+
+void print_pose_matches(const Context& context, const PoseIndex& index, const std::vector<PoseMatch>& matches) {
+  if (context.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const PoseMatch& match : matches) list.push_back(to_json(match));
+    context.print_json(list);
+    return;
+  }
+  *context.out << "  take   clip   frame   time_s  distance  name\n";
+  for (const PoseMatch& match : matches) {
+    const PoseTakeRows* take = index.features().find_take(match.take_id);
+    char line[512];
+    std::snprintf(line, sizeof line, "%6lld %6s %7d %8.2f %9.3f  %s\n", static_cast<long long>(match.take_id),
+                  match.clip_id ? std::to_string(*match.clip_id).c_str() : "-", match.frame, match.time_s,
+                  match.distance, take ? take->name.c_str() : "");
+    *context.out << line;
+  }
+  *context.out << matches.size() << " match" << (matches.size() == 1 ? "" : "es") << '\n';
+}
+
+int run_query_pose(const Context& context, const QueryCommandOptions& options) {
   if (const int status = check_source(context, options, "query pose"); status != kExitOk) return status;
   if (options.frame < 0) {
     context.error("query pose: --frame N is required (a frame number, from 0)");
@@ -138,71 +124,50 @@ int run_query_pose(const Context& context, const LabanQueryOptions& options) {
   PoseQueryOptions query;
   query.k = options.k;
   query.suppression_window_s = options.window_s;
-  query.exclude_take_id = parse_optional_id(context, options.exclude_take, "--exclude-take");
+  query.exclude_take_id = excluded_take(options);
   query.grouping = options.group == "take"   ? PoseGrouping::Take
                    : options.group == "clip" ? PoseGrouping::Clip
                                              : PoseGrouping::None;
   query.exact = options.exact;
   auto searchable = open_searchable(context, options);
   if (!searchable) return kExitFailure;
-  const PoseIndex& index = searchable->index;
-  std::vector<float> pose;
-  if (!options.take.empty()) {
-    const int64_t take_id = *parse_id(options.take);
-    const PoseTakeRows* take = index.features().find_take(take_id);
-    if (!take) {
-      context.error("query pose: " + absent_take_message(index, take_id));
-      return kExitFailure;
-    }
-    if (options.frame >= take->frame_count) {
-      context.error("query pose: take " + options.take + " has frames 0 to " + std::to_string(take->frame_count - 1) +
-                    "; there is no frame " + std::to_string(options.frame));
-      return kExitFailure;
-    }
-    const float* row = index.features().row(take->first_row + options.frame);
-    pose.assign(row, row + index.features().feature_count);
-  } else {
-    auto phrase = file_features(index, options.file, "");
-    if (!phrase) {
-      context.error("query pose: " + phrase.error().message);
-      return kExitFailure;
-    }
-    if (options.frame >= phrase->frame_count) {
-      context.error("query pose: " + options.file.string() + " has frames 0 to " +
-                    std::to_string(phrase->frame_count - 1) + "; there is no frame " + std::to_string(options.frame));
-      return kExitFailure;
-    }
-    const size_t columns = static_cast<size_t>(index.features().feature_count);
-    pose.assign(phrase->features.begin() + options.frame * columns,
-                phrase->features.begin() + (options.frame + 1) * columns);
-  }
-  auto matches = index.query(pose, query);
+  auto subject = workflow::load_query_features(searchable->index, subject_of(options));
+  auto pose = subject ? workflow::query_pose_at(*subject, options.frame) : Result<std::vector<float>>(subject.error());
+  auto matches = pose ? searchable->index.query(*pose, query) : Result<std::vector<PoseMatch>>(pose.error());
   if (!matches) {
     context.error("query pose: " + matches.error().message);
     return kExitFailure;
   }
-  if (context.json) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const PoseMatch& match : *matches) {
-      list.push_back(to_json(match));
-    }
-    context.print_json(list);
-    return kExitOk;
-  }
-  *context.out << "  take   clip   frame   time_s  distance  name\n";
-  for (const PoseMatch& match : *matches) {
-    const PoseTakeRows* take = index.features().find_take(match.take_id);
-    char line[512];
-    std::snprintf(line, sizeof line, "%6lld %6s %7d %8.2f %9.3f  %s\n", static_cast<long long>(match.take_id),
-                  match.clip_id ? std::to_string(*match.clip_id).c_str() : "-", match.frame, match.time_s,
-                  match.distance, take ? take->name.c_str() : "");
-    *context.out << line;
-  }
-  *context.out << matches->size() << " match" << (matches->size() == 1 ? "" : "es") << '\n';
+  print_pose_matches(context, searchable->index, *matches);
   return kExitOk;
 }
 
-int run_query_clip(const Context& context, const LabanQueryOptions& options) {
+void print_clip_matches(const Context& context, const PoseIndex& index, const std::vector<ClipMatch>& matches) {
+  if (context.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const ClipMatch& match : matches) {
+      list.push_back({{"take", match.take_id},
+                      {"begin_frame", match.begin_frame},
+                      {"end_frame", match.end_frame},
+                      {"distance", match.distance}});
+    }
+    context.print_json(list);
+    return;
+  }
+  *context.out << "  take   frames           seconds        distance  name\n";
+  for (const ClipMatch& match : matches) {
+    const PoseTakeRows* take = index.features().find_take(match.take_id);
+    const double rate = take ? take->frame_rate : 1.0;
+    char line[512];
+    std::snprintf(line, sizeof line, "%6lld  %6d:%-6d  %6.2f-%-6.2f  %9.3f  %s\n",
+                  static_cast<long long>(match.take_id), match.begin_frame, match.end_frame, match.begin_frame / rate,
+                  match.end_frame / rate, match.distance, take ? take->name.c_str() : "");
+    *context.out << line;
+  }
+  *context.out << matches.size() << " match" << (matches.size() == 1 ? "" : "es") << '\n';
+}
+
+int run_query_clip(const Context& context, const QueryCommandOptions& options) {
   if (const int status = check_source(context, options, "query clip"); status != kExitOk) return status;
   if (!options.take.empty() && options.range.empty()) {
     context.error("query clip: --take needs --range BEGIN:END (frames of the take)");
@@ -214,69 +179,106 @@ int run_query_clip(const Context& context, const LabanQueryOptions& options) {
   }
   ClipQueryOptions query;
   query.k = options.k;
-  query.exclude_take_id = parse_optional_id(context, options.exclude_take, "--exclude-take");
+  query.exclude_take_id = excluded_take(options);
   query.max_speed_ratio = options.max_speed_ratio;
   auto searchable = open_searchable(context, options);
   if (!searchable) return kExitFailure;
-  const PoseIndex& index = searchable->index;
-  Phrase phrase;
-  if (!options.take.empty()) {
-    const int64_t take_id = *parse_id(options.take);
-    const PoseTakeRows* take = index.features().find_take(take_id);
-    if (!take) {
-      context.error("query clip: " + absent_take_message(index, take_id));
-      return kExitFailure;
-    }
-    const auto range = parse_frame_range(options.range, take->frame_count);
-    if (!range || range->first < 0 || range->second > take->frame_count || range->second - range->first < 2) {
-      context.error("query clip: --range '" + options.range +
-                    "' is not BEGIN:END with at least 2 frames within 0:" + std::to_string(take->frame_count));
+  auto phrase = workflow::load_query_features(searchable->index, subject_of(options));
+  if (!phrase) {
+    context.error("query clip: " + phrase.error().message);
+    return kExitFailure;
+  }
+  if (!options.range.empty()) {
+    const auto range = parse_frame_range(options.range, phrase->frame_count);
+    auto cut = range ? workflow::cut_query_phrase(*phrase, FrameRange{range->first, range->second}, 2)
+                     : Result<workflow::QueryFeatures>(Error{"not BEGIN:END in frames"});
+    if (!cut) {
+      context.error("query clip: --range '" + options.range + "': " + cut.error().message);
       return kExitUsage;
     }
-    const size_t columns = static_cast<size_t>(index.features().feature_count);
-    const float* first = index.features().row(take->first_row + range->first);
-    phrase.features.assign(first, first + (range->second - range->first) * columns);
-    phrase.frame_rate = take->frame_rate;
-    phrase.frame_count = range->second - range->first;
-  } else {
-    auto from_file = file_features(index, options.file, options.range);
-    if (!from_file) {
-      context.error("query clip: " + from_file.error().message);
-      return kExitFailure;
-    }
-    phrase = std::move(*from_file);
+    phrase = std::move(*cut);
   }
-  auto matches = pose_index_query_clip(index, phrase.features, phrase.frame_rate, query);
+  auto matches = pose_index_query_clip(searchable->index, phrase->features, phrase->frame_rate, query);
   if (!matches) {
     context.error("query clip: " + matches.error().message);
     return kExitFailure;
   }
-  if (context.json) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const ClipMatch& match : *matches) {
-      list.push_back({{"take", match.take_id},
-                      {"begin_frame", match.begin_frame},
-                      {"end_frame", match.end_frame},
-                      {"distance", match.distance}});
-    }
-    context.print_json(list);
-    return kExitOk;
-  }
-  *context.out << "  take   frames           seconds        distance  name\n";
-  for (const ClipMatch& match : *matches) {
-    const PoseTakeRows* take = index.features().find_take(match.take_id);
-    const double rate = take ? take->frame_rate : 1.0;
-    char line[512];
-    std::snprintf(line, sizeof line, "%6lld  %6d:%-6d  %6.2f-%-6.2f  %9.3f  %s\n",
-                  static_cast<long long>(match.take_id), match.begin_frame, match.end_frame, match.begin_frame / rate,
-                  match.end_frame / rate, match.distance, take ? take->name.c_str() : "");
-    *context.out << line;
-  }
-  *context.out << matches->size() << " match" << (matches->size() == 1 ? "" : "es") << '\n';
+  print_clip_matches(context, searchable->index, *matches);
   return kExitOk;
 }
 
-void add_common_options(CLI::App* command, LabanQueryOptions& options) {
+struct QueryLabanCommand {
+  std::string expression;
+  double within_s = 1.0;
+  int limit = 50;
+};
+
+std::string seconds_span(double begin_s, double end_s) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f-%.2f s", begin_s, end_s);
+  return text;
+}
+
+nlohmann::ordered_json moment_json(const workflow::LabanMoment& moment) {
+  nlohmann::ordered_json clips = nlohmann::ordered_json::array();
+  for (const workflow::LabanMomentClip& clip : moment.clips) {
+    clips.push_back({{"id", clip.clip_id}, {"begin_s", clip.begin_s}, {"end_s", clip.end_s}});
+  }
+  return {{"take", moment.take_id},
+          {"clip", moment.clip_id ? nlohmann::ordered_json(*moment.clip_id) : nlohmann::ordered_json(nullptr)},
+          {"time_base", "take"},
+          {"begin_s", moment.begin_s},
+          {"end_s", moment.end_s},
+          {"gap_s", moment.gap_s},
+          {"clips", clips},
+          {"scores", moment.score_ids}};
+}
+
+void print_laban_moments(const Context& context, const workflow::LabanSearch& search) {
+  if (context.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const workflow::LabanMoment& moment : search.moments) list.push_back(moment_json(moment));
+    context.print_json(list);
+    return;
+  }
+  for (const workflow::LabanMoment& moment : search.moments) {
+    std::string clips;
+    for (const workflow::LabanMomentClip& clip : moment.clips) {
+      clips += (clips.empty() ? "  clip " : ", clip ") + std::to_string(clip.clip_id) + " at " +
+               seconds_span(clip.begin_s, clip.end_s);
+    }
+    *context.out << "take " << moment.take_id << "  " << seconds_span(moment.begin_s, moment.end_s) << clips << '\n';
+  }
+  const size_t n = search.moments.size();
+  *context.out << n << " moment" << (n == 1 ? "" : "s") << " in " << search.score_count << " score"
+               << (search.score_count == 1 ? "" : "s") << " (times from the take's first frame; a clip's from its own)"
+               << '\n';
+}
+
+int run_query_laban(const Context& context, const QueryLabanCommand& command) {
+  auto query = parse_query(command.expression);
+  if (!query) {
+    context.error(query.error().message);
+    return kExitUsage;
+  }
+  if (command.limit < 1 || !(command.within_s >= 0.0)) {
+    context.error("query laban: -k must be at least 1 and --within a number of seconds >= 0");
+    return kExitUsage;
+  }
+  auto library = context.open_library(OpenMode::MustExist);
+  if (!library) return kExitFailure;
+  LabanQueryOptions options;
+  options.within_s = command.within_s;
+  auto search = workflow::find_laban_moments(*library, *query, options, command.limit);
+  if (!search) {
+    context.error(search.error().message);
+    return kExitFailure;
+  }
+  print_laban_moments(context, *search);
+  return kExitOk;
+}
+
+void add_common_options(CLI::App* command, QueryCommandOptions& options) {
   command->add_option("--take", options.take, "A take of the library (see 'motionwave list takes')")->type_name("ID");
   command->add_option("--file", options.file, "A BVH or AMC file, not imported")->type_name("PATH");
   command->add_option("-k", options.k, "How many results")->capture_default_str();
@@ -293,9 +295,10 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
   query->footer(
       "Examples:\n"
       "  motionwave query pose --take 3 --frame 120\n"
-      "  motionwave query clip --take 3 --range 120:240 -k 5");
+      "  motionwave query clip --take 3 --range 120:240 -k 5\n"
+      "  motionwave query laban \"arm.right:forward:high\"");
 
-  auto pose_options = std::make_shared<LabanQueryOptions>();
+  auto pose_options = std::make_shared<QueryCommandOptions>();
   CLI::App* pose = query->add_subcommand("pose", "The moments most like one frame, best first, one per moment");
   add_common_options(pose, *pose_options);
   pose->add_option("--frame", pose_options->frame, "The frame (from 0) of the take or file")->required();
@@ -313,7 +316,7 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave query pose --file pose.bvh --frame 0 --group take");
   commands.push_back({pose, [&context, pose_options] { return run_query_pose(context, *pose_options); }});
 
-  auto clip_options = std::make_shared<LabanQueryOptions>();
+  auto clip_options = std::make_shared<QueryCommandOptions>();
   CLI::App* clip = query->add_subcommand("clip", "The time spans most like a short phrase, at any speed, best first");
   add_common_options(clip, *clip_options);
   clip->add_option("--range", clip_options->range, "Frames BEGIN:END of the take or file, half-open")
@@ -327,6 +330,25 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave query clip --file phrase.bvh -k 5 --json\n"
       "  motionwave query clip --file session.bvh --range 600:720 --exclude-take 2");
   commands.push_back({clip, [&context, clip_options] { return run_query_clip(context, *clip_options); }});
+
+  auto laban_options = std::make_shared<QueryLabanCommand>();
+  CLI::App* laban =
+      query->add_subcommand("laban", "Where stored scores hold Laban symbols, each moment once (docs/laban_query.md)");
+  laban->add_option("expression", laban_options->expression, "e.g. \"arm.right:forward:high & support.left:place\"")
+      ->required();
+  laban
+      ->add_option("--within", laban_options->within_s,
+                   "Longest gap between the steps of a 'then' sequence, in seconds")
+      ->capture_default_str();
+  laban->add_option("-k,--limit", laban_options->limit, "At most this many moments")->capture_default_str();
+  laban->footer(
+      "Times are seconds from the take's first frame; each clip that overlaps a moment is listed with the moment\n"
+      "in its own time. A clip's score and its take's score at the same time are one moment.\n"
+      "Examples:\n"
+      "  motionwave query laban \"arm.right:forward:high\"\n"
+      "  motionwave query laban \"arm.left:left:middle & arm.right:right:middle\" --json\n"
+      "  motionwave query laban \"support.left:place then support.right:forward\" --within 0.5");
+  commands.push_back({laban, [&context, laban_options] { return run_query_laban(context, *laban_options); }});
 }
 
 }  // namespace mw::cli

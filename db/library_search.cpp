@@ -172,6 +172,19 @@ std::string fts_query_from_text(std::string_view text) {
   return query;
 }
 
+namespace {
+
+// The FTS5 query `query` restricted to a take row's own columns (not those it repeats from its dance).
+std::string own_take_text_query(const std::string& query) {
+  std::string columns;
+  for (size_t i = std::size(kDanceFtsColumns); i < std::size(kTakeFtsColumns); ++i) {
+    columns += (columns.empty() ? "" : " ") + std::string(kTakeFtsColumns[i]);
+  }
+  return "{" + columns + "} : (" + query + ")";
+}
+
+}  // namespace
+
 Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit) const {
   return impl_->run([&]() -> Result<std::vector<SearchHit>> {
     std::vector<SearchHit> hits;
@@ -194,22 +207,31 @@ Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit)
       hits = std::move(*rows);
     }
     {
+      // A take that matches in its own text (performers, place, notes, tags, ...) is `inherited = 0`; one that
+      // matches only through its dance's text, which every take of the dance repeats, is 1.
       auto statement = Statement::prepare(
           db,
           "SELECT t.id, ifnull(d.title, ''), t.source_name, snippet(take_fts, -1, '[', ']', '...', 12), "
-          "bm25(take_fts) FROM take_fts JOIN take t ON t.id = take_fts.rowid LEFT JOIN dance d ON d.id = t.dance_id "
-          "WHERE take_fts MATCH ?1 ORDER BY bm25(take_fts), t.id LIMIT ?2");
+          "bm25(take_fts), t.id NOT IN (SELECT rowid FROM take_fts WHERE take_fts MATCH ?3) AS inherited "
+          "FROM take_fts JOIN take t ON t.id = take_fts.rowid LEFT JOIN dance d ON d.id = t.dance_id "
+          "WHERE take_fts MATCH ?1 ORDER BY inherited, bm25(take_fts), t.id LIMIT ?2");
       if (!statement) return statement.error();
-      statement->bind(1, query).bind(2, limit);
+      statement->bind(1, query).bind(2, limit).bind(3, own_take_text_query(query));
       auto rows = collect<SearchHit>(*statement, [](const Statement& s) -> Result<SearchHit> {
-        return SearchHit{SearchHit::Kind::Take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4)};
+        return SearchHit{SearchHit::Kind::Take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4),
+                         s.int64(5) != 0};
       });
       if (!rows) return rows.error();
       hits.insert(hits.end(), rows->begin(), rows->end());
     }
-    std::stable_sort(hits.begin(), hits.end(), [](const SearchHit& a, const SearchHit& b) {
+    // What carries the words itself first: takes that do, then dances, then takes that have them from their dance;
+    // by bm25 within each.
+    const auto tier = [](const SearchHit& hit) {
+      return hit.kind == SearchHit::Kind::Dance ? 1 : (hit.inherited ? 2 : 0);
+    };
+    std::stable_sort(hits.begin(), hits.end(), [&tier](const SearchHit& a, const SearchHit& b) {
+      if (tier(a) != tier(b)) return tier(a) < tier(b);
       if (a.rank != b.rank) return a.rank < b.rank;
-      if (a.kind != b.kind) return a.kind == SearchHit::Kind::Dance;
       return a.id < b.id;
     });
     if (hits.size() > static_cast<size_t>(limit)) hits.resize(static_cast<size_t>(limit));

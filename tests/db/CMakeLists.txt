@@ -7,6 +7,7 @@ mw_add_gtest(db_tests
     library_import_test.cpp
     library_clips_test.cpp
     library_search_test.cpp
+    library_search_ranking_test.cpp
     library_check_test.cpp
     migration_test.cpp
     library_scores_test.cpp

@@ -7,5 +7,7 @@ mw_add_gtest(workflow_tests
     segment_take_test.cpp
     clip_source_test.cpp
     composition_test.cpp
+    laban_search_test.cpp
+    next_candidates_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
