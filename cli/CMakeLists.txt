@@ -3,6 +3,7 @@ find_package(CLI11 REQUIRED GLOBAL)
 add_library(mw_cli STATIC
   app.cpp
   context.cpp
+  examples.cpp
   output_file.cpp
   json_records.cpp
   progress.cpp

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/examples.h"
 #include "cli/json_records.h"
 #include "workflow/catalogue.h"
 
@@ -248,31 +249,36 @@ void add_list_commands(CLI::App& app, Context& context, Commands& commands) {
   auto options = std::make_shared<ListOptions>();
   CLI::App* list = app.add_subcommand("list", "List takes, dances, clips or compositions");
   list->require_subcommand(1);
-  list->footer(
-      "Examples:\n"
-      "  motionwave list takes\n"
-      "  motionwave list takes --genre ballet --json\n"
-      "  motionwave list dances\n"
-      "  motionwave list clips --take 3\n"
-      "  motionwave list compositions");
+  set_examples(list, {"motionwave list takes", "motionwave list takes --genre ballet --json", "motionwave list dances",
+                      "motionwave list clips --take 3", "motionwave list compositions"});
   enum Filter { Genre = 1, Performer = 2, Dance = 4, Take = 8, Method = 16 };
   struct Kind {
     const char* name;
     const char* description;
     int filters;
-    const char* examples;
+    std::initializer_list<std::string_view> examples;
     std::function<int()> run;
   };
   const Kind kinds[] = {
-      {"takes", "List takes", Genre | Performer | Dance,
-       "  motionwave list takes --performer \"CMU subject 5\"\n  motionwave list takes --json",
+      {"takes",
+       "List takes",
+       Genre | Performer | Dance,
+       {"motionwave list takes --performer \"CMU subject 5\"", "motionwave list takes --json"},
        [&context, options] { return list_takes(context, *options); }},
-      {"dances", "List dances", Genre | Dance, "  motionwave list dances --genre modern",
+      {"dances",
+       "List dances",
+       Genre | Dance,
+       {"motionwave list dances --genre modern"},
        [&context, options] { return list_dances(context, *options); }},
-      {"clips", "List clips (unit motions)", Genre | Performer | Dance | Take | Method,
-       "  motionwave list clips --take 3 --json", [&context, options] { return list_clips(context, *options); }},
-      {"compositions", "List stored compositions and the references they join", 0,
-       "  motionwave list compositions\n  motionwave list compositions --json",
+      {"clips",
+       "List clips (unit motions)",
+       Genre | Performer | Dance | Take | Method,
+       {"motionwave list clips --take 3 --json"},
+       [&context, options] { return list_clips(context, *options); }},
+      {"compositions",
+       "List stored compositions and the references they join",
+       0,
+       {"motionwave list compositions", "motionwave list compositions --json"},
        [&context] { return list_compositions(context); }},
   };
   for (const Kind& kind : kinds) {
@@ -284,7 +290,7 @@ void add_list_commands(CLI::App& app, Context& context, Commands& commands) {
     if (kind.filters & Method) {
       sub->add_option("--method", options->method, "Only clips made by this method (manual, energy, ppca)");
     }
-    sub->footer(std::string("Examples:\n") + kind.examples);
+    sub->footer(examples_footer(kind.examples));
     commands.push_back({sub, kind.run});
   }
 }
@@ -301,18 +307,19 @@ void add_catalogue_commands(CLI::App& app, Context& context, Commands& commands)
       ->required()
       ->check(CLI::IsMember({"take", "dance", "clip", "composition"}));
   shower->add_option("id", *show_id, "Its id")->required();
-  shower->footer(
-      "Examples:\n  motionwave show take 1\n  motionwave show dance 2 --json\n  motionwave show clip 5\n"
-      "  motionwave show composition 1");
+  set_examples(shower, {"motionwave show take 1", "motionwave show dance 2 --json", "motionwave show clip 5",
+                        "motionwave show composition 1"});
   commands.push_back({shower, [&context, show_kind, show_id] { return show(context, *show_kind, *show_id); }});
 
   auto words = std::make_shared<std::vector<std::string>>();
   CLI::App* searcher = app.add_subcommand("search", "Full-text search over dances and takes");
   searcher->add_option("text", *words, "Words that must all occur; a trailing * matches a prefix")->required();
-  searcher->footer(
+  set_examples(
+      searcher,
+      {"motionwave search pirouette", "motionwave search \"CMU subject\" modern", "motionwave search pirou* --json"},
       "Searches titles, genres, choreographers, traditions, notes, tags, performers, places, file names and\n"
-      "licences.\nExamples:\n  motionwave search pirouette\n  motionwave search \"CMU subject\" modern\n"
-      "  motionwave search pirou* --json");
+      "licences. Takes whose own text holds the words come first, then dances, then the takes that have them\n"
+      "from their dance.");
   commands.push_back({searcher, [&context, words] { return search(context, *words); }});
 }
 

@@ -6,6 +6,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/examples.h"
 #include "cli/export_original.h"
 #include "cli/output_file.h"
 #include "workflow/item_export.h"
@@ -156,48 +157,55 @@ int run_export(const Context& context, const ExportOptions& options) {
   return run_export_item(context, options, id);
 }
 
-}  // namespace
-
-void add_export_command(CLI::App& app, Context& context, Commands& commands) {
-  auto options = std::make_shared<ExportOptions>();
-  CLI::App* exporter = app.add_subcommand(
-      "export", "Write a take or clip as BVH, GLB on a body, or its original file; or re-make a composition");
-  exporter->add_option("kind", options->kind, "What to export: take, clip or composition")
-      ->required()
-      ->check(CLI::IsMember({"take", "clip", "composition"}));
-  exporter->add_option("id", options->id, "The take's, clip's or composition's id")->required();
-  exporter->add_option("--score-out", options->score_out, "A composition's spliced score (native JSON)")
-      ->type_name("FILE.json");
-  exporter->add_option("--out,-o", options->out, "The file to write (- for standard output)")
-      ->required()
-      ->type_name("FILE");
-  add_force_flag(exporter, options->force);
+// How the motion is written: --format, --skeleton, --body, --allow-partial.
+void add_encoding_options(CLI::App* exporter, ExportOptions& options) {
   exporter
-      ->add_option("--format", options->format,
+      ->add_option("--format", options.format,
                    "bvh (decoded motion, any source format), original, or glb (a body posed by the motion)")
       ->check(CLI::IsMember({"bvh", "original", "glb"}))
       ->capture_default_str();
   exporter
-      ->add_option("--skeleton", options->skeleton, "bvh: the take's own skeleton, or retargeted onto the standard one")
+      ->add_option("--skeleton", options.skeleton, "bvh: the take's own skeleton, or retargeted onto the standard one")
       ->check(CLI::IsMember({"source", "standard"}))
       ->capture_default_str();
-  exporter->add_option("--body", options->body, "glb: the library body to show the motion on (motionwave body list)")
+  exporter->add_option("--body", options.body, "glb: the library body to show the motion on (motionwave body list)")
       ->type_name("NAME");
-  exporter->add_flag("--allow-partial", options->allow_partial,
+  exporter->add_flag("--allow-partial", options.allow_partial,
                      "Retarget a rig that lacks limbs, holding the missing ones at rest");
-  exporter->add_option("--range", options->range, "Frames BEGIN:END, half-open (bvh only)")->type_name("BEGIN:END");
-  exporter->footer(
-      "Examples:\n"
-      "  motionwave export take 3 --out take3.bvh\n"
-      "  motionwave export take 3 --out phrase.bvh --range 120:480\n"
-      "  motionwave export take 7 --out 86_01.amc --format original\n"
-      "  motionwave export composition 1 --out duet.bvh --score-out duet.json\n"
-      "  motionwave export take 3 --format glb --body female --out take3.glb\n"
-      "  motionwave export clip 12 --format glb --body stick --out clip12.glb\n"
-      "  motionwave export composition 1 --format glb --body mascot --out duet.glb\n"
-      "  motionwave export take 3 --format bvh --skeleton standard --out take3-standard.bvh\n"
-      "  motionwave export take 3 --out take3.bvh --force\n"
-      "  motionwave export take 3 --out - | head");
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app, Context& context, Commands& commands) {
+  const auto options = std::make_shared<ExportOptions>();
+  CLI::App* exporter =
+      app.add_subcommand("export",
+                         "Write a take or clip as BVH, GLB on a body, or its original file; or re-make a "
+                         "composition");
+  exporter->add_option("kind", options->kind, "What to export: take, clip or composition")
+      ->required()
+      ->check(CLI::IsMember({"take", "clip", "composition"}));
+  exporter->add_option("id", options->id, "The take's, clip's or composition's id")->required();
+  exporter->add_option("--out,-o", options->out, "The file to write (- for standard output)")
+      ->required()
+      ->type_name("FILE");
+  add_force_flag(exporter, options->force);
+  add_encoding_options(exporter, *options);
+  exporter->add_option("--range", options->range, "Frames BEGIN:END, half-open, of the take or clip (bvh, glb)")
+      ->type_name("BEGIN:END");
+  exporter->add_option("--score-out", options->score_out, "A composition's spliced score (native JSON)")
+      ->type_name("FILE.json");
+  set_examples(exporter,
+               {"motionwave export take 3 --out take3.bvh", "motionwave export take 3 --out phrase.bvh --range 120:480",
+                "motionwave export take 7 --out 86_01.amc --format original",
+                "motionwave export take 7 --out originals/ --format original",
+                "motionwave export clip 12 --out clip12.bvh", "motionwave export clip 12 --out start.bvh --range 0:60",
+                "motionwave export clip 12 --format glb --body stick --out clip12.glb",
+                "motionwave export composition 1 --out duet.bvh --score-out duet.json",
+                "motionwave export take 3 --format glb --body female --out take3.glb",
+                "motionwave export composition 1 --format glb --body mascot --out duet.glb",
+                "motionwave export take 3 --format bvh --skeleton standard --out take3-standard.bvh",
+                "motionwave export take 3 --out take3.bvh --force", "motionwave export take 3 --out - | head"});
   commands.push_back({exporter, [&context, options] { return run_export(context, *options); }});
 }
 

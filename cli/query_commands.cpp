@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/context.h"
+#include "cli/examples.h"
 #include "cli/json_records.h"
 #include "cli/progress.h"
 #include "index/clip_search.h"
@@ -292,11 +293,9 @@ void add_common_options(CLI::App* command, QueryCommandOptions& options) {
 void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
   CLI::App* query = app.add_subcommand("query", "Query the library by pose, by example clip or by Laban symbol");
   query->require_subcommand(1);
-  query->footer(
-      "Examples:\n"
-      "  motionwave query pose --take 3 --frame 120\n"
-      "  motionwave query clip --take 3 --range 120:240 -k 5\n"
-      "  motionwave query laban \"arm.right:forward:high\"");
+  set_examples(query,
+               {"motionwave query pose --take 3 --frame 120", "motionwave query clip --take 3 --range 120:240 -k 5",
+                "motionwave query laban \"arm.right:forward:high\""});
 
   auto pose_options = std::make_shared<QueryCommandOptions>();
   CLI::App* pose = query->add_subcommand("pose", "The moments most like one frame, best first, one per moment");
@@ -309,11 +308,9 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
       ->check(CLI::IsMember({"none", "take", "clip"}))
       ->capture_default_str();
   pose->add_flag("--exact", pose_options->exact, "Scan every frame instead of using the FLANN index");
-  pose->footer(
-      "Examples:\n"
-      "  motionwave query pose --take 3 --frame 120\n"
-      "  motionwave query pose --take 3 --frame 120 -k 5 --exclude-take 3 --json\n"
-      "  motionwave query pose --file pose.bvh --frame 0 --group take");
+  set_examples(pose, {"motionwave query pose --take 3 --frame 120",
+                      "motionwave query pose --take 3 --frame 120 -k 5 --exclude-take 3 --json",
+                      "motionwave query pose --file pose.bvh --frame 0 --group take"});
   commands.push_back({pose, [&context, pose_options] { return run_query_pose(context, *pose_options); }});
 
   auto clip_options = std::make_shared<QueryCommandOptions>();
@@ -324,11 +321,9 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
   clip->add_option("--max-speed-ratio", clip_options->max_speed_ratio,
                    "A match may last from 1/R to R times the phrase")
       ->capture_default_str();
-  clip->footer(
-      "Examples:\n"
-      "  motionwave query clip --take 3 --range 120:240\n"
-      "  motionwave query clip --file phrase.bvh -k 5 --json\n"
-      "  motionwave query clip --file session.bvh --range 600:720 --exclude-take 2");
+  set_examples(clip,
+               {"motionwave query clip --take 3 --range 120:240", "motionwave query clip --file phrase.bvh -k 5 --json",
+                "motionwave query clip --file session.bvh --range 600:720 --exclude-take 2"});
   commands.push_back({clip, [&context, clip_options] { return run_query_clip(context, *clip_options); }});
 
   auto laban_options = std::make_shared<QueryLabanCommand>();
@@ -341,13 +336,12 @@ void add_query_commands(CLI::App& app, Context& context, Commands& commands) {
                    "Longest gap between the steps of a 'then' sequence, in seconds")
       ->capture_default_str();
   laban->add_option("-k,--limit", laban_options->limit, "At most this many moments")->capture_default_str();
-  laban->footer(
-      "Times are seconds from the take's first frame; each clip that overlaps a moment is listed with the moment\n"
-      "in its own time. A clip's score and its take's score at the same time are one moment.\n"
-      "Examples:\n"
-      "  motionwave query laban \"arm.right:forward:high\"\n"
-      "  motionwave query laban \"arm.left:left:middle & arm.right:right:middle\" --json\n"
-      "  motionwave query laban \"support.left:place then support.right:forward\" --within 0.5");
+  set_examples(laban,
+               {"motionwave query laban \"arm.right:forward:high\"",
+                "motionwave query laban \"arm.left:left:middle & arm.right:right:middle\" --json",
+                "motionwave query laban \"support.left:place then support.right:forward\" --within 0.5"},
+               "Times are seconds from the take's first frame; each clip that overlaps a moment is listed with the\n"
+               "moment in its own time. A clip's score and its take's score at the same time are one moment.");
   commands.push_back({laban, [&context, laban_options] { return run_query_laban(context, *laban_options); }});
 }
 
