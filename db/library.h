@@ -66,8 +66,7 @@ class Library {
 
   // Full-text search over dances and takes. The text is split at white space into words that must all occur
   // (a trailing '*' makes a word a prefix); FTS5 operators and quotes in it are taken as plain text, so no input
-  // can produce a syntax error. Takes whose own text holds the words come first, then dances, then takes that
-  // hold them only through their dance's text (SearchHit::inherited); by bm25 rank within each; at most `limit`.
+  // can produce a syntax error. Hits are ordered by rank, at most `limit` of them.
   Result<std::vector<SearchHit>> search(std::string_view text, int limit = 50) const;
 
   // The skeleton and motion as imported (metres), and how the unit was decided.

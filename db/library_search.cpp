@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <exception>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <system_error>
+#include <utility>
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
@@ -188,6 +190,7 @@ std::string own_take_text_query(const std::string& query) {
 Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit) const {
   return impl_->run([&]() -> Result<std::vector<SearchHit>> {
     std::vector<SearchHit> hits;
+    std::set<int64_t> inherited_takes;  // takes that match only through their dance's text
     const std::string query = fts_query_from_text(text);
     if (query.empty() || limit <= 0) return hits;
     sqlite3* db = impl_->db;
@@ -217,17 +220,21 @@ Result<std::vector<SearchHit>> Library::search(std::string_view text, int limit)
           "WHERE take_fts MATCH ?1 ORDER BY inherited, bm25(take_fts), t.id LIMIT ?2");
       if (!statement) return statement.error();
       statement->bind(1, query).bind(2, limit).bind(3, own_take_text_query(query));
-      auto rows = collect<SearchHit>(*statement, [](const Statement& s) -> Result<SearchHit> {
-        return SearchHit{SearchHit::Kind::Take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4),
-                         s.int64(5) != 0};
-      });
+      auto rows =
+          collect<std::pair<SearchHit, bool>>(*statement, [](const Statement& s) -> Result<std::pair<SearchHit, bool>> {
+            return std::pair{SearchHit{SearchHit::Kind::Take, s.int64(0), s.text(1), s.text(2), s.text(3), s.real(4)},
+                             s.int64(5) != 0};
+          });
       if (!rows) return rows.error();
-      hits.insert(hits.end(), rows->begin(), rows->end());
+      for (const auto& [hit, inherited] : *rows) {
+        if (inherited) inherited_takes.insert(hit.id);
+        hits.push_back(hit);
+      }
     }
     // What carries the words itself first: takes that do, then dances, then takes that have them from their dance;
     // by bm25 within each.
-    const auto tier = [](const SearchHit& hit) {
-      return hit.kind == SearchHit::Kind::Dance ? 1 : (hit.inherited ? 2 : 0);
+    const auto tier = [&inherited_takes](const SearchHit& hit) {
+      return hit.kind == SearchHit::Kind::Dance ? 1 : (inherited_takes.count(hit.id) ? 2 : 0);
     };
     std::stable_sort(hits.begin(), hits.end(), [&tier](const SearchHit& a, const SearchHit& b) {
       if (tier(a) != tier(b)) return tier(a) < tier(b);

@@ -149,7 +149,6 @@ struct SearchHit {
   std::string source_name;  // takes only
   std::string snippet;      // matched text with the matches in [brackets]
   double rank = 0.0;        // FTS5 bm25: lower is a better match
-  bool inherited = false;   // a take that matches only through its dance's text (ranked after the dance)
 };
 
 // Whose score: a take's (the whole capture) or a clip's.

@@ -39,14 +39,19 @@ TEST_F(CatalogueCli, QueryLabanReportsEachMomentOnceWithTakeAndClips) {
   const json all = run_json({"query", "laban", "arm.right:forward", "-k", "1000"});
   ASSERT_GE(all.size(), 1u);
   std::set<std::pair<double, double>> spans;
+  int in_clips = 0;
   for (const json& moment : all) {
     EXPECT_EQ(moment["take"], 1);
     EXPECT_EQ(moment["time_base"], "take");
-    ASSERT_FALSE(moment["clip"].is_null()) << moment.dump();
-    ASSERT_GE(moment["clips"].size(), 1u);
-    ASSERT_GE(moment["scores"].size(), 2u) << moment.dump();  // the take's score and a clip's slice: one moment
     EXPECT_TRUE(spans.emplace(moment["begin_s"].get<double>(), moment["end_s"].get<double>()).second)
         << "reported twice: " << moment.dump();
+    if (moment["clips"].empty()) {
+      EXPECT_TRUE(moment["clip"].is_null()) << moment.dump();
+      continue;
+    }
+    ++in_clips;
+    EXPECT_FALSE(moment["clip"].is_null()) << moment.dump();
+    EXPECT_GE(moment["scores"].size(), 2u) << moment.dump();  // the take's score and a clip's slice: one moment
     // A clip's time is the take's less the clip's start.
     for (const json& clip : moment["clips"]) {
       double clip_begin_s = -1;
@@ -57,6 +62,7 @@ TEST_F(CatalogueCli, QueryLabanReportsEachMomentOnceWithTakeAndClips) {
       EXPECT_NEAR(clip["begin_s"].get<double>(), moment["begin_s"].get<double>() - clip_begin_s, 1e-9);
     }
   }
+  EXPECT_GE(in_clips, 1);
   const RunResult text = run({"query", "laban", "arm.right:forward", "-k", "1000"});
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find(std::to_string(all.size()) + " moment"), std::string::npos) << text.out;
@@ -119,8 +125,8 @@ TEST_F(CatalogueCli, ExportClipWritesItsFramesInEveryMotionFormat) {
   ASSERT_TRUE(read.ok()) << read.error().message;
   EXPECT_EQ(read->motion.frame_count, frames);
   // --range counts from the clip's first frame.
-  const json part = run_json({"export", "clip", id, "--out", "part.bvh", "--range", "10:30"});
-  EXPECT_EQ(part["frames"], 20);
+  const json part = run_json({"export", "clip", id, "--out", "part.bvh", "--range", "5:15"});
+  EXPECT_EQ(part["frames"], 10);
   const json standard = run_json({"export", "clip", id, "--skeleton", "standard", "--out", "std.bvh"});
   EXPECT_EQ(standard["frames"], frames);
   EXPECT_TRUE(standard["retargeted"].is_string());

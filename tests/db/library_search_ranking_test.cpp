@@ -44,20 +44,12 @@ TEST_F(SearchRanking, TheTakeThatCarriesTheWordComesBeforeTheDanceAndItsOtherTak
   const std::vector<std::string> expected = {take(noted_), "dance " + std::to_string(dance_id_), take(first_),
                                              take(third_)};
   EXPECT_EQ(order("solo"), expected);
-  auto hits = library_->search("solo");
-  ASSERT_TRUE(hits.ok());
-  EXPECT_FALSE((*hits)[0].inherited);
-  EXPECT_TRUE((*hits)[2].inherited);
-  EXPECT_TRUE((*hits)[3].inherited);
   // Words from the take and from its dance together find the take.
   EXPECT_EQ(order("study ana"), (std::vector<std::string>{take(noted_)}));
-  // A word only the dance carries: the dance first, then its three takes, all inherited.
+  // A word only the dance carries: the dance first, then its three takes, which inherit it.
   const std::vector<std::string> dancer = order("dancer");
   ASSERT_EQ(dancer.size(), 4u);
   EXPECT_EQ(dancer[0], "dance " + std::to_string(dance_id_));
-  auto inherited = library_->search("dancer");
-  ASSERT_TRUE(inherited.ok());
-  for (size_t i = 1; i < inherited->size(); ++i) EXPECT_TRUE((*inherited)[i].inherited) << dancer[i];
   // A word in a take's own fields only.
   EXPECT_EQ(order("part3"), (std::vector<std::string>{take(third_)}));
 }
