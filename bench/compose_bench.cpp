@@ -1,16 +1,20 @@
-// Composition benchmark (issues 6 and 15), one run, figures reported and never asserted:
-//  1. Seam quality of each blend and policy (--join best) on pairs from data/ and, when ../shared/data is there,
-//     Bandai Namco pairs: velocity jump at the seam against the sources' 95th percentile, foot sliding during the
-//     transition, root spin, joint-angle acceleration peak; then the medians per blend and policy.
-//  1b. The time of a whole composition of two clips of 10,000 frames with the defaults (target <= 0.5 s).
+// Composition benchmark (issues 6 and 15), figures reported and never asserted:
+//  1. Seam quality of each blend and policy (--join best) on the pairs of tests/compose/seam_pairs.h: five from
+//     data/ and, when ../shared/data is there, the Bandai Namco pairs: velocity jump at the seam against the
+//     sources' 95th percentile, foot sliding during the transition, root spin, joint-angle acceleration peak,
+//     whether the frame count is the paper's; then the medians per blend, policy and set.
+//  1b. The time of a whole composition of two clips of 10,000 frames with the defaults (target <= 0.5 s), wall and
+//     CPU time, over --rounds N runs (median reported).
 //  2. The best transition between two clips of 10,000 frames each: the coarse-to-fine scan against the naive scan
 //     of the full window-distance matrix; the same answer, the time of each and their ratio (target <= 0.5 s and
 //     >= 20x).
-// Usage: compose_bench [--skip-naive] [--json]
+// Usage: compose_bench [--skip-naive] [--json] [--rounds N] [--only seams|long|search]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -19,10 +23,12 @@
 
 #include "compose/composition.h"
 #include "compose/seam_quality.h"
+#include "compose/seam_report.h"
 #include "compose/transition_search.h"
 #include "motion/kinematics.h"
 #include "motion/motion_file.h"
 #include "motion/motion_ops.h"
+#include "tests/compose/seam_pairs.h"
 
 namespace {
 
@@ -58,14 +64,6 @@ mw::Motion stretched(const mw::Motion& motion, int frames) {
   return out;
 }
 
-std::optional<ParsedMotion> load_shared(const std::string& relative) {
-  const std::string path = std::string(MW_SOURCE_DIR) + "/../shared/data/" + relative;
-  if (!std::filesystem::exists(path)) return std::nullopt;
-  auto parsed = mw::read_motion_file(path);
-  if (!parsed) return std::nullopt;
-  return std::move(*parsed);
-}
-
 double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -73,148 +71,147 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-struct Pair {
-  mw::SourceClip a, b;
-  bool shared = false;  // from ../shared/data (Bandai Namco), not data/
+// The paper's frame count (section 6.4), from the join frames alone: add n + h + m, front and back n + m.
+int paper_frame_count(const mw::JoinReport& join, int b_frames) {
+  const int n = join.join.a_frame + 1, m = b_frames - join.join.b_frame;
+  return join.layout.policy == mw::InterpolationPolicy::AddFrameMix ? n + join.layout.transition_frames + m : n + m;
+}
+
+struct Group {
+  mw::TransitionBlend blend;
+  mw::InterpolationPolicy policy;
+  mw::seam_pairs::PairSet set;
+  std::vector<mw::SeamQuality> seams;
+  int paper_frames = 0;  // compositions whose frame count is the paper's
 };
 
-std::vector<Pair> seam_pairs() {
-  static const ParsedMotion dance_02 = load("bvh/cmu05/005_02.bvh"), dance_06 = load("bvh/cmu05/005_06.bvh");
-  static const ParsedMotion dance_11 = load("bvh/cmu05/005_11.bvh"), salsa = load("amc/cmu86/86_01.amc");
-  static const ParsedMotion walk = load("bvh/wspr/walk.bvh"), take_131 = load("bvh/cmu131/131_03.bvh");
-  std::vector<Pair> pairs = {
-      {{"cmu05/005_02", dance_02.skeleton, dance_02.motion, {}},
-       {"cmu05/005_06", dance_06.skeleton, dance_06.motion, {}}},
-      {{"cmu05/005_06", dance_06.skeleton, dance_06.motion, {}},
-       {"cmu05/005_11", dance_11.skeleton, dance_11.motion, {}}},
-      {{"cmu86/86_01[0,1500)", salsa.skeleton, part(salsa.motion, 0, 1500), {}},
-       {"cmu86/86_01[3000,4579)", salsa.skeleton, part(salsa.motion, 3000, 4579), {}}},
-      {{"cmu131/131_03[0,550)", take_131.skeleton, part(take_131.motion, 0, 550), {}},
-       {"cmu131/131_03[550,1102)", take_131.skeleton, part(take_131.motion, 550, 1102), {}}},
-      {{"wspr/walk[0,172)", walk.skeleton, part(walk.motion, 0, 172), {}},
-       {"wspr/walk[172,344)", walk.skeleton, part(walk.motion, 172, 344), {}}},
-  };
-  // Bandai Namco takes (static joint_Root, six-channel Hips), when the shared folder is beside the checkout.
-  const std::string bandai = "bvh/bandai-dataset1/dataset-1_";
-  for (const auto& [first, second] :
-       {std::pair{"walk_normal_001", "walk_normal_002"}, std::pair{"walk_normal_002", "walk-left_normal_001"},
-        std::pair{"walk-right_normal_001", "run_normal_001"}}) {
-    auto a = load_shared(bandai + first + ".bvh"), b = load_shared(bandai + second + ".bvh");
-    if (!a || !b) continue;
-    pairs.push_back({{std::string("bandai/") + first, a->skeleton, a->motion, {}},
-                     {std::string("bandai/") + second, b->skeleton, b->motion, {}},
-                     true});
+const char* set_name(mw::seam_pairs::PairSet set) { return set == mw::seam_pairs::PairSet::Data ? "data" : "bandai"; }
+
+// One row per pair, blend and policy (--join best, the other settings the defaults), into its group.
+nlohmann::ordered_json seam_row(const mw::seam_pairs::Pair& pair, Group& group) {
+  mw::JoinSettings settings;  // join best, h = 1/4 s, S = 1 s, feet kept, root motion auto
+  settings.policy = group.policy;
+  settings.blend = group.blend;
+  auto composition = mw::compose_clips(pair.a, pair.b, settings);
+  if (!composition) {
+    std::fprintf(stderr, "compose_bench: %s -> %s: %s\n", pair.a.name.c_str(), pair.b.name.c_str(),
+                 composition.error().message.c_str());
+    return nullptr;
   }
-  return pairs;
+  const mw::JoinReport& report = composition->joins.front();
+  const mw::SeamQuality seam =
+      mw::measure_seam_quality(composition->skeleton, composition->motion, report.layout, pair.a.motion, pair.b.motion);
+  group.seams.push_back(seam);
+  const int paper_frames = paper_frame_count(report, pair.b.motion.frame_count);
+  if (composition->motion.frame_count == paper_frames) ++group.paper_frames;
+  std::printf("%-30s %-30s %-8s %-6s %9.3f %9.3f %7.2f %8.4f %8.4f %9.1e %10.1f %6d\n", pair.a.name.c_str(),
+              pair.b.name.c_str(), std::string(mw::blend_name(group.blend)).c_str(),
+              std::string(mw::policy_name(group.policy)).c_str(), seam.velocity_jump_m_s, seam.source_velocity_jump_m_s,
+              seam.velocity_jump_ratio, seam.foot_sliding_m, seam.source_foot_sliding_m, seam.root_spin_rad,
+              seam.joint_acceleration_peak_rad_s2, composition->motion.frame_count);
+  nlohmann::ordered_json row = {{"a", pair.a.name},
+                                {"b", pair.b.name},
+                                {"blend", mw::blend_name(group.blend)},
+                                {"policy", mw::policy_name(group.policy)},
+                                {"frames", report.layout.transition_frames},
+                                {"a_frame", report.join.a_frame},
+                                {"b_frame", report.join.b_frame},
+                                {"output_frames", composition->motion.frame_count},
+                                {"paper_frames", paper_frames},
+                                {"feet_kept", report.feet.feet_kept},
+                                {"root_drop_m", report.feet.root_drop_m}};
+  for (const mw::SeamField& field : mw::seam_report_fields(seam)) row[std::string(field.name)] = field.value;
+  return row;
+}
+
+// The medians of every seam field over a group's pairs (targets: ratio <= 1.5, sliding <= sources' + 0.05 m,
+// spin < 0.01 rad, every frame count the paper's).
+nlohmann::ordered_json group_medians(const Group& group) {
+  nlohmann::ordered_json out = {{"pairs", set_name(group.set)},
+                                {"count", group.seams.size()},
+                                {"blend", mw::blend_name(group.blend)},
+                                {"policy", mw::policy_name(group.policy)},
+                                {"paper_frame_counts", group.paper_frames}};
+  const size_t fields = mw::seam_report_fields(group.seams.front()).size();
+  for (size_t k = 0; k < fields; ++k) {
+    std::vector<double> values;
+    for (const mw::SeamQuality& seam : group.seams) values.push_back(mw::seam_report_fields(seam)[k].value);
+    out[std::string(mw::seam_report_fields(group.seams.front())[k].name)] = median(values);
+  }
+  std::printf("medians, --join best: %-8s %-6s %-7s %5zu %6.2f %9.3f %9.3f %8.1e %10.1f %10.1f %6d/%zu\n",
+              std::string(mw::blend_name(group.blend)).c_str(), std::string(mw::policy_name(group.policy)).c_str(),
+              set_name(group.set), group.seams.size(), out["velocity_jump_ratio"].get<double>(),
+              out["foot_sliding_m"].get<double>(), out["source_foot_sliding_m"].get<double>(),
+              out["root_spin_rad"].get<double>(), out["joint_acceleration_peak_rad_s2"].get<double>(),
+              out["source_joint_acceleration_p95_rad_s2"].get<double>(), group.paper_frames, group.seams.size());
+  return out;
 }
 
 nlohmann::ordered_json seam_report() {
-  const std::vector<Pair> pairs = seam_pairs();
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::printf("%-26s %-26s %-8s %-6s %-4s %9s %9s %7s %8s %8s %9s %10s\n", "A", "B", "blend", "policy", "join",
-              "jump m/s", "p95 m/s", "ratio", "slide m", "src m", "spin rad", "acc rad/s2");
-  struct Key {
-    mw::TransitionBlend blend;
-    mw::InterpolationPolicy policy;
-    bool shared;
-  };
-  std::vector<std::pair<Key, std::vector<mw::SeamQuality>>> groups;
+  auto pairs = mw::seam_pairs::load_pairs(std::filesystem::path(MW_SOURCE_DIR) / "data");
+  if (!pairs) {
+    std::fprintf(stderr, "compose_bench: %s\n", pairs.error().message.c_str());
+    std::exit(1);
+  }
+  std::vector<Group> groups;
   for (auto blend : {mw::TransitionBlend::Linear, mw::TransitionBlend::Hermite, mw::TransitionBlend::Inertial}) {
     for (auto policy : {mw::InterpolationPolicy::AddFrameMix, mw::InterpolationPolicy::FrontFrameMix,
                         mw::InterpolationPolicy::BackFrameMix}) {
-      for (bool shared : {false, true}) groups.push_back({{blend, policy, shared}, {}});
+      for (auto set : {mw::seam_pairs::PairSet::Data, mw::seam_pairs::PairSet::Bandai})
+        groups.push_back({blend, policy, set, {}});
     }
   }
-  for (const Pair& pair : pairs) {
-    for (auto& [key, seams] : groups) {
-      if (key.shared != pair.shared) continue;
-      mw::JoinSettings settings;  // join best, h = 1/4 s, S = 1 s, feet kept, root motion auto
-      settings.policy = key.policy;
-      settings.blend = key.blend;
-      auto composition = mw::compose_clips(pair.a, pair.b, settings);
-      if (!composition) {
-        std::fprintf(stderr, "compose_bench: %s\n", composition.error().message.c_str());
-        continue;
-      }
-      const mw::JoinReport& report = composition->joins.front();
-      const mw::SeamQuality seam = mw::measure_seam_quality(composition->skeleton, composition->motion, report.layout,
-                                                            pair.a.motion, pair.b.motion);
-      seams.push_back(seam);
-      std::printf("%-26s %-26s %-8s %-6s %-4s %9.3f %9.3f %7.2f %8.4f %8.4f %9.1e %10.1f\n", pair.a.name.c_str(),
-                  pair.b.name.c_str(), std::string(mw::blend_name(key.blend)).c_str(),
-                  std::string(mw::policy_name(key.policy)).c_str(), "best", seam.velocity_jump_m_s,
-                  seam.source_velocity_jump_m_s, seam.velocity_jump_ratio, seam.foot_sliding_m,
-                  seam.source_foot_sliding_m, seam.root_spin_rad, seam.joint_acceleration_peak_rad_s2);
-      rows.push_back({{"a", pair.a.name},
-                      {"b", pair.b.name},
-                      {"blend", mw::blend_name(key.blend)},
-                      {"policy", mw::policy_name(key.policy)},
-                      {"frames", report.layout.transition_frames},
-                      {"a_frame", report.join.a_frame},
-                      {"b_frame", report.join.b_frame},
-                      {"feet_kept", report.feet.feet_kept},
-                      {"velocity_jump_m_s", seam.velocity_jump_m_s},
-                      {"source_velocity_jump_p95_m_s", seam.source_velocity_jump_m_s},
-                      {"velocity_jump_ratio", seam.velocity_jump_ratio},
-                      {"foot_sliding_m", seam.foot_sliding_m},
-                      {"source_foot_sliding_m", seam.source_foot_sliding_m},
-                      {"root_spin_rad", seam.root_spin_rad},
-                      {"joint_acceleration_peak_rad_s2", seam.joint_acceleration_peak_rad_s2},
-                      {"source_joint_acceleration_p95_rad_s2", seam.source_joint_acceleration_rad_s2}});
+  std::printf("%-30s %-30s %-8s %-6s %9s %9s %7s %8s %8s %9s %10s %6s\n", "A", "B", "blend", "policy", "jump m/s",
+              "p95 m/s", "ratio", "slide m", "src m", "spin rad", "acc rad/s2", "frames");
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const mw::seam_pairs::Pair& pair : *pairs) {
+    for (Group& group : groups) {
+      if (group.set != pair.set) continue;
+      if (nlohmann::ordered_json row = seam_row(pair, group); !row.is_null()) rows.push_back(std::move(row));
     }
   }
-  // Medians per blend and policy (targets: ratio <= 1.5, sliding <= sources' + 0.05 m, spin < 0.01 rad).
+  std::printf("\nmedians, --join best: %-8s %-6s %-7s %5s %6s %9s %9s %8s %10s %10s %8s\n", "blend", "policy", "set",
+              "pairs", "ratio", "slide m", "src m", "spin", "acc", "src acc", "paper");
   nlohmann::ordered_json medians = nlohmann::ordered_json::array();
-  std::printf("\nmedians, --join best: %-8s %-6s %-7s %6s %9s %9s %8s %10s %10s\n", "blend", "policy", "pairs", "ratio",
-              "slide m", "src m", "spin", "acc", "src acc");
-  for (const auto& [key, seams] : groups) {
-    if (seams.empty()) continue;
-    std::vector<double> ratio, slide, source_slide, spin, acceleration, source_acceleration;
-    for (const mw::SeamQuality& seam : seams) {
-      ratio.push_back(seam.velocity_jump_ratio);
-      slide.push_back(seam.foot_sliding_m);
-      source_slide.push_back(seam.source_foot_sliding_m);
-      spin.push_back(seam.root_spin_rad);
-      acceleration.push_back(seam.joint_acceleration_peak_rad_s2);
-      source_acceleration.push_back(seam.source_joint_acceleration_rad_s2);
-    }
-    const char* set = key.shared ? "bandai" : "data";
-    std::printf("medians, --join best: %-8s %-6s %-7s %6.2f %9.3f %9.3f %8.1e %10.1f %10.1f\n",
-                std::string(mw::blend_name(key.blend)).c_str(), std::string(mw::policy_name(key.policy)).c_str(), set,
-                median(ratio), median(slide), median(source_slide), median(spin), median(acceleration),
-                median(source_acceleration));
-    medians.push_back({{"pairs", set},
-                       {"count", seams.size()},
-                       {"blend", mw::blend_name(key.blend)},
-                       {"policy", mw::policy_name(key.policy)},
-                       {"velocity_jump_ratio", median(ratio)},
-                       {"foot_sliding_m", median(slide)},
-                       {"source_foot_sliding_m", median(source_slide)},
-                       {"root_spin_rad", median(spin)},
-                       {"joint_acceleration_peak_rad_s2", median(acceleration)},
-                       {"source_joint_acceleration_p95_rad_s2", median(source_acceleration)}});
+  for (const Group& group : groups) {
+    if (!group.seams.empty()) medians.push_back(group_medians(group));
   }
   return {{"rows", rows}, {"medians", medians}};
 }
 
 // The composition of two clips of 10,000 frames each with the default settings (best join in the last and first
 // second, Ceres refinement, the default blend, feet kept, score generated and spliced): target within 0.5 s.
-nlohmann::ordered_json long_composition_benchmark() {
+nlohmann::ordered_json long_composition_benchmark(int rounds) {
   constexpr int kFrames = 10000;
   const ParsedMotion salsa = load("amc/cmu86/86_01.amc");
   const mw::SourceClip a{"86_01 slowed", salsa.skeleton, stretched(salsa.motion, kFrames), {}};
   const mw::SourceClip b{
       "86_01[2000,4579) slowed", salsa.skeleton, stretched(part(salsa.motion, 2000, 4579), kFrames), {}};
-  const auto start = Clock::now();
-  auto composition = mw::compose_clips(a, b, {});
-  const double seconds = seconds_since(start);
-  if (!composition) {
-    std::fprintf(stderr, "compose_bench: %s\n", composition.error().message.c_str());
-    std::exit(1);
+  std::vector<double> wall, cpu;
+  int output_frames = 0;
+  for (int round = 0; round < rounds; ++round) {
+    const auto start = Clock::now();
+    const std::clock_t cpu_start = std::clock();
+    auto composition = mw::compose_clips(a, b, {});
+    cpu.push_back(double(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+    wall.push_back(seconds_since(start));
+    if (!composition) {
+      std::fprintf(stderr, "compose_bench: %s\n", composition.error().message.c_str());
+      std::exit(1);
+    }
+    output_frames = composition->motion.frame_count;
+    std::printf("composition of two %d-frame clips (defaults), round %d: %.3f s wall, %.3f s CPU, %d frames out\n",
+                kFrames, round + 1, wall.back(), cpu.back(), output_frames);
   }
-  std::printf("\ncomposition of two %d-frame clips (defaults): %.3f s, %d frames out\n", kFrames, seconds,
-              composition->motion.frame_count);
-  return {{"frames", kFrames}, {"seconds", seconds}, {"output_frames", composition->motion.frame_count}};
+  std::printf("median of %d: %.3f s wall (%.2fx the 0.5 s target), %.3f s CPU (%.2fx)\n", rounds, median(wall),
+              median(wall) / 0.5, median(cpu), median(cpu) / 0.5);
+  return {{"frames", kFrames},
+          {"rounds", rounds},
+          {"wall_s", wall},
+          {"cpu_s", cpu},
+          {"median_wall_s", median(wall)},
+          {"median_cpu_s", median(cpu)},
+          {"output_frames", output_frames}};
 }
 
 nlohmann::ordered_json search_benchmark(bool run_naive) {
@@ -277,14 +274,18 @@ nlohmann::ordered_json search_benchmark(bool run_naive) {
 
 int main(int argc, char** argv) {
   bool run_naive = true, json = false;
+  int rounds = 1;
+  std::string only;
   for (int k = 1; k < argc; ++k) {
     if (std::strcmp(argv[k], "--skip-naive") == 0) run_naive = false;
     if (std::strcmp(argv[k], "--json") == 0) json = true;
+    if (std::strcmp(argv[k], "--rounds") == 0 && k + 1 < argc) rounds = std::max(1, std::atoi(argv[++k]));
+    if (std::strcmp(argv[k], "--only") == 0 && k + 1 < argc) only = argv[++k];
   }
   nlohmann::ordered_json document;
-  document["seams"] = seam_report();
-  document["long_composition"] = long_composition_benchmark();
-  document["search"] = search_benchmark(run_naive);
+  if (only.empty() || only == "seams") document["seams"] = seam_report();
+  if (only.empty() || only == "long") document["long_composition"] = long_composition_benchmark(rounds);
+  if (only.empty() || only == "search") document["search"] = search_benchmark(run_naive);
   if (json) std::printf("%s\n", document.dump(2).c_str());
   return 0;
 }

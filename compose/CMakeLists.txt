@@ -13,6 +13,7 @@ add_library(mw_compose STATIC
   composition.cpp
   recipe.cpp
   seam_quality.cpp
+  seam_report.cpp
   foot_planting.cpp
 )
 mw_install_module(mw_compose compose)
