@@ -274,7 +274,13 @@ FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const Trans
       drop[f] = std::max(drop[f], std::min(need, options.max_root_drop_m));
     }
   }
-  const int width = std::max(1, int(std::lround(0.2 * motion.frame_rate)));
+  // The envelope's half-width: at least 0.2 s, and wide enough that lowering the whole body by the largest drop
+  // accelerates it by at most max_root_acceleration_m_s2 (a cos² bump of height d and half-width w peaks at
+  // π² d / (2 w²)): every joint moves with the root, so a fast drop is a velocity jump of the whole body.
+  const double largest_drop = *std::max_element(drop.begin(), drop.end());
+  const double width_s =
+      std::max(0.2, std::numbers::pi * std::sqrt(largest_drop / (2.0 * options.max_root_acceleration_m_s2)));
+  const int width = std::max(1, int(std::lround(width_s * motion.frame_rate)));
   for (int f = begin; f < std::min(frames, last_frame + width + 1); ++f) {
     double envelope = 0.0;
     for (int g = std::max(begin, f - width); g <= std::min(last_frame, f + width); ++g) {

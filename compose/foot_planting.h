@@ -28,6 +28,7 @@ struct FootPlantOptions {
   double release_s = 0.15;         // blend back to the source once B's contact ends
   double reach = 0.995;            // the fraction of the leg's length the IK lets it stretch to
   double max_root_drop_m = 0.10;   // the most the body root is lowered for a kept leg; beyond, the foot is released
+  double max_root_acceleration_m_s2 = 2.0;  // of the lowering: the drop is spread over as long as this needs
 };
 
 struct FootPlantReport {
