@@ -95,28 +95,77 @@ Result<JoinSearchPlan> plan_join_search(int a_frame_count, int b_frame_count, do
 
 namespace {
 
-struct SearchInput {
-  const Motion& motion;
-  const std::vector<float>& positions;
+// Global positions of the frames [first, first + frames) of a motion: what a search over part of it and the windows
+// around its end poses read. A part reaching `margin` frames beyond the frames asked for (or to the clip's edge)
+// gives those frames the same windows and velocities as the whole clip would.
+struct PositionsPart {
+  int first = 0;
+  int frames = 0;
+  std::vector<float> positions;
 };
 
-Result<JoinCandidate> search_best_join(const SearchInput& a, const SearchInput& b, const WindowSampling& sampling,
+Result<PositionsPart> positions_part(const Skeleton& skeleton, const Motion& motion, int begin, int end, int margin) {
+  PositionsPart part;
+  part.first = std::max(0, begin - margin);
+  const int last = std::min(motion.frame_count, end + margin);
+  part.frames = last - part.first;
+  MW_ASSIGN_OR_RETURN(const Motion frames, extract_frames(motion, part.first, last));
+  part.positions = global_positions(skeleton, frames);
+  return part;
+}
+
+// How far a window (and the central difference of its velocities) reaches from its centre.
+int window_margin(const WindowSampling& sampling) {
+  int reach = 0;
+  for (int offset : sampling.offsets_frames) reach = std::max(reach, std::abs(offset));
+  return reach + 1;
+}
+
+struct ClipInput {
+  const Skeleton& skeleton;
+  const Motion& motion;
+};
+
+// The search over A's and B's parts in the plan's range only: the features of a whole 10,000-frame clip cost more
+// than the search itself.
+Result<JoinCandidate> search_best_join(const ClipInput& a, const ClipInput& b, const WindowSampling& sampling,
                                        const JoinSettings& settings) {
   const double frame_rate = a.motion.frame_rate;
-  auto plan = plan_join_search(a.motion.frame_count, b.motion.frame_count, frame_rate, settings);
-  if (!plan) return plan.error();
+  MW_ASSIGN_OR_RETURN(const JoinSearchPlan plan,
+                      plan_join_search(a.motion.frame_count, b.motion.frame_count, frame_rate, settings));
+  const int margin = window_margin(sampling);
+  MW_ASSIGN_OR_RETURN(const PositionsPart a_part,
+                      positions_part(a.skeleton, a.motion, plan.range.a_begin, plan.range.a_end, margin));
+  MW_ASSIGN_OR_RETURN(const PositionsPart b_part,
+                      positions_part(b.skeleton, b.motion, plan.range.b_begin, plan.range.b_end, margin));
   const WindowFeatures a_features =
-      build_window_features(a.positions, a.motion.frame_count, a.motion.joint_count, sampling);
+      build_window_features(a_part.positions, a_part.frames, a.motion.joint_count, sampling);
   const WindowFeatures b_features =
-      build_window_features(b.positions, b.motion.frame_count, b.motion.joint_count, sampling);
+      build_window_features(b_part.positions, b_part.frames, b.motion.joint_count, sampling);
+  const TransitionSearchRange range{plan.range.a_begin - a_part.first, plan.range.a_end - a_part.first,
+                                    plan.range.b_begin - b_part.first, plan.range.b_end - b_part.first};
+  // Candidates in the parts' numbering; those outside the parts cannot be in the range.
+  std::vector<TransitionCandidates> candidates;
+  for (const TransitionCandidates& c : settings.candidates) {
+    if (c.a_frame < a_part.first || c.a_frame >= a_part.first + a_part.frames) continue;
+    TransitionCandidates shifted{c.a_frame - a_part.first, {}};
+    for (int j : c.b_frames) {
+      if (j >= b_part.first && j < b_part.first + b_part.frames) shifted.b_frames.push_back(j - b_part.first);
+    }
+    candidates.push_back(std::move(shifted));
+  }
+  if (!settings.candidates.empty() && candidates.empty())
+    return Error{"none of the candidate pairs lies inside the search range"};
   TransitionSearchOptions search = settings.search;
   search.frame_rate = frame_rate;
-  auto found = find_transitions(a_features, b_features, plan->range, search, settings.candidates);
-  if (!found) return found.error();
+  MW_ASSIGN_OR_RETURN(const TransitionSearchResult found,
+                      find_transitions(a_features, b_features, range, search, candidates));
   JoinCandidate candidate;
-  candidate.end_poses = found->transitions.front();
-  candidate.pairs_evaluated = found->pairs_evaluated;
-  candidate.join = join_for_end_poses(settings.policy, plan->transition_frames, candidate.end_poses.a_frame,
+  candidate.end_poses = found.transitions.front();
+  candidate.end_poses.a_frame += a_part.first;
+  candidate.end_poses.b_frame += b_part.first;
+  candidate.pairs_evaluated = found.pairs_evaluated;
+  candidate.join = join_for_end_poses(settings.policy, plan.transition_frames, candidate.end_poses.a_frame,
                                       candidate.end_poses.b_frame);
   return candidate;
 }
@@ -155,8 +204,6 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
   const Motion& b_motion = *resampled;
   const int h = resolve_transition_frames(settings, frame_rate);
 
-  const std::vector<float> a_positions = global_positions(composition.skeleton, a_motion);
-  const std::vector<float> b_positions = global_positions(b.skeleton, b_motion);
   const WindowSampling sampling = sampling_for(composition.skeleton, a_motion, settings);
 
   JoinReport report;
@@ -169,7 +216,7 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
       report.join = settings.fixed_join;
       break;
     case JoinMode::Best: {
-      auto best = search_best_join({a_motion, a_positions}, {b_motion, b_positions}, sampling, settings);
+      auto best = search_best_join({composition.skeleton, a_motion}, {b.skeleton, b_motion}, sampling, settings);
       if (!best) return Error{b.name + ": " + best.error().message};
       report.pairs_evaluated = best->pairs_evaluated;
       report.join = best->join;
@@ -192,9 +239,13 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
     report.feet = plant_feet(composition.skeleton, composed->motion, report.layout);
 
   // The window alignment at the end poses: closed form, then Ceres.
-  const WindowPoints points = sample_window_points(a_positions, a_motion.frame_count, report.layout.a_pose_frame,
-                                                   b_positions, b_motion.frame_count, report.layout.b_pose_frame,
-                                                   a_motion.joint_count, frame_rate, sampling);
+  const int margin = window_margin(sampling), a_pose = report.layout.a_pose_frame, b_pose = report.layout.b_pose_frame;
+  auto a_part = positions_part(composition.skeleton, a_motion, a_pose, a_pose + 1, margin);
+  auto b_part = positions_part(b.skeleton, b_motion, b_pose, b_pose + 1, margin);
+  if (!a_part || !b_part) return Error{b.name + ": " + (a_part ? b_part : a_part).error().message};
+  const WindowPoints points =
+      sample_window_points(a_part->positions, a_part->frames, a_pose - a_part->first, b_part->positions, b_part->frames,
+                           b_pose - b_part->first, a_motion.joint_count, frame_rate, sampling);
   const WindowMatch closed_form = fit_rigid_2d(points.a_positions, points.b_positions, points.weights);
   report.window_distance_m2 = closed_form.distance_m2;
   auto refined = refine_alignment(points, closed_form.alignment, settings.refinement);
@@ -258,12 +309,10 @@ Result<JoinCandidate> find_best_join(const SourceClip& a, const SourceClip& b, c
   if (!(a.motion.frame_rate > 0) || a.motion.frame_count < 1) return Error{a.name + ": the motion is empty"};
   auto b_motion = at_frame_rate(b.motion, a.motion.frame_rate);
   if (!b_motion) return b_motion.error();
-  const std::vector<float> a_positions = global_positions(a.skeleton, a.motion);
-  const std::vector<float> b_positions = global_positions(b.skeleton, *b_motion);
   JoinSettings search_settings = settings;
   search_settings.join = JoinMode::Best;
-  return search_best_join({a.motion, a_positions}, {*b_motion, b_positions},
-                          sampling_for(a.skeleton, a.motion, settings), search_settings);
+  return search_best_join({a.skeleton, a.motion}, {b.skeleton, *b_motion}, sampling_for(a.skeleton, a.motion, settings),
+                          search_settings);
 }
 
 Result<Composition> compose_clips(const SourceClip& a, const SourceClip& b, const JoinSettings& settings) {
