@@ -1,7 +1,9 @@
 #include "compose/foot_planting.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -72,8 +74,7 @@ class ContactDetector {
   bool on_floor(const Leg& leg, int frame, int begin, int end, int step) const {
     for (int point : {leg.ankle, leg.toe}) {
       if (point < 0) continue;
-      float lowest = INFINITY;
-      for (int f = begin; f < end; ++f) lowest = std::min(lowest, at(f, point).y());
+      const float lowest = lowest_height(point, begin, end);
       const int other = std::clamp(frame + step, begin, end - 1);
       Eigen::Vector3f move = at(other, point) - at(frame, point);
       move.y() = 0;
@@ -85,6 +86,16 @@ class ContactDetector {
     return false;
   }
 
+  // The joint's lowest height over the frames [begin, end), computed once per part.
+  float lowest_height(int joint, int begin, int end) const {
+    const auto key = std::array{joint, begin, end};
+    if (auto found = lowest_.find(key); found != lowest_.end()) return found->second;
+    float lowest = INFINITY;
+    for (int f = begin; f < end; ++f) lowest = std::min(lowest, at(f, joint).y());
+    lowest_.emplace(key, lowest);
+    return lowest;
+  }
+
  private:
   Eigen::Vector3f at(int frame, int joint) const {
     return Eigen::Map<const Eigen::Vector3f>(&positions_[(size_t(frame) * joints_ + joint) * 3]);
@@ -93,6 +104,7 @@ class ContactDetector {
   int joints_;
   double fps_;
   const FootPlantOptions& options_;
+  mutable std::map<std::array<int, 3>, float> lowest_;
 };
 
 double smoothstep(double x) {
@@ -165,11 +177,7 @@ std::vector<Plant> plan_plants(const Skeleton& skeleton, const Motion& motion, c
                                const FootPlantOptions& options) {
   const int frames = motion.frame_count, joints = motion.joint_count;
   const auto height = [&](int f, int joint) { return positions[(size_t(f) * joints + joint) * 3 + 1]; };
-  const auto lowest = [&](int joint, int from, int to) {
-    float out = INFINITY;
-    for (int f = from; f < to; ++f) out = std::min(out, height(f, joint));
-    return out;
-  };
+  const auto lowest = [&](int joint, int from, int to) { return contact.lowest_height(joint, from, to); };
   const auto plant_at = [&](const Leg& leg, int frame) {
     const Pose pose = pose_at(skeleton, motion, frame);
     return Plant{
