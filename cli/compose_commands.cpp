@@ -13,11 +13,13 @@
 #include "compose/composition.h"
 #include "compose/recipe.h"
 #include "compose/seam_quality.h"
+#include "compose/seam_report.h"
 #include "laban/native_json.h"
 #include "laban/score_file.h"
 #include "laban/splice.h"
 #include "workflow/composition.h"
 #include "workflow/motion_encoding.h"
+#include "workflow/next_clips.h"
 
 namespace mw::cli {
 namespace {
@@ -109,14 +111,9 @@ nlohmann::ordered_json join_json(const JoinReport& join) {
 }
 
 nlohmann::ordered_json seam_json(const SeamQuality& seam) {
-  return {{"velocity_jump_m_s", seam.velocity_jump_m_s},
-          {"source_velocity_jump_p95_m_s", seam.source_velocity_jump_m_s},
-          {"velocity_jump_ratio", seam.velocity_jump_ratio},
-          {"foot_sliding_m", seam.foot_sliding_m},
-          {"source_foot_sliding_m", seam.source_foot_sliding_m},
-          {"root_spin_rad", seam.root_spin_rad},
-          {"joint_acceleration_peak_rad_s2", seam.joint_acceleration_peak_rad_s2},
-          {"source_joint_acceleration_p95_rad_s2", seam.source_joint_acceleration_rad_s2}};
+  nlohmann::ordered_json out;
+  for (const SeamField& field : seam_report_fields(seam)) out[std::string(field.name)] = field.value;
+  return out;
 }
 
 // The recipe the command line asks for: a stored composition's, a recipe file, or REF_A REF_B with the join
@@ -327,6 +324,32 @@ int run_compose(const Context& context, const ComposeOptions& options) {
   return kExitOk;
 }
 
+void print_next(const Context& context, const std::string& ref, const workflow::NextClips& next) {
+  if (context.json) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const workflow::RankedClip& r : next.ranked) {
+      list.push_back({{"ref", r.ref},
+                      {"join", {{"a_frame", r.candidate.join.a_frame}, {"b_frame", r.candidate.join.b_frame}}},
+                      {"distance_m2", r.candidate.end_poses.distance_m2},
+                      {"yaw_rad", r.candidate.end_poses.alignment.yaw_rad}});
+    }
+    context.print_json({{"ref", ref}, {"next", list}, {"skipped", next.skipped}});
+    return;
+  }
+  std::ostream& out = *context.out;
+  out << "  rank  ref              a_frame  b_frame  distance (m^2)\n";
+  for (size_t k = 0; k < next.ranked.size(); ++k) {
+    const workflow::RankedClip& r = next.ranked[k];
+    char line[256];
+    std::snprintf(line, sizeof line, "  %4zu  %-16.16s %7d  %7d  %.6g\n", k + 1, r.ref.c_str(),
+                  r.candidate.join.a_frame, r.candidate.join.b_frame, r.candidate.end_poses.distance_m2);
+    out << line;
+  }
+  out << next.ranked.size() << " candidate" << (next.ranked.size() == 1 ? "" : "s");
+  if (next.skipped > 0) out << " (" << next.skipped << " of another skeleton or too short left out)";
+  out << '\n';
+}
+
 int run_next(const Context& context, const NextOptions& options, const ComposeOptions& compose_options) {
   if (options.k < 1) {
     context.error("compose next: -k must be >= 1");
@@ -338,69 +361,14 @@ int run_next(const Context& context, const NextOptions& options, const ComposeOp
     context.error(a.error().message);
     return kExitFailure;
   }
-  Library* library = source.get();
+  const Library* library = source.get();
   if (!library) return kExitFailure;
-  auto clips = library->list_clips();
-  auto takes = library->list_takes();
-  if (!clips || !takes) {
-    context.error(!clips ? clips.error().message : takes.error().message);
+  auto next = workflow::rank_next_clips(*a, options.ref, *library, *join_settings(compose_options), options.k);
+  if (!next) {
+    context.error(next.error().message);
     return kExitFailure;
   }
-  // Every clip, and every take without clips as a whole; the reference itself is left out.
-  std::vector<std::string> refs;
-  for (const ClipRecord& clip : *clips) refs.push_back("clip:" + std::to_string(clip.id));
-  for (const TakeRecord& take : *takes) {
-    if (take.clip_count == 0) refs.push_back("take:" + std::to_string(take.id));
-  }
-  auto settings = join_settings(compose_options);
-  settings->join = JoinMode::Best;
-  struct Ranked {
-    std::string ref;
-    JoinCandidate candidate;
-  };
-  std::vector<Ranked> ranked;
-  int skipped = 0;
-  for (const std::string& ref : refs) {
-    if (ref == options.ref) continue;
-    auto b = workflow::resolve_clip_source(ref, source.access());
-    if (!b) {
-      context.error(b.error().message);
-      return kExitFailure;
-    }
-    auto candidate = find_best_join(*a, *b, *settings);
-    if (!candidate) {  // another skeleton, or too short for the transition
-      ++skipped;
-      continue;
-    }
-    ranked.push_back({ref, *candidate});
-  }
-  std::sort(ranked.begin(), ranked.end(), [](const Ranked& x, const Ranked& y) {
-    return x.candidate.end_poses.distance_m2 < y.candidate.end_poses.distance_m2;
-  });
-  if (int(ranked.size()) > options.k) ranked.resize(options.k);
-  if (context.json) {
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const Ranked& r : ranked) {
-      list.push_back({{"ref", r.ref},
-                      {"join", {{"a_frame", r.candidate.join.a_frame}, {"b_frame", r.candidate.join.b_frame}}},
-                      {"distance_m2", r.candidate.end_poses.distance_m2},
-                      {"yaw_rad", r.candidate.end_poses.alignment.yaw_rad}});
-    }
-    context.print_json({{"ref", options.ref}, {"next", list}, {"skipped", skipped}});
-    return kExitOk;
-  }
-  std::ostream& out = *context.out;
-  out << "  rank  ref              a_frame  b_frame  distance (m^2)\n";
-  for (size_t k = 0; k < ranked.size(); ++k) {
-    char line[256];
-    std::snprintf(line, sizeof line, "  %4zu  %-16.16s %7d  %7d  %.6g\n", k + 1, ranked[k].ref.c_str(),
-                  ranked[k].candidate.join.a_frame, ranked[k].candidate.join.b_frame,
-                  ranked[k].candidate.end_poses.distance_m2);
-    out << line;
-  }
-  out << ranked.size() << " candidate" << (ranked.size() == 1 ? "" : "s");
-  if (skipped > 0) out << " (" << skipped << " of another skeleton or too short left out)";
-  out << '\n';
+  print_next(context, options.ref, *next);
   return kExitOk;
 }
 

@@ -139,7 +139,7 @@ Result<RefinedAlignment> refine_alignment(const WindowPoints& points, const Root
 
   RefinedAlignment out;
   out.closed_form = initial;
-  out.refined = {wrap_angle_rad(parameters.yaw), parameters.translation_xz[0], parameters.translation_xz[1],
+  out.refined = {wrap_heading_rad(parameters.yaw), parameters.translation_xz[0], parameters.translation_xz[1],
                  options.refine_height ? parameters.height : initial.dy_m};
   // Both costs evaluated the same way, at the parameters returned; a refinement that is no better is not taken.
   out.cost_closed_form = alignment_cost(points, initial, options);

@@ -174,7 +174,8 @@ Result<ComposedMotion> compose_motions(const Motion& a, const Motion& b, JoinFra
     using T = std::decay_t<decltype(sample(a, 0))>;
     return TrackEnds<T>{sample(a, a_before), sample(a, i), sample(aligned_b, j), sample(aligned_b, b_after)};
   };
-  const Eigen::Quaternionf heading = yaw_rotation(root_heading_rad(body_root_transform(root, a, i).rotation, forward));
+  const Eigen::Quaternionf heading =
+      heading_rotation(rotation_heading_rad(body_root_transform(root, a, i).rotation, forward));
   const auto tilts = track([&](const Motion& m, int frame) -> Eigen::Quaternionf {
     return root_tilt(body_root_transform(root, m, frame).rotation, forward);
   });

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <numbers>
 
 namespace mw {
 
@@ -11,40 +10,19 @@ Eigen::Vector3f RootAlignment::apply(const Eigen::Vector3f& p) const {
   return rotation() * p + Eigen::Vector3f(float(dx_m), float(dy_m), float(dz_m));
 }
 
-Eigen::Quaternionf RootAlignment::rotation() const { return yaw_rotation(yaw_rad); }
+Eigen::Quaternionf RootAlignment::rotation() const { return heading_rotation(yaw_rad); }
 
 RootAlignment RootAlignment::after(const RootAlignment& first) const {
   // R2 (R1 p + t1) + t2 = (R2 R1) p + (R2 t1 + t2)
   const Eigen::Vector3f t = rotation() * Eigen::Vector3f(float(first.dx_m), float(first.dy_m), float(first.dz_m));
-  return {wrap_angle_rad(yaw_rad + first.yaw_rad), dx_m + t.x(), dz_m + t.z(), dy_m + t.y()};
-}
-
-double wrap_angle_rad(double angle_rad) {
-  double wrapped = std::remainder(angle_rad, 2.0 * std::numbers::pi);
-  if (wrapped <= -std::numbers::pi) wrapped += 2.0 * std::numbers::pi;
-  return wrapped;
-}
-
-Eigen::Quaternionf yaw_rotation(double yaw_rad) {
-  return Eigen::Quaternionf(Eigen::AngleAxisf(float(yaw_rad), Eigen::Vector3f::UnitY()));
+  return {wrap_heading_rad(yaw_rad + first.yaw_rad), dx_m + t.x(), dz_m + t.z(), dy_m + t.y()};
 }
 
 Eigen::Vector3f body_forward_axis(const Skeleton& skeleton) { return find_body_root(skeleton).forward_local; }
 
-double root_heading_rad(const Eigen::Quaternionf& root_rotation, const Eigen::Vector3f& forward_local) {
-  const Eigen::Vector3f forward = root_rotation * forward_local;
-  // The yaw of forward_local itself is the rest heading; headings are measured from it.
-  const double rest_yaw = std::atan2(forward_local.x(), forward_local.z());
-  if (forward.x() * forward.x() + forward.z() * forward.z() > 1e-4f) {
-    return wrap_angle_rad(std::atan2(forward.x(), forward.z()) - rest_yaw);
-  }
-  // The side axis: forward turned by -90 degrees about y, i.e. R_y(-pi/2) f, whose yaw is the heading - pi/2.
-  const Eigen::Vector3f side = root_rotation * (yaw_rotation(-0.5 * std::numbers::pi) * forward_local);
-  return wrap_angle_rad(std::atan2(side.x(), side.z()) + 0.5 * std::numbers::pi - rest_yaw);
-}
-
 Eigen::Quaternionf root_tilt(const Eigen::Quaternionf& root_rotation, const Eigen::Vector3f& forward_local) {
-  return (yaw_rotation(root_heading_rad(root_rotation, forward_local)).conjugate() * root_rotation).normalized();
+  return (heading_rotation(rotation_heading_rad(root_rotation, forward_local)).conjugate() * root_rotation)
+      .normalized();
 }
 
 RootAlignment align_root(const Motion& a, int a_frame, const Motion& b, int b_frame,
@@ -56,8 +34,8 @@ RootAlignment align_root(const BodyRoot& root, const Motion& a, int a_frame, con
   assert(a_frame >= 0 && a_frame < a.frame_count && b_frame >= 0 && b_frame < b.frame_count);
   const RootTransform at_a = body_root_transform(root, a, a_frame), at_b = body_root_transform(root, b, b_frame);
   RootAlignment alignment;
-  alignment.yaw_rad = wrap_angle_rad(root_heading_rad(at_a.rotation, root.forward_local) -
-                                     root_heading_rad(at_b.rotation, root.forward_local));
+  alignment.yaw_rad = wrap_heading_rad(rotation_heading_rad(at_a.rotation, root.forward_local) -
+                                       rotation_heading_rad(at_b.rotation, root.forward_local));
   // t = p_A - R p_B in X-Z, so that B's body root at b_frame lands on A's.
   const Eigen::Vector3f rotated_b = alignment.rotation() * at_b.position;
   alignment.dx_m = double(at_a.position.x()) - rotated_b.x();

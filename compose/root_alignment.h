@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "motion/body_frame.h"
 #include "motion/body_root.h"
 #include "motion/motion.h"
 #include "motion/skeleton.h"
@@ -30,21 +31,12 @@ struct RootAlignment {
 // root axes are not the body's (iClone's CC_Base_Hip, Bandai's Hips) need it; +z when the hips are not known.
 Eigen::Vector3f body_forward_axis(const Skeleton& skeleton);
 
-// Heading of a root rotation, radians in (-pi, pi]: the yaw of its forward axis projected on the floor, with yaw 0
-// along +z. When the forward axis is (nearly) vertical, the axis turned 90 degrees from it about the rest up axis
-// gives the heading instead.
-double root_heading_rad(const Eigen::Quaternionf& root_rotation,
-                        const Eigen::Vector3f& forward_local = Eigen::Vector3f::UnitZ());
+// Headings of root rotations, rotations about +y and wrapped angles are motion/body_frame.h's
+// (rotation_heading_rad, heading_rotation, wrap_heading_rad): one implementation for every module.
 
-// Rotation about +y by yaw_rad.
-Eigen::Quaternionf yaw_rotation(double yaw_rad);
-
-// Splits a root rotation into heading and tilt: root_rotation = yaw_rotation(heading) * tilt.
+// Splits a root rotation into heading and tilt: root_rotation = heading_rotation(heading) * tilt.
 Eigen::Quaternionf root_tilt(const Eigen::Quaternionf& root_rotation,
                              const Eigen::Vector3f& forward_local = Eigen::Vector3f::UnitZ());
-
-// Wraps an angle to (-pi, pi].
-double wrap_angle_rad(double angle_rad);
 
 // Section 6.3: the alignment that gives B at b_frame A's heading at a_frame and puts B's root there on A's root in
 // X-Z. Applied to every frame of B it gives frame f A's yaw plus B's own change of yaw since b_frame, and B's X-Z

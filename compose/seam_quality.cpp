@@ -141,11 +141,11 @@ SeamQuality measure_seam_quality(const Skeleton& skeleton, const Motion& compose
   if (layout.transition_begin_frame >= 1) {
     const BodyRoot root = find_body_root(skeleton);
     const auto root_heading = [&](int frame) {
-      return root_heading_rad(body_root_transform(root, composed, frame).rotation, root.forward_local);
+      return rotation_heading_rad(body_root_transform(root, composed, frame).rotation, root.forward_local);
     };
     const double heading = root_heading(layout.transition_begin_frame - 1);
     for (int f = layout.transition_begin_frame; f <= last_step; ++f) {
-      const double spin = std::abs(wrap_angle_rad(root_heading(f) - heading));
+      const double spin = std::abs(wrap_heading_rad(root_heading(f) - heading));
       quality.root_spin_rad = std::max(quality.root_spin_rad, spin);
     }
   }

@@ -11,6 +11,7 @@ add_library(mw_workflow STATIC
   pose_library_view.cpp
   motion_encoding.cpp
   composition.cpp
+  next_clips.cpp
 )
 mw_install_module(mw_workflow workflow)
 target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion)

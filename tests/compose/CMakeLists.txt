@@ -12,6 +12,8 @@ mw_add_gtest(compose_tests
     recipe_test.cpp
     seam_quality_test.cpp
     foot_planting_test.cpp
+    seam_pairs.h
+    seam_targets_test.cpp
   LIBS mw_compose mw_motion mw_laban mw_index mw_segment)
 
 # The `motionwave compose` commands end to end.

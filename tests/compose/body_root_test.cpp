@@ -45,7 +45,7 @@ double heading_error_rad(const ParsedMotion& take) {
   const Eigen::Vector3f travel =
       body_root_transform(root, m, m.frame_count - 1).position - body_root_transform(root, m, 0).position;
   const Eigen::Vector3f facing = body_root_transform(root, m, m.frame_count / 2).rotation * root.forward_local;
-  return std::abs(wrap_angle_rad(std::atan2(facing.x(), facing.z()) - std::atan2(travel.x(), travel.z())));
+  return std::abs(wrap_heading_rad(std::atan2(facing.x(), facing.z()) - std::atan2(travel.x(), travel.z())));
 }
 
 TEST(BodyRoot, IsTheHipsWithTheStaticRootFoldedIn) {

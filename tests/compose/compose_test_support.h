@@ -39,6 +39,6 @@ inline RootAlignment inverse(const RootAlignment& transform) {
   return {-transform.yaw_rad, -back.x(), -back.z(), -back.y()};
 }
 
-inline double angle_difference(double a, double b) { return std::abs(wrap_angle_rad(a - b)); }
+inline double angle_difference(double a, double b) { return std::abs(wrap_heading_rad(a - b)); }
 
 }  // namespace mw::testing

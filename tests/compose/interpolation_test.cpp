@@ -93,21 +93,22 @@ TEST_P(Policies, HeadingHeldThroughTheTransitionAndBContinuesFromIt) {
   ASSERT_TRUE(composed.ok()) << composed.error().message;
   const TransitionLayout& layout = composed->layout;
   const Motion& out = composed->motion;
-  const double heading_a = root_heading_rad(a.local_rotation(layout.a_pose_frame, 0));
+  const double heading_a = rotation_heading_rad(a.local_rotation(layout.a_pose_frame, 0));
   // Constant from A's pose frame through the interpolated frames to B's pose frame (no spin).
   for (int f = layout.transition_begin_frame; f <= layout.transition_end_frame; ++f) {
-    EXPECT_LT(angle_difference(root_heading_rad(out.local_rotation(f, 0)), heading_a), 1e-5) << "frame " << f;
+    EXPECT_LT(angle_difference(rotation_heading_rad(out.local_rotation(f, 0)), heading_a), 1e-5) << "frame " << f;
   }
   const Eigen::Vector3f root_a(a.root_position(layout.a_pose_frame));
   const Eigen::Vector3f root_b0(b.root_position(layout.b_pose_frame));
   const double yaw = composed->b_alignment.yaw_rad;
-  const Eigen::Matrix3f turn = yaw_rotation(yaw).toRotationMatrix();
-  const double heading_b0 = root_heading_rad(b.local_rotation(layout.b_pose_frame, 0));
+  const Eigen::Matrix3f turn = heading_rotation(yaw).toRotationMatrix();
+  const double heading_b0 = rotation_heading_rad(b.local_rotation(layout.b_pose_frame, 0));
   for (int f = layout.transition_end_frame; f < out.frame_count; f += 11) {
     const int fb = layout.b_pose_frame + (f - layout.transition_end_frame);
     // B's yaw is A's at the join plus B's own change since its join.
-    const double expected_heading = heading_a + (root_heading_rad(b.local_rotation(fb, 0)) - heading_b0);
-    EXPECT_LT(angle_difference(root_heading_rad(out.local_rotation(f, 0)), expected_heading), 1e-4) << "frame " << f;
+    const double expected_heading = heading_a + (rotation_heading_rad(b.local_rotation(fb, 0)) - heading_b0);
+    EXPECT_LT(angle_difference(rotation_heading_rad(out.local_rotation(f, 0)), expected_heading), 1e-4)
+        << "frame " << f;
     // B's X-Z travel since its join, rotated by the yaw difference, starting from A's root.
     Eigen::Vector3f travel = turn * (Eigen::Vector3f(b.root_position(fb)) - root_b0);
     const Eigen::Vector3f expected = root_a + travel;
@@ -116,7 +117,7 @@ TEST_P(Policies, HeadingHeldThroughTheTransitionAndBContinuesFromIt) {
     // Height kept.
     EXPECT_FLOAT_EQ(out.root_position(f).y(), b.root_position(fb).y());
   }
-  EXPECT_NEAR(yaw, wrap_angle_rad(heading_a - heading_b0), 1e-6);
+  EXPECT_NEAR(yaw, wrap_heading_rad(heading_a - heading_b0), 1e-6);
 }
 
 TEST_P(Policies, HoldKeepsTheRootOnItsSpotAndCarryMovesItAtTheMeanVelocity) {
@@ -137,8 +138,8 @@ TEST_P(Policies, HoldKeepsTheRootOnItsSpotAndCarryMovesItAtTheMeanVelocity) {
       Eigen::Vector3f step_a = Eigen::Vector3f(a.root_position(layout.a_pose_frame)) -
                                Eigen::Vector3f(a.root_position(layout.a_pose_frame - 1));
       Eigen::Vector3f step_b =
-          yaw_rotation(composed->b_alignment.yaw_rad) * (Eigen::Vector3f(b.root_position(layout.b_pose_frame + 1)) -
-                                                         Eigen::Vector3f(b.root_position(layout.b_pose_frame)));
+          heading_rotation(composed->b_alignment.yaw_rad) * (Eigen::Vector3f(b.root_position(layout.b_pose_frame + 1)) -
+                                                             Eigen::Vector3f(b.root_position(layout.b_pose_frame)));
       const Eigen::Vector3f travel = 0.5f * (step_a + step_b) * float(h + 1);
       EXPECT_NEAR(end.x() - start.x(), travel.x(), 1e-4);
       EXPECT_NEAR(end.z() - start.z(), travel.z(), 1e-4);

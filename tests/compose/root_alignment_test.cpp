@@ -17,15 +17,15 @@ using mw::testing::load_sample;
 
 TEST(RootHeading, IsTheYawAboutUpOfTheForwardAxis) {
   for (double yaw : {0.0, 0.5, -2.0, 3.0}) {
-    EXPECT_NEAR(root_heading_rad(yaw_rotation(yaw)), yaw, 1e-6);
+    EXPECT_NEAR(rotation_heading_rad(heading_rotation(yaw)), yaw, 1e-6);
     // Tilting (pitch about x, roll about z) after turning does not change the heading.
-    const Eigen::Quaternionf tilted = yaw_rotation(yaw) *
+    const Eigen::Quaternionf tilted = heading_rotation(yaw) *
                                       Eigen::Quaternionf(Eigen::AngleAxisf(0.4f, Eigen::Vector3f::UnitX())) *
                                       Eigen::Quaternionf(Eigen::AngleAxisf(-0.3f, Eigen::Vector3f::UnitZ()));
-    EXPECT_NEAR(angle_difference(root_heading_rad(tilted), yaw), 0.0, 1e-6);
+    EXPECT_NEAR(angle_difference(rotation_heading_rad(tilted), yaw), 0.0, 1e-6);
   }
   // yaw θ turns +z into (sin θ, 0, cos θ): a quarter turn faces +x.
-  EXPECT_NEAR((yaw_rotation(0.5 * std::numbers::pi) * Eigen::Vector3f::UnitZ()).x(), 1.0, 1e-6);
+  EXPECT_NEAR((heading_rotation(0.5 * std::numbers::pi) * Eigen::Vector3f::UnitZ()).x(), 1.0, 1e-6);
 }
 
 TEST(RootHeading, FollowsTheHipsOnRealData) {
@@ -37,7 +37,7 @@ TEST(RootHeading, FollowsTheHipsOnRealData) {
   for (int f = 0; f < parsed.motion.frame_count; f += 50) {
     auto at = [&](JointRole role) { return Eigen::Vector3f(&positions[(size_t(f) * joints + roles[role]) * 3]); };
     const Eigen::Vector3f facing = (at(JointRole::LeftHip) - at(JointRole::RightHip)).cross(Eigen::Vector3f::UnitY());
-    EXPECT_LT(angle_difference(root_heading_rad(parsed.motion.local_rotation(f, 0), forward),
+    EXPECT_LT(angle_difference(rotation_heading_rad(parsed.motion.local_rotation(f, 0), forward),
                                std::atan2(facing.x(), facing.z())),
               0.15)
         << "frame " << f;
@@ -51,8 +51,8 @@ TEST(AlignRoot, GivesBTheHeadingAndRootOfAAtTheJoin) {
   const RootAlignment alignment = align_root(a.motion, a_frame, b.motion, b_frame);
   Motion aligned = b.motion;
   apply_root_alignment(aligned, alignment);
-  EXPECT_LT(angle_difference(root_heading_rad(aligned.local_rotation(b_frame, 0)),
-                             root_heading_rad(a.motion.local_rotation(a_frame, 0))),
+  EXPECT_LT(angle_difference(rotation_heading_rad(aligned.local_rotation(b_frame, 0)),
+                             rotation_heading_rad(a.motion.local_rotation(a_frame, 0))),
             1e-5);
   EXPECT_NEAR(aligned.root_position(b_frame).x(), a.motion.root_position(a_frame).x(), 1e-5);
   EXPECT_NEAR(aligned.root_position(b_frame).z(), a.motion.root_position(a_frame).z(), 1e-5);
