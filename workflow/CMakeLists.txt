@@ -17,6 +17,7 @@ add_library(mw_workflow STATIC
   pose_query.cpp
   next_candidates.cpp
   catalogue.cpp
+  item_export.cpp
   next_clips.cpp
 )
 mw_install_module(mw_workflow workflow)
