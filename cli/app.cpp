@@ -79,8 +79,8 @@ std::string join_words(const std::vector<std::string>& words) {
 }
 
 // `motionwave help [WORDS...]`, or the overview when no command was given.
-int print_help(const Context& context, const CLI::App& app, const std::vector<std::string>& topic,
-               const std::string& overview_help, bool asked) {
+int print_help(const Context& context, const CLI::App& app, const Commands& commands,
+               const std::vector<std::string>& topic, const std::string& overview_help, bool asked) {
   if (topic.empty()) {
     std::cout << overview_help;
     if (asked) return kExitOk;
@@ -90,6 +90,13 @@ int print_help(const Context& context, const CLI::App& app, const std::vector<st
   if (const CLI::App* found = find_help_topic(app, topic)) {
     std::cout << found->help();
     return kExitOk;
+  }
+  // One word that names a command below the top (`help evaluate` for `segment evaluate`) still finds it.
+  for (const Command& command : commands) {
+    if (topic.size() == 1 && command.app->get_name() == topic.front()) {
+      std::cout << command.app->help();
+      return kExitOk;
+    }
   }
   context.error("no command '" + join_words(topic) + "'; run 'motionwave help' for the list");
   return kExitUsage;
@@ -164,7 +171,7 @@ int run(int argc, char** argv) {
   context.library_path = library_option.empty() ? default_library_path() : std::filesystem::path(library_option);
 
   if (help->parsed() || app.get_subcommands().empty()) {
-    return print_help(context, app, help_topic, overview_help, help->parsed());
+    return print_help(context, app, commands, help_topic, overview_help, help->parsed());
   }
   for (const Command& command : commands) {
     // A command with subcommands of its own (list takes) is run through the innermost parsed one.

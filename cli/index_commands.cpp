@@ -72,8 +72,9 @@ void print_skipped(const Context& context, const PoseIndexInfo& info) {
 }
 
 // The library's view for the pose index, opened read-only; nullopt (and said why) when it cannot be read.
-std::optional<PoseLibraryView> open_pose_view(const Context& context) {
-  auto library = context.open_library(OpenMode::ReadOnly);
+// The library, opened read-only, with its pose view; the view reads motions from `library`, which must outlive it.
+std::optional<PoseLibraryView> open_pose_view(const Context& context, std::optional<Library>& library) {
+  library = context.open_library(OpenMode::ReadOnly);
   if (!library) return std::nullopt;
   auto view = workflow::pose_library_view(*library);
   if (!view) {
@@ -129,7 +130,8 @@ int run_build(const Context& context, const BuildOptions& options) {
     context.error("index build: " + valid.error().message);
     return kExitUsage;
   }
-  const std::optional<PoseLibraryView> view = open_pose_view(context);
+  std::optional<Library> library;
+  const std::optional<PoseLibraryView> view = open_pose_view(context, library);
   if (!view) return kExitFailure;
   Progress progress("Indexing", view->takes.size());
   build.progress = [&progress](size_t done, size_t, const std::string& name) { progress.update(done, name); };
@@ -149,7 +151,8 @@ int run_build(const Context& context, const BuildOptions& options) {
 }
 
 int run_status(const Context& context) {
-  const std::optional<PoseLibraryView> view = open_pose_view(context);
+  std::optional<Library> library;
+  const std::optional<PoseLibraryView> view = open_pose_view(context, library);
   if (!view) return kExitFailure;
   const PoseIndexStatus status = pose_index_status(*view);
   const bool current = status.state == PoseIndexState::Current;

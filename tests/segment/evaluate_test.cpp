@@ -66,7 +66,7 @@ TEST(SegmentLabels, BadFilesNameTheLine) {
             std::string::npos);
   EXPECT_NE(error_of(std::string(kHeader) + "t,1,a,1,100,110,120\n").find("outside its band"), std::string::npos);
   EXPECT_NE(error_of(std::string(kHeader) + "t,1,a,1,100,90,\n").find("given together"), std::string::npos);
-  EXPECT_NE(error_of(std::string(kHeader) + "t,1,a,1,100,,\nu,2,b,101,200,,\n").find("labels.csv:3:1: trial 'u'"),
+  EXPECT_NE(error_of(std::string(kHeader) + "t,1,a,1,100,,\nu,1,b,1,200,,\n").find("labels.csv:3:1: trial 'u'"),
             std::string::npos);
   EXPECT_EQ(error_of(kHeader), "labels.csv:1: no labelled segment after the header");
   EXPECT_NE(error_of("end_frame\n0\n").find("labels.csv:2:1:"), std::string::npos);
