@@ -280,8 +280,10 @@ void print_compose_text(const Context& context, const ComposeOptions& options, c
 
 int run_compose(const Context& context, const ComposeOptions& options) {
   int status = kExitOk;
-  const std::optional<Recipe> recipe = requested_recipe(context, options, status);
+  std::optional<Recipe> recipe = requested_recipe(context, options, status);
   if (!recipe) return status;
+  // Saved under a name, the score is titled with it now, as `export composition` titles it later.
+  if (recipe->title.empty() && !options.save.empty()) recipe->title = options.save;
   LibrarySource source(context);
   // A stored composition is made again from its pins (what it read), or refused by name.
   const Library* stored_library = options.stored ? source.get() : nullptr;

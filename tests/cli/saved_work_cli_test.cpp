@@ -100,7 +100,8 @@ TEST_F(SavedWork, ACompositionExportsTheSameAfterResegmentingEditingAndDeleting)
   EXPECT_EQ(check.status, 0) << check.out;
 
   // Changing what it read (the take's skeleton, behind the library's back) makes the export refuse by name.
-  raw_sql("UPDATE skeleton SET json = replace(json, '\"name\":\"Hips\"', '\"name\":\"Pelvis\"') WHERE take_id = 1");
+  raw_sql(
+      "UPDATE skeleton SET json = replace(json, '\"name\":\"CC_Base_Hip\"', '\"name\":\"Pelvis\"') WHERE take_id = 1");
   RunResult refused;
   EXPECT_TRUE(export_composition(1, "changed", &refused).first.empty());
   EXPECT_EQ(refused.status, 1);

@@ -37,8 +37,8 @@ class NextCandidatesTest : public ::testing::Test {
 TEST_F(NextCandidatesTest, AClipIsNotFollowedByItselfOrAClipSharingItsFrames) {
   // clip 1 is frames 0-200: the middle clip (150-350) shares 150-200; the last (350-562) and the other take do not.
   EXPECT_EQ(after(clip(first_)), (std::vector<std::string>{clip(last_), take(other_take_)}));
-  // The middle clip overlaps both others.
-  EXPECT_EQ(after(clip(middle_)), (std::vector<std::string>{take(other_take_)}));
+  // The middle clip (150-350) overlaps the first; the last starts where it ends, so it may follow.
+  EXPECT_EQ(after(clip(middle_)), (std::vector<std::string>{clip(last_), take(other_take_)}));
 }
 
 TEST_F(NextCandidatesTest, PartsAndWholeTakesLeaveOutWhatTheyCover) {
