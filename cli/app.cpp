@@ -1,5 +1,6 @@
 // The `motionwave` command: global options, the subcommands, `help`, and the mapping of errors to exit status.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -45,10 +46,21 @@ std::string parsed_command_path(const CLI::App& app) {
 
 // A wrong command line as one line on standard error (docs/cli.md): "motionwave: list clips: ...; see 'motionwave
 // help list clips'". CLI11's own text may hold line breaks; they become spaces.
-int report_usage_error(const Context& context, const CLI::App& app, const CLI::ParseError& e) {
+int report_usage_error(const Context& context, const CLI::App& app, const CLI::ParseError& e,
+                       const std::vector<std::string>& words) {
   std::string what = e.what();
   for (char& c : what) {
     if (c == '\n' || c == '\r') c = ' ';
+  }
+  // "A subcommand is required" after a word that is none: name the word (`list everything`).
+  const std::string last = parsed_command_path(app);
+  const std::string last_word = last.substr(last.rfind(' ') == std::string::npos ? 0 : last.rfind(' ') + 1);
+  if (what.find("subcommand is required") != std::string::npos && !last_word.empty()) {
+    const auto at = std::find(words.begin(), words.end(), last_word);
+    const auto next = at == words.end() ? words.end() : std::find_if(at + 1, words.end(), [](const std::string& w) {
+      return !w.empty() && w.front() != '-';
+    });
+    if (next != words.end()) what = "'" + *next + "' is not one of its subcommands";
   }
   while (!what.empty() && what.back() == ' ') what.pop_back();
   const std::string path = parsed_command_path(app);
@@ -164,7 +176,8 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() != 0) return report_usage_error(context, app, e);
+    if (e.get_exit_code() != 0)
+      return report_usage_error(context, app, e, std::vector<std::string>(argv + 1, argv + argc));
     app.exit(e, std::cout, std::cerr);  // --help, --version
     return kExitOk;
   }

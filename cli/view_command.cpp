@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <thread>
@@ -79,12 +81,20 @@ int run_view(const Context& context, const ViewOptions& options) {
                << " (Ctrl-C stops)" << std::endl;
   const pid_t browser = options.open ? open_in_browser(context, (*server)->url()) : 0;
   view::ViewServer* running = server->get();
-  std::thread stopper([running, stop_signals] {
+  // The server's stop() does nothing before it is listening, so a signal that comes that early is acted on
+  // again until run() returns; run() returning on its own wakes the stopper with a signal of its own.
+  std::atomic<bool> finished{false};
+  std::thread stopper([running, stop_signals, &finished] {
     int signal_number = 0;
     sigwait(&stop_signals, &signal_number);
-    running->stop();
+    while (!finished) {
+      running->stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   });
   running->run();
+  finished = true;
+  pthread_kill(stopper.native_handle(), SIGTERM);  // blocked here, so it waits for the stopper's sigwait
   stopper.join();
   if (browser > 0) waitpid(browser, nullptr, WNOHANG);  // reaped if done; a browser still open is left running
   *context.err << "motionwave: view stopped" << std::endl;
