@@ -5,6 +5,7 @@
 #include "laban/query.h"
 #include "view/api.h"
 #include "workflow/json_records.h"
+#include "workflow/laban_search.h"
 #include "workflow/pose_library_view.h"
 
 namespace mw::view {
@@ -83,27 +84,24 @@ Reply LibraryApi::laban_query(const std::string& text, std::string_view within_t
     options.within_s = *within;
   }
   std::lock_guard lock(mutex_);
-  auto stored = library_.list_scores();
-  if (!stored) return error_reply(500, stored.error().message);
-  std::vector<const Score*> scores;
-  for (const StoredScore& score : *stored) scores.push_back(&score.score);
+  // Each moment once, in its take's time, as `motionwave query laban` reports it (workflow/laban_search.h).
+  auto search = workflow::find_laban_moments(library_, *query, options, 100);
+  if (!search) return error_reply(500, search.error().message);
   std::map<int64_t, double> rates;
   if (auto takes = library_.list_takes()) {
     for (const TakeRecord& take : *takes) rates[take.id] = take.frame_rate;
   }
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const QueryMatch& match : match_query(*query, std::span<const Score* const>(scores), options)) {
-    if (list.size() >= 100) break;
-    const StoredScore& score = (*stored)[match.score];
-    const bool is_clip = score.owner.kind == ScoreOwner::Kind::Clip;
-    list.push_back({{"owner", is_clip ? "clip" : "take"},
-                    {"id", score.owner.id},
-                    {"take", score.take_id},
-                    {"begin_s", match.begin_s},
-                    {"end_s", match.end_s},
-                    {"begin_frame", static_cast<int>(match.begin_s * rates[score.take_id] + 0.5)}});
+  for (const workflow::LabanMoment& moment : search->moments) {
+    list.push_back({{"owner", "take"},
+                    {"id", moment.take_id},
+                    {"take", moment.take_id},
+                    {"clip", moment.clip_id ? nlohmann::ordered_json(*moment.clip_id) : nlohmann::ordered_json()},
+                    {"begin_s", moment.begin_s},
+                    {"end_s", moment.end_s},
+                    {"begin_frame", static_cast<int>(moment.begin_s * rates[moment.take_id] + 0.5)}});
   }
-  return json_reply({{"query", text}, {"scores", stored->size()}, {"matches", list}});
+  return json_reply({{"query", text}, {"scores", search->score_count}, {"matches", list}});
 }
 
 }  // namespace mw::view

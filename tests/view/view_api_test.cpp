@@ -166,6 +166,17 @@ TEST_F(ViewApiTest, AnswersLabanQueries) {
     found = found || std::abs(match["begin_s"].get<double>() - symbol["start_s"].get<double>()) < 1e-6;
     EXPECT_EQ(match["take"], 1);
     EXPECT_LE(match["begin_s"].get<double>(), match["end_s"].get<double>());
+    EXPECT_TRUE(match.contains("clip")) << match.dump();  // the moment's clip, as the command reports it
+  }
+  // Each moment once: the moments of the take never overlap (workflow::find_laban_moments merges them).
+  for (size_t i = 1; i < document["matches"].size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      const auto& a = document["matches"][i];
+      const auto& b = document["matches"][j];
+      EXPECT_FALSE(a["begin_s"].get<double>() < b["end_s"].get<double>() &&
+                   b["begin_s"].get<double>() < a["end_s"].get<double>())
+          << a.dump() << " overlaps " << b.dump();
+    }
   }
   EXPECT_TRUE(found) << query << " at " << symbol["start_s"];
   expect_error("/api/query/laban?q=arm.nowhere:up", 400);
