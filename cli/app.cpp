@@ -52,18 +52,17 @@ int report_usage_error(const Context& context, const CLI::App& app, const CLI::P
   for (char& c : what) {
     if (c == '\n' || c == '\r') c = ' ';
   }
-  // "A subcommand is required" after a word that is none: name the word (`list everything`).
-  const std::string last = parsed_command_path(app);
-  const std::string last_word = last.substr(last.rfind(' ') == std::string::npos ? 0 : last.rfind(' ') + 1);
+  // "A subcommand is required" right after a word that is none: name the word (`list everything`). Only the word
+  // next to the command is named; one after an option may be the option's value.
+  const std::string path = parsed_command_path(app);
+  const std::string last_word = path.substr(path.rfind(' ') == std::string::npos ? 0 : path.rfind(' ') + 1);
   if (what.find("subcommand is required") != std::string::npos && !last_word.empty()) {
     const auto at = std::find(words.begin(), words.end(), last_word);
-    const auto next = at == words.end() ? words.end() : std::find_if(at + 1, words.end(), [](const std::string& w) {
-      return !w.empty() && w.front() != '-';
-    });
-    if (next != words.end()) what = "'" + *next + "' is not one of its subcommands";
+    if (at != words.end() && at + 1 != words.end() && !(at + 1)->empty() && (at + 1)->front() != '-') {
+      what = "'" + *(at + 1) + "' is not one of its subcommands";
+    }
   }
   while (!what.empty() && what.back() == ' ') what.pop_back();
-  const std::string path = parsed_command_path(app);
   context.error((path.empty() ? "" : path + ": ") + what + "; see 'motionwave help" + (path.empty() ? "" : " " + path) +
                 "'");
   return kExitUsage;

@@ -106,11 +106,7 @@ SeamQuality measure_seam_quality(const Skeleton& skeleton, const Motion& compose
     for (int f = 1; f < clip->frame_count; ++f) source_sliding += slides[f];
     source_steps += std::max(0, clip->frame_count - 1);
   }
-  if (!source.empty()) {
-    const size_t k = std::min(source.size() - 1, size_t(options.percentile * double(source.size() - 1) + 0.5));
-    std::nth_element(source.begin(), source.begin() + k, source.end());
-    quality.source_velocity_jump_m_s = source[k];
-  }
+  if (!source.empty()) quality.source_velocity_jump_m_s = percentile(source, options.percentile);
   quality.velocity_jump_ratio =
       quality.source_velocity_jump_m_s > 0 ? quality.velocity_jump_m_s / quality.source_velocity_jump_m_s : 0.0;
 

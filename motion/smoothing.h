@@ -1,5 +1,6 @@
-// Gaussian smoothing of sampled signals: one implementation for the score generator's key poses and turns
-// (laban/) and the segmenter's energy (segment/).
+// Gaussian smoothing of sampled signals with a sampled kernel, for the score generator's key poses and turns
+// (laban/). The segmenter's energy uses segment's linear-time three-box approximation (smooth_gaussian_box), whose
+// cost does not grow with the width over hours of capture.
 #pragma once
 
 #include <span>

@@ -10,6 +10,7 @@ packages=(
   libtinygltf-dev  # body/: reading body GLBs and writing glTF exports (header-only tinygltf 2.7)
   nodejs           # tests: the Khronos glTF validator (npm, pinned in tools/node/package.json)
   librsvg2-bin     # rsvg-convert: `laban render --format png` turns the staff SVG into a picture
+  python3          # demo.sh and bench/view_library.py (NodeSource's nodejs does not bring it, Debian's npm does)
   sqlite3 time     # scripts/hostile.sh: compares library dumps and measures peak memory (/usr/bin/time -v)
   chromium         # tests: the viewer's browser tests (driven headless by npm playwright-core, no browser download)
   libcpp-httplib-dev  # cli/: `motionwave view`, the local HTTP server of the viewer (header-only cpp-httplib)

@@ -39,7 +39,7 @@ std::vector<float> sliding_max(const std::vector<float>& values, int radius, boo
 std::vector<float> energy_cut_costs(const BodySignals& signals, const SegmentOptions& options,
                                     std::vector<float>& curve) {
   const EnergyOptions& e = options.energy;
-  curve = smooth_gaussian(signals.energy, e.smoothing_s * signals.frame_rate);
+  curve = smooth_gaussian_box(signals.energy, e.smoothing_s * signals.frame_rate);
   std::vector<float> costs = forced_cut_costs(curve);
   const int n = static_cast<int>(curve.size());
   const int radius = frames_from_seconds(e.window_s, signals.frame_rate, 1);

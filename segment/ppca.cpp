@@ -6,7 +6,7 @@
 // the cut.
 //
 // Linear time: the model's and the window's first and second moments are running sums, updated by delta frames
-// per test (O(delta D^2)); a test then costs one D x D eigen-decomposition (kRefreshGrowth) and O(D^2) for H with
+// per test (O(delta D^2)); a test then costs one D x D eigen-decomposition and O(D^2) for H with
 // C^-1, independent of K.
 
 // GCC 12 at -O2 reports Eigen 3.4's tridiagonalisation as reading an uninitialised temporary (a false positive
@@ -48,7 +48,6 @@ struct Moments {
 // The model's covariance grows more certain as K grows; its eigen-decomposition (almost all of the method's time)
 // is made again only once the model has this many times the frames of the last one; the mean is always current.
 // 1: at every test, as the paper does (1.1 made ppca about 3x faster but moved one 86_01 cut out of its band).
-constexpr double kRefreshGrowth = 1.0;
 
 struct Test {
   int k;     // frames in the model
@@ -113,7 +112,7 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
   const int n = signals.frame_count;
   const int d = signals.feature_count;
   std::vector<float> costs =
-      forced_cut_costs(smooth_gaussian(signals.energy, options.energy.smoothing_s * signals.frame_rate));
+      forced_cut_costs(smooth_gaussian_box(signals.energy, options.energy.smoothing_s * signals.frame_rate));
   curve.assign(n, 0.0f);
   const int window = frames_from_seconds(p.window_s, signals.frame_rate, 2);
   const int step = frames_from_seconds(p.step_s, signals.frame_rate, 1);
@@ -139,32 +138,28 @@ std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptio
     size_t peak = 0;    // index of the highest H after the valley
     int cut = -1;
     double cut_rise = 0.0;
-    int decomposed_at = 0;  // model frames at the last decomposition
     for (int k = window; start + k + window <= n; k += step) {
       const Eigen::VectorXd mean = model.sum / model.count;
-      if (kept < 0 || model.count >= kRefreshGrowth * decomposed_at) {
-        covariance = model.sum_outer.selfadjointView<Eigen::Lower>();
-        covariance = covariance / model.count - mean * mean.transpose();
-        solver.compute(covariance);
-        const Eigen::VectorXd& eigenvalues = solver.eigenvalues();  // ascending
-        if (kept < 0) {
-          // Step 2: r is the smallest number of components that keep tau of the variance.
-          const double total = std::max(eigenvalues.sum(), 0.0);
-          double kept_variance = 0.0;
-          kept = 0;
-          while (kept < d && kept_variance < p.variance_kept * total) kept_variance += eigenvalues[d - 1 - kept++];
-          kept = std::clamp(kept, 1, d);
-        }
-        // sigma^2: the mean discarded variance (the PPCA maximum-likelihood noise), never below the noise floor.
-        double discarded = 0.0;
-        for (int i = 0; i < d - kept; ++i) discarded += std::max(eigenvalues[i], 0.0);
-        const double sigma2 = std::max(kept < d ? discarded / (d - kept) : 0.0, floor_variance);
-        // C = W W^T + sigma^2 I has the kept eigenvalues along their axes and sigma^2 across them.
-        for (int i = 0; i < d; ++i)
-          inverse_variances[i] = 1.0 / (i >= d - kept ? std::max(eigenvalues[i], sigma2) : sigma2);
-        precision = solver.eigenvectors() * inverse_variances.asDiagonal() * solver.eigenvectors().transpose();
-        decomposed_at = model.count;
+      covariance = model.sum_outer.selfadjointView<Eigen::Lower>();
+      covariance = covariance / model.count - mean * mean.transpose();
+      solver.compute(covariance);
+      const Eigen::VectorXd& eigenvalues = solver.eigenvalues();  // ascending
+      if (kept < 0) {
+        // Step 2: r is the smallest number of components that keep tau of the variance.
+        const double total = std::max(eigenvalues.sum(), 0.0);
+        double kept_variance = 0.0;
+        kept = 0;
+        while (kept < d && kept_variance < p.variance_kept * total) kept_variance += eigenvalues[d - 1 - kept++];
+        kept = std::clamp(kept, 1, d);
       }
+      // sigma^2: the mean discarded variance (the PPCA maximum-likelihood noise), never below the noise floor.
+      double discarded = 0.0;
+      for (int i = 0; i < d - kept; ++i) discarded += std::max(eigenvalues[i], 0.0);
+      const double sigma2 = std::max(kept < d ? discarded / (d - kept) : 0.0, floor_variance);
+      // C = W W^T + sigma^2 I has the kept eigenvalues along their axes and sigma^2 across them.
+      for (int i = 0; i < d; ++i)
+        inverse_variances[i] = 1.0 / (i >= d - kept ? std::max(eigenvalues[i], sigma2) : sigma2);
+      precision = solver.eigenvectors() * inverse_variances.asDiagonal() * solver.eigenvectors().transpose();
       // Step 3: H(K), the mean over the window of (x - mean)^T C^-1 (x - mean) = trace(C^-1 S), S the window's
       // scatter about the model's mean.
       const Eigen::VectorXd ahead_mean = ahead.sum / ahead.count;

@@ -143,7 +143,7 @@ std::vector<SegmentUnit> Segmentation::units(int frame_count) const {
   return out;
 }
 
-std::vector<float> smooth_gaussian(const std::vector<float>& values, double sigma_frames) {
+std::vector<float> smooth_gaussian_box(const std::vector<float>& values, double sigma_frames) {
   // Three passes of a box of width w have variance 3 (w^2 - 1) / 12: the nearest odd w to sqrt(4 sigma^2 + 1).
   const double width = std::sqrt(4.0 * sigma_frames * sigma_frames + 1.0);
   const int radius = std::max(0, static_cast<int>(std::lround((width - 1.0) / 2.0)));

@@ -100,8 +100,9 @@ Result<Segmentation> segment_motion(const Skeleton& skeleton, const Motion& moti
 // programme over frames with a sliding-window minimum.
 std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_frames, int max_frames);
 
-// Gaussian smoothing of standard deviation sigma_frames by three box filters (linear time whatever the width);
+// Gaussian smoothing of standard deviation sigma_frames approximated by three box filters (linear time whatever the
+// width, which the segmenter needs over hours of capture; motion/smoothing.h is the exact sampled kernel);
 // the ends are extended by their value.
-std::vector<float> smooth_gaussian(const std::vector<float>& values, double sigma_frames);
+std::vector<float> smooth_gaussian_box(const std::vector<float>& values, double sigma_frames);
 
 }  // namespace mw

@@ -37,8 +37,12 @@ class SavedWork : public mw::testing::LibraryCliTest {
   }
   std::string dump() {
     auto library = Library::open(library_, OpenMode::ReadOnly);
-    if (!library) return "cannot open: " + library.error().message;
+    if (!library) {  // two failed dumps must not compare equal
+      ADD_FAILURE() << library.error().message;
+      return "cannot open: " + library.error().message;
+    }
     auto text = library->dump();
+    if (!text) ADD_FAILURE() << text.error().message;
     return text ? *text : text.error().message;
   }
   void raw_sql(const std::string& sql) {
@@ -171,8 +175,12 @@ TEST_F(SavedWork, SegmentRefusesToOrphanAnUnpinnedCompositionWithoutForce) {
 TEST_F(SavedWork, EditChangesTheCatalogueOnly) {
   const auto original_of_take_one = [&] {
     auto library = Library::open(library_, OpenMode::ReadOnly);
-    if (!library) return std::string("cannot open");
+    if (!library) {
+      ADD_FAILURE() << library.error().message;
+      return std::string("cannot open");
+    }
     auto bytes = library->original_bytes(1);
+    if (!bytes) ADD_FAILURE() << bytes.error().message;
     return bytes ? *bytes : bytes.error().message;
   };
   const std::string original = original_of_take_one();

@@ -55,8 +55,12 @@ std::string query_text(const std::filesystem::path& path, const std::string& sql
         const unsigned char* text = sqlite3_column_text(statement, 0);
         out += (text ? reinterpret_cast<const char*>(text) : "NULL") + std::string("\n");
       }
+    } else {
+      ADD_FAILURE() << path << ": " << sqlite3_errmsg(db) << " in " << sql;  // an empty answer must not pass
     }
     sqlite3_finalize(statement);
+  } else {
+    ADD_FAILURE() << "cannot open " << path;
   }
   sqlite3_close(db);
   return out;

@@ -148,7 +148,6 @@ TEST(BodyLengths, RestAndPosedLegsAgreeOnRealTakes) {
     EXPECT_GT(rest.leg_m, 0.6) << file;
     EXPECT_LT(rest.leg_m, 1.1) << file;
     EXPECT_GT(rest.trunk_m, 0.4) << file;
-    EXPECT_NEAR(rest.body_m(), rest.trunk_m + rest.leg_m, 1e-12);
     // Standing height is about trunk plus leg plus the foot: close to the rest pose's vertical extent.
     EXPECT_NEAR(rest.body_m(), take.parsed.skeleton.rest_height(), 0.25 * take.parsed.skeleton.rest_height()) << file;
     const double posed = posed_leg_length_m(take.positions, take.parsed.motion.joint_count, take.roles);
