@@ -35,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "motion/bvh.h"
+#include "motion/text_scan.h"
 
 #ifndef MW_SOURCE_DIR
 #error "MW_SOURCE_DIR must be defined by the build"
@@ -382,14 +383,6 @@ void write_list(const fs::path& list_file, const std::vector<BvhInput>& inputs) 
   if (!out) fail("cannot write " + list_file.string());
 }
 
-std::string fixed(double value, int digits) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << value;
-  return out.str();
-}
-
 std::string pad(std::string text, std::size_t width, bool left_align) {
   if (text.size() >= width) return text;
   const std::string fill(width - text.size(), ' ');
@@ -458,8 +451,9 @@ int run(int argc, char** argv) {
     numbers += raw_scan(std::string_view(input.bytes).substr(input.motion_begin)).numbers;
   }
 
-  std::cout << "BVH parse benchmark: " << inputs.size() << " files, " << fixed(total_bytes / 1e6, 2) << " MB ("
-            << fixed(100.0 * motion_bytes / total_bytes, 1) << "% in MOTION sections, " << numbers << " numbers)";
+  std::cout << "BVH parse benchmark: " << inputs.size() << " files, " << format_fixed(total_bytes / 1e6, 2) << " MB ("
+            << format_fixed(100.0 * motion_bytes / total_bytes, 1) << "% in MOTION sections, " << numbers
+            << " numbers)";
   if (duplicates > 0) std::cout << ", " << duplicates << " duplicate files counted once";
   std::cout << "\n"
             << options.rounds << " rounds x " << options.reps << " passes per reader, interleaved; "
@@ -513,9 +507,9 @@ int run(int argc, char** argv) {
             << pad("reader", 22, true) << pad("MB/s (median)", 15, false) << pad("MB/s (best)", 13, false)
             << pad("MotionWave / reader", 21, false) << "\n";
   for (int r = 0; r < readers; ++r) {
-    std::cout << pad(kReaderNames[r], 22, true) << pad(fixed(mb_per_s[r], 1), 15, false)
-              << pad(fixed(best_mb_per_s[r], 1), 13, false) << pad(fixed(mb_per_s[0] / mb_per_s[r], 2), 21, false)
-              << "\n";
+    std::cout << pad(kReaderNames[r], 22, true) << pad(format_fixed(mb_per_s[r], 1), 15, false)
+              << pad(format_fixed(best_mb_per_s[r], 1), 13, false)
+              << pad(format_fixed(mb_per_s[0] / mb_per_s[r], 2), 21, false) << "\n";
   }
   // The ratio within each round, to show how far the machine's noise moves it.
   const auto round_ratios = [&](int other) {
@@ -527,11 +521,12 @@ int run(int argc, char** argv) {
   };
   const auto range = [](const std::vector<double>& values, int digits) {
     const auto [low, high] = std::minmax_element(values.begin(), values.end());
-    return "median " + fixed(median(values), digits) + ", " + fixed(*low, digits) + " to " + fixed(*high, digits);
+    return "median " + format_fixed(median(values), digits) + ", " + format_fixed(*low, digits) + " to " +
+           format_fixed(*high, digits);
   };
   const double vs_raw = mb_per_s[0] / mb_per_s[1];
   const std::vector<double> vs_raw_rounds = round_ratios(1);
-  std::cout << "\nMotionWave / raw scan = " << fixed(vs_raw, 2)
+  std::cout << "\nMotionWave / raw scan = " << format_fixed(vs_raw, 2)
             << " (target >= 0.5: " << (vs_raw >= 0.5 ? "met" : "not met") << "; per round " << range(vs_raw_rounds, 2)
             << ")\n";
   double vs_three = 0.0;
@@ -539,7 +534,7 @@ int run(int argc, char** argv) {
   if (threejs) {
     vs_three = mb_per_s[0] / mb_per_s[2];
     vs_three_rounds = round_ratios(2);
-    std::cout << "MotionWave / three.js = " << fixed(vs_three, 1)
+    std::cout << "MotionWave / three.js = " << format_fixed(vs_three, 1)
               << "x (target >= 30x: " << (vs_three >= 30 ? "met" : "not met") << "; per round "
               << range(vs_three_rounds, 1) << ")\n";
   }

@@ -1,4 +1,4 @@
-// `motionwave delete take|clip|score|composition ID [--cascade]` and `motionwave edit take ID ...`: correcting
+// `motionwave delete take|clip|score|composition ID [--cascade]` and `motionwave edit take|clip ID ...`: correcting
 // mistakes in the archive. The rules (what refers to what, one transaction each) are in db/library_delete.cpp and
 // db/library_edit.cpp; this file parses and prints.
 #include <CLI/CLI.hpp>
@@ -20,10 +20,11 @@ struct DeleteOptions {
 struct EditOptions {
   std::string kind;
   std::string id;
-  std::string dance, date, place, licence, notes;
+  std::string dance, date, place, licence, notes, label;
   std::vector<std::string> performers, tags, untags;
   CLI::Option *dance_option = nullptr, *date_option = nullptr, *place_option = nullptr;
   CLI::Option *licence_option = nullptr, *notes_option = nullptr, *performer_option = nullptr;
+  CLI::Option* label_option = nullptr;
 };
 
 Result<Deletion> delete_record(Library& library, const std::string& kind, int64_t id, bool cascade) {
@@ -43,7 +44,7 @@ int run_delete(const Context& context, const DeleteOptions& options) {
   if (!library) return kExitFailure;
   auto deletion = delete_record(*library, options.kind, *id, options.cascade);
   if (!deletion) {
-    const bool referenced = deletion.error().message.find("still referenced") != std::string::npos;
+    const bool referenced = deletion.error().kind == ErrorKind::Referenced;
     context.error("delete " + options.kind + " " + options.id + ": " + deletion.error().message +
                   (referenced ? "; --cascade deletes them with it, listing each" : ""));
     return kExitFailure;
@@ -65,12 +66,7 @@ std::optional<std::string> given(const CLI::Option* option, const std::string& v
   return option && option->count() > 0 ? std::optional<std::string>(value) : std::nullopt;
 }
 
-int run_edit(const Context& context, const EditOptions& options) {
-  const auto id = parse_id(options.id);
-  if (!id) {
-    context.error("edit take: '" + options.id + "' is not a take id (a positive whole number)");
-    return kExitUsage;
-  }
+Result<std::vector<std::string>> edit_take(Library& library, int64_t id, const EditOptions& options) {
   TakeEdit edit;
   edit.dance = given(options.dance_option, options.dance);
   edit.date = given(options.date_option, options.date);
@@ -80,20 +76,58 @@ int run_edit(const Context& context, const EditOptions& options) {
   if (options.performer_option && options.performer_option->count() > 0) edit.performers = options.performers;
   edit.add_tags = options.tags;
   edit.remove_tags = options.untags;
+  return library.edit_take(id, edit);
+}
+
+Result<std::vector<std::string>> edit_clip(Library& library, int64_t id, const EditOptions& options) {
+  ClipEdit edit;
+  edit.label = given(options.label_option, options.label);
+  edit.notes = given(options.notes_option, options.notes);
+  edit.add_tags = options.tags;
+  edit.remove_tags = options.untags;
+  return library.edit_clip(id, edit);
+}
+
+// The flag given that does not apply to `kind` ("--place" for a clip), or empty.
+std::string misplaced_flag(const EditOptions& options) {
+  const CLI::Option* take_only[] = {options.dance_option, options.performer_option, options.date_option,
+                                    options.place_option, options.licence_option};
+  if (options.kind == "clip") {
+    for (const CLI::Option* option : take_only) {
+      if (option && option->count() > 0) return option->get_name();
+    }
+  } else if (options.label_option && options.label_option->count() > 0) {
+    return options.label_option->get_name();
+  }
+  return {};
+}
+
+int run_edit(const Context& context, const EditOptions& options) {
+  const auto id = parse_id(options.id);
+  if (!id) {
+    context.error("edit " + options.kind + ": '" + options.id + "' is not a " + options.kind +
+                  " id (a positive whole number)");
+    return kExitUsage;
+  }
+  if (const std::string flag = misplaced_flag(options); !flag.empty()) {
+    context.error("edit " + options.kind + ": " + flag + " applies to " + (options.kind == "clip" ? "takes" : "clips") +
+                  " only");
+    return kExitUsage;
+  }
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  auto changes = library->edit_take(*id, edit);
+  auto changes = options.kind == "clip" ? edit_clip(*library, *id, options) : edit_take(*library, *id, options);
   if (!changes) {
-    context.error("edit take " + options.id + ": " + changes.error().message);
+    context.error("edit " + options.kind + " " + options.id + ": " + changes.error().message);
     return kExitFailure;
   }
   if (context.json) {
-    context.print_json({{"take", *id}, {"changes", *changes}});
+    context.print_json({{options.kind, *id}, {"changes", *changes}});
     return kExitOk;
   }
   std::ostream& out = *context.out;
-  for (const std::string& change : *changes) out << "take " << *id << ": " << change << '\n';
-  if (changes->empty()) out << "take " << *id << ": nothing changed\n";
+  for (const std::string& change : *changes) out << options.kind << ' ' << *id << ": " << change << '\n';
+  if (changes->empty()) out << options.kind << ' ' << *id << ": nothing changed\n";
   return kExitOk;
 }
 
@@ -122,9 +156,12 @@ void add_delete_command(CLI::App& app, Context& context, Commands& commands) {
 
 void add_edit_command(CLI::App& app, Context& context, Commands& commands) {
   auto options = std::make_shared<EditOptions>();
-  CLI::App* edit = app.add_subcommand("edit", "Correct a take's catalogue fields (never its files or motion)");
-  edit->add_option("kind", options->kind, "What to edit: take")->required()->check(CLI::IsMember({"take"}));
-  edit->add_option("id", options->id, "The take's id")->required();
+  CLI::App* edit =
+      app.add_subcommand("edit", "Correct a take's or clip's catalogue fields (never its files, frames or motion)");
+  edit->add_option("kind", options->kind, "What to edit: take or clip")
+      ->required()
+      ->check(CLI::IsMember({"take", "clip"}));
+  edit->add_option("id", options->id, "The take's or clip's id")->required();
   options->dance_option =
       edit->add_option("--dance", options->dance, "The dance's title (found or created); '' for none");
   options->performer_option = edit->add_option("--performer", options->performers,
@@ -132,16 +169,20 @@ void add_edit_command(CLI::App& app, Context& context, Commands& commands) {
   options->date_option = edit->add_option("--date", options->date, "YYYY, YYYY-MM or YYYY-MM-DD; '' for unknown");
   options->place_option = edit->add_option("--place", options->place, "Where it was captured");
   options->licence_option = edit->add_option("--licence", options->licence, "Licence and provenance");
-  options->notes_option = edit->add_option("--notes", options->notes, "Notes about this session");
-  edit->add_option("--tag", options->tags, "Add a tag to the take (repeat for more)");
-  edit->add_option("--untag", options->untags, "Remove a tag from the take (repeat for more)");
+  options->notes_option = edit->add_option("--notes", options->notes, "Notes about this session or clip");
+  options->label_option = edit->add_option("--label", options->label, "The clip's label (clips only)");
+  edit->add_option("--tag", options->tags, "Add a tag to the take or clip (repeat for more)");
+  edit->add_option("--untag", options->untags, "Remove a tag from the take or clip (repeat for more)");
   edit->footer(
       "One transaction; the search index follows. The take's original files, skeleton and motion stay as imported,\n"
-      "so compositions that use it export the same. Each change is printed as 'field: \"before\" -> \"after\"'.\n"
+      "and a clip's frames as segmented, so compositions that use them export the same. --dance, --performer,\n"
+      "--date, --place and --licence are a take's; --label is a clip's; --notes, --tag and --untag are both's.\n"
+      "Each change is printed as 'field: \"before\" -> \"after\"'.\n"
       "Examples:\n"
       "  motionwave edit take 3 --place \"Leeds, Stage 2\" --date 2024-05-11\n"
       "  motionwave edit take 3 --dance \"Morris: Bean Setting\" --performer \"A. Dancer\" --performer \"B. Dancer\"\n"
-      "  motionwave edit take 3 --tag solo --untag rehearsal --json");
+      "  motionwave edit take 3 --tag solo --untag rehearsal --json\n"
+      "  motionwave edit clip 12 --label \"turn left\" --notes \"checked against the score\" --tag turn");
   commands.push_back({edit, [&context, options] { return run_edit(context, *options); }});
 }
 

@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/examples.h"
+#include "motion/text_scan.h"
 #include "workflow/catalogue.h"
 #include "workflow/json_records.h"
 
@@ -20,18 +21,6 @@ struct ListOptions {
   std::string take;
   std::string method;
 };
-
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
-}
-
-std::string fixed(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
 
 std::optional<std::string> optional_text(const std::string& s) { return s.empty() ? std::nullopt : std::optional(s); }
 
@@ -65,10 +54,10 @@ int list_takes(const Context& context, const ListOptions& options) {
   out << "  id  name                      frames    fps  duration  joints  height  dance\n";
   for (const TakeRecord& t : *takes) {
     char line[512];
-    std::snprintf(line, sizeof line, "%4lld  %-24.24s %7d %6.1f %8.1fs %7d %6.2fm  %s\n", static_cast<long long>(t.id),
+    std::snprintf(line, sizeof line, "%4lld  %-24.24s %7d %6.1f %8.1fs %7d %6.2fm  %s", static_cast<long long>(t.id),
                   t.source_name.c_str(), t.frame_count, t.frame_rate, t.duration_s(), t.joint_count, t.height_m,
                   t.dance_title.c_str());
-    out << line;
+    out << line << (t.tags.empty() ? "" : "  tags: " + join_text(t.tags, ", ")) << '\n';
   }
   out << plural(takes->size(), "take") << '\n';
   return kExitOk;
@@ -87,8 +76,8 @@ int list_dances(const Context& context, const ListOptions& options) {
   }
   for (const DanceRecord& d : *dances) {
     *context.out << d.id << "  " << d.info.title << (d.info.genre.empty() ? "" : "  [" + d.info.genre + "]") << "  "
-                 << plural(d.take_count, "take") << (d.info.tags.empty() ? "" : "  tags: " + join(d.info.tags, ", "))
-                 << '\n';
+                 << plural(d.take_count, "take")
+                 << (d.info.tags.empty() ? "" : "  tags: " + join_text(d.info.tags, ", ")) << '\n';
   }
   *context.out << plural(dances->size(), "dance") << '\n';
   return kExitOk;
@@ -116,8 +105,9 @@ int list_clips(const Context& context, const ListOptions& options) {
   }
   for (const auto& [clip, rate] : *clips) {
     *context.out << clip.id << "  take " << clip.take_id << "  frames " << clip.begin_frame << ":" << clip.end_frame
-                 << "  (" << fixed(clip.begin_frame / rate, 2) << "-" << fixed(clip.end_frame / rate, 2) << " s)  "
-                 << clip.label << "  [" << clip.method << "]\n";
+                 << "  (" << format_fixed(clip.begin_frame / rate, 2) << "-" << format_fixed(clip.end_frame / rate, 2)
+                 << " s)  " << clip.label << "  [" << clip.method << "]"
+                 << (clip.tags.empty() ? "" : "  tags: " + join_text(clip.tags, ", ")) << '\n';
   }
   *context.out << plural(clips->size(), "clip") << '\n';
   return kExitOk;
@@ -146,7 +136,7 @@ int list_compositions(const Context& context) {
   }
   for (const workflow::CompositionSummary& c : *compositions) {
     *context.out << c.record.id << "  " << c.record.name << "  "
-                 << (c.problem.empty() ? join(c.refs, " + ") : "unreadable recipe: " + c.problem) << "  ("
+                 << (c.problem.empty() ? join_text(c.refs, " + ") : "unreadable recipe: " + c.problem) << "  ("
                  << c.record.created_at << ")\n";
   }
   *context.out << plural(compositions->size(), "composition") << '\n';
@@ -227,7 +217,7 @@ int show(const Context& context, const std::string& kind, const std::string& id_
 int search(const Context& context, const std::vector<std::string>& words) {
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
-  auto hits = library->search(join(words, " "));
+  auto hits = library->search(join_text(words, " "));
   if (failed(context, hits)) return kExitFailure;
   if (context.json) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();

@@ -25,6 +25,7 @@ struct ImportCommandOptions {
   std::map<std::string, std::string> fields;
   std::vector<std::string> performers;
   std::vector<std::string> tags;
+  std::vector<std::string> take_tags;
   std::string segment;  // --segment METHOD: segment each imported take
 };
 
@@ -41,7 +42,7 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
   if (!result) {
     std::string message = result.error().message;
     // The library says what it lacks; the command says which option gives it.
-    if (message.find("no ASF skeleton found") != std::string::npos) message += " (give it with --asf)";
+    if (result.error().kind == ErrorKind::MissingInput) message += " (give it with --asf)";
     report.failed.push_back({path, std::move(message)});
     return;
   }
@@ -107,8 +108,12 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
     context.error("import: give files or folders to import, or --manifest FILE.csv");
     return kExitUsage;
   }
-  const workflow::ImportRequest request{
-      {options.paths.begin(), options.paths.end()}, options.manifest, options.fields, options.performers, options.tags};
+  const workflow::ImportRequest request{{options.paths.begin(), options.paths.end()},
+                                        options.manifest,
+                                        options.fields,
+                                        options.performers,
+                                        options.tags,
+                                        options.take_tags};
   auto plan = workflow::plan_import(request);
   if (!plan) {
     context.error(plan.error().message);
@@ -157,6 +162,7 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
   add_field("--dance-notes", "dance_notes", "Notes about the dance");
   import->add_option("--performer", options->performers, "A performer (repeat for several)");
   import->add_option("--tag", options->tags, "A tag for the dance (repeat for several)");
+  import->add_option("--take-tag", options->take_tags, "A tag for each imported take itself (repeat for several)");
   add_field("--date", "date", "Capture date, YYYY-MM-DD (or YYYY-MM, YYYY)");
   add_field("--place", "place", "Where it was captured");
   add_field("--capture-system", "capture_system", "The capture system, e.g. \"Vicon MX, 12 cameras\"");
@@ -178,7 +184,7 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
       "Examples:\n"
       "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --genre modern --performer \"CMU subject 5\"\n"
       "  motionwave import data/amc/cmu86/86_01.amc --performer \"CMU subject 86\" --licence \"CMU terms\"\n"
-      "  motionwave import walk.bvh --unit cmu --tag walk --tag demo\n"
+      "  motionwave import walk.bvh --unit cmu --tag walk --tag demo --take-tag rehearsal\n"
       "  motionwave import --manifest catalogue.csv --json\n"
       "  motionwave import data/amc/cmu86 --segment ppca");
   commands.push_back({import, [&context, options] {

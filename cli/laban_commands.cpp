@@ -1,6 +1,4 @@
 // `motionwave laban generate|import|export|render|convert` (`query laban` is with the other queries).
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
 #include <fstream>
@@ -18,8 +16,7 @@
 #include "laban/svg_render.h"
 #include "motion/text_scan.h"
 #include "workflow/library_item.h"
-
-extern char** environ;
+#include "workflow/staff_png.h"
 
 namespace mw::cli {
 namespace {
@@ -305,38 +302,6 @@ struct RenderCommand {
 
 // A PNG of the SVG by rsvg-convert (Debian librsvg2-bin: the renderer GNOME uses, already a dependency of most
 // desktops, and it draws our patterns and rotated text as browsers do), run without a shell.
-Result<std::string> svg_to_png(const std::string& svg) {
-  std::error_code ignored;
-  const std::filesystem::path folder = std::filesystem::temp_directory_path(ignored);
-  auto svg_file = TemporaryFile::create(folder / "motionwave-staff.svg");
-  if (!svg_file) return svg_file.error();
-  if (Status written = svg_file->write(svg); !written) return written.error();
-  std::fflush(svg_file->stream());
-  auto png_file = TemporaryFile::create(folder / "motionwave-staff.png");
-  if (!png_file) return png_file.error();
-  const std::string svg_arg = svg_file->path().string(), out_arg = png_file->path().string();
-  std::vector<char*> argv = {const_cast<char*>("rsvg-convert"),
-                             const_cast<char*>("--format=png"),
-                             const_cast<char*>("--background-color=white"),
-                             const_cast<char*>("-o"),
-                             const_cast<char*>(out_arg.c_str()),
-                             const_cast<char*>(svg_arg.c_str()),
-                             nullptr};
-  pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, "rsvg-convert", nullptr, nullptr, argv.data(), environ);
-  int wait_status = 0;
-  const bool ran = spawned == 0 && waitpid(pid, &wait_status, 0) == pid;
-  if (spawned != 0) {
-    return Error{
-        "laban render: --format png needs rsvg-convert (Debian package librsvg2-bin; "
-        "scripts/install-deps.sh installs it)"};
-  }
-  if (!ran || !WIFEXITED(wait_status) || WEXITSTATUS(wait_status) != 0) {
-    return Error{"laban render: rsvg-convert could not convert the staff to PNG"};
-  }
-  // The temporaries are removed when they go out of scope (never published).
-  return read_regular_file(png_file->path(), uint64_t{1} << 30);
-}
 
 void print_rendered(const Context& context, const std::string& out, const std::string& format,
                     const RenderSummary& drawn, size_t svg_bytes, bool to_stdout) {
@@ -403,7 +368,8 @@ int run_render(const Context& context, const RenderCommand& command) {
   options.bars_per_column = command.bars_per_column;
   RenderSummary drawn;
   const std::string svg = render_svg(*score, options, &drawn);
-  Result<std::string> bytes = format == "png" ? svg_to_png(svg) : Result<std::string>(svg);
+  Result<std::string> bytes = format == "png" ? workflow::convert_svg_to_png(svg) : Result<std::string>(svg);
+  if (!bytes) bytes = Error{"laban render: " + bytes.error().message};
   Status status = bytes ? output->write(*bytes) : Status(bytes.error());
   if (status) status = output->commit();
   if (!status) {

@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/segment_method_options.h"
+#include "motion/text_scan.h"
 #include "workflow/segment_take.h"
 
 namespace mw::cli {
@@ -17,12 +18,6 @@ struct SegmentOptionsCli : MethodOptions {
   bool dry_run = false;
   bool force = false;
 };
-
-std::string fixed(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
 
 }  // namespace
 
@@ -145,9 +140,9 @@ void print_segment_text(const Context& context, const SegmentOptionsCli& options
   }
   out << "take " << take.id << " (" << take.source_name << "): " << segment_method_name(segment_options.method)
       << " found " << result.boundaries.size() << " boundar" << (result.boundaries.size() == 1 ? "y" : "ies") << ", "
-      << result.units.size() << " clip" << (result.units.size() == 1 ? "" : "s") << " of " << fixed(shortest, 2)
-      << " to " << fixed(longest, 2) << " s (min " << fixed(segment_options.min_length_s, 2) << " s, max "
-      << fixed(segment_options.max_length_s, 2) << " s)\n";
+      << result.units.size() << " clip" << (result.units.size() == 1 ? "" : "s") << " of " << format_fixed(shortest, 2)
+      << " to " << format_fixed(longest, 2) << " s (min " << format_fixed(segment_options.min_length_s, 2) << " s, max "
+      << format_fixed(segment_options.max_length_s, 2) << " s)\n";
   for (size_t i = 0; i < result.clips.size(); ++i) {
     const ClipSpec& clip = result.clips[i];
     char line[256];
@@ -179,7 +174,7 @@ int run_segment(const Context& context, const SegmentOptionsCli& options) {
   auto result =
       workflow::segment_take_into_clips(*library, *take, *parsed, segment_options, options.dry_run, options.force);
   if (!result) {
-    const bool orphaning = result.error().message.find("would orphan") != std::string::npos;
+    const bool orphaning = result.error().kind == ErrorKind::Referenced;
     context.error("segment take " + std::to_string(take_id) + ": " + result.error().message +
                   (orphaning ? "; --force replaces the clips anyway (check then reports the dangling reference)" : ""));
     return kExitFailure;

@@ -21,7 +21,7 @@
 namespace mw {
 
 // The schema version this build writes; files of older versions are migrated on open.
-inline constexpr int kLibrarySchemaVersion = 4;
+inline constexpr int kLibrarySchemaVersion = 5;
 
 enum class OpenMode {
   CreateIfMissing,  // create and initialise the file if it does not exist
@@ -105,6 +105,9 @@ class Library {
   // motion stay as imported. Returns one line per change ("place: \"\" -> \"Leeds\""); fails, changing nothing,
   // on a bad value or an unknown tag to remove.
   Result<std::vector<std::string>> edit_take(int64_t take_id, const TakeEdit& edit);
+
+  // The same for a clip's label, notes and tags (db/library_edit.cpp).
+  Result<std::vector<std::string>> edit_clip(int64_t clip_id, const ClipEdit& edit);
 
   // The Labanotation score of a take or clip: stored as native JSON and as symbol rows, replacing the owner's
   // previous score, in one transaction. The score must validate. Returns the score's id.

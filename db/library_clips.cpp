@@ -149,7 +149,8 @@ Result<std::vector<CompositionUse>> check_clip_users(sqlite3* db, int64_t take_i
   }
   if (!orphans.empty() && !orphan_unpinned) {
     return Error{"replacing the " + std::string(method) + " clips of take " + std::to_string(take_id) +
-                 " would orphan " + orphans + " (saved without a pin, before schema 4)"};
+                     " would orphan " + orphans + " (saved without a pin, before schema 4)",
+                 ErrorKind::Referenced};
   }
   return uses;
 }

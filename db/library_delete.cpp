@@ -110,7 +110,8 @@ Result<Deletion> Library::delete_take(int64_t take_id, bool cascade) {
     }
     if (!cascade && (!clips.empty() || !scores.empty() || !uses.empty())) {
       return Error{"take " + std::to_string(take_id) + " is still referenced by " +
-                   reference_summary(clips.size(), scores.size(), use_lines)};
+                       reference_summary(clips.size(), scores.size(), use_lines),
+                   ErrorKind::Referenced};
     }
     Deletion deletion;
     MW_TRY(delete_compositions(db, uses, deletion.removed));
@@ -153,7 +154,8 @@ Result<Deletion> Library::delete_clip(int64_t clip_id, bool cascade) {
     if (!cascade && (!scores.empty() || !orphaned.empty())) {
       MW_TRY(delete_row(db, "clip", clip_id));  // says "no clip with id N" when there is none
       return Error{"clip " + std::to_string(clip_id) + " is still referenced by " +
-                   reference_summary(0, scores.size(), orphan_lines)};
+                       reference_summary(0, scores.size(), orphan_lines),
+                   ErrorKind::Referenced};
     }
     MW_TRY(delete_compositions(db, orphaned, deletion.removed));
     for (const ScoreRow& score : scores) deletion.removed.push_back(score.line);

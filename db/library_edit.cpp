@@ -1,5 +1,5 @@
-// Editing a take's catalogue fields: its dance, performers, date, place, licence, notes and tags. One
-// transaction; the take's original files, skeleton and motion are never touched.
+// Editing a take's catalogue fields (its dance, performers, date, place, licence, notes and tags) and a clip's
+// (label, notes, tags). One transaction each; the take's original files, skeleton and motion are never touched.
 #include <algorithm>
 
 #include "db/impl/library_impl.h"
@@ -14,12 +14,6 @@ using namespace impl;  // the helpers shared by the files of Library (db/impl/li
 namespace {
 
 std::string in_quotes(std::string_view text) { return "\"" + std::string(text) + "\""; }
-
-std::string joined(const std::vector<std::string>& values) {
-  std::string out;
-  for (const std::string& value : values) out += (out.empty() ? "" : ", ") + value;
-  return out;
-}
 
 // Trimmed, valid, non-empty tags, without repeats (compared case-insensitively, as the schema's NOCASE does).
 Result<std::vector<std::string>> normalise_tags(std::string_view field, const std::vector<std::string>& tags) {
@@ -83,23 +77,30 @@ Status set_take_performers(sqlite3* db, int64_t take_id, const std::vector<std::
   return {};
 }
 
-Status change_take_tags(sqlite3* db, int64_t take_id, const TakeEdit& edit, std::vector<std::string>& changes) {
-  MW_ASSIGN_OR_RETURN(const std::vector<std::string> add, normalise_tags("tags", edit.add_tags));
-  MW_ASSIGN_OR_RETURN(const std::vector<std::string> remove, normalise_tags("untag", edit.remove_tags));
-  auto insert = Statement::prepare(db, "INSERT INTO take_tag (take_id, tag) VALUES (?1, ?2) ON CONFLICT DO NOTHING");
-  auto erase = Statement::prepare(db, "DELETE FROM take_tag WHERE take_id = ?1 AND tag = ?2");
+// Adds and removes the tags of a take or a clip (`owner` "take" or "clip": the table is OWNER_tag).
+Status change_tags(sqlite3* db, std::string_view owner, int64_t owner_id, const std::vector<std::string>& add_tags,
+                   const std::vector<std::string>& remove_tags, std::vector<std::string>& changes) {
+  MW_ASSIGN_OR_RETURN(const std::vector<std::string> add, normalise_tags("tags", add_tags));
+  MW_ASSIGN_OR_RETURN(const std::vector<std::string> remove, normalise_tags("untag", remove_tags));
+  const std::string table = std::string(owner) + "_tag";
+  const std::string column = std::string(owner) + "_id";
+  auto insert =
+      Statement::prepare(db, "INSERT INTO " + table + " (" + column + ", tag) VALUES (?1, ?2) ON CONFLICT DO NOTHING");
+  auto erase = Statement::prepare(db, "DELETE FROM " + table + " WHERE " + column + " = ?1 AND tag = ?2");
   if (!insert) return insert.error();
   if (!erase) return erase.error();
   for (const std::string& tag : remove) {
     erase->reset();
-    erase->bind(1, take_id).bind(2, tag);
+    erase->bind(1, owner_id).bind(2, tag);
     MW_TRY(erase->run());
-    if (sqlite3_changes(db) == 0) return Error{"take " + std::to_string(take_id) + " has no tag " + in_quotes(tag)};
+    if (sqlite3_changes(db) == 0) {
+      return Error{std::string(owner) + " " + std::to_string(owner_id) + " has no tag " + in_quotes(tag)};
+    }
     changes.push_back("tag removed: " + tag);
   }
   for (const std::string& tag : add) {
     insert->reset();
-    insert->bind(1, take_id).bind(2, tag);
+    insert->bind(1, owner_id).bind(2, tag);
     MW_TRY(insert->run());
     if (sqlite3_changes(db) > 0) changes.push_back("tag added: " + tag);
   }
@@ -131,7 +132,8 @@ Result<std::vector<std::string>> Library::edit_take(int64_t take_id, const TakeE
     }
     if (m.performers != take.performers) {
       MW_TRY(set_take_performers(db, take_id, m.performers));
-      changes.push_back("performers: " + in_quotes(joined(take.performers)) + " -> " + in_quotes(joined(m.performers)));
+      changes.push_back("performers: " + in_quotes(join_text(take.performers, ", ")) + " -> " +
+                        in_quotes(join_text(m.performers, ", ")));
     }
     const struct {
       const char* column;
@@ -146,9 +148,43 @@ Result<std::vector<std::string>> Library::edit_take(int64_t take_id, const TakeE
       MW_TRY(set_take_text(db, take_id, field.column, field.after));
       changes.push_back(std::string(field.column) + ": " + in_quotes(field.before) + " -> " + in_quotes(field.after));
     }
-    MW_TRY(change_take_tags(db, take_id, edit, changes));
+    MW_TRY(change_tags(db, "take", take_id, edit.add_tags, edit.remove_tags, changes));
     if (reindexed_dance) MW_TRY(index_dance(db, *reindexed_dance));
     MW_TRY(index_take(db, take_id));
+    MW_TRY(transaction->commit());
+    return changes;
+  });
+}
+
+Result<std::vector<std::string>> Library::edit_clip(int64_t clip_id, const ClipEdit& edit) {
+  return impl_->run([&]() -> Result<std::vector<std::string>> {
+    MW_TRY(impl_->require_writable());
+    sqlite3* db = impl_->db;
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
+    if (!transaction) return transaction.error();
+    auto current = Statement::prepare(db, "SELECT label, notes FROM clip WHERE id = ?1");
+    if (!current) return current.error();
+    current->bind(1, clip_id);
+    MW_ASSIGN_OR_RETURN(const bool found, current->step());
+    if (!found) return Error{"no clip with id " + std::to_string(clip_id)};
+    const struct {
+      const char* column;
+      std::string before;
+      std::optional<std::string> given;
+    } fields[] = {{"label", current->text(0), edit.label}, {"notes", current->text(1), edit.notes}};
+    std::vector<std::string> changes;
+    for (const auto& field : fields) {
+      if (!field.given) continue;
+      const std::string after = trim(*field.given);
+      MW_TRY(check_text(field.column, after));
+      if (after == field.before) continue;
+      auto update = Statement::prepare(db, std::string("UPDATE clip SET ") + field.column + " = ?1 WHERE id = ?2");
+      if (!update) return update.error();
+      update->bind(1, after).bind(2, clip_id);
+      MW_TRY(update->run());
+      changes.push_back(std::string(field.column) + ": " + in_quotes(field.before) + " -> " + in_quotes(after));
+    }
+    MW_TRY(change_tags(db, "clip", clip_id, edit.add_tags, edit.remove_tags, changes));
     MW_TRY(transaction->commit());
     return changes;
   });

@@ -94,6 +94,7 @@ Result<TakeMetadata> normalise(const TakeMetadata& given) {
   };
   MW_TRY(list("dance.tags", given.dance.tags, m.dance.tags));
   MW_TRY(list("performers", given.performers, m.performers));
+  MW_TRY(list("tags", given.tags, m.tags));
   if (m.dance.title.empty() && (!m.dance.genre.empty() || !m.dance.choreographer.empty() ||
                                 !m.dance.tradition.empty() || !m.dance.notes.empty() || !m.dance.tags.empty())) {
     return Error{"dance: genre, choreographer, tradition, notes or tags given without a title"};
@@ -336,6 +337,13 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
         link->reset();
         link->bind(1, result.take_id).bind(2, performer_ids[i]).bind(3, static_cast<int64_t>(i));
         if (auto status = link->run(); !status) return fail(status.error());
+      }
+      auto tag = Statement::prepare(db, "INSERT INTO take_tag (take_id, tag) VALUES (?1, ?2)");
+      if (!tag) return fail(tag.error());
+      for (const std::string& value : meta->tags) {
+        tag->reset();
+        tag->bind(1, result.take_id).bind(2, value);
+        if (auto status = tag->run(); !status) return fail(status.error());
       }
     }
 

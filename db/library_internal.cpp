@@ -93,6 +93,19 @@ Result<std::vector<std::string>> string_column(sqlite3* db, std::string_view sql
   return values;
 }
 
+Result<std::vector<int64_t>> id_column(sqlite3* db, std::string_view sql, int64_t id) {
+  auto statement = Statement::prepare(db, sql);
+  if (!statement) return statement.error();
+  statement->bind(1, id);
+  std::vector<int64_t> values;
+  for (;;) {
+    MW_ASSIGN_OR_RETURN(const bool row, statement->step());
+    if (!row) break;
+    values.push_back(statement->int64(0));
+  }
+  return values;
+}
+
 Result<std::vector<std::string>> dance_tags(sqlite3* db, int64_t dance_id) {
   return string_column(db, "SELECT tag FROM dance_tag WHERE dance_id = ?1 ORDER BY id", dance_id);
 }

@@ -30,21 +30,12 @@ using namespace impl;  // the helpers shared by the files of Library (db/impl/li
 
 namespace impl {
 
-std::string join(const std::vector<std::string>& values, std::string_view separator) {
-  std::string out;
-  for (size_t i = 0; i < values.size(); ++i) {
-    if (i) out += separator;
-    out += values[i];
-  }
-  return out;
-}
-
 // ---- search index ------------------------------------------------------------------------------------------
 
 constexpr const char* kDanceFtsColumns[] = {"title", "genre", "choreographer", "tradition", "notes", "tags"};
-constexpr const char* kTakeFtsColumns[] = {"dance_title",    "genre",       "choreographer", "tradition",
-                                           "dance_notes",    "tags",        "performers",    "place",
-                                           "capture_system", "source_name", "licence",       "notes"};
+constexpr const char* kTakeFtsColumns[] = {
+    "dance_title", "genre",          "choreographer", "tradition", "dance_notes", "tags",     "performers",
+    "place",       "capture_system", "source_name",   "licence",   "notes",       "take_tags"};
 
 // The dance_fts row a dance should have: title, genre, choreographer, tradition, notes, tags.
 Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id) {
@@ -59,12 +50,12 @@ Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id)
   for (int i = 0; i < 5; ++i) values.push_back(statement->text(i));
   auto tags = dance_tags(db, dance_id);
   if (!tags) return tags.error();
-  values.push_back(join(*tags, ", "));
+  values.push_back(join_text(*tags, ", "));
   return values;
 }
 
 // The take_fts row a take should have: its dance's text (empty without a dance), then performers, place,
-// capture system, source name, licence and notes.
+// capture system, source name, licence, notes and the take's own tags.
 Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id) {
   auto statement = Statement::prepare(
       db, "SELECT dance_id, place, capture_system, source_name, licence, notes FROM take WHERE id = ?1");
@@ -81,8 +72,11 @@ Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id) {
   }
   auto performers = take_performers(db, take_id);
   if (!performers) return performers.error();
-  values.push_back(join(*performers, ", "));
+  values.push_back(join_text(*performers, ", "));
   for (int i = 1; i < 6; ++i) values.push_back(statement->text(i));
+  auto tags = string_column(db, "SELECT tag FROM take_tag WHERE take_id = ?1 ORDER BY id", take_id);
+  if (!tags) return tags.error();
+  values.push_back(join_text(*tags, ", "));
   return values;
 }
 
@@ -117,16 +111,8 @@ Status index_dance(sqlite3* db, int64_t dance_id) {
   auto values = dance_fts_values(db, dance_id);
   if (!values) return values.error();
   MW_TRY(write_fts_row(db, "dance_fts", kDanceFtsColumns, dance_id, *values));
-  auto takes = Statement::prepare(db, "SELECT id FROM take WHERE dance_id = ?1 ORDER BY id");
-  if (!takes) return takes.error();
-  takes->bind(1, dance_id);
-  std::vector<int64_t> ids;
-  for (;;) {
-    auto row = takes->step();
-    if (!row) return row.error();
-    if (!*row) break;
-    ids.push_back(takes->int64(0));
-  }
+  MW_ASSIGN_OR_RETURN(const std::vector<int64_t> ids,
+                      id_column(db, "SELECT id FROM take WHERE dance_id = ?1 ORDER BY id", dance_id));
   for (int64_t id : ids) MW_TRY(index_take(db, id));
   return {};
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "db/impl/bodies_seed.h"
+#include "db/impl/library_internal.h"
 #include "db/impl/sqlite_util.h"
 #include "db/sha256.h"
 
@@ -375,11 +376,30 @@ Status migrate_to_v4(sqlite3* db) {
   return {};
 }
 
+// Version 5: a take's own tags are searchable. take_fts gains a last column, take_tags (FTS5 tables cannot gain
+// columns, so it is made anew and every take's row written again, from the rows it indexes).
+constexpr std::string_view kSchemaV5 = R"sql(
+DROP TABLE take_fts;
+CREATE VIRTUAL TABLE take_fts USING fts5(
+  dance_title, genre, choreographer, tradition, dance_notes, tags,
+  performers, place, capture_system, source_name, licence, notes, take_tags,
+  tokenize = 'unicode61 remove_diacritics 2');
+)sql";
+
+Status migrate_to_v5(sqlite3* db) {
+  MW_TRY(exec(db, kSchemaV5));
+  MW_ASSIGN_OR_RETURN(const std::vector<int64_t> takes,
+                      id_column(db, "SELECT id FROM take WHERE id > ?1 ORDER BY id", 0));
+  for (const int64_t id : takes) MW_TRY(index_take(db, id));
+  return {};
+}
+
 constexpr Migration kMigrations[] = {
     {1, "catalogue, originals, skeletons, motions, clips, search index", &migrate_to_v1},
     {2, "Labanotation scores and their symbols; compositions", &migrate_to_v2},
     {3, "body models, with the shipped ones", &migrate_to_v3},
     {4, "ids never reused, dedup over all files, take and clip tags, composition pins", &migrate_to_v4},
+    {5, "a take's own tags in the search index", &migrate_to_v5},
 };
 
 }  // namespace

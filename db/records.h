@@ -35,9 +35,10 @@ struct TakeMetadata {
   std::vector<std::string> performers;  // in credit order; found or created by name
   std::string date;                     // "", "YYYY", "YYYY-MM" or "YYYY-MM-DD"
   std::string place;
-  std::string capture_system;  // "Vicon MX, 12 cameras"
-  std::string licence;         // licence and provenance, free text
-  std::string notes;           // about this session (the dance's notes are in `dance.notes`)
+  std::string capture_system;     // "Vicon MX, 12 cameras"
+  std::string licence;            // licence and provenance, free text
+  std::string notes;              // about this session (the dance's notes are in `dance.notes`)
+  std::vector<std::string> tags;  // the take's own tags (the dance's are in `dance.tags`)
 };
 
 struct TakeRecord {
@@ -224,6 +225,15 @@ struct TakeEdit {
   std::optional<std::string> date{};
   std::optional<std::string> place{};
   std::optional<std::string> licence{};
+  std::optional<std::string> notes{};
+  std::vector<std::string> add_tags{};
+  std::vector<std::string> remove_tags{};
+};
+
+// Changes to a clip's catalogue fields; unset fields stay. Its frames and method are never changed (segment and
+// delete do that).
+struct ClipEdit {
+  std::optional<std::string> label{};
   std::optional<std::string> notes{};
   std::vector<std::string> add_tags{};
   std::vector<std::string> remove_tags{};

@@ -1,19 +1,8 @@
 #include "laban/impl/json_util.h"
 
-namespace mw::impl {
+#include "motion/text_scan.h"
 
-std::pair<int, int> line_column(std::string_view text, size_t offset) {
-  int line = 1, column = 1;
-  for (size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
-}
+namespace mw::impl {
 
 Result<nlohmann::ordered_json> parse_json(std::string_view text, std::string_view file_name) {
   try {
@@ -21,7 +10,7 @@ Result<nlohmann::ordered_json> parse_json(std::string_view text, std::string_vie
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is 1-based and points just past the offending character.
     const size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    const auto [line, column] = line_column(text, offset);
+    const auto [line, column] = text_position(text, offset);
     std::string what = e.what();
     // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: " prefix.
     const auto colon = what.find(": ");

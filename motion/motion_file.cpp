@@ -35,7 +35,8 @@ Result<std::filesystem::path> find_asf_for(const std::filesystem::path& amc_path
   }
   if (best) return *best;
   return Error{amc_path.string() + ": no ASF skeleton found beside it (" + std::to_string(candidates.size()) +
-               " .asf files in " + folder.string() + "); name the ASF to read it with"};
+                   " .asf files in " + folder.string() + "); name the ASF to read it with",
+               ErrorKind::MissingInput};
 }
 
 Result<ParsedMotion> read_motion_file(const std::filesystem::path& path, const ReadOptions& options,

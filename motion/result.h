@@ -9,8 +9,17 @@
 
 namespace mw {
 
+// What kind of failure an Error is, for a caller that answers some kinds differently (the command adds its advice
+// to a refusal it can lift with a flag) without reading the message.
+enum class ErrorKind {
+  Failed,        // anything else
+  Referenced,    // refused because other rows refer to what would change or go (delete, re-segmenting)
+  MissingInput,  // a file the reader needs was not found (an AMC's ASF)
+};
+
 struct Error {
   std::string message;
+  ErrorKind kind = ErrorKind::Failed;
 };
 
 // "file:line:column: what" as compilers print it; line and column are 1-based, 0 leaves them out.

@@ -1,6 +1,7 @@
 #include "motion/text_scan.h"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace mw {
 namespace {
@@ -35,6 +36,21 @@ std::string to_lower_ascii(std::string_view text) {
   std::string out(text);
   std::transform(out.begin(), out.end(), out.begin(), ascii_lower);
   return out;
+}
+
+std::string join_text(const std::vector<std::string>& items, std::string_view separator) {
+  std::string out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    if (i) out += separator;
+    out += items[i];
+  }
+  return out;
+}
+
+std::string format_fixed(double value, int digits) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
 }
 
 TextPosition text_position(std::string_view text, size_t offset) {

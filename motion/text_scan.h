@@ -6,6 +6,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "motion/result.h"
 
@@ -26,6 +27,12 @@ Error unknown_name_error(std::string_view what, std::string_view given, std::spa
 
 // `text` in ASCII lower case ("DANCE" -> "dance"); other bytes unchanged.
 std::string to_lower_ascii(std::string_view text);
+
+// The items with `separator` between them: {"a", "b"}, ", " -> "a, b".
+std::string join_text(const std::vector<std::string>& items, std::string_view separator);
+
+// `value` with `digits` digits after the point ("%.*f", C locale): 1.23456, 2 -> "1.23".
+std::string format_fixed(double value, int digits);
 
 // Where a byte of a text is, as an editor shows it: line and column, both 1-based; the column counts bytes.
 struct TextPosition {

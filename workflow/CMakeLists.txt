@@ -19,6 +19,7 @@ add_library(mw_workflow STATIC
   catalogue.cpp
   item_export.cpp
   next_clips.cpp
+  staff_png.cpp
 )
 mw_install_module(mw_workflow workflow)
 target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion)

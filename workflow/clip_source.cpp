@@ -45,6 +45,19 @@ Result<ClipRef> parse_clip_ref(std::string_view text) {
   return ref;
 }
 
+Result<LibraryItem> find_referenced_item(const Library& library, const ClipRef& ref) {
+  switch (ref.kind) {
+    case ClipRef::Kind::File:
+      return Error{"'" + ref.text + "' is a file, not a take or clip of the library"};
+    case ClipRef::Kind::Clip:
+      return find_library_item(library, ScoreOwner{ScoreOwner::Kind::Clip, ref.id});
+    case ClipRef::Kind::Take:
+      break;
+  }
+  return ref.range ? find_take_range(library, ref.id, *ref.range)
+                   : find_library_item(library, ScoreOwner{ScoreOwner::Kind::Take, ref.id});
+}
+
 Result<SourceClip> load_clip_source(const ClipRef& ref, const LibraryAccess& library_access) {
   if (ref.kind == ClipRef::Kind::File) {
     MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_motion_file(ref.file));
@@ -52,18 +65,14 @@ Result<SourceClip> load_clip_source(const ClipRef& ref, const LibraryAccess& lib
   }
   const Library* library = library_access ? library_access() : nullptr;
   if (!library) return Error{"no library"};
-  Result<LibraryItem> item = ref.kind == ClipRef::Kind::Clip
-                                 ? find_library_item(*library, ScoreOwner{ScoreOwner::Kind::Clip, ref.id})
-                             : ref.range ? find_take_range(*library, ref.id, *ref.range)
-                                         : find_library_item(*library, ScoreOwner{ScoreOwner::Kind::Take, ref.id});
-  if (!item) return item.error();
-  auto parsed = load_item_motion(*library, *item);
+  MW_ASSIGN_OR_RETURN(const LibraryItem item, find_referenced_item(*library, ref));
+  auto parsed = load_item_motion(*library, item);
   if (!parsed) {
     // A clip or range the motion cannot be cut to is the reference's fault: say which one.
     return ref.kind == ClipRef::Kind::Clip || ref.range ? Error{ref.text + ": " + parsed.error().message}
                                                         : parsed.error();
   }
-  MW_ASSIGN_OR_RETURN(std::optional<Score> score, find_item_score(*library, *item));
+  MW_ASSIGN_OR_RETURN(std::optional<Score> score, find_item_score(*library, item));
   return SourceClip{ref.text, std::move(parsed->skeleton), std::move(parsed->motion), std::move(score)};
 }
 

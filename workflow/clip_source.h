@@ -13,6 +13,7 @@
 #include "db/library.h"
 #include "motion/frame_range.h"
 #include "motion/result.h"
+#include "workflow/library_item.h"
 
 namespace mw::workflow {
 
@@ -30,6 +31,10 @@ Result<ClipRef> parse_clip_ref(std::string_view text);
 
 // Whether the reference names the library (clip: or take:), so that a recipe of it can be replayed later.
 bool is_library_ref(std::string_view text);
+
+// The take, clip or part of a take a library reference names (its take and frames); fails for a file, and when the
+// library holds no such take or clip.
+Result<LibraryItem> find_referenced_item(const Library& library, const ClipRef& ref);
 
 // The library, opened when a reference first needs it; nullptr when it cannot be opened (the opener reports why).
 using LibraryAccess = std::function<const Library*()>;

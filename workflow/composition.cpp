@@ -9,13 +9,6 @@
 namespace mw::workflow {
 namespace {
 
-// Frames `range` of the take with its skeleton, as a pin reads and hashes them.
-Result<ParsedMotion> read_take_frames(const Library& library, int64_t take_id, const FrameRange& range) {
-  MW_ASSIGN_OR_RETURN(ParsedMotion parsed, library.load_motion(take_id));
-  MW_ASSIGN_OR_RETURN(parsed.motion, extract_frames(parsed.motion, range.begin, range.end));
-  return parsed;
-}
-
 // Retargets sources of different rigs onto the standard skeleton and joins them with the recipe's joins.
 Result<ComposedRecipe> compose_sources(std::vector<SourceClip> clips, const Recipe& recipe) {
   ComposedRecipe out;
@@ -30,10 +23,11 @@ Result<ComposedRecipe> compose_sources(std::vector<SourceClip> clips, const Reci
 
 // The source a pin stands for, or why it cannot be read as it was.
 Result<SourceClip> read_pinned_source(const Library& library, const CompositionSource& pin, const std::string& where) {
-  if (!library.get_take(pin.take_id)) {
+  auto item = find_take_range(library, pin.take_id, {pin.begin_frame, pin.end_frame});
+  if (!item) {
     return Error{where + "take " + std::to_string(pin.take_id) + ", which it read, is no longer in the library"};
   }
-  auto parsed = read_take_frames(library, pin.take_id, {pin.begin_frame, pin.end_frame});
+  auto parsed = load_item_motion(library, *item);
   if (!parsed) return Error{where + parsed.error().message};
   MW_ASSIGN_OR_RETURN(const std::string hash, motion_content_sha256(parsed->skeleton, parsed->motion));
   if (hash != pin.motion_sha256) {
@@ -82,13 +76,11 @@ Result<std::vector<CompositionSource>> pin_recipe_sources(const Recipe& recipe, 
   for (size_t k = 0; k < recipe.steps.size(); ++k) {
     const RecipeStep& step = recipe.steps[k];
     MW_ASSIGN_OR_RETURN(const ClipRef ref, parse_clip_ref(step.ref));
-    if (ref.kind == ClipRef::Kind::File)
+    if (ref.kind == ClipRef::Kind::File) {
       return Error{"'" + step.ref + "' is a file; only library references are pinned"};
-    MW_ASSIGN_OR_RETURN(const LibraryItem item,
-                        ref.kind == ClipRef::Kind::Clip ? find_library_item(library, {ScoreOwner::Kind::Clip, ref.id})
-                        : ref.range                     ? find_take_range(library, ref.id, *ref.range)
-                                                        : find_library_item(library, {ScoreOwner::Kind::Take, ref.id}));
-    auto parsed = read_take_frames(library, item.take_id, item.frames);
+    }
+    MW_ASSIGN_OR_RETURN(const LibraryItem item, find_referenced_item(library, ref));
+    auto parsed = load_item_motion(library, item);
     if (!parsed) return Error{step.ref + ": " + parsed.error().message};
     CompositionSource pin;
     pin.position = static_cast<int>(k);

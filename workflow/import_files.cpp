@@ -101,6 +101,7 @@ Result<ImportPlan> plan_import(const ImportRequest& request) {
   defaults.fields = request.fields;
   defaults.performers = request.performers;
   defaults.tags = request.tags;
+  defaults.take_tags = request.take_tags;
   ImportPlan plan;
   for (const std::filesystem::path& path : request.paths) {
     ImportItem item = defaults;
@@ -118,6 +119,8 @@ Result<ImportPlan> plan_import(const ImportRequest& request) {
         item.performers = split_list(value);
       } else if (name == "tags") {
         item.tags = split_list(value);
+      } else if (name == "take_tags") {
+        item.take_tags = split_list(value);
       } else {
         item.fields[name] = value;
       }
@@ -141,11 +144,12 @@ TakeMetadata import_metadata(const ImportItem& item) {
   metadata.capture_system = field(item, "capture_system");
   metadata.licence = field(item, "licence");
   metadata.notes = field(item, "notes");
+  metadata.tags = item.take_tags;
   return metadata;
 }
 
 Result<ImportedFile> import_file(Library& library, const ImportItem& item, const ImportFileOptions& options) {
-  auto fail = [&](const Error& error) { return Error{with_origin(item, error.message)}; };
+  auto fail = [&](const Error& error) { return Error{with_origin(item, error.message), error.kind}; };
   ImportedFile out;
   out.name = item.path.filename().string();
   auto bytes = read_file_bytes(item.path);

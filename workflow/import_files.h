@@ -27,7 +27,8 @@ struct ImportRequest {
   std::filesystem::path manifest;            // a CSV with a `path` column, or empty
   CatalogueFields fields;                    // for every file; a manifest row's own values override them
   std::vector<std::string> performers;
-  std::vector<std::string> tags;
+  std::vector<std::string> tags;       // the dance's
+  std::vector<std::string> take_tags;  // each take's own
 };
 
 // One file to import, with the catalogue fields that apply to it.
@@ -35,8 +36,9 @@ struct ImportItem {
   std::filesystem::path path;
   CatalogueFields fields;
   std::vector<std::string> performers;
-  std::vector<std::string> tags;
-  std::string origin;  // "manifest.csv:4", where the item came from, or empty
+  std::vector<std::string> tags;       // the dance's
+  std::vector<std::string> take_tags;  // the take's own
+  std::string origin;                  // "manifest.csv:4", where the item came from, or empty
 };
 
 struct ImportFailure {

@@ -14,6 +14,7 @@ nlohmann::ordered_json to_json(const TakeRecord& take) {
       {"capture_system", take.capture_system},
       {"licence", take.licence},
       {"notes", take.notes},
+      {"tags", take.tags},
       {"frames", take.frame_count},
       {"frame_rate", take.frame_rate},
       {"duration_s", take.duration_s()},
@@ -55,6 +56,8 @@ nlohmann::ordered_json to_json(const ClipRecord& clip, double frame_rate) {
       {"label", clip.label},
       {"method", clip.method},
       {"parameters", parameters},
+      {"notes", clip.notes},
+      {"tags", clip.tags},
       {"created_at", clip.created_at},
   };
 }

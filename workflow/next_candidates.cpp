@@ -9,31 +9,13 @@ namespace {
 
 bool overlaps(const FrameRange& a, const FrameRange& b) { return a.begin < b.end && b.begin < a.end; }
 
-// The take and frames a library reference covers; nullopt for a file.
-Result<std::optional<LibraryItem>> reference_frames(const Library& library, const ClipRef& reference) {
-  switch (reference.kind) {
-    case ClipRef::Kind::File:
-      return std::optional<LibraryItem>();
-    case ClipRef::Kind::Clip: {
-      MW_ASSIGN_OR_RETURN(LibraryItem item,
-                          find_library_item(library, ScoreOwner{ScoreOwner::Kind::Clip, reference.id}));
-      return std::optional<LibraryItem>(item);
-    }
-    case ClipRef::Kind::Take:
-      break;
-  }
-  if (reference.range) {
-    MW_ASSIGN_OR_RETURN(LibraryItem item, find_take_range(library, reference.id, *reference.range));
-    return std::optional<LibraryItem>(item);
-  }
-  MW_ASSIGN_OR_RETURN(LibraryItem item, find_library_item(library, ScoreOwner{ScoreOwner::Kind::Take, reference.id}));
-  return std::optional<LibraryItem>(item);
-}
-
 }  // namespace
 
 Result<std::vector<std::string>> list_next_candidates(const Library& library, const ClipRef& reference) {
-  MW_ASSIGN_OR_RETURN(const std::optional<LibraryItem> own, reference_frames(library, reference));
+  std::optional<LibraryItem> own;  // a file shares frames with nothing in the library
+  if (reference.kind != ClipRef::Kind::File) {
+    MW_ASSIGN_OR_RETURN(own, find_referenced_item(library, reference));
+  }
   MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips());
   MW_ASSIGN_OR_RETURN(const std::vector<TakeRecord> takes, library.list_takes());
   std::vector<std::string> refs;

@@ -26,7 +26,7 @@ struct Library::Impl {
   auto run(F&& body) const -> decltype(body()) {
     try {
       auto result = body();
-      if (!result) return Error{label + ": " + result.error().message};
+      if (!result) return Error{label + ": " + result.error().message, result.error().kind};
       return result;
     } catch (const std::exception& e) {
       return Error{label + ": unexpected failure: " + e.what()};

@@ -21,7 +21,9 @@ namespace mw::impl {
 // library_internal.cpp
 Status check_text(std::string_view field, std::string_view value);  // valid UTF-8 without NUL characters
 Status bump_generation(sqlite3* db);  // the library's generation, counted up by every motion or clip change
+// The first column of `sql`'s rows, with `id` bound to ?1.
 Result<std::vector<std::string>> string_column(sqlite3* db, std::string_view sql, int64_t id);
+Result<std::vector<int64_t>> id_column(sqlite3* db, std::string_view sql, int64_t id);
 Result<std::vector<std::string>> dance_tags(sqlite3* db, int64_t dance_id);
 Result<std::vector<std::string>> take_performers(sqlite3* db, int64_t take_id);
 Result<int> take_frame_count(sqlite3* db, int64_t take_id);  // and that the take exists

@@ -12,7 +12,4 @@ namespace mw::impl {
 // Parses JSON keeping object key order; a syntax error becomes "file:line:column: message".
 Result<nlohmann::ordered_json> parse_json(std::string_view text, std::string_view file_name);
 
-// Line and column (1-based) of a byte offset in text.
-std::pair<int, int> line_column(std::string_view text, size_t offset);
-
 }  // namespace mw::impl

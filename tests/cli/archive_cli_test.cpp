@@ -7,7 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.h"
+#include "cli/library_cli_support.h"
 #include "common/test_data.h"
 #include "db/library.h"
 
@@ -18,36 +18,13 @@ namespace fs = std::filesystem;
 using mw::testing::data_path;
 using mw::testing::RunResult;
 
-class ArchiveCli : public mw::testing::LibraryCliTest {
+class ArchiveCli : public mw::testing::ArchiveCliTest {
  protected:
   void SetUp() override {
-    LibraryCliTest::SetUp();
+    ArchiveCliTest::SetUp();
     ASSERT_EQ(run({"import", data_path("bvh/wspr/walk.bvh").string()}).status, 0);
     before_ = dump();
   }
-  std::string dump() {
-    auto library = Library::open(library_, OpenMode::ReadOnly);
-    EXPECT_TRUE(library.ok()) << (library.ok() ? "" : library.error().message);
-    if (!library) return {};
-    auto text = library->dump();
-    return text.ok() ? *text : std::string();
-  }
-  // Exit 1, one line naming `file` and holding `expected`, no internal error, the library as it was.
-  void expect_one_line_refusal(const RunResult& result, const std::string& file, const std::string& expected) {
-    EXPECT_EQ(result.status, 1) << result.err;
-    EXPECT_NE(result.err.find("motionwave: "), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find(file), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
-    EXPECT_EQ(result.err.find("internal error"), std::string::npos) << result.err;
-    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
-    EXPECT_EQ(dump(), before_);
-  }
-  static std::string read(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  static void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-  std::string before_;
 };
 
 // The mutation runs' first crash: a BVH whose Frame Time is tiny or huge made `laban generate --file` overflow an
@@ -65,7 +42,7 @@ TEST_F(ArchiveCli, LabanGenerateOnAMutatedFrameTimeIsOneLine) {
     write(dir_ / "mutated.bvh", text);
     const RunResult result = run({"laban", "generate", "--file", "mutated.bvh", "--out", "score.json"});
     SCOPED_TRACE(value);
-    expect_one_line_refusal(result, where, "frame");
+    expect_one_line_refusal(result, {where, "frame"});
     EXPECT_FALSE(fs::exists(dir_ / "score.json"));
   }
 }
@@ -85,7 +62,7 @@ TEST_F(ArchiveCli, AnAmcFrameNumberNearTwoToThe31IsOneLineOnImport) {
   write(dir_ / "86_near.amc", text);
   fs::copy_file(data_path("amc/cmu86/86.asf"), dir_ / "86.asf");
   const RunResult result = run({"import", "86_near.amc"});
-  expect_one_line_refusal(result, "86_near.amc", "frame number");
+  expect_one_line_refusal(result, {"86_near.amc", "frame number"});
 }
 
 // The third: a LabanotationSuite score with a huge start time made `laban render --file` run past 30 s and 1.6 GB.
@@ -101,7 +78,7 @@ TEST_F(ArchiveCli, AHugeStartTimeIsRefusedBeforeDrawing) {
   const auto started = std::chrono::steady_clock::now();
   const RunResult result = run({"laban", "render", "--file", "huge start.json", "--out", "staff.svg"});
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  expect_one_line_refusal(result, "huge start.json", "24 hours");
+  expect_one_line_refusal(result, {"huge start.json", "24 hours"});
   EXPECT_FALSE(fs::exists(dir_ / "staff.svg"));
   EXPECT_LT(seconds, 20.0);  // refused after reading, not after drawing: about 0.1 s; generous for loaded machines
 }
@@ -142,11 +119,11 @@ TEST_F(ArchiveCli, AnAmcTakeExportsWholeIntoAFolder) {
   EXPECT_EQ(run({"export", "take", id, "--format", "original", "--out", (dir_ / "out").string(), "--force"}).status, 0);
   // A single file named as the other format is refused, not an .amc written under an ASF's name.
   const RunResult asf = run({"export", "take", id, "--format", "original", "--out", "x.asf"});
-  expect_one_line_refusal(asf, "x.asf", "give a folder (--out DIR/)");
+  expect_one_line_refusal(asf, {"x.asf", "give a folder (--out DIR/)"});
   EXPECT_FALSE(fs::exists(dir_ / "x.asf"));
   // A folder that is not there is one line too.
   const RunResult missing = run({"export", "take", id, "--format", "original", "--out", "nowhere/"});
-  expect_one_line_refusal(missing, "nowhere", "does not exist");
+  expect_one_line_refusal(missing, {"nowhere", "does not exist"});
 }
 
 // A mistyped --library is an error for every command but init, and no file appears.
@@ -178,6 +155,20 @@ TEST_F(ArchiveCli, AMistypedLibraryIsAnErrorForEveryCommandButInit) {
   const RunResult init = mw::testing::run_motionwave({"--library", typo.string(), "init"}, dir_);
   EXPECT_EQ(init.status, 0) << init.err;
   EXPECT_TRUE(fs::exists(typo));
+}
+
+// An AMC without its ASF beside it: the library says what it lacks (MissingInput), the command which option gives
+// it; nothing is imported.
+TEST_F(ArchiveCli, AnAmcWithoutItsAsfSaysWhichOptionGivesIt) {
+  const fs::path lonely = dir_ / "lonely";
+  fs::create_directories(lonely);
+  fs::copy_file(data_path("amc/cmu86/86_01.amc"), lonely / "86_01.amc");
+  const nlohmann::json report = run_json({"import", (lonely / "86_01.amc").string()}, 1);
+  ASSERT_EQ(report["failed"].size(), 1u) << report.dump();
+  const std::string error = report["failed"][0]["error"].get<std::string>();
+  EXPECT_NE(error.find("no ASF skeleton found beside it"), std::string::npos) << error;
+  EXPECT_NE(error.find("(give it with --asf)"), std::string::npos) << error;
+  EXPECT_EQ(dump(), before_);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.h"
+#include "cli/library_cli_support.h"
 #include "common/test_data.h"
 #include "db/library.h"
 #include "motion/bvh.h"
@@ -17,18 +17,7 @@ using mw::testing::run_motionwave;
 using mw::testing::RunResult;
 using nlohmann::json;
 
-class Cli : public mw::testing::LibraryCliTest {
- protected:
-  void SetUp() override { LibraryCliTest::SetUp(); }
-  std::string dump() {
-    auto library = Library::open(library_, OpenMode::MustExist);
-    EXPECT_TRUE(library.ok());
-    if (!library) return {};
-    auto text = library->dump();
-    EXPECT_TRUE(text.ok());
-    return text.ok() ? *text : std::string();
-  }
-};
+class Cli : public mw::testing::ArchiveCliTest {};
 
 TEST_F(Cli, ImportsFoldersAndReportsEachTake) {
   const json report = run_json({"import", data_path("bvh/cmu05").string(), "--dance", "Modern dance study", "--genre",

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.h"
+#include "cli/library_cli_support.h"
 #include "common/test_data.h"
 #include "db/library.h"
 
@@ -20,37 +20,19 @@ using mw::testing::data_path;
 using mw::testing::RunResult;
 using nlohmann::json;
 
-class HostileCli : public mw::testing::LibraryCliTest {
+class HostileCli : public mw::testing::ArchiveCliTest {
  protected:
   void SetUp() override {
-    LibraryCliTest::SetUp();
+    ArchiveCliTest::SetUp();
     walk_ = data_path("bvh/wspr/walk.bvh").string();
     ASSERT_EQ(run({"import", walk_}).status, 0);
     before_ = dump();
   }
-  std::string dump() {
-    auto library = Library::open(library_, OpenMode::ReadOnly);
-    EXPECT_TRUE(library.ok()) << (library.ok() ? "" : library.error().message);
-    if (!library) return {};
-    auto text = library->dump();
-    return text.ok() ? *text : std::string();
-  }
   // Exit 1 with one line naming `expected`, never an internal error, and the library as it was.
   void expect_refused(const std::vector<std::string>& args, const std::string& expected) {
-    const RunResult result = run(args);
-    EXPECT_EQ(result.status, 1) << result.err;
-    EXPECT_NE(result.err.find(expected), std::string::npos) << result.err;
-    EXPECT_EQ(result.err.find("internal error"), std::string::npos) << result.err;
-    EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
-    EXPECT_EQ(dump(), before_);
+    expect_one_line_refusal(run(args), {expected});
   }
-  static std::string read(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  static void write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
   std::string walk_;
-  std::string before_;
 };
 
 TEST_F(HostileCli, AnOutputNeverReplacesTheLibraryOrItsFiles) {

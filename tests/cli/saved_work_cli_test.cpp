@@ -9,7 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.h"
+#include "cli/library_cli_support.h"
 #include "common/test_data.h"
 #include "db/library.h"
 
@@ -20,30 +20,15 @@ namespace fs = std::filesystem;
 using mw::testing::data_path;
 using mw::testing::RunResult;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-class SavedWork : public mw::testing::LibraryCliTest {
+class SavedWork : public mw::testing::ArchiveCliTest {
  protected:
   void SetUp() override {
-    LibraryCliTest::SetUp();
+    ArchiveCliTest::SetUp();
     ASSERT_EQ(run({"import", data_path("bvh/cmu05/005_02.bvh").string()}).status, 0);
     ASSERT_EQ(run({"laban", "generate", "take", "1", "--save"}).status, 0);
     const nlohmann::json segmented = run_json({"segment", "take", "1"});
     ASSERT_GE(segmented["clips"].size(), 3u) << segmented.dump();
     for (const auto& clip : segmented["clips"]) clips_.push_back(clip["id"].get<int64_t>());
-  }
-  std::string dump() {
-    auto library = Library::open(library_, OpenMode::ReadOnly);
-    if (!library) {  // two failed dumps must not compare equal
-      ADD_FAILURE() << library.error().message;
-      return "cannot open: " + library.error().message;
-    }
-    auto text = library->dump();
-    if (!text) ADD_FAILURE() << text.error().message;
-    return text ? *text : text.error().message;
   }
   void raw_sql(const std::string& sql) {
     sqlite3* db = nullptr;
@@ -61,7 +46,7 @@ class SavedWork : public mw::testing::LibraryCliTest {
         run({"export", "composition", std::to_string(id), "--out", name + ".bvh", "--score-out", name + ".json"});
     if (result) *result = ran;
     if (ran.status != 0) return {};
-    return {read_file(dir_ / (name + ".bvh")), read_file(dir_ / (name + ".json"))};
+    return {read(dir_ / (name + ".bvh")), read(dir_ / (name + ".json"))};
   }
   std::vector<int64_t> clips_;
 };
@@ -127,6 +112,8 @@ TEST_F(SavedWork, DeleteRefusesWhileReferencedAndCascadesOnRequest) {
   EXPECT_EQ(refused.status, 1);
   EXPECT_NE(refused.err.find("still referenced"), std::string::npos) << refused.err;
   EXPECT_NE(refused.err.find("composition 1 (phrase)"), std::string::npos) << refused.err;
+  // The library refuses as Referenced; the command adds the flag that lifts it.
+  EXPECT_NE(refused.err.find("; --cascade deletes them with it, listing each"), std::string::npos) << refused.err;
   EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
   EXPECT_EQ(dump(), dumped);
   // A clip with a score is refused too; a pinned composition does not hold its clip.
@@ -160,6 +147,7 @@ TEST_F(SavedWork, SegmentRefusesToOrphanAnUnpinnedCompositionWithoutForce) {
   const RunResult refused = run({"segment", "take", "1", "--min-length", "0.8"});
   EXPECT_EQ(refused.status, 1);
   EXPECT_NE(refused.err.find("would orphan composition 1 (old)"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("; --force replaces the clips anyway"), std::string::npos) << refused.err;
   EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
   EXPECT_EQ(dump(), dumped);
   const RunResult forced = run({"segment", "take", "1", "--min-length", "0.8", "--force"});

@@ -12,6 +12,7 @@ mw_add_gtest(db_tests
     migration_test.cpp
     migration_v4_test.cpp
     library_saved_work_test.cpp
+    library_tags_test.cpp
     library_scores_test.cpp
     body_store_test.cpp
     db_test_support.cpp

@@ -112,4 +112,15 @@ Library create_library(const std::filesystem::path& path) {
   return std::move(library).value();
 }
 
+std::vector<std::string> search_order(const Library& library, std::string_view text) {
+  auto hits = library.search(text);
+  EXPECT_TRUE(hits.ok()) << (hits.ok() ? "" : hits.error().message);
+  std::vector<std::string> out;
+  if (!hits.ok()) return out;
+  for (const SearchHit& hit : *hits) {
+    out.push_back((hit.kind == SearchHit::Kind::Dance ? "dance " : "take ") + std::to_string(hit.id));
+  }
+  return out;
+}
+
 }  // namespace mw::test

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "db/library.h"
 #include "motion/motion_file.h"
@@ -28,6 +29,9 @@ void raw_exec(const std::filesystem::path& path, std::string_view sql);
 
 // Runs SQL on the file directly and returns SQLite's error message, "" on success.
 std::string raw_sql_error(const std::filesystem::path& path, std::string_view sql);
+
+// What search(text) finds, in its order, as "take 2", "dance 1", ...; fails the test on an error.
+std::vector<std::string> search_order(const Library& library, std::string_view text);
 
 // Library::open(create_if_missing), failing the test on an error.
 Library create_library(const std::filesystem::path& path);

@@ -23,17 +23,7 @@ class SearchRanking : public ::testing::Test {
     dance_id_ = library_->get_take(first_).value().dance_id.value();
   }
 
-  // "take 2", "dance 1", ... in the order search gives.
-  std::vector<std::string> order(std::string_view text) {
-    auto hits = library_->search(text);
-    EXPECT_TRUE(hits.ok()) << (hits.ok() ? "" : hits.error().message);
-    std::vector<std::string> out;
-    if (!hits.ok()) return out;
-    for (const SearchHit& hit : *hits) {
-      out.push_back((hit.kind == SearchHit::Kind::Dance ? "dance " : "take ") + std::to_string(hit.id));
-    }
-    return out;
-  }
+  std::vector<std::string> order(std::string_view text) { return test::search_order(*library_, text); }
   std::string take(int64_t id) { return "take " + std::to_string(id); }
 
   std::optional<Library> library_;

@@ -90,7 +90,7 @@ TEST(MigrationV4, KeepsEveryRowAndIdOfAVersionThreeFile) {
     EXPECT_EQ(problems->front().what,
               "composition 1 (old phrase) names clip:9, which is gone (it was saved without a pin)");
   }
-  EXPECT_EQ(query_text(path, "PRAGMA user_version"), "4\n");
+  EXPECT_EQ(query_text(path, "PRAGMA user_version"), std::to_string(kLibrarySchemaVersion) + "\n");  // 4, then on
   EXPECT_EQ(query_text(path, kClipRows), clips_before);
   EXPECT_EQ(query_text(path, kTakeRows), takes_before);
   EXPECT_EQ(query_text(path, "SELECT id || ' ' || clip_id || ' ' || source FROM score"), scores_before);

@@ -9,5 +9,6 @@ mw_add_gtest(workflow_tests
     composition_test.cpp
     laban_search_test.cpp
     next_candidates_test.cpp
+    staff_png_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
