@@ -40,26 +40,57 @@ std::vector<NamedConfig> configurations() {
       {"defaults", [](ClipRetrievalConfig&) {}},
       {"previous defaults", previous},
       {"previous + speed ratio 3", from_previous([](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 3.0; })},
-      {"previous + seed takes 16", from_previous([](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; })},
+      {"previous + seed takes 24", from_previous([](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 24; })},
       {"previous + still ends 0.05", from_previous([](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.05; })},
-      {"previous + active limbs 1", from_previous([](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; })},
+      {"previous + active limbs 3", from_previous([](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 3.0; })},
       {"previous + mirrored", from_previous([](ClipRetrievalConfig& c) { c.clip.mirrored = true; })},
+      {"last defaults (seed takes 16, active limbs 1)",
+       [](ClipRetrievalConfig& c) {
+         c.clip.seed_takes_per_anchor = 16;
+         c.clip.active_limb_exponent = 1.0;
+       }},
       {"defaults, speed ratio 1.5", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 1.5; }},
       {"defaults, speed ratio 2", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 2.0; }},
       {"defaults, no seed takes", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 0; }},
       {"defaults, seed takes 8", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 8; }},
+      {"defaults, seed takes 16", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; }},
       {"defaults, seed takes 32", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 32; }},
+      {"defaults, anchors 9", [](ClipRetrievalConfig& c) { c.clip.anchor_count = 9; }},
       {"defaults, still ends 0", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.0; }},
       {"defaults, still ends 0.1", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.1; }},
       {"defaults, active limbs 0", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.0; }},
-      {"defaults, active limbs 0.5", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.5; }},
+      {"defaults, active limbs 1", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; }},
       {"defaults, active limbs 2", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 2.0; }},
+      {"defaults, active limbs 4", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 4.0; }},
       {"defaults + mirrored", [](ClipRetrievalConfig& c) { c.clip.mirrored = true; }},
       {"defaults, band 0.05", [](ClipRetrievalConfig& c) { c.clip.band_fraction = 0.05; }},
       {"defaults, band 0.2", [](ClipRetrievalConfig& c) { c.clip.band_fraction = 0.2; }},
       {"defaults, no velocities", [](ClipRetrievalConfig& c) { c.features.velocities = false; }},
       {"defaults, velocity weight 0.25", [](ClipRetrievalConfig& c) { c.features.velocity_weight = 0.25f; }},
       {"defaults, velocity weight 1", [](ClipRetrievalConfig& c) { c.features.velocity_weight = 1.0f; }},
+      {"defaults, short takes from their seeds only",
+       [](ClipRetrievalConfig& c) { c.clip.search_short_takes_whole = false; }},
+      {"defaults + rerank", [](ClipRetrievalConfig& c) { c.clip.rerank_pool = 40; }},
+      {"defaults + rerank centred",
+       [](ClipRetrievalConfig& c) {
+         c.clip.rerank_pool = 40;
+         c.clip.rerank_centred = true;
+       }},
+      {"defaults + rerank, raw velocities",
+       [](ClipRetrievalConfig& c) {
+         c.clip.rerank_pool = 40;
+         c.clip.rerank_speed_velocities = false;
+       }},
+      {"defaults + rerank band 0.1",
+       [](ClipRetrievalConfig& c) {
+         c.clip.rerank_pool = 40;
+         c.clip.rerank_band_fraction = 0.1;
+       }},
+      {"defaults + rerank band 0.3",
+       [](ClipRetrievalConfig& c) {
+         c.clip.rerank_pool = 40;
+         c.clip.rerank_band_fraction = 0.3;
+       }},
   };
 }
 
@@ -111,14 +142,18 @@ int run(int argc, char** argv) {
       std::printf("%-40s failed: %s\n", named.name.c_str(), scores.error().message.c_str());
       continue;
     }
-    std::printf("%-40s %8.3f %8.3f   (%zu queries)\n", named.name.c_str(), scores->precision_at_5,
-                scores->mean_average_precision, scores->queries.size());
+    std::printf("%-40s %8.3f %8.3f   (%zu queries, %.1f ms per query)\n", named.name.c_str(), scores->precision_at_5,
+                scores->mean_average_precision, scores->queries.size(), 1e3 * scores->seconds_per_query);
     print_per_label(*scores);
     if (!per_query) continue;
     for (const ClipRetrievalQuery& query : scores->queries) {
       if (query.average_precision == 1.0) continue;
       std::printf("    %-40s P@5 %.2f AP %.2f:", query.name.c_str(), query.precision_at_5, query.average_precision);
       for (const std::string& name : query.top) std::printf(" %s", name.c_str());
+      std::printf("\n      ranks of the relevant takes:");
+      for (const int rank : query.relevant_ranks) std::printf(" %d", rank);
+      if (!query.never_ranked.empty()) std::printf("; never ranked:");
+      for (const std::string& name : query.never_ranked) std::printf(" %s", name.c_str());
       std::printf("\n");
     }
   }

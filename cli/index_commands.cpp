@@ -116,7 +116,7 @@ void print_built(const Context& context, const PoseIndexInfo& info, const std::f
 }
 
 int run_build(const Context& context, const BuildOptions& options) {
-  auto algorithm = pose_index_algorithm_parse(options.algorithm);
+  auto algorithm = parse_pose_index_algorithm(options.algorithm);
   if (!algorithm) {
     context.error("index build: " + algorithm.error().message);
     return kExitUsage;
@@ -126,7 +126,7 @@ int run_build(const Context& context, const BuildOptions& options) {
   build.params.kdtree_trees = options.trees;
   build.params.kmeans_branching = options.branching;
   build.params.checks = options.checks;
-  if (auto valid = pose_index_params_validate(build.params); !valid) {
+  if (auto valid = check_pose_index_params(build.params); !valid) {
     context.error("index build: " + valid.error().message);
     return kExitUsage;
   }

@@ -58,7 +58,9 @@ std::optional<Searchable> open_searchable(const Context& context, const QueryCom
   auto index = pose_index_open(*view, open);
   progress.finish();
   if (!index) {
-    context.error(index.error().message);
+    // Under --no-rebuild the only failure is an index that is not current (pose_index_open's contract).
+    context.error(index.error().message +
+                  (options.no_rebuild ? "; run 'motionwave index build' (refused under --no-rebuild)" : ""));
     return std::nullopt;
   }
   return Searchable{std::move(*library), std::move(*index)};

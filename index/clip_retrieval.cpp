@@ -1,6 +1,7 @@
 #include "index/clip_retrieval.h"
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -92,6 +93,7 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
   MW_ASSIGN_OR_RETURN(const PoseIndex index, PoseIndex::build(std::move(matrix), {}, config.features, config.index));
 
   ClipRetrievalScores scores;
+  double query_s = 0.0;
   for (size_t q = 0; q < takes.size(); ++q) {
     const LabelledTake& take = takes[q];
     const int relevant = label_counts[take.label] - 1;
@@ -100,7 +102,9 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
         std::find(query_labels.begin(), query_labels.end(), take.label) == query_labels.end()) {
       continue;
     }
+    const auto started = std::chrono::steady_clock::now();
     MW_ASSIGN_OR_RETURN(const std::vector<int> ranked, rank_other_takes(index, static_cast<int>(q), config));
+    query_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     std::vector<bool> flags;
     ClipRetrievalQuery scored;
     scored.name = take.name;
@@ -108,7 +112,13 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
     scored.relevant = relevant;
     for (const int other : ranked) {
       flags.push_back(takes[other].label == take.label);
+      if (flags.back()) scored.relevant_ranks.push_back(static_cast<int>(flags.size()));
       if (scored.top.size() < 5) scored.top.push_back(takes[other].name);
+    }
+    for (size_t other = 0; other < takes.size(); ++other) {
+      if (other == q || takes[other].label != take.label) continue;
+      if (std::find(ranked.begin(), ranked.end(), static_cast<int>(other)) == ranked.end())
+        scored.never_ranked.push_back(takes[other].name);
     }
     scored.precision_at_5 = retrieval_precision_at(flags, relevant, 5);
     scored.average_precision = retrieval_average_precision(flags, relevant);
@@ -119,6 +129,7 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
     scores.precision_at_5 += query.precision_at_5;
     scores.mean_average_precision += query.average_precision;
   }
+  scores.seconds_per_query = query_s / static_cast<double>(scores.queries.size());
   scores.precision_at_5 /= static_cast<double>(scores.queries.size());
   scores.mean_average_precision /= static_cast<double>(scores.queries.size());
   return scores;

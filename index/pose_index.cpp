@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -51,15 +52,20 @@ std::string_view pose_index_algorithm_name(PoseIndexAlgorithm algorithm) {
   return "?";
 }
 
-Result<PoseIndexAlgorithm> pose_index_algorithm_parse(std::string_view name) {
-  for (const PoseIndexAlgorithm algorithm : {PoseIndexAlgorithm::Kdtree, PoseIndexAlgorithm::Kmeans,
-                                             PoseIndexAlgorithm::Autotuned, PoseIndexAlgorithm::Linear}) {
-    if (pose_index_algorithm_name(algorithm) == name) return algorithm;
+Result<PoseIndexAlgorithm> parse_pose_index_algorithm(std::string_view name) {
+  static constexpr std::array<PoseIndexAlgorithm, 4> kAlgorithms = {
+      PoseIndexAlgorithm::Kdtree, PoseIndexAlgorithm::Kmeans, PoseIndexAlgorithm::Autotuned,
+      PoseIndexAlgorithm::Linear};
+  std::string accepted;
+  for (size_t i = 0; i < kAlgorithms.size(); ++i) {
+    if (pose_index_algorithm_name(kAlgorithms[i]) == name) return kAlgorithms[i];
+    accepted += (i == 0 ? "" : i + 1 == kAlgorithms.size() ? " or " : ", ");
+    accepted += pose_index_algorithm_name(kAlgorithms[i]);
   }
-  return Error{"unknown index algorithm '" + std::string(name) + "' (kdtree, kmeans, autotuned or linear)"};
+  return Error{"unknown index algorithm '" + std::string(name) + "' (" + accepted + ")"};
 }
 
-Status pose_index_params_validate(const PoseIndexParams& params) {
+Status check_pose_index_params(const PoseIndexParams& params) {
   if (params.kdtree_trees < 1 || params.kdtree_trees > 64) return Error{"kdtree_trees must be in 1..64"};
   if (params.kmeans_branching < 2 || params.kmeans_branching > 1024) return Error{"kmeans_branching must be 2..1024"};
   if (params.kmeans_iterations < 1) return Error{"kmeans_iterations must be at least 1"};
@@ -84,7 +90,7 @@ const PoseNormalisation& PoseIndex::normalisation() const { return impl_->normal
 
 Result<PoseIndex> PoseIndex::build(PoseFeatureMatrix raw_features, PoseIndexSource source,
                                    const PoseFeatureOptions& features, const PoseIndexParams& params) {
-  if (auto status = pose_index_params_validate(params); !status) return status.error();
+  if (auto status = check_pose_index_params(params); !status) return status.error();
   if (!(features.position_weight > 0.0f && features.root_height_weight > 0.0f && features.velocity_weight > 0.0f)) {
     return Error{"feature group weights must be positive"};
   }

@@ -25,7 +25,8 @@ enum class PoseIndexAlgorithm : unsigned char {
   Linear,     // no index: every query is a brute-force scan
 };
 std::string_view pose_index_algorithm_name(PoseIndexAlgorithm algorithm);  // "kdtree"
-Result<PoseIndexAlgorithm> pose_index_algorithm_parse(std::string_view name);
+// The algorithm of a name; fails for any other, listing the names accepted.
+Result<PoseIndexAlgorithm> parse_pose_index_algorithm(std::string_view name);
 
 // The defaults were measured by bench/pose_index_bench.cpp (docs/pose-index.md has the figures).
 struct PoseIndexParams {
@@ -38,7 +39,8 @@ struct PoseIndexParams {
   float autotuned_sample_fraction = 0.05f;   // autotuned: the share of rows it tunes on
   unsigned random_seed = 5;                  // FLANN's random choices, so that a build is reproducible
 };
-Status pose_index_params_validate(const PoseIndexParams& params);
+// Fails, naming the field and its allowed range, for parameters FLANN cannot build with.
+Status check_pose_index_params(const PoseIndexParams& params);
 
 struct PoseClipSpan {
   int64_t clip_id = 0;

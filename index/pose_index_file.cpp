@@ -91,7 +91,7 @@ Result<PoseIndexInfo> info_from_json(const json& header) {
     info.features.root_height_weight = f.at("weights").at("root_height").get<float>();
     info.features.velocity_weight = f.at("weights").at("velocities").get<float>();
     const json& p = header.at("index");
-    auto algorithm = pose_index_algorithm_parse(p.at("algorithm").get<std::string>());
+    auto algorithm = parse_pose_index_algorithm(p.at("algorithm").get<std::string>());
     if (!algorithm) return algorithm.error();
     info.params.algorithm = *algorithm;
     info.params.kdtree_trees = p.at("kdtree_trees").get<int>();
@@ -178,7 +178,7 @@ Result<Header> read_header(FILE* file, const std::string& label) {
   if (marker != kEndianMarker) return Error{label + ": written on a machine of other byte order"};
   if (version != kFormatVersion) {
     return Error{label + ": pose index format version " + std::to_string(version) + ", this build reads " +
-                 std::to_string(kFormatVersion) + "; rebuild it with 'motionwave index build'"};
+                 std::to_string(kFormatVersion) + "; it must be rebuilt"};
   }
   if (header_bytes > (64u << 20)) return Error{label + ": damaged header"};
   std::string text(header_bytes, '\0');

@@ -144,7 +144,7 @@ Result<PoseIndex> pose_index_open(const PoseLibraryView& library, const PoseInde
       why = "the pose index changed while it was read";
       break;
   }
-  if (!options.rebuild) return Error{why + "; run 'motionwave index build' (refused under --no-rebuild)"};
+  if (!options.rebuild) return Error{why + "; it must be rebuilt before it can answer"};
   if (options.notice) options.notice(why + "; building it");
   PoseIndexBuildOptions build = options.build;
   // A rebuild keeps the parameters the index was last built with ('motionwave index build --algorithm kmeans').

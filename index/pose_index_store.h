@@ -74,8 +74,9 @@ struct PoseIndexOpenOptions {
   std::function<void(const std::string& message)> notice;
 };
 
-// The current index of the library: loaded when current, else built and saved beside the library (or refused
-// under rebuild = false). Never returns an index that does not match the library.
+// The current index of the library: loaded when current, else built and saved beside the library. Never returns
+// an index that does not match the library. Under rebuild = false it fails whenever the index is not current (and
+// only then), saying what is missing or stale and that the index must be rebuilt; a caller may add how.
 Result<PoseIndex> pose_index_open(const PoseLibraryView& library, const PoseIndexOpenOptions& options);
 
 }  // namespace mw

@@ -112,7 +112,9 @@ TEST_F(IndexCli, AStaleIndexIsRebuiltOrRefused) {
   const RunResult refused = run({"query", "pose", "--take", "1", "--frame", "10", "--no-rebuild"});
   EXPECT_EQ(refused.status, 1);
   EXPECT_NE(refused.err.find("stale"), std::string::npos) << refused.err;
-  EXPECT_NE(refused.err.find("--no-rebuild"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("must be rebuilt"), std::string::npos) << refused.err;  // the library's words
+  EXPECT_NE(refused.err.find("run 'motionwave index build' (refused under --no-rebuild)"), std::string::npos)
+      << refused.err;  // the command's advice
   EXPECT_TRUE(refused.out.empty());
 
   const RunResult rebuilt = run({"query", "pose", "--take", "5", "--frame", "10", "--json"});

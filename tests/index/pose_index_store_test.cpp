@@ -66,7 +66,10 @@ TEST_F(PoseIndexStore, AnImportMakesItStaleAndItIsRebuiltOrRefused) {
   auto refused = pose_index_open(view, refuse);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("stale"), std::string::npos) << refused.error().message;
-  EXPECT_NE(refused.error().message.find("motionwave index build"), std::string::npos);
+  // The library speaks of the library: what is stale and that it must be rebuilt; the command adds its flags.
+  EXPECT_NE(refused.error().message.find("must be rebuilt"), std::string::npos) << refused.error().message;
+  EXPECT_EQ(refused.error().message.find("--"), std::string::npos) << refused.error().message;
+  EXPECT_EQ(refused.error().message.find("motionwave"), std::string::npos) << refused.error().message;
   EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Stale);  // refusing changes nothing
 
   std::string notice;
@@ -115,7 +118,10 @@ TEST_F(PoseIndexStore, ADamagedIndexIsUnreadableAndRebuilt) {
   EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Unreadable);
   PoseIndexOpenOptions refuse;
   refuse.rebuild = false;
-  EXPECT_FALSE(pose_index_open(view, refuse).ok());
+  auto refused = pose_index_open(view, refuse);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("cannot be read"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("must be rebuilt"), std::string::npos) << refused.error().message;
   ASSERT_TRUE(pose_index_open(view, {}).ok());
   EXPECT_EQ(pose_index_status(view).state, PoseIndexState::Current);
 }

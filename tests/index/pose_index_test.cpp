@@ -207,8 +207,12 @@ TEST(PoseIndex, RejectsBadParametersAndQueries) {
   PoseQueryOptions none;
   none.k = 0;
   EXPECT_FALSE(index.query(row_of(index, 0), none).ok());
-  EXPECT_FALSE(pose_index_algorithm_parse("ball-tree").ok());
-  EXPECT_EQ(*pose_index_algorithm_parse("kmeans"), PoseIndexAlgorithm::Kmeans);
+  const auto unknown = parse_pose_index_algorithm("ball-tree");
+  ASSERT_FALSE(unknown.ok());
+  for (const char* name : {"ball-tree", "kdtree", "kmeans", "autotuned", "linear"}) {
+    EXPECT_NE(unknown.error().message.find(name), std::string::npos) << unknown.error().message;
+  }
+  EXPECT_EQ(*parse_pose_index_algorithm("kmeans"), PoseIndexAlgorithm::Kmeans);
 }
 
 }  // namespace
