@@ -3,7 +3,7 @@
 // default configuration and the variants it was chosen from. It reports; it never asserts. docs/pose-index.md
 // records the figures.
 //
-//   clip_retrieval_bench [--folder DIR] [--only NAME] [--queries]
+//   clip_retrieval_bench [--folder DIR] [--only PART | --exact NAME] [--queries]
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -68,29 +68,6 @@ std::vector<NamedConfig> configurations() {
       {"defaults, no velocities", [](ClipRetrievalConfig& c) { c.features.velocities = false; }},
       {"defaults, velocity weight 0.25", [](ClipRetrievalConfig& c) { c.features.velocity_weight = 0.25f; }},
       {"defaults, velocity weight 1", [](ClipRetrievalConfig& c) { c.features.velocity_weight = 1.0f; }},
-      {"defaults, short takes from their seeds only",
-       [](ClipRetrievalConfig& c) { c.clip.search_short_takes_whole = false; }},
-      {"defaults + rerank", [](ClipRetrievalConfig& c) { c.clip.rerank_pool = 40; }},
-      {"defaults + rerank centred",
-       [](ClipRetrievalConfig& c) {
-         c.clip.rerank_pool = 40;
-         c.clip.rerank_centred = true;
-       }},
-      {"defaults + rerank, raw velocities",
-       [](ClipRetrievalConfig& c) {
-         c.clip.rerank_pool = 40;
-         c.clip.rerank_speed_velocities = false;
-       }},
-      {"defaults + rerank band 0.1",
-       [](ClipRetrievalConfig& c) {
-         c.clip.rerank_pool = 40;
-         c.clip.rerank_band_fraction = 0.1;
-       }},
-      {"defaults + rerank band 0.3",
-       [](ClipRetrievalConfig& c) {
-         c.clip.rerank_pool = 40;
-         c.clip.rerank_band_fraction = 0.3;
-       }},
   };
 }
 
@@ -113,16 +90,18 @@ void print_per_label(const ClipRetrievalScores& scores) {
 int run(int argc, char** argv) {
   std::string folder = std::string(MW_BENCH_SHARED_DATA_DIR) + "/bvh/bandai-dataset1";
   std::string only;
+  bool exact = false;
   bool per_query = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--folder") && i + 1 < argc) {
       folder = argv[++i];
-    } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
+    } else if ((!std::strcmp(argv[i], "--only") || !std::strcmp(argv[i], "--exact")) && i + 1 < argc) {
+      exact = !std::strcmp(argv[i], "--exact");
       only = argv[++i];
     } else if (!std::strcmp(argv[i], "--queries")) {
       per_query = true;
     } else {
-      std::fprintf(stderr, "usage: clip_retrieval_bench [--folder DIR] [--only NAME] [--queries]\n");
+      std::fprintf(stderr, "usage: clip_retrieval_bench [--folder DIR] [--only PART | --exact NAME] [--queries]\n");
       return 1;
     }
   }
@@ -134,7 +113,7 @@ int run(int argc, char** argv) {
   std::printf("%zu labelled takes from %s\n", takes->size(), folder.c_str());
   std::printf("%-40s %8s %8s\n", "configuration", "P@5", "mAP");
   for (const NamedConfig& named : configurations()) {
-    if (!only.empty() && named.name.find(only) == std::string::npos) continue;
+    if (!only.empty() && (exact ? named.name != only : named.name.find(only) == std::string::npos)) continue;
     ClipRetrievalConfig config;
     named.change(config);
     auto scores = evaluate_clip_retrieval(*takes, config);
@@ -142,8 +121,9 @@ int run(int argc, char** argv) {
       std::printf("%-40s failed: %s\n", named.name.c_str(), scores.error().message.c_str());
       continue;
     }
-    std::printf("%-40s %8.3f %8.3f   (%zu queries, %.1f ms per query)\n", named.name.c_str(), scores->precision_at_5,
-                scores->mean_average_precision, scores->queries.size(), 1e3 * scores->seconds_per_query);
+    std::printf("%-40s %8.3f %8.3f   (%zu queries; per query %.1f ms, %.1f ms of processor time)\n", named.name.c_str(),
+                scores->precision_at_5, scores->mean_average_precision, scores->queries.size(),
+                1e3 * scores->seconds_per_query, 1e3 * scores->cpu_seconds_per_query);
     print_per_label(*scores);
     if (!per_query) continue;
     for (const ClipRetrievalQuery& query : scores->queries) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -93,7 +94,7 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
   MW_ASSIGN_OR_RETURN(const PoseIndex index, PoseIndex::build(std::move(matrix), {}, config.features, config.index));
 
   ClipRetrievalScores scores;
-  double query_s = 0.0;
+  double query_s = 0.0, cpu_s = 0.0;
   for (size_t q = 0; q < takes.size(); ++q) {
     const LabelledTake& take = takes[q];
     const int relevant = label_counts[take.label] - 1;
@@ -103,8 +104,10 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
       continue;
     }
     const auto started = std::chrono::steady_clock::now();
+    const std::clock_t cpu_started = std::clock();
     MW_ASSIGN_OR_RETURN(const std::vector<int> ranked, rank_other_takes(index, static_cast<int>(q), config));
     query_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    cpu_s += static_cast<double>(std::clock() - cpu_started) / CLOCKS_PER_SEC;
     std::vector<bool> flags;
     ClipRetrievalQuery scored;
     scored.name = take.name;
@@ -130,6 +133,7 @@ Result<ClipRetrievalScores> evaluate_clip_retrieval(std::span<const LabelledTake
     scores.mean_average_precision += query.average_precision;
   }
   scores.seconds_per_query = query_s / static_cast<double>(scores.queries.size());
+  scores.cpu_seconds_per_query = cpu_s / static_cast<double>(scores.queries.size());
   scores.precision_at_5 /= static_cast<double>(scores.queries.size());
   scores.mean_average_precision /= static_cast<double>(scores.queries.size());
   return scores;

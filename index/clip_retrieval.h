@@ -47,8 +47,8 @@ struct ClipRetrievalQuery {
   int relevant = 0;
   double precision_at_5 = 0.0;
   double average_precision = 0.0;
-  std::vector<std::string> top;  // the names of the first five takes ranked
-  std::vector<int> relevant_ranks;       // the 1-based ranks of the relevant takes found, in order
+  std::vector<std::string> top;           // the names of the first five takes ranked
+  std::vector<int> relevant_ranks;        // the 1-based ranks of the relevant takes found, in order
   std::vector<std::string> never_ranked;  // the relevant takes no match was found in
 };
 
@@ -56,7 +56,8 @@ struct ClipRetrievalScores {
   std::vector<ClipRetrievalQuery> queries;
   double precision_at_5 = 0.0;  // means over the queries
   double mean_average_precision = 0.0;
-  double seconds_per_query = 0.0;  // wall-clock time of the queries (not the index build), per query
+  double seconds_per_query = 0.0;      // wall-clock time of the queries (not the index build), per query
+  double cpu_seconds_per_query = 0.0;  // the process's processor time over them (std::clock), per query
 };
 
 // Indexes every take, queries every take whose label another take shares (the whole take as the phrase, itself

@@ -56,14 +56,6 @@ struct PreparedPhrase {
   bool mirrored = false;
 };
 
-// A match as the first stage found it: the span the kept phrase frames were matched with (`core_begin`,
-// `core_end`, take frames), before the span was widened by the still ends.
-struct Candidate {
-  ClipMatch match;
-  int core_begin = 0;
-  int core_end = 0;
-};
-
 // Frames [begin, end) of the phrase outside its still ends: where the body points' cumulative path (positions
 // only) lies between `fraction` and 1 - `fraction` of its whole length.
 std::pair<int, int> moving_frames(std::span<const float> phrase, int columns, const std::vector<bool>& is_position,
@@ -296,7 +288,7 @@ Result<RegionsByTake> seed_regions(const PoseIndex& index, const PreparedPhrase&
 // Verification: banded subsequence DTW over each region at each take's own rate (the phrase resampled to it).
 void verify_regions(const PoseIndex& index, const PreparedPhrase& phrase, double frame_rate,
                     const RegionsByTake& regions_by_take, const ClipQueryOptions& options,
-                    std::vector<Candidate>& matches) {
+                    std::vector<ClipMatch>& matches) {
   const PoseFeatureMatrix& features = index.features();
   const int columns = features.feature_count;
   const double phrase_s = (phrase.frames - 1) / frame_rate;
@@ -320,17 +312,11 @@ void verify_regions(const PoseIndex& index, const PreparedPhrase& phrase, double
       const int band = std::max(2, static_cast<int>(std::lround(options.band_fraction * take_n)));
       const SpanCost span = subsequence_dtw(take_rows, steps, columns, 0, n - 1, options.max_speed_ratio, band);
       if (std::isfinite(span.distance))
-        matches.push_back({{take_id, 0, take->frame_count, span.distance, phrase.mirrored}, 0, take->frame_count});
+        matches.push_back({take_id, 0, take->frame_count, span.distance, phrase.mirrored});
       continue;
     }
     const int band = std::max(2, static_cast<int>(std::lround(options.band_fraction * n)));
-    // A take no longer than the longest match allowed is searched whole: its seeds say that it holds poses of the
-    // phrase, but a take of one action has the same still pose at both ends, and a seed at the wrong end would put
-    // the start where no match fits.
-    const std::vector<Region> whole = {{0, take->frame_count - 1}};
-    const bool search_whole =
-        options.search_short_takes_whole && take_n <= static_cast<int>(std::ceil(n * options.max_speed_ratio));
-    for (const Region& region : search_whole ? whole : regions) {
+    for (const Region& region : regions) {
       const SpanCost span = subsequence_dtw(steps, take_rows, columns, region.start_lo / stride,
                                             region.start_hi / stride, options.max_speed_ratio, band);
       if (!std::isfinite(span.distance)) continue;
@@ -340,33 +326,24 @@ void verify_regions(const PoseIndex& index, const PreparedPhrase& phrase, double
       const double speed =
           phrase.frames > 1 ? (end - begin - 1.0) / take->frame_rate * frame_rate / (phrase.frames - 1.0) : 1.0;
       const double to_take = speed * take->frame_rate / frame_rate;
-      matches.push_back(
-          {{take_id, std::max(0, begin - static_cast<int>(std::lround(phrase.head_frames * to_take))),
-            std::min(take->frame_count, end + static_cast<int>(std::lround(phrase.tail_frames * to_take))),
-            span.distance, phrase.mirrored},
-           begin,
-           end});
+      matches.push_back({take_id, std::max(0, begin - static_cast<int>(std::lround(phrase.head_frames * to_take))),
+                         std::min(take->frame_count, end + static_cast<int>(std::lround(phrase.tail_frames * to_take))),
+                         span.distance, phrase.mirrored});
     }
   }
 }
 
-bool better_match(const ClipMatch& a, const ClipMatch& b) {
-  if (a.distance != b.distance) return a.distance < b.distance;
-  if (a.take_id != b.take_id) return a.take_id < b.take_id;
-  return a.begin_frame != b.begin_frame ? a.begin_frame < b.begin_frame : a.mirrored < b.mirrored;
-}
-
-// The `count` best of the matches, best first, leaving out those that overlap a better one of the same take.
-std::vector<Candidate> distinct_matches(std::vector<Candidate> candidates, const ClipQueryOptions& options,
-                                        int count) {
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return better_match(a.match, b.match); });
-  std::vector<Candidate> distinct;
-  for (const Candidate& candidate : candidates) {
-    const ClipMatch& match = candidate.match;
+// The k best of the matches, best first, leaving out those that overlap a better one of the same take.
+std::vector<ClipMatch> distinct_matches(std::vector<ClipMatch> matches, const ClipQueryOptions& options) {
+  std::sort(matches.begin(), matches.end(), [](const ClipMatch& a, const ClipMatch& b) {
+    if (a.distance != b.distance) return a.distance < b.distance;
+    if (a.take_id != b.take_id) return a.take_id < b.take_id;
+    return a.begin_frame != b.begin_frame ? a.begin_frame < b.begin_frame : a.mirrored < b.mirrored;
+  });
+  std::vector<ClipMatch> distinct;
+  for (const ClipMatch& match : matches) {
     bool same = false;
-    for (const Candidate& kept_candidate : distinct) {
-      const ClipMatch& kept = kept_candidate.match;
+    for (const ClipMatch& kept : distinct) {
       if (kept.take_id != match.take_id) continue;
       const int overlap = std::min(kept.end_frame, match.end_frame) - std::max(kept.begin_frame, match.begin_frame);
       const int shorter = std::min(kept.end_frame - kept.begin_frame, match.end_frame - match.begin_frame);
@@ -376,98 +353,10 @@ std::vector<Candidate> distinct_matches(std::vector<Candidate> candidates, const
       }
     }
     if (same) continue;
-    distinct.push_back(candidate);
-    if (static_cast<int>(distinct.size()) == count) break;
+    distinct.push_back(match);
+    if (static_cast<int>(distinct.size()) == options.k) break;
   }
   return distinct;
-}
-
-// `frames` rows spread evenly over rows [begin, end) of a take (linear interpolation), as the phrase is weighted:
-// velocity columns multiplied by `velocity_factor` first (in raw units), then every column by `column_scale`.
-std::vector<float> time_normalised_span(const PoseIndex& index, const PoseTakeRows& take, int begin, int end,
-                                        int frames, const std::vector<bool>& is_velocity, float velocity_factor,
-                                        const Eigen::VectorXf& column_scale) {
-  const PoseFeatureMatrix& features = index.features();
-  const PoseNormalisation& normalisation = index.normalisation();
-  const int columns = features.feature_count;
-  std::vector<float> out(static_cast<size_t>(frames) * columns);
-  const int last = std::max(begin, end - 1);
-  for (int u = 0; u < frames; ++u) {
-    const double source = frames == 1 ? begin : begin + static_cast<double>(u) * (last - begin) / (frames - 1);
-    const int f0 = std::min(static_cast<int>(std::floor(source)), last);
-    const int f1 = std::min(f0 + 1, last);
-    const float t = static_cast<float>(source - f0);
-    const float* r0 = features.row(take.first_row + f0);
-    const float* r1 = features.row(take.first_row + f1);
-    float* row = out.data() + static_cast<size_t>(u) * columns;
-    for (int c = 0; c < columns; ++c) {
-      float value = (1.0f - t) * r0[c] + t * r1[c];
-      if (is_velocity[c]) {
-        // normalised = (raw - offset) / scale: scale the raw velocity, normalise again.
-        const float raw = value * normalisation.scales[c] + normalisation.offsets[c];
-        value = (raw * velocity_factor - normalisation.offsets[c]) / normalisation.scales[c];
-      }
-      row[c] = value * column_scale[c];
-    }
-  }
-  return out;
-}
-
-// Each position column (and the root height) less its mean over the rows: the movement about the mean posture.
-void centre_postures(std::vector<float>& rows, int columns, const std::vector<bool>& is_posture) {
-  const size_t frames = rows.size() / columns;
-  if (frames == 0) return;
-  for (int c = 0; c < columns; ++c) {
-    if (!is_posture[c]) continue;
-    double sum = 0.0;
-    for (size_t f = 0; f < frames; ++f) sum += rows[f * columns + c];
-    const float mean = static_cast<float>(sum / frames);
-    for (size_t f = 0; f < frames; ++f) rows[f * columns + c] -= mean;
-  }
-}
-
-// Second stage: each candidate's matched span, time-normalised to the phrase's length (velocities scaled to the
-// phrase's speed), is compared with the whole phrase by DTW in a Sakoe-Chiba band; the candidates are ranked by
-// that distance.
-void rerank_by_whole_phrase(const PoseIndex& index, const PreparedPhrase& direct, const PreparedPhrase* mirrored,
-                            double frame_rate, const ClipQueryOptions& options, std::vector<Candidate>& candidates) {
-  const int columns = index.features().feature_count;
-  const std::vector<PoseFeatureGroup> groups = pose_feature_groups(index.info().features);
-  std::vector<bool> is_velocity(columns, false), is_posture(columns, false);
-  for (int c = 0; c < columns && c < static_cast<int>(groups.size()); ++c) {
-    is_velocity[c] = groups[c] == PoseFeatureGroup::Velocities;
-    is_posture[c] = !is_velocity[c];
-  }
-  const int frames = std::clamp(direct.frames, 2, std::max(2, options.max_dtw_frames));
-  const int band = std::max(2, static_cast<int>(std::lround(options.rerank_band_fraction * frames)));
-  const double phrase_s = (direct.frames - 1) / frame_rate;
-  auto phrase_rows = [&](const PreparedPhrase& phrase) {
-    std::vector<float> rows = phrase.frames == frames
-                                  ? phrase.weighted_rows
-                                  : resample_rows(phrase.weighted_rows, columns, frame_rate,
-                                                  frame_rate * (frames - 1.0) / (phrase.frames - 1.0));
-    rows.resize(static_cast<size_t>(frames) * columns, 0.0f);
-    if (options.rerank_centred) centre_postures(rows, columns, is_posture);
-    return rows;
-  };
-  const std::vector<float> direct_rows = phrase_rows(direct);
-  const std::vector<float> mirrored_phrase_rows = mirrored ? phrase_rows(*mirrored) : std::vector<float>{};
-  for (Candidate& candidate : candidates) {
-    const PoseTakeRows* take = index.features().find_take(candidate.match.take_id);
-    const bool is_mirrored = candidate.match.mirrored && mirrored;
-    const PreparedPhrase& phrase = is_mirrored ? *mirrored : direct;
-    const double span_s = (candidate.core_end - candidate.core_begin - 1) / take->frame_rate;
-    const float velocity_factor =
-        options.rerank_speed_velocities && phrase_s > 0.0 && span_s > 0.0 ? static_cast<float>(span_s / phrase_s)
-                                                                         : 1.0f;
-    std::vector<float> span = time_normalised_span(index, *take, candidate.core_begin, candidate.core_end, frames,
-                                                   is_velocity, velocity_factor, phrase.column_scale);
-    if (options.rerank_centred) centre_postures(span, columns, is_posture);
-    candidate.match.distance =
-        window_distance_dtw(is_mirrored ? mirrored_phrase_rows : direct_rows, span, columns, band);
-  }
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Candidate& a, const Candidate& b) { return better_match(a.match, b.match); });
 }
 
 }  // namespace
@@ -514,28 +403,15 @@ Result<std::vector<ClipMatch>> pose_index_query_clip(const PoseIndex& index, std
     return Error{"the phrase's features are not [frames x " + std::to_string(columns) + "]"};
   }
   if (phrase.size() / columns < 2) return Error{"a phrase needs at least 2 frames"};
-  if (options.rerank_pool < 0) return Error{"the re-ranking pool must not be negative"};
-  if (!(options.rerank_band_fraction > 0.0)) return Error{"the re-ranking band must be positive"};
   std::vector<ClipMatch> matches;
   if (features.row_count() == 0) return matches;
-  std::vector<Candidate> candidates;
-  std::vector<PreparedPhrase> prepared;
   for (const bool mirrored : {false, true}) {
     if (mirrored && !options.mirrored) continue;
-    prepared.push_back(prepare_phrase(index, phrase, options, mirrored));
-    MW_ASSIGN_OR_RETURN(const RegionsByTake regions, seed_regions(index, prepared.back(), frame_rate, options));
-    verify_regions(index, prepared.back(), frame_rate, regions, options, candidates);
+    const PreparedPhrase prepared = prepare_phrase(index, phrase, options, mirrored);
+    MW_ASSIGN_OR_RETURN(const RegionsByTake regions, seed_regions(index, prepared, frame_rate, options));
+    verify_regions(index, prepared, frame_rate, regions, options, matches);
   }
-  const bool rerank = options.rerank_pool > 0;
-  const int pool = rerank ? std::max(options.k, options.rerank_pool) : options.k;
-  candidates = distinct_matches(std::move(candidates), options, pool);
-  if (rerank) {
-    rerank_by_whole_phrase(index, prepared.front(), prepared.size() > 1 ? &prepared.back() : nullptr, frame_rate,
-                           options, candidates);
-    if (static_cast<int>(candidates.size()) > options.k) candidates.resize(options.k);
-  }
-  for (const Candidate& candidate : candidates) matches.push_back(candidate.match);
-  return matches;
+  return distinct_matches(std::move(matches), options);
 }
 
 }  // namespace mw

@@ -31,9 +31,6 @@ struct ClipQueryOptions {
   // Matches of one take overlapping a better one by more than this share of the shorter are the same match.
   double max_overlap = 0.5;
   bool one_per_take = false;  // at most one match per take (its best)
-  // A seeded take no longer than the longest match (max_speed_ratio x the phrase) is searched from every start,
-  // not only from where its seeds put the start.
-  bool search_short_takes_whole = true;
   // The phrase's still ends are left out of the comparison: the frames before its body points have covered this
   // share of their whole path, and after they have covered 1 minus it. 0 keeps every frame.
   double still_end_fraction = 0.05;
@@ -41,14 +38,6 @@ struct ClipQueryOptions {
   // that the limbs the action moves count most; 0 weighs every point alike.
   double active_limb_exponent = 3.0;
   bool mirrored = false;  // also search for the mirrored phrase (left and right exchanged); the nearer counts
-  // Second stage: the best `rerank_pool` distinct matches of the first (at least k) are ranked again by a whole-
-  // phrase DTW: each matched span resampled to the phrase's length, compared in a band of `rerank_band_fraction`
-  // of it; with `rerank_speed_velocities` the span's velocities are first scaled to the phrase's speed, with
-  // `rerank_centred` both sequences' postures are taken about their own means. 0: no second stage.
-  int rerank_pool = 0;
-  double rerank_band_fraction = 0.2;
-  bool rerank_speed_velocities = true;
-  bool rerank_centred = false;
 };
 
 struct ClipMatch {

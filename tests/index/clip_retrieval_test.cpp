@@ -62,7 +62,8 @@ TEST(LabelledTakes, AFileWithoutItsLabelIsNamed) {
   EXPECT_FALSE(read_labelled_takes(dir / "absent").ok());
 }
 
-// The target: precision@5 >= 0.85 over "same content, other take" on the Bandai Namco takes.
+// The target: precision@5 and mean average precision >= 0.85 over "same content, other take" on the
+// Bandai Namco takes.
 TEST(ClipRetrieval, FindsTheSameActionInOtherStylesOnTheBandaiTakes) {
   if (!fs::is_directory(bandai_folder()))
     GTEST_SKIP() << "shared Bandai Namco takes not present at " << bandai_folder();
@@ -74,7 +75,12 @@ TEST(ClipRetrieval, FindsTheSameActionInOtherStylesOnTheBandaiTakes) {
               scores->mean_average_precision);
   EXPECT_EQ(scores->queries.size(), 23u);
   EXPECT_GE(scores->precision_at_5, 0.85);
-  EXPECT_GE(scores->mean_average_precision, 0.75);
+  EXPECT_GE(scores->mean_average_precision, 0.85);
+  // Every bow finds every other bow somewhere in its ranking: none is left with no match at all (before the
+  // verification's start rule, most bows' queries left one to eleven).
+  for (const ClipRetrievalQuery& query : scores->queries) {
+    if (query.relevant == 14) EXPECT_TRUE(query.never_ranked.empty()) << query.name;
+  }
   auto previous = evaluate_clip_retrieval(*takes, previous_defaults());
   ASSERT_TRUE(previous.ok());
   EXPECT_GT(scores->mean_average_precision, previous->mean_average_precision + 0.2);
