@@ -79,7 +79,9 @@ TEST(ClipRetrieval, FindsTheSameActionInOtherStylesOnTheBandaiTakes) {
   // Every bow finds every other bow somewhere in its ranking: none is left with no match at all (before the
   // verification's start rule, most bows' queries left one to eleven).
   for (const ClipRetrievalQuery& query : scores->queries) {
-    if (query.relevant == 14) EXPECT_TRUE(query.never_ranked.empty()) << query.name;
+    if (query.relevant == 14) {
+      EXPECT_TRUE(query.never_ranked.empty()) << query.name;
+    }
   }
   auto previous = evaluate_clip_retrieval(*takes, previous_defaults());
   ASSERT_TRUE(previous.ok());
