@@ -3,7 +3,7 @@
 // default configuration and the variants it was chosen from. It reports; it never asserts. docs/pose-index.md
 // records the figures.
 //
-//   clip_retrieval_bench [--folder DIR] [--only NAME] [--queries]
+//   clip_retrieval_bench [--folder DIR] [--only PART | --exact NAME] [--queries]
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -40,20 +40,28 @@ std::vector<NamedConfig> configurations() {
       {"defaults", [](ClipRetrievalConfig&) {}},
       {"previous defaults", previous},
       {"previous + speed ratio 3", from_previous([](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 3.0; })},
-      {"previous + seed takes 16", from_previous([](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; })},
+      {"previous + seed takes 24", from_previous([](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 24; })},
       {"previous + still ends 0.05", from_previous([](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.05; })},
-      {"previous + active limbs 1", from_previous([](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; })},
+      {"previous + active limbs 3", from_previous([](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 3.0; })},
       {"previous + mirrored", from_previous([](ClipRetrievalConfig& c) { c.clip.mirrored = true; })},
+      {"last defaults (seed takes 16, active limbs 1)",
+       [](ClipRetrievalConfig& c) {
+         c.clip.seed_takes_per_anchor = 16;
+         c.clip.active_limb_exponent = 1.0;
+       }},
       {"defaults, speed ratio 1.5", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 1.5; }},
       {"defaults, speed ratio 2", [](ClipRetrievalConfig& c) { c.clip.max_speed_ratio = 2.0; }},
       {"defaults, no seed takes", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 0; }},
       {"defaults, seed takes 8", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 8; }},
+      {"defaults, seed takes 16", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 16; }},
       {"defaults, seed takes 32", [](ClipRetrievalConfig& c) { c.clip.seed_takes_per_anchor = 32; }},
+      {"defaults, anchors 9", [](ClipRetrievalConfig& c) { c.clip.anchor_count = 9; }},
       {"defaults, still ends 0", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.0; }},
       {"defaults, still ends 0.1", [](ClipRetrievalConfig& c) { c.clip.still_end_fraction = 0.1; }},
       {"defaults, active limbs 0", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.0; }},
-      {"defaults, active limbs 0.5", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 0.5; }},
+      {"defaults, active limbs 1", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 1.0; }},
       {"defaults, active limbs 2", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 2.0; }},
+      {"defaults, active limbs 4", [](ClipRetrievalConfig& c) { c.clip.active_limb_exponent = 4.0; }},
       {"defaults + mirrored", [](ClipRetrievalConfig& c) { c.clip.mirrored = true; }},
       {"defaults, band 0.05", [](ClipRetrievalConfig& c) { c.clip.band_fraction = 0.05; }},
       {"defaults, band 0.2", [](ClipRetrievalConfig& c) { c.clip.band_fraction = 0.2; }},
@@ -82,16 +90,18 @@ void print_per_label(const ClipRetrievalScores& scores) {
 int run(int argc, char** argv) {
   std::string folder = std::string(MW_BENCH_SHARED_DATA_DIR) + "/bvh/bandai-dataset1";
   std::string only;
+  bool exact = false;
   bool per_query = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--folder") && i + 1 < argc) {
       folder = argv[++i];
-    } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
+    } else if ((!std::strcmp(argv[i], "--only") || !std::strcmp(argv[i], "--exact")) && i + 1 < argc) {
+      exact = !std::strcmp(argv[i], "--exact");
       only = argv[++i];
     } else if (!std::strcmp(argv[i], "--queries")) {
       per_query = true;
     } else {
-      std::fprintf(stderr, "usage: clip_retrieval_bench [--folder DIR] [--only NAME] [--queries]\n");
+      std::fprintf(stderr, "usage: clip_retrieval_bench [--folder DIR] [--only PART | --exact NAME] [--queries]\n");
       return 1;
     }
   }
@@ -103,7 +113,7 @@ int run(int argc, char** argv) {
   std::printf("%zu labelled takes from %s\n", takes->size(), folder.c_str());
   std::printf("%-40s %8s %8s\n", "configuration", "P@5", "mAP");
   for (const NamedConfig& named : configurations()) {
-    if (!only.empty() && named.name.find(only) == std::string::npos) continue;
+    if (!only.empty() && (exact ? named.name != only : named.name.find(only) == std::string::npos)) continue;
     ClipRetrievalConfig config;
     named.change(config);
     auto scores = evaluate_clip_retrieval(*takes, config);
@@ -111,14 +121,19 @@ int run(int argc, char** argv) {
       std::printf("%-40s failed: %s\n", named.name.c_str(), scores.error().message.c_str());
       continue;
     }
-    std::printf("%-40s %8.3f %8.3f   (%zu queries)\n", named.name.c_str(), scores->precision_at_5,
-                scores->mean_average_precision, scores->queries.size());
+    std::printf("%-40s %8.3f %8.3f   (%zu queries; per query %.1f ms, %.1f ms of processor time)\n", named.name.c_str(),
+                scores->precision_at_5, scores->mean_average_precision, scores->queries.size(),
+                1e3 * scores->seconds_per_query, 1e3 * scores->cpu_seconds_per_query);
     print_per_label(*scores);
     if (!per_query) continue;
     for (const ClipRetrievalQuery& query : scores->queries) {
       if (query.average_precision == 1.0) continue;
       std::printf("    %-40s P@5 %.2f AP %.2f:", query.name.c_str(), query.precision_at_5, query.average_precision);
       for (const std::string& name : query.top) std::printf(" %s", name.c_str());
+      std::printf("\n      ranks of the relevant takes:");
+      for (const int rank : query.relevant_ranks) std::printf(" %d", rank);
+      if (!query.never_ranked.empty()) std::printf("; never ranked:");
+      for (const std::string& name : query.never_ranked) std::printf(" %s", name.c_str());
       std::printf("\n");
     }
   }

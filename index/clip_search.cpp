@@ -171,6 +171,11 @@ SpanCost subsequence_dtw(std::span<const float> phrase, std::span<const float> s
   const int long_steps = static_cast<int>(steps.size() / columns);
   const int min_span = std::max(2, static_cast<int>(std::floor(n / ratio)));
   const int max_span = static_cast<int>(std::ceil(n * ratio));
+  // A start later than this leaves no room before the sequence ends for the shortest span allowed. Such a start
+  // must not be admitted: a cell keeps only its cheapest path, and a cheap path from a start that cannot finish
+  // would displace one from an earlier start that can (in a take hardly longer than the phrase every path died).
+  start_hi = std::min(start_hi, long_steps - min_span);
+  if (start_hi < start_lo) return {};
   const int j_begin = start_lo;
   const int j_end = std::min(long_steps, start_hi + max_span + band);
   const int width = j_end - j_begin;

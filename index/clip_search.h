@@ -24,7 +24,7 @@ struct ClipQueryOptions {
   double band_fraction = 0.1;
   int anchor_count = 5;            // phrase frames, evenly spread, that are looked up in the pose index
   int seeds_per_anchor = 16;       // distinct moments per anchor
-  int seed_takes_per_anchor = 16;  // and the best moment of this many distinct takes per anchor
+  int seed_takes_per_anchor = 24;  // and the best moment of this many distinct takes per anchor
   double seed_window_s = 0.25;     // their suppression window
   std::optional<int64_t> exclude_take_id;
   int max_dtw_frames = 240;  // a longer phrase is compared at a coarser step (every n-th frame)
@@ -36,7 +36,7 @@ struct ClipQueryOptions {
   double still_end_fraction = 0.05;
   // Each body point weighs in the distance by (its spread over the phrase / the mean spread) ^ this exponent, so
   // that the limbs the action moves count most; 0 weighs every point alike.
-  double active_limb_exponent = 1.0;
+  double active_limb_exponent = 3.0;
   bool mirrored = false;  // also search for the mirrored phrase (left and right exchanged); the nearer counts
 };
 
