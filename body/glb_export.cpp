@@ -1,8 +1,11 @@
 #include "body/glb_export.h"
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <cstring>
 #include <deque>
+#include <nlohmann/json.hpp>
+#include <optional>
 
 #include "body/impl/gltf_io.h"
 #include "body/standard_skeleton.h"
@@ -66,30 +69,34 @@ NodeRest rest_of(const tinygltf::Model& model) {
   return rest;
 }
 
-// Appends `floats` to buffer 0 as a new buffer view and accessor; returns the accessor index.
-int add_accessor(tinygltf::Model& model, const std::vector<float>& floats, int type, int components,
+// A buffer view of buffer 0 at `byte_offset` and an accessor of `count` floats of `type` over it; returns the
+// accessor's index. The samples themselves are written into the GLB's binary chunk by export_glb.
+int add_accessor(tinygltf::Model& model, size_t byte_offset, size_t count, int type, int components,
                  std::vector<double> min = {}, std::vector<double> max = {}) {
-  if (model.buffers.empty()) model.buffers.emplace_back();
-  std::vector<unsigned char>& data = model.buffers[0].data;
-  while (data.size() % 4 != 0) data.push_back(0);
   tinygltf::BufferView view;
   view.buffer = 0;
-  view.byteOffset = data.size();
-  view.byteLength = floats.size() * sizeof(float);
-  const auto* bytes = reinterpret_cast<const unsigned char*>(floats.data());
-  data.insert(data.end(), bytes, bytes + view.byteLength);
+  view.byteOffset = byte_offset;
+  view.byteLength = count * components * sizeof(float);
   model.bufferViews.push_back(view);
   tinygltf::Accessor accessor;
   accessor.bufferView = static_cast<int>(model.bufferViews.size()) - 1;
   accessor.byteOffset = 0;
   accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
   accessor.type = type;
-  accessor.count = floats.size() / components;
+  accessor.count = count;
   accessor.minValues = std::move(min);
   accessor.maxValues = std::move(max);
   model.accessors.push_back(accessor);
   return static_cast<int>(model.accessors.size()) - 1;
 }
+
+void put_u32(std::string& out, size_t at, uint32_t value) {
+  const unsigned char bytes[4] = {static_cast<unsigned char>(value), static_cast<unsigned char>(value >> 8),
+                                  static_cast<unsigned char>(value >> 16), static_cast<unsigned char>(value >> 24)};
+  std::memcpy(out.data() + at, bytes, 4);
+}
+
+size_t round_up4(size_t n) { return (n + 3) / 4 * 4; }
 
 // The first child of each standard joint (Hips excluded): the bone whose direction the body must follow.
 std::vector<int> primary_children() {
@@ -108,92 +115,100 @@ float leg_length(const std::vector<Vec3>& positions, const std::vector<int>& ind
          (at(StandardJoint::LeftFoot) - at(StandardJoint::LeftLeg)).norm();
 }
 
-}  // namespace
-
-Result<std::string> export_glb(std::string_view body_glb, std::string_view body_name, const Motion& motion,
-                               const GlbExportOptions& options) {
-  const Skeleton& standard = standard_skeleton();
-  if (motion.joint_count != standard.joint_count()) {
+std::optional<Error> motion_error(const Motion& motion) {
+  if (motion.joint_count != standard_skeleton().joint_count()) {
     return Error{"export to glTF: the motion is not on the standard skeleton (retarget it first)"};
   }
   if (motion.frame_count < 1 || motion.frame_rate <= 0.0) {
     return Error{"export to glTF: the motion has no frames or no frame rate"};
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+struct GlbBody::Prepared {
+  tinygltf::Model model;              // the body, its buffer 0 emptied (the bytes are in `buffer`)
+  std::vector<unsigned char> buffer;  // the body's buffer 0
+  std::vector<int> node_of;           // body node per standard joint
+  std::vector<int> standard_of;       // standard joint per body node, or -1
+  NodeRest rest;
+  std::vector<Quat> body_correction;  // per standard joint, the body's rest bone direction onto the standard one
+  float root_scale = 1.0f;
+  int hips_node = -1, hips_parent = -1;
+};
+
+Result<GlbBody> GlbBody::parse(std::string_view body_glb, std::string_view body_name) {
   auto parsed = parse_glb(body_glb, body_name);
   if (!parsed.ok()) return parsed.error();
-  tinygltf::Model model = std::move(parsed.value());
+  auto prepared = std::make_shared<Prepared>();
+  Prepared& p = *prepared;
+  p.model = std::move(parsed.value());
+  tinygltf::Model& model = p.model;
+  const Skeleton& standard = standard_skeleton();
 
-  std::vector<int> node_of(standard.joints.size(), -1);  // body node per standard joint
-  std::vector<int> standard_of(model.nodes.size(), -1);  // standard joint per body node
+  p.node_of.assign(standard.joints.size(), -1);
+  p.standard_of.assign(model.nodes.size(), -1);
   for (int j = 0; j < standard.joint_count(); ++j) {
-    node_of[j] = find_node(model, standard.joints[j].name);
-    if (node_of[j] < 0) {
+    p.node_of[j] = find_node(model, standard.joints[j].name);
+    if (p.node_of[j] < 0) {
       return Error{std::string(body_name) + ": the body has no joint node " + standard.joints[j].name};
     }
-    standard_of[node_of[j]] = j;
+    p.standard_of[p.node_of[j]] = j;
   }
-  const NodeRest rest = rest_of(model);
+  p.rest = rest_of(model);
+  const NodeRest& rest = p.rest;
 
   // Per standard joint, the turn from the body's rest bone direction onto the standard one, in world space.
   const auto std_rest = standard_rest_positions();
   const auto child = primary_children();
-  std::vector<Quat> body_correction(standard.joints.size(), Quat::Identity());
+  p.body_correction.assign(standard.joints.size(), Quat::Identity());
   for (int j = 1; j < standard.joint_count(); ++j) {
     if (child[j] < 0) continue;
-    const Vec3 body_direction = rest.world_positions[node_of[child[j]]] - rest.world_positions[node_of[j]];
+    const Vec3 body_direction = rest.world_positions[p.node_of[child[j]]] - rest.world_positions[p.node_of[j]];
     const Vec3 std_direction = std_rest[child[j]] - std_rest[j];
     if (body_direction.norm() > 1e-6f && std_direction.norm() > 1e-6f) {
-      body_correction[j] = Quat::FromTwoVectors(body_direction, std_direction);
+      p.body_correction[j] = Quat::FromTwoVectors(body_direction, std_direction);
     }
   }
   std::vector<Vec3> std_positions(std_rest.begin(), std_rest.end());
   std::vector<int> identity(standard.joints.size());
   for (size_t j = 0; j < identity.size(); ++j) identity[j] = static_cast<int>(j);
-  const float root_scale = leg_length(rest.world_positions, node_of) / leg_length(std_positions, identity);
+  p.root_scale = leg_length(rest.world_positions, p.node_of) / leg_length(std_positions, identity);
+  p.hips_node = p.node_of[0];
+  p.hips_parent = rest.parents[p.hips_node];
 
-  const int frames = motion.frame_count;
-  std::vector<float> times(frames);
-  std::vector<std::vector<float>> rotations(standard.joints.size(), std::vector<float>(4 * size_t(frames)));
-  std::vector<float> root_translations(3 * size_t(frames));
-  std::vector<Quat> std_world(standard.joints.size());
-  std::vector<Quat> body_world(model.nodes.size());
-  const int hips_node = node_of[0];
-  const int hips_parent = rest.parents[hips_node];
-  for (int f = 0; f < frames; ++f) {
-    times[f] = static_cast<float>(f / motion.frame_rate);
-    for (int j = 0; j < standard.joint_count(); ++j) {
-      const int parent = standard.joints[j].parent;
-      const Quat local(motion.local_rotation(f, j));
-      std_world[j] = parent < 0 ? local : std_world[parent] * local;
-    }
-    for (int n : rest.order) {
-      const int parent = rest.parents[n];
-      const Quat parent_world = parent < 0 ? Quat::Identity() : body_world[parent];
-      const int j = standard_of[n];
-      if (j < 0) {
-        body_world[n] = parent_world * rest.local_rotations[n];
-        continue;
-      }
-      body_world[n] = (std_world[j] * body_correction[j] * rest.world_rotations[n]).normalized();
-      const Quat local = (parent_world.conjugate() * body_world[n]).normalized();
-      float* out = &rotations[j][4 * size_t(f)];
-      out[0] = local.x(), out[1] = local.y(), out[2] = local.z(), out[3] = local.w();
-    }
-    const Vec3 world = Vec3(motion.root_position(f)) * root_scale;
-    const Vec3 local =
-        hips_parent < 0
-            ? world
-            : Vec3(rest.world_rotations[hips_parent].conjugate() * (world - rest.world_positions[hips_parent]));
-    for (int k = 0; k < 3; ++k) root_translations[3 * size_t(f) + k] = local[k];
-  }
-
-  // One allocation for the animation data (times, the root track, a rotation track per joint, padding).
+  // The animation goes into buffer 0 (made when the body has none), after the body's own bytes.
   if (model.buffers.empty()) model.buffers.emplace_back();
-  model.buffers[0].data.reserve(model.buffers[0].data.size() + sizeof(float) * size_t(frames) * (1 + 3) +
-                                sizeof(float) * 4 * size_t(frames) * standard.joints.size() + 4 * 40);
+  p.buffer = std::move(model.buffers[0].data);
+  model.buffers[0].data.clear();
+  return GlbBody(std::move(prepared));
+}
+
+size_t GlbBody::body_buffer_bytes() const { return prepared_->buffer.size(); }
+
+Result<std::string> export_glb(const GlbBody& body, const Motion& motion, const GlbExportOptions& options) {
+  if (auto error = motion_error(motion)) return *error;
+  const GlbBody::Prepared& p = body.prepared();
+  const Skeleton& standard = standard_skeleton();
+  const NodeRest& rest = p.rest;
+  const int frames = motion.frame_count;
+  const int joints = standard.joint_count();
+
+  // The binary chunk: the body's buffer, zeros to a 4-byte boundary, the frame times, the Hips translations
+  // [frames x 3], then each standard joint's rotations [frames x 4] (x, y, z, w).
+  const size_t times_at = round_up4(p.buffer.size());
+  const size_t root_at = times_at + sizeof(float) * size_t(frames);
+  const size_t rotations_at = root_at + 3 * sizeof(float) * size_t(frames);
+  const size_t bin_bytes = rotations_at + 4 * sizeof(float) * size_t(frames) * size_t(joints);
+  auto rotation_at = [&](int j) { return rotations_at + 4 * sizeof(float) * size_t(frames) * size_t(j); };
+
+  // The JSON chunk, as tinygltf writes it for the model with its animation.
+  tinygltf::Model model = p.model;
   tinygltf::Animation animation;
   animation.name = options.animation_name;
-  const int input = add_accessor(model, times, TINYGLTF_TYPE_SCALAR, 1, {0.0}, {double(times.back())});
+  const float last_time = static_cast<float>((frames - 1) / motion.frame_rate);
+  const int input = add_accessor(model, times_at, frames, TINYGLTF_TYPE_SCALAR, 1, {0.0}, {double(last_time)});
   auto add_channel = [&](int node, const char* path, int output) {
     tinygltf::AnimationSampler sampler;
     sampler.input = input;
@@ -206,13 +221,75 @@ Result<std::string> export_glb(std::string_view body_glb, std::string_view body_
     channel.target_path = path;
     animation.channels.push_back(channel);
   };
-  add_channel(hips_node, "translation", add_accessor(model, root_translations, TINYGLTF_TYPE_VEC3, 3));
-  for (int j = 0; j < standard.joint_count(); ++j) {
-    add_channel(node_of[j], "rotation", add_accessor(model, rotations[j], TINYGLTF_TYPE_VEC4, 4));
+  add_channel(p.hips_node, "translation", add_accessor(model, root_at, frames, TINYGLTF_TYPE_VEC3, 3));
+  for (int j = 0; j < joints; ++j) {
+    add_channel(p.node_of[j], "rotation", add_accessor(model, rotation_at(j), frames, TINYGLTF_TYPE_VEC4, 4));
   }
   model.animations = {animation};
   model.asset.generator = "MotionWave (tinygltf)";
-  return write_glb(model);
+  // tinygltf writes buffer 0's byteLength from its data, which stays empty here: the length is set in the JSON.
+  const std::string json_only = write_glb(model);
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, json_only.data() + 12, 4);
+  nlohmann::json document = nlohmann::json::parse(json_only.substr(20, json_length));
+  document["buffers"][0]["byteLength"] = bin_bytes;
+  std::string json = document.dump();
+  json.resize(round_up4(json.size()), ' ');
+
+  // The GLB: header, JSON chunk, BIN chunk (little-endian lengths, as glTF 2.0 defines them).
+  const size_t bin_chunk_at = 12 + 8 + json.size();
+  std::string out(bin_chunk_at + 8 + bin_bytes, '\0');
+  std::memcpy(out.data(), "glTF", 4);
+  put_u32(out, 4, 2);
+  put_u32(out, 8, static_cast<uint32_t>(out.size()));
+  put_u32(out, 12, static_cast<uint32_t>(json.size()));
+  put_u32(out, 16, 0x4E4F534Au);  // "JSON"
+  std::memcpy(out.data() + 20, json.data(), json.size());
+  put_u32(out, bin_chunk_at, static_cast<uint32_t>(bin_bytes));
+  put_u32(out, bin_chunk_at + 4, 0x004E4942u);  // "BIN\0"
+  char* bin = out.data() + bin_chunk_at + 8;
+  if (!p.buffer.empty()) std::memcpy(bin, p.buffer.data(), p.buffer.size());
+
+  std::vector<Quat> std_world(standard.joints.size());
+  std::vector<Quat> body_world(p.model.nodes.size());
+  for (int f = 0; f < frames; ++f) {
+    const float time = static_cast<float>(f / motion.frame_rate);
+    std::memcpy(bin + times_at + sizeof(float) * size_t(f), &time, sizeof(float));
+    for (int j = 0; j < joints; ++j) {
+      const int parent = standard.joints[j].parent;
+      const Quat local(motion.local_rotation(f, j));
+      std_world[j] = parent < 0 ? local : std_world[parent] * local;
+    }
+    for (int n : rest.order) {
+      const int parent = rest.parents[n];
+      const Quat parent_world = parent < 0 ? Quat::Identity() : body_world[parent];
+      const int j = p.standard_of[n];
+      if (j < 0) {
+        body_world[n] = parent_world * rest.local_rotations[n];
+        continue;
+      }
+      body_world[n] = (std_world[j] * p.body_correction[j] * rest.world_rotations[n]).normalized();
+      const Quat local = (parent_world.conjugate() * body_world[n]).normalized();
+      const float xyzw[4] = {local.x(), local.y(), local.z(), local.w()};
+      std::memcpy(bin + rotation_at(j) + 4 * sizeof(float) * size_t(f), xyzw, sizeof(xyzw));
+    }
+    const Vec3 world = Vec3(motion.root_position(f)) * p.root_scale;
+    const Vec3 local =
+        p.hips_parent < 0
+            ? world
+            : Vec3(rest.world_rotations[p.hips_parent].conjugate() * (world - rest.world_positions[p.hips_parent]));
+    const float xyz[3] = {local[0], local[1], local[2]};
+    std::memcpy(bin + root_at + 3 * sizeof(float) * size_t(f), xyz, sizeof(xyz));
+  }
+  return out;
+}
+
+Result<std::string> export_glb(std::string_view body_glb, std::string_view body_name, const Motion& motion,
+                               const GlbExportOptions& options) {
+  if (auto error = motion_error(motion)) return *error;
+  auto body = GlbBody::parse(body_glb, body_name);
+  if (!body) return body.error();
+  return export_glb(*body, motion, options);
 }
 
 }  // namespace mw

@@ -4,6 +4,7 @@ mw_add_gtest(body_tests
     retarget_test.cpp
     round_trip_test.cpp
     glb_export_test.cpp
+    glb_export_bytes_test.cpp
   LIBS mw_body mw_motion nlohmann_json::nlohmann_json)
 
 # glTF-Validator on exported GLBs of every rig and body (skipped when Node or the validator is absent).
