@@ -289,11 +289,64 @@ Reply LibraryApi::score(OwnerKind kind, std::string_view id_text, std::string_vi
   auto score = workflow::find_item_score(library_, *item);
   if (!score) return library_error(score.error(), library_);
   if (!score->has_value()) {
+    // In the API's terms: the item's record says "has_score": false; no stored score belongs to it or its take.
     return error_reply(404, std::string(kind_name(kind)) + " " + std::to_string(*id) +
-                                " has no score; run motionwave laban generate take " + std::to_string(item->take_id) +
-                                " --save");
+                                " has no score (\"has_score\": false): none is stored for it or for its take " +
+                                std::to_string(item->take_id));
   }
   return score_reply(**score, item->frames.frame_count() / item->frame_rate, format);
+}
+
+void LibraryApi::check_cache_generation() {
+  auto generation = library_.generation();
+  const std::optional<int64_t> now = generation ? std::optional<int64_t>(*generation) : std::nullopt;
+  if (now && cache_generation_ == now) return;
+  standard_motions_.clear();
+  replies_.clear();
+  cache_generation_ = now;
+}
+
+std::pair<size_t, size_t> LibraryApi::cache_bytes() {
+  std::lock_guard lock(mutex_);
+  return {standard_motions_.used_bytes(), replies_.used_bytes()};
+}
+
+namespace {
+
+std::string cache_key(OwnerKind kind, int64_t id) { return std::string(kind_name(kind)) + "/" + std::to_string(id); }
+
+size_t motion_bytes(const Motion& motion) {
+  return sizeof(float) * (motion.local_rotations.size() + motion.root_positions.size());
+}
+
+}  // namespace
+
+// The owner's motion on the standard skeleton, as encode_motion makes it for export (workflow/motion_encoding.h):
+// the motion itself when it is on the standard skeleton already, else retargeted (limbs a rig lacks held at rest).
+Result<std::shared_ptr<const LibraryApi::CachedMotion>> LibraryApi::standard_motion(OwnerKind kind, int64_t id,
+                                                                                    bool& retarget_failed) {
+  retarget_failed = false;
+  check_cache_generation();
+  const std::string key = cache_key(kind, id);
+  if (auto kept = standard_motions_.find(key)) return kept;
+  auto loaded = load(kind, id);
+  if (!loaded) return loaded.error();
+  auto standard = workflow::standard_motion(loaded->skeleton, loaded->motion, true, loaded->name);
+  retarget_failed = !standard.ok();
+  if (!standard) return standard.error();
+  auto cached = std::make_shared<const CachedMotion>(CachedMotion{std::move(standard->motion), loaded->name});
+  standard_motions_.insert(key, cached, motion_bytes(cached->motion));
+  return cached;
+}
+
+Result<const GlbBody*> LibraryApi::glb_body(const BodyRecord& body) {
+  const std::string key = body.name + "/" + body.sha256;
+  if (const auto found = glb_bodies_.find(key); found != glb_bodies_.end()) return &found->second;
+  auto glb = library_.body_glb(body.name);
+  if (!glb) return glb.error();
+  auto parsed = GlbBody::parse(*glb, "body " + body.name);
+  if (!parsed) return parsed.error();
+  return &glb_bodies_.emplace(key, std::move(*parsed)).first->second;
 }
 
 Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::string_view body) {
@@ -304,13 +357,28 @@ Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::stri
   }
   if (body.empty()) return error_reply(400, "name the body: ?body=female (GET /api/bodies lists them)");
   std::lock_guard lock(mutex_);
-  if (auto known = library_.get_body(body); !known) return library_error(known.error(), library_);
-  auto loaded = load(kind, *id);
-  if (!loaded) return library_error(loaded.error(), library_);
-  workflow::MotionEncoding encoding{"glb", "standard", std::string(body), true};
-  auto encoded = workflow::encode_motion(&library_, loaded->skeleton, loaded->motion, encoding, loaded->name);
-  if (!encoded) return error_reply(400, encoded.error().message);
-  return Reply{200, "model/gltf-binary", std::move(encoded->bytes)};
+  auto known = library_.get_body(body);
+  if (!known) return library_error(known.error(), library_);
+  check_cache_generation();
+  const std::string key = cache_key(kind, *id) + "/glb/" + known->name + "/" + known->sha256;
+  auto kept = replies_.find(key);
+  if (!kept) {
+    bool retarget_failed = false;
+    auto standard = standard_motion(kind, *id, retarget_failed);
+    if (!standard) {
+      // A rig that cannot be retargeted is the request's failure (400); a missing item is 404.
+      return retarget_failed ? error_reply(400, standard.error().message) : library_error(standard.error(), library_);
+    }
+    auto prepared = glb_body(*known);
+    if (!prepared) return error_reply(400, prepared.error().message);
+    GlbExportOptions options;
+    options.animation_name = (*standard)->name;
+    auto bytes = export_glb(**prepared, (*standard)->motion, options);
+    if (!bytes) return error_reply(400, bytes.error().message);
+    kept = std::make_shared<const CachedReply>(CachedReply{std::move(*bytes), {}});
+    replies_.insert(key, kept, kept->bytes.size());
+  }
+  return Reply{200, "model/gltf-binary", {}, std::shared_ptr<const std::string>(kept, &kept->bytes)};
 }
 
 Reply LibraryApi::motion_frames(OwnerKind kind, std::string_view id_text, std::map<std::string, std::string>& headers) {
@@ -320,28 +388,31 @@ Reply LibraryApi::motion_frames(OwnerKind kind, std::string_view id_text, std::m
                        "'" + std::string(id_text) + "' is not a " + kind_name(kind) + " id (a positive whole number)");
   }
   std::lock_guard lock(mutex_);
-  auto loaded = load(kind, *id);
-  if (!loaded) return library_error(loaded.error(), library_);
-  RetargetOptions options;
-  options.allow_partial = true;
-  Motion standard;
-  if (workflow::same_rig(loaded->skeleton, standard_skeleton())) {
-    standard = std::move(loaded->motion);
-  } else {
-    auto retargeted = retarget_to_standard(loaded->skeleton, loaded->motion, options, loaded->name);
-    if (!retargeted) return error_reply(400, retargeted.error().message);
-    standard = std::move(retargeted->motion);
+  check_cache_generation();
+  const std::string key = cache_key(kind, *id) + "/frames";
+  auto kept = replies_.find(key);
+  if (!kept) {
+    bool retarget_failed = false;
+    auto standard = standard_motion(kind, *id, retarget_failed);
+    if (!standard) {
+      return retarget_failed ? error_reply(400, standard.error().message) : library_error(standard.error(), library_);
+    }
+    const Motion& motion = (*standard)->motion;
+    CachedReply reply;
+    const std::vector<float> positions = global_positions(standard_skeleton(), motion);
+    reply.headers["X-MotionWave-Frames"] = std::to_string(motion.frame_count);
+    reply.headers["X-MotionWave-Joints"] = std::to_string(motion.joint_count);
+    reply.headers["X-MotionWave-Frame-Rate"] = std::to_string(motion.frame_rate);
+    std::string joints;
+    for (std::string_view name : standard_joint_names()) joints += (joints.empty() ? "" : ",") + std::string(name);
+    reply.headers["X-MotionWave-Joint-Names"] = joints;
+    reply.bytes.resize(positions.size() * sizeof(float));
+    std::memcpy(reply.bytes.data(), positions.data(), reply.bytes.size());
+    kept = std::make_shared<const CachedReply>(std::move(reply));
+    replies_.insert(key, kept, kept->bytes.size());
   }
-  const std::vector<float> positions = global_positions(standard_skeleton(), standard);
-  headers["X-MotionWave-Frames"] = std::to_string(standard.frame_count);
-  headers["X-MotionWave-Joints"] = std::to_string(standard.joint_count);
-  headers["X-MotionWave-Frame-Rate"] = std::to_string(standard.frame_rate);
-  std::string joints;
-  for (std::string_view name : standard_joint_names()) joints += (joints.empty() ? "" : ",") + std::string(name);
-  headers["X-MotionWave-Joint-Names"] = joints;
-  std::string bytes(positions.size() * sizeof(float), '\0');
-  std::memcpy(bytes.data(), positions.data(), bytes.size());
-  return Reply{200, "application/octet-stream", std::move(bytes)};
+  headers = kept->headers;
+  return Reply{200, "application/octet-stream", {}, std::shared_ptr<const std::string>(kept, &kept->bytes)};
 }
 
 }  // namespace mw::view

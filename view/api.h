@@ -12,12 +12,14 @@
 #include <string>
 #include <string_view>
 
+#include "body/glb_export.h"
 #include "db/library.h"
 #include "index/pose_index.h"
 #include "laban/score.h"
 #include "motion/motion.h"
 #include "motion/result.h"
 #include "motion/skeleton.h"
+#include "view/motion_cache.h"
 
 namespace mw::view {
 
@@ -25,6 +27,8 @@ struct Reply {
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
+  // Instead of `body`: bytes the API keeps (its motion cache), sent from where they are without a copy.
+  std::shared_ptr<const std::string> shared_body = nullptr;
 };
 
 // {"error": message} with the status (400 for a malformed request, 404 for something that is not there).
@@ -70,11 +74,20 @@ class LibraryApi {
   // The owner's score as native JSON ("json") or as the staff in SVG ("svg"), drawn in one column from 0 to the
   // motion's duration so that the page can place its cursor.
   Reply score(OwnerKind kind, std::string_view id_text, std::string_view format);
-  // The owner's motion retargeted onto the standard skeleton, as a GLB on `body`.
+  // The owner's motion retargeted onto the standard skeleton, as a GLB on `body`: the bytes `motionwave export
+  // ... --format glb --body NAME` writes. The retargeted motion and the replies are kept (see kCacheBytes).
   Reply motion_glb(OwnerKind kind, std::string_view id_text, std::string_view body);
   // The same motion as little-endian float32 joint world positions, frame by frame (x, y, z per joint), with its
   // shape in the X-MotionWave-* headers (see docs/viewer.md); `headers` receives them.
   Reply motion_frames(OwnerKind kind, std::string_view id_text, std::map<std::string, std::string>& headers);
+  // What the motion cache holds at most, in bytes: the motions on the standard skeleton (about 4.7 MB per
+  // 10,000 frames) and the replies made from them (a 10,000-frame GLB on the female body is 6.6 MB, its joint
+  // positions 3.5 MB), each bounded by this, least recently used dropped first. Everything is dropped when the
+  // library's generation changes (a take imported, a clip added or removed).
+  static constexpr size_t kCacheBytes = size_t(256) << 20;
+  // Bytes held by the motion cache now (motions, replies), for tests.
+  std::pair<size_t, size_t> cache_bytes();
+
   // Moments like frame `frame` of the take or clip, from the library's pose index (built by motionwave index
   // build; loaded on first use and kept). view/api_query.cpp.
   Reply pose_query(OwnerKind kind, std::string_view id_text, std::string_view frame_text, std::string_view k_text);
@@ -98,6 +111,26 @@ class LibraryApi {
   std::map<int64_t, ComposedMotion> results_;       // compose results, by their own id (at most 16 kept)
   int64_t last_result_id_ = 0;
   Result<const ComposedMotion*> composition_motion(int64_t id);
+
+  // The motion cache (under mutex_). A cached reply: its bytes and its headers.
+  struct CachedMotion {
+    Motion motion;     // on the standard skeleton
+    std::string name;  // "take 3", as the GLB's animation is named
+  };
+  struct CachedReply {
+    std::string bytes;
+    std::map<std::string, std::string> headers;
+  };
+  // Empties the cache when the library's generation is not the one it was filled at.
+  void check_cache_generation();
+  // The owner's motion on the standard skeleton; `retarget_failed` tells a rig that cannot be retargeted from an
+  // owner that is not there.
+  Result<std::shared_ptr<const CachedMotion>> standard_motion(OwnerKind kind, int64_t id, bool& retarget_failed);
+  Result<const GlbBody*> glb_body(const BodyRecord& body);
+  BoundedCache<CachedMotion> standard_motions_{kCacheBytes};
+  BoundedCache<CachedReply> replies_{kCacheBytes};
+  std::map<std::string, GlbBody> glb_bodies_;  // parsed bodies, by name and SHA-256
+  std::optional<int64_t> cache_generation_;
   Result<const ComposedMotion*> composed(OwnerKind kind, int64_t id);
 };
 

@@ -134,12 +134,24 @@ Reply LibraryApi::compose(const std::string& body) {
     saved = *id;
   }
   const int64_t result_id = ++last_result_id_;
-  if (results_.size() >= 16) results_.erase(results_.begin());
+  if (results_.size() >= 16) {
+    // The oldest result goes, and what the motion cache made of it.
+    const std::string key = "result/" + std::to_string(results_.begin()->first);
+    standard_motions_.erase(key);
+    replies_.erase_prefix(key + "/");
+    results_.erase(results_.begin());
+  }
   const ComposedMotion& result =
       results_.emplace(result_id, composed_motion(std::move(*composed), *a + " then " + *b)).first->second;
   nlohmann::ordered_json document = result.info("result", result_id);
   document["saved_composition"] = saved ? nlohmann::ordered_json(*saved) : nlohmann::ordered_json(nullptr);
-  if (saved) compositions_.erase(*saved);
+  if (saved) {
+    // A composition saved under an id the server has seen before (one since deleted) is made anew.
+    compositions_.erase(*saved);
+    const std::string key = "composition/" + std::to_string(*saved);
+    standard_motions_.erase(key);
+    replies_.erase_prefix(key + "/");
+  }
   return json_reply(document);
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "view/api.h"
@@ -14,7 +15,14 @@ void send(httplib::Response& response, Reply reply) {
   response.status = reply.status;
   response.set_header("X-Content-Type-Options", "nosniff");
   response.set_header("Cache-Control", "no-store");
-  response.set_content(std::move(reply.body), reply.content_type.c_str());
+  if (!reply.shared_body) return response.set_content(std::move(reply.body), reply.content_type.c_str());
+  // Kept bytes (a cached motion) are written to the socket from where they are, in the pieces httplib asks for.
+  std::shared_ptr<const std::string> bytes = std::move(reply.shared_body);
+  const size_t size = bytes->size();
+  response.set_content_provider(size, reply.content_type.c_str(),
+                                [bytes](size_t offset, size_t length, httplib::DataSink& sink) {
+                                  return sink.write(bytes->data() + offset, std::min(length, bytes->size() - offset));
+                                });
 }
 
 OwnerKind owner_of(const std::string& plural) {

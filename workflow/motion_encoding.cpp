@@ -16,6 +16,16 @@ bool same_rig(const Skeleton& a, const Skeleton& b) {
   return true;
 }
 
+Result<StandardMotion> standard_motion(const Skeleton& skeleton, const Motion& motion, bool allow_partial,
+                                       std::string_view source_name) {
+  if (same_rig(skeleton, standard_skeleton())) return StandardMotion{motion, ""};
+  RetargetOptions options;
+  options.allow_partial = allow_partial;
+  auto retargeted = retarget_to_standard(skeleton, motion, options, source_name);
+  if (!retargeted) return retargeted.error();
+  return StandardMotion{std::move(retargeted->motion), retargeted->report.summary()};
+}
+
 Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skeleton, const Motion& motion,
                                     const MotionEncoding& encoding, std::string_view source_name) {
   EncodedMotion encoded;
@@ -24,18 +34,10 @@ Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skel
     encoded.bytes = write_bvh(skeleton, motion);
     return encoded;
   }
-  // Onto the standard skeleton, unless the motion is on it already (a composition of retargeted takes).
-  Motion standard_motion;
-  if (same_rig(skeleton, standard_skeleton())) {
-    standard_motion = motion;
-  } else {
-    RetargetOptions options;
-    options.allow_partial = encoding.allow_partial;
-    auto retargeted = retarget_to_standard(skeleton, motion, options, source_name);
-    if (!retargeted) return retargeted.error();
-    encoded.retarget_summary = retargeted->report.summary();
-    standard_motion = std::move(retargeted->motion);
-  }
+  auto standard = workflow::standard_motion(skeleton, motion, encoding.allow_partial, source_name);
+  if (!standard) return standard.error();
+  encoded.retarget_summary = std::move(standard->retarget_summary);
+  const Motion& standard_motion = standard->motion;
   if (encoding.format == "bvh") {
     encoded.bytes = write_bvh(standard_skeleton(), standard_motion);
     return encoded;

@@ -32,6 +32,17 @@ struct EncodedMotion {
   std::string body_licence;
 };
 
+// A motion on the standard skeleton and what retargeting it there found ("" when it was on it already).
+struct StandardMotion {
+  Motion motion;
+  std::string retarget_summary;
+};
+
+// `motion` of `skeleton` on the standard skeleton: the motion itself when it is on it already (a composition of
+// retargeted takes), else retarget_to_standard of it (`allow_partial` holds limbs the rig lacks at rest).
+Result<StandardMotion> standard_motion(const Skeleton& skeleton, const Motion& motion, bool allow_partial,
+                                       std::string_view source_name);
+
 // Encodes `motion` of `skeleton` as `encoding` asks; the body is read from `library` (glb only).
 Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skeleton, const Motion& motion,
                                     const MotionEncoding& encoding, std::string_view source_name);

@@ -8,7 +8,11 @@
 #include <sstream>
 #include <thread>
 
+#include "body/retarget.h"
+#include "body/standard_skeleton.h"
 #include "cli/cli_support.h"
+#include "db/library.h"
+#include "motion/kinematics.h"
 #include "view/http_get.h"
 #include "view/server.h"
 
@@ -131,6 +135,52 @@ TEST_F(ViewApiTest, ServesJointPositionsAsFloats) {
   std::memcpy(&hips_y, frames.body.data() + sizeof(float), sizeof(float));
   EXPECT_GT(hips_y, 0.5f);  // the hips stand about a metre above the floor
   EXPECT_LT(hips_y, 1.5f);
+}
+
+// The GLB the server sends is the command's: byte for byte what `motionwave export take 1 --format glb --body NAME`
+// writes, on every body, both when it is made and when it comes from the server's cache.
+TEST_F(ViewApiTest, SendsTheCommandsGlbBytesMadeOrKept) {
+  for (const std::string name : {"female", "mascot", "skeleton", "stick"}) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path out = *dir_ / ("export-" + name + ".glb");
+    const RunResult exported = run_motionwave({"--library", (*dir_ / "lib.db").string(), "export", "take", "1",
+                                               "--format", "glb", "--body", name, "--out", out.string()},
+                                              *dir_);
+    ASSERT_EQ(exported.status, 0) << exported.err;
+    std::ifstream file(out, std::ios::binary);
+    const std::string command_bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    ASSERT_GT(command_bytes.size(), 1000u);
+    const HttpReply made = get("/api/takes/1/motion.glb?body=" + name);
+    const HttpReply kept = get("/api/takes/1/motion.glb?body=" + name);
+    ASSERT_EQ(made.status, 200);
+    ASSERT_EQ(kept.status, 200);
+    EXPECT_EQ(made.body.size(), command_bytes.size());
+    EXPECT_TRUE(made.body == command_bytes);
+    EXPECT_TRUE(kept.body == command_bytes);
+  }
+  expect_error("/api/takes/7/motion.glb?body=female", 404);
+  expect_error("/api/takes/1/motion.glb?body=nobody", 404);
+}
+
+// The joint positions are the standard skeleton's forward kinematics of the retargeted take, as the route computed
+// them before it kept them: retarget_to_standard (partial rigs allowed), then global_positions, as float32.
+TEST_F(ViewApiTest, SendsTheJointPositionsOfTheRetargetedTakeMadeOrKept) {
+  auto library = Library::open(*dir_ / "lib.db", OpenMode::MustExist);
+  ASSERT_TRUE(library.ok()) << library.error().message;
+  auto parsed = library->load_motion(1);
+  ASSERT_TRUE(parsed.ok());
+  RetargetOptions options;
+  options.allow_partial = true;
+  auto retargeted = retarget_to_standard(parsed->skeleton, parsed->motion, options);
+  ASSERT_TRUE(retargeted.ok());
+  const std::vector<float> positions = global_positions(standard_skeleton(), retargeted->motion);
+  const std::string expected(reinterpret_cast<const char*>(positions.data()), positions.size() * sizeof(float));
+  for (int round = 0; round < 2; ++round) {
+    const HttpReply frames = get("/api/takes/1/frames");
+    ASSERT_EQ(frames.status, 200);
+    EXPECT_TRUE(frames.body == expected) << "round " << round;
+    EXPECT_EQ(frames.header("x-motionwave-frames"), "344");
+  }
 }
 
 TEST_F(ViewApiTest, FindsMomentsLikeAPose) {
