@@ -4,7 +4,8 @@
 #   - a pose query answered by the server (library and index opened once) against `motionwave query pose` (a
 #     process that opens the library and loads the index each time);
 #   - a 10,000-frame take streamed by the server as a GLB on the female body (GET /api/takes/ID/motion.glb) against
-#     `motionwave export take ID --format glb --body female --out -`, and as raw joint positions (GET .../frames);
+#     `motionwave export take ID --format glb --body female --out -`, and as raw joint positions (GET .../frames),
+#     each at its first request (takes the server has not sent yet) and again (what the server kept);
 #   - the frames per second at which the page draws the female body playing that take in headless chromium
 #     (window.motionwave.drawnFps, over the last 2 s of 6 s of play).
 # Usage: bench/view_bench.sh MOTIONWAVE_BIN WORK_DIR [REPEATS]
@@ -55,7 +56,7 @@ take=1
 total=$(mwl list takes --json | python3 -c 'import json,sys; print(sum(t["frames"] for t in json.load(sys.stdin)))')
 takes=$(mwl list takes --json | python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
 take_frames=$(mwl show take "$take" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["frames"])')
-echo "library: $takes takes, $total frames; take $take: $take_frames frames; $repeats repeats, medians"
+echo "library: $takes takes, $total frames; take $take: $take_frames frames; $repeats repeats, medians; load average $(cut -d" " -f1-3 /proc/loadavg)"
 
 coproc server { exec "$mw" --library "$library" view --port 0 2>/dev/null; }
 read -r url <&"${server[0]}"
@@ -68,6 +69,11 @@ api_pose=$(for i in $(seq "$repeats"); do curl_ms "${url}api/query/pose?take=$ta
 cli_pose=$(for i in $(seq "$repeats"); do
   ms_of "$mw" --library "$library" query pose --take "$take" --frame "$(frame_of "$i")" -k 10 --no-rebuild
 done | median)
+# First requests (nothing kept yet: the take is loaded, retargeted and written), each on another take of the same
+# length: takes 2 .. repeats+1 for the GLB, the next ones for the joint positions. Then take 1 again and again (the
+# server keeps what it made: the retargeted motion and the replies, see docs/viewer.md).
+first_glb=$(for i in $(seq "$repeats"); do curl_ms "${url}api/takes/$((1 + i))/motion.glb?body=female"; done | median)
+first_frames=$(for i in $(seq "$repeats"); do curl_ms "${url}api/takes/$((1 + repeats + i))/frames"; done | median)
 api_glb=$(for i in $(seq "$repeats"); do curl_ms "${url}api/takes/$take/motion.glb?body=female"; done | median)
 cli_glb=$(for i in $(seq "$repeats"); do ms_of "$mw" --library "$library" export take "$take" --format glb --body female --out -; done | median)
 api_frames=$(for i in $(seq "$repeats"); do curl_ms "${url}api/takes/$take/frames"; done | median)
@@ -75,10 +81,14 @@ glb_bytes=$(curl -sf "${url}api/takes/$take/motion.glb?body=female" | wc -c)
 frames_bytes=$(curl -sf "${url}api/takes/$take/frames" | wc -c)
 printf 'pose query (k=10): server %s ms, command %s ms, ratio %.4f (target: server <= 20 ms)\n' \
   "$api_pose" "$cli_pose" "$(echo "$api_pose / $cli_pose" | bc -l)"
-printf '%s-frame take as GLB on female (%s bytes): server %s ms, command %s ms, ratio %.3f (target: <= 200 ms)\n' \
-  "$take_frames" "$glb_bytes" "$api_glb" "$cli_glb" "$(echo "$api_glb / $cli_glb" | bc -l)"
-printf '%s-frame take as float32 joint positions (%s bytes): server %s ms, ratio to the command'"'"'s GLB %.3f\n' \
-  "$take_frames" "$frames_bytes" "$api_frames" "$(echo "$api_frames / $cli_glb" | bc -l)"
+printf '%s-frame take as GLB on female (%s bytes), first request: server %s ms, command %s ms, ratio %.3f (target: <= 200 ms)\n' \
+  "$take_frames" "$glb_bytes" "$first_glb" "$cli_glb" "$(echo "$first_glb / $cli_glb" | bc -l)"
+printf '%s-frame take as GLB on female, again (kept): server %s ms, ratio to the command %.4f\n' \
+  "$take_frames" "$api_glb" "$(echo "$api_glb / $cli_glb" | bc -l)"
+printf '%s-frame take as float32 joint positions (%s bytes): first request %s ms, again (kept) %s ms; ratios to the command'"'"'s GLB %.3f, %.4f\n' \
+  "$take_frames" "$frames_bytes" "$first_frames" "$api_frames" "$(echo "$first_frames / $cli_glb" | bc -l)" \
+  "$(echo "$api_frames / $cli_glb" | bc -l)"
+echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 if command -v node >/dev/null && [ -x /usr/bin/chromium ] && [ -d "$here/tools/node/node_modules/playwright-core" ]; then
   MW_NODE_MODULES="$here/tools/node/node_modules" node - "$url" "$take" <<'JS'

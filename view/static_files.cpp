@@ -1,19 +1,12 @@
 #include "view/static_files.h"
 
-#include <algorithm>
-#include <cctype>
 #include <string>
 
+#include "motion/text_scan.h"
 #include "view/embedded_assets.h"
 
 namespace mw::view {
 namespace {
-
-std::string lower(std::string_view text) {
-  std::string out(text);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return std::tolower(c); });
-  return out;
-}
 
 std::string_view content_type_of(std::string_view path) {
   auto ends = [&](std::string_view suffix) {
@@ -43,7 +36,7 @@ std::string_view unsafe_path_reason(std::string_view path, std::string_view raw_
     if (segment == ".." || segment == ".") return "'.' and '..' segments are not allowed";
     begin = end + 1;
   }
-  const std::string raw = lower(raw_target.substr(0, raw_target.find('?')));
+  const std::string raw = to_lower_ascii(raw_target.substr(0, raw_target.find('?')));
   for (std::string_view escape : {"%2e", "%2f", "%5c", "%00"}) {
     if (raw.find(escape) != std::string::npos) return "escaped dots, slashes and NUL are not allowed in a path";
   }

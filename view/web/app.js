@@ -82,23 +82,25 @@ class Player {
     this.mixer.update(0);
   }
 
-  // The camera keeps its angle and distance and moves with the dancer's hips.
+  // The camera keeps its angle and distance and moves with the dancer's hips. Called every drawn frame, so it
+  // reuses its vectors (getWorldPosition updates the hips' own chain of matrices, not the whole figure's).
   follow() {
     if (!this.hips) return;
-    this.model.updateMatrixWorld(true);
-    const now = new THREE.Vector3();
+    const now = this.hipsNow || (this.hipsNow = new THREE.Vector3());
+    const delta = this.hipsDelta || (this.hipsDelta = new THREE.Vector3());
     this.hips.getWorldPosition(now);
     if (this.lastHips) {
-      const delta = now.clone().sub(this.lastHips);
+      delta.subVectors(now, this.lastHips);
       delta.y = 0;
       this.camera.position.add(delta);
       this.controls.target.add(delta);
+      this.lastHips.copy(now);
     } else {
-      const offset = this.camera.position.clone().sub(this.controls.target);
+      delta.subVectors(this.camera.position, this.controls.target);
       this.controls.target.set(now.x, 0.9, now.z);
-      this.camera.position.copy(this.controls.target).add(offset);
+      this.camera.position.copy(this.controls.target).add(delta);
+      this.lastHips = now.clone();
     }
-    this.lastHips = now;
   }
 
   render() {
@@ -170,7 +172,7 @@ function updateUrl(force) {
 function showFrame() {
   mw.frame = Math.round(frame);
   player.pose(frame / mw.fps);
-  staff.setTime(frame / mw.fps);
+  staff.setTime(frame / mw.fps, mw.playing);
   $('frame-slider').value = String(mw.frame);
   $('frame-readout').textContent = mw.frame + ' / ' + lastFrame();
   mw.drawnFps = player.fps();

@@ -53,6 +53,7 @@ export class Staff {
     this.cursor.setAttribute('stroke', '#d0021b');
     this.cursor.setAttribute('stroke-width', 2);
     this.svg.appendChild(this.cursor);
+    this.measure();
     this.svg.addEventListener('click', (event) => {
       const point = this.svg.createSVGPoint();
       point.x = event.clientX;
@@ -70,15 +71,31 @@ export class Staff {
     return Math.min(this.duration, Math.max(0, ((this.yBottom - y) / (this.yBottom - this.yTop)) * this.duration));
   }
 
-  // Moves the cursor to time t and keeps it in view.
-  setTime(t) {
+  // The drawn size of the staff's units, measured when it is shown and when the window changes size: measuring it
+  // at every frame would lay the page out again at every frame, right after the cursor moved.
+  measure() {
+    if (!this.svg) return;
+    this.scale = this.svg.getBoundingClientRect().height / parseFloat(this.svg.getAttribute('height'));
+    this.offsetTop = this.svg.offsetTop;
+    if (!this.listening) {
+      this.listening = true;
+      window.addEventListener('resize', () => this.measure());
+    }
+  }
+
+  // Moves the cursor to time t and keeps it in view. While playing (`often`), whether the cursor is still in view
+  // is checked four times a second: reading the box's scroll position lays the page out.
+  setTime(t, often = false) {
     if (!this.cursor) return;
     const y = this.yOf(t);
     this.cursor.setAttribute('y1', y);
     this.cursor.setAttribute('y2', y);
+    const now = performance.now();
+    if (often && now - (this.lastViewCheck || 0) < 250) return;
+    this.lastViewCheck = now;
+    if (!often) this.measure();
     const box = this.container.parentElement;
-    const scale = this.svg.getBoundingClientRect().height / parseFloat(this.svg.getAttribute('height'));
-    const top = this.svg.offsetTop + y * scale;
+    const top = this.offsetTop + y * this.scale;
     if (top < box.scrollTop + 40 || top > box.scrollTop + box.clientHeight - 40) {
       box.scrollTop = top - box.clientHeight / 2;
     }
