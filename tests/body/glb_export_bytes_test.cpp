@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <deque>
+#include <initializer_list>
 
 #include "body/glb_export.h"
 #include "body/impl/gltf_io.h"
@@ -227,7 +228,7 @@ TEST(GlbExportBytes, SameBytesAsTheWholeModelWriterForEveryBody) {
     const std::string body = testing::read_data_file(std::string("bodies/") + file);
     auto prepared = GlbBody::parse(body, file);
     ASSERT_TRUE(prepared.ok()) << prepared.error().message;
-    for (const Motion* motion : {&walk, &one_frame}) {
+    for (const Motion* motion : std::initializer_list<const Motion*>{&walk, &one_frame}) {
       GlbExportOptions options;
       options.animation_name = "take 3";
       auto written = export_glb(*prepared, *motion, options);
