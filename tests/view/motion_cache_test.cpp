@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include "cli/cli_support.h"
+#include "view/api.h"
+
 namespace mw::view {
 namespace {
 
@@ -47,6 +52,35 @@ TEST(MotionCache, ErasesByPrefixAndClears) {
   cache.clear();
   EXPECT_EQ(cache.size(), 0u);
   EXPECT_EQ(cache.used_bytes(), 0u);
+}
+
+// The API keeps what it made for a take (its retargeted motion and the GLB) and sends the same bytes again.
+TEST(MotionCache, TheApiKeepsWhatItSentAndSendsItAgain) {
+  const std::filesystem::path dir = std::filesystem::path(MW_TEST_TMP) / ("MotionCache." + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string library = (dir / "lib.db").string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--library", library, "init"},
+        {"--library", library, "import", testing::data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"}}) {
+    const testing::RunResult result = testing::run_motionwave(args, dir);
+    ASSERT_EQ(result.status, 0) << result.err;
+  }
+  auto api = LibraryApi::open(library);
+  ASSERT_TRUE(api.ok()) << api.error().message;
+  EXPECT_EQ((*api)->cache_bytes(), std::make_pair(size_t(0), size_t(0)));
+  const Reply made = (*api)->motion_glb(OwnerKind::Take, "1", "stick");
+  ASSERT_EQ(made.status, 200) << made.body;
+  ASSERT_NE(made.shared_body, nullptr);
+  const auto [motions, replies] = (*api)->cache_bytes();
+  EXPECT_EQ(motions, 344u * (29 * 4 + 3) * sizeof(float));  // walk.bvh's 344 frames on the standard skeleton
+  EXPECT_EQ(replies, made.shared_body->size());
+  const Reply kept = (*api)->motion_glb(OwnerKind::Take, "1", "stick");
+  ASSERT_NE(kept.shared_body, nullptr);
+  EXPECT_EQ(kept.shared_body.get(), made.shared_body.get());  // the same bytes, not made again
+  EXPECT_EQ((*api)->cache_bytes().second, replies);
+  EXPECT_EQ((*api)->motion_glb(OwnerKind::Take, "2", "stick").status, 404);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
