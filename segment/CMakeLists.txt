@@ -4,7 +4,6 @@ add_library(mw_segment STATIC
   segment.cpp
   energy.cpp
   ppca.cpp
-  changepoint.cpp
   evaluate.cpp
 )
 mw_install_module(mw_segment segment)

@@ -7,7 +7,9 @@
 #include "segment/impl/detectors.h"
 
 namespace mw::impl {
+namespace {
 
+// out[t] = max of values over [t - radius, t] (left) or [t, t + radius] (right), clipped to the range.
 std::vector<float> sliding_max(const std::vector<float>& values, int radius, bool right) {
   const int n = static_cast<int>(values.size());
   std::vector<float> out(n);
@@ -31,6 +33,8 @@ std::vector<float> sliding_max(const std::vector<float>& values, int radius, boo
   }
   return out;
 }
+
+}  // namespace
 
 std::vector<float> energy_cut_costs(const BodySignals& signals, const SegmentOptions& options,
                                     std::vector<float>& curve) {

@@ -56,7 +56,6 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
   const int frames = motion.frame_count;
   signals.pose_features.resize(static_cast<size_t>(frames) * signals.feature_count);
   signals.energy.assign(frames, 0.0f);
-  signals.root_track.resize(static_cast<size_t>(frames) * 4);
   if (frames == 0) return signals;
 
   // World positions of the root and the feature roles, kept for the speeds below.
@@ -94,11 +93,6 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
       out[3 * r + 2] = s * d.x() + c * d.z();
     }
     out[3 * roles] = root_position.y() * inverse_height;
-    float* track = signals.root_track.data() + 4 * static_cast<size_t>(f);
-    track[0] = root_position.x() * inverse_height;
-    track[1] = root_position.z() * inverse_height;
-    track[2] = c;
-    track[3] = -s;
   }
 
   // Speed from the lesser of the backward and forward differences, then a 3-frame median: one bad frame (a

@@ -24,9 +24,6 @@ struct BodySignals {
   // Per frame, the mean over the roles and the root of the squared world-frame speed, (heights / s)^2, robust to
   // a single bad frame (see body_signals).
   std::vector<float> energy;
-  // Per frame, the root on the floor and the heading: x and z of the root in heights (world frame), then x and z
-  // of the heading's left direction (unit). [frames x 4]
-  std::vector<float> root_track;
 
   const float* features(int frame) const { return pose_features.data() + static_cast<size_t>(frame) * feature_count; }
 };

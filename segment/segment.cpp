@@ -45,8 +45,6 @@ std::string_view segment_method_name(SegmentMethod method) {
       return "energy";
     case SegmentMethod::Ppca:
       return "ppca";
-    case SegmentMethod::ChangePoint:
-      return "changepoint";
   }
   return "energy";
 }
@@ -54,7 +52,6 @@ std::string_view segment_method_name(SegmentMethod method) {
 std::optional<SegmentMethod> parse_segment_method(std::string_view name) {
   if (name == "energy") return SegmentMethod::Energy;
   if (name == "ppca") return SegmentMethod::Ppca;
-  if (name == "changepoint") return SegmentMethod::ChangePoint;
   return std::nullopt;
 }
 
@@ -63,10 +60,6 @@ SegmentOptions default_segment_options(SegmentMethod method) {
   options.method = method;
   if (method == SegmentMethod::Ppca) {
     options.min_length_s = 2.0;
-    options.max_length_s = 60.0;
-  }
-  if (method == SegmentMethod::ChangePoint) {
-    options.min_length_s = 1.5;
     options.max_length_s = 60.0;
   }
   return options;
@@ -106,12 +99,6 @@ Status check_segment_options(const SegmentOptions& options) {
   if (!std::isfinite(p.localise_s) || p.localise_s < 0) {
     return Error{field_error("localise_s", ">= 0", p.localise_s)};
   }
-  const ChangePointOptions& c = options.change;
-  if (!positive(c.window_s)) return Error{field_error("changepoint window_s", "> 0", c.window_s)};
-  if (!positive(c.threshold)) return Error{field_error("changepoint threshold", "> 0", c.threshold)};
-  if (!positive(c.noise_floor)) return Error{field_error("changepoint noise_floor", "> 0", c.noise_floor)};
-  if (!positive(c.motion_s)) return Error{field_error("motion_s", "> 0", c.motion_s)};
-  if (!positive(c.peak_s)) return Error{field_error("peak_s", "> 0", c.peak_s)};
   return {};
 }
 
@@ -125,12 +112,6 @@ std::string to_json(const SegmentOptions& options) {
     add("window_s", options.energy.window_s);
     add("min_depth", options.energy.min_depth);
     add("activity_floor", options.energy.activity_floor);
-  } else if (options.method == SegmentMethod::ChangePoint) {
-    add("window_s", options.change.window_s);
-    add("threshold", options.change.threshold);
-    add("noise_floor", options.change.noise_floor);
-    add("motion_s", options.change.motion_s);
-    add("peak_s", options.change.peak_s);
   } else {
     add("window_s", options.ppca.window_s);
     add("step_s", options.ppca.step_s);
@@ -207,18 +188,9 @@ std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_f
 Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOptions& options) {
   if (auto status = check_segment_options(options); !status) return status.error();
   Segmentation segmentation;
-  std::vector<float> costs;
-  switch (options.method) {
-    case SegmentMethod::Energy:
-      costs = impl::energy_cut_costs(signals, options, segmentation.curve);
-      break;
-    case SegmentMethod::Ppca:
-      costs = impl::ppca_cut_costs(signals, options, segmentation.curve);
-      break;
-    case SegmentMethod::ChangePoint:
-      costs = impl::change_point_cut_costs(signals, options, segmentation.curve);
-      break;
-  }
+  const std::vector<float> costs = options.method == SegmentMethod::Energy
+                                       ? impl::energy_cut_costs(signals, options, segmentation.curve)
+                                       : impl::ppca_cut_costs(signals, options, segmentation.curve);
   const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
   segmentation.boundaries = choose_boundaries(costs, lengths.min_frames, lengths.max_frames);
   return segmentation;

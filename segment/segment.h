@@ -18,9 +18,9 @@
 
 namespace mw {
 
-enum class SegmentMethod { Energy, Ppca, ChangePoint };
+enum class SegmentMethod { Energy, Ppca };
 
-std::string_view segment_method_name(SegmentMethod method);  // "energy", "ppca", "changepoint"
+std::string_view segment_method_name(SegmentMethod method);  // "energy", "ppca"
 std::optional<SegmentMethod> parse_segment_method(std::string_view name);
 
 struct EnergyOptions {
@@ -46,17 +46,6 @@ struct PpcaOptions {
   double localise_s = 0.0;
 };
 
-struct ChangePointOptions {
-  double window_s = 1.0;       // W: the frames compared on each side of a candidate frame
-  double threshold = 0.5;      // a peak of the change score at least this (per feature, in nats per frame)
-  double noise_floor = 0.02;   // least standard deviation of any feature within a window, in heights
-  double motion_s = 0.25;      // the root's displacement over this time (heading frame) joins the features
-  double peak_s = 0.75;        // a peak is the highest score within this on each side
-  double still_energy = 0.05;  // (heights / s)^2: below it (smoothed) the body is still
-  double still_s = 0.25;       // a still stretch this long is left out of the windows
-  double gap_position = 1.0;   // a change across a still stretch goes this far through it (1: where motion resumes)
-};
-
 struct SegmentOptions {
   SegmentMethod method = SegmentMethod::Energy;
   // No unit is shorter (unless the whole take is) nor longer; in frames the minimum is rounded up and the maximum
@@ -66,7 +55,6 @@ struct SegmentOptions {
   double max_length_s = 4.0;
   EnergyOptions energy;
   PpcaOptions ppca;
-  ChangePointOptions change;
 };
 
 // The unit length rule in frames, the one place it is computed: the minimum rounded up and the maximum down, so that

@@ -20,13 +20,6 @@ std::vector<float> energy_cut_costs(const BodySignals& signals, const SegmentOpt
 // Fills `curve` with H / D at the tested frames and returns the cut costs.
 std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptions& options, std::vector<float>& curve);
 
-// Fills `curve` with the change score and returns the cut costs.
-std::vector<float> change_point_cut_costs(const BodySignals& signals, const SegmentOptions& options,
-                                          std::vector<float>& curve);
-
-// out[t] = max of values over [t - radius, t] (left) or [t, t + radius] (right), clipped to the range.
-std::vector<float> sliding_max(const std::vector<float>& values, int radius, bool right);
-
 // Frames from seconds, at least `at_least`.
 int frames_from_seconds(double seconds, double frame_rate, int at_least);
 

@@ -31,15 +31,6 @@ std::vector<SegmentParameter> method_parameters(SegmentMethod method) {
     out.push_back(MW_PARAMETER("window_s", energy.window_s));
     out.push_back(MW_PARAMETER("min_depth", energy.min_depth));
     out.push_back(MW_PARAMETER("activity_floor", energy.activity_floor));
-  } else if (method == SegmentMethod::ChangePoint) {
-    out.push_back(MW_PARAMETER("window_s", change.window_s));
-    out.push_back(MW_PARAMETER("threshold", change.threshold));
-    out.push_back(MW_PARAMETER("noise_floor", change.noise_floor));
-    out.push_back(MW_PARAMETER("motion_s", change.motion_s));
-    out.push_back(MW_PARAMETER("peak_s", change.peak_s));
-    out.push_back(MW_PARAMETER("still_energy", change.still_energy));
-    out.push_back(MW_PARAMETER("still_s", change.still_s));
-    out.push_back(MW_PARAMETER("gap_position", change.gap_position));
   } else {
     out.push_back(MW_PARAMETER("window_s", ppca.window_s));
     out.push_back(MW_PARAMETER("step_s", ppca.step_s));

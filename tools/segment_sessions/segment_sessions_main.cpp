@@ -224,6 +224,6 @@ int main(int argc, char** argv) {
     if (out.empty()) fail("write needs --out DIR");
     return write_sessions(shared, out);
   }
-  if (methods.empty()) methods = {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::ChangePoint};
+  if (methods.empty()) methods = {SegmentMethod::Energy, SegmentMethod::Ppca};
   return accuracy(shared, written, per_trial, with_sensitivity, methods, settings);
 }
