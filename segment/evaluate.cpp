@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "motion/file_io.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
@@ -63,9 +64,8 @@ std::optional<int> parse_frame(const std::string& text) {
   return value;
 }
 
-// Precision, recall and F1 from the counts (BoundaryEvaluation or EvaluationTotals).
-template <typename Counts>
-void set_scores(Counts& out) {
+// Precision, recall and F1 from the counts.
+void set_scores(BoundaryCounts& out) {
   out.precision = out.detected == 0 ? 1.0 : static_cast<double>(out.hits) / out.detected;
   out.recall = out.labelled == 0 ? 1.0 : static_cast<double>(out.hits) / out.labelled;
   const double sum = out.precision + out.recall;
@@ -155,24 +155,17 @@ Result<std::vector<BoundaryLabels>> parse_trial_labels(std::string_view text, st
     trials.push_back(std::move(labels));
     previous_end = 0;
   };
-  size_t position = 0;
-  while (position <= text.size()) {
-    size_t end = text.find('\n', position);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(position, end - position);
-    position = end + 1;
-    ++line_number;
+  LineCursor cursor(text);
+  std::string_view line;
+  while (cursor.next(line)) {
+    line_number = cursor.line_number();
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.find_first_not_of(" \t") == std::string_view::npos) {
-      if (end == text.size()) break;
-      continue;
-    }
+    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
     const std::vector<Field> fields = split_csv_line(line);
     if (columns.empty()) {
       header_line = line_number;
       for (size_t i = 0; i < fields.size(); ++i) {
-        std::string name = fields[i].text;
-        std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+        const std::string name = to_lower_ascii(fields[i].text);
         if (!name.empty()) columns.emplace(name, static_cast<int>(i));
       }
       if (!columns.count("end_frame")) {
@@ -203,7 +196,6 @@ Result<std::vector<BoundaryLabels>> parse_trial_labels(std::string_view text, st
     if (!row) return row.error();
     previous_end = row->frame;
     rows.push_back(std::move(*row));
-    if (end == text.size()) break;
   }
   if (columns.empty()) return parse_error(source, 0, 0, "empty: no header and no labelled segment");
   finish_trial();

@@ -53,15 +53,19 @@ struct BoundaryMatch {
   std::optional<int> detected_frame;  // the detected boundary matched to it
 };
 
-struct BoundaryEvaluation {
+// Detections, label boundaries and hits, and the scores made from them: of one trial (BoundaryEvaluation) or of
+// several (EvaluationTotals). With nothing detected precision is 1 (no false boundary); with nothing labelled
+// recall is 1; F1 is 0 when precision + recall is 0.
+struct BoundaryCounts {
   int detected = 0;
   int labelled = 0;
   int hits = 0;
-  // With nothing detected precision is 1 (no false boundary); with nothing labelled recall is 1; F1 is 0 when
-  // precision + recall is 0.
   double precision = 0.0;
   double recall = 0.0;
   double f1 = 0.0;
+};
+
+struct BoundaryEvaluation : BoundaryCounts {
   std::vector<BoundaryMatch> matches;  // one per label boundary, in order
   std::vector<int> false_positives;    // detected boundaries matched to no label
 };
@@ -75,14 +79,8 @@ Result<BoundaryEvaluation> evaluate_boundaries(const std::vector<int>& detected,
 
 // Several trials counted together: detections, label boundaries and hits summed over the trials, precision,
 // recall and F1 from the sums (micro-averaged), with the same rules for empty sides as one trial.
-struct EvaluationTotals {
+struct EvaluationTotals : BoundaryCounts {
   int trials = 0;
-  int detected = 0;
-  int labelled = 0;
-  int hits = 0;
-  double precision = 0.0;
-  double recall = 0.0;
-  double f1 = 0.0;
 };
 EvaluationTotals total_evaluations(const std::vector<BoundaryEvaluation>& evaluations);
 

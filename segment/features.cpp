@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "motion/body_frame.h"
 #include "motion/body_root.h"
 #include "motion/kinematics.h"
 
@@ -67,17 +68,14 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
   const int left_hip = map[JointRole::LeftHip];
   const int right_hip = map[JointRole::RightHip];
   const float inverse_height = static_cast<float>(1.0 / height_m);
-  float yaw = 0.0f;
+  HeadingTracker heading;
   for (int f = 0; f < frames; ++f) {
     frame_global_pose(skeleton, motion, f, positions.data(), rotations.data());
     auto joint = [&](int j) { return Eigen::Map<const Eigen::Vector3f>(positions.data() + 3 * j); };
     const Eigen::Vector3f root_position = joint(root);
     // Heading from the line across the hips, which every skeleton has, rather than the root's rotation, whose
-    // rest orientation differs between rigs. Facing = across x up (left +X, up +Y gives forward +Z).
-    const Eigen::Vector3f across = joint(left_hip) - joint(right_hip);
-    if (across.x() * across.x() + across.z() * across.z() > 1e-12f) yaw = std::atan2(-across.z(), across.x());
-    const float c = std::cos(yaw);
-    const float s = std::sin(yaw);
+    // rest orientation differs between rigs; a frame edge-on keeps the previous frame's.
+    const BodyHeading& facing = heading.update(joint(left_hip) - joint(right_hip));
     float* out = signals.pose_features.data() + static_cast<size_t>(f) * signals.feature_count;
     float* w = world.data() + static_cast<size_t>(f) * tracked * 3;
     for (int r = 0; r < tracked; ++r) {
@@ -86,11 +84,11 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
       w[3 * r + 1] = p.y() * inverse_height;
       w[3 * r + 2] = p.z() * inverse_height;
       if (r == roles) break;
-      // Rotate by -yaw about +Y: the heading frame's x is the body's left, z its forward.
-      const Eigen::Vector3f d = (p - root_position) * inverse_height;
-      out[3 * r + 0] = c * d.x() - s * d.z();
+      // In the heading frame: x the body's left, y up, z its forward.
+      const Eigen::Vector3f d = facing.to_heading_frame((p - root_position) * inverse_height);
+      out[3 * r + 0] = d.x();
       out[3 * r + 1] = d.y();
-      out[3 * r + 2] = s * d.x() + c * d.z();
+      out[3 * r + 2] = d.z();
     }
     out[3 * roles] = root_position.y() * inverse_height;
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
 
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
@@ -69,8 +70,14 @@ struct LoadedClip {
   Motion motion;
 };
 
-Result<std::vector<LoadedClip>> load_pool(const std::filesystem::path& shared, const SpliceSettings& settings,
-                                          bool others) {
+// The Bandai clips first, then the other takes: a session that takes only Bandai clips draws from the first
+// `bandai` entries.
+struct Pool {
+  std::vector<LoadedClip> clips;
+  size_t bandai = 0;
+};
+
+Result<Pool> load_pool(const std::filesystem::path& shared, const SpliceSettings& settings) {
   std::vector<LoadedClip> pool;
   auto add = [&](const std::string& source, const char* content) -> Status {
     auto parsed = read_motion_file(shared / source);
@@ -82,18 +89,17 @@ Result<std::vector<LoadedClip>> load_pool(const std::filesystem::path& shared, c
   for (const PoolClip& clip : kBandaiClips) {
     if (auto status = add(std::string(kBandai) + clip.source + ".bvh", clip.content); !status) return status.error();
   }
-  if (others) {
-    for (const PoolClip& clip : kOtherClips) {
-      if (auto status = add(clip.source, clip.content); !status) return status.error();
-    }
+  const size_t bandai = pool.size();
+  for (const PoolClip& clip : kOtherClips) {
+    if (auto status = add(clip.source, clip.content); !status) return status.error();
   }
-  return pool;
+  return Pool{std::move(pool), bandai};
 }
 
 // The clips of one session: a content unlike the one before (drawn uniformly among contents, then a clip of it),
 // each clip once, long clips cut to a stretch of drawn length and start.
-std::vector<SessionPart> draw_parts(const std::vector<LoadedClip>& pool, const SpliceSettings& settings,
-                                    std::mt19937& rng, bool mixed, std::vector<int>& chosen) {
+std::vector<SessionPart> draw_parts(std::span<const LoadedClip> pool, const SpliceSettings& settings, std::mt19937& rng,
+                                    bool mixed, std::vector<int>& chosen) {
   std::vector<std::string> contents;
   for (const LoadedClip& clip : pool) {
     if (std::find(contents.begin(), contents.end(), clip.content) == contents.end()) contents.push_back(clip.content);
@@ -151,7 +157,7 @@ Status retarget_if_mixed(std::vector<SourceClip>& clips) {
   return {};
 }
 
-Result<SplicedSession> splice_one(const std::vector<LoadedClip>& pool, const SpliceSettings& settings, int index,
+Result<SplicedSession> splice_one(std::span<const LoadedClip> pool, const SpliceSettings& settings, int index,
                                   bool mixed) {
   std::mt19937 rng(settings.seed + static_cast<uint32_t>(index));
   std::vector<int> chosen;
@@ -199,14 +205,15 @@ Result<SplicedSession> splice_one(const std::vector<LoadedClip>& pool, const Spl
 
 Result<std::vector<SplicedSession>> splice_sessions(const std::filesystem::path& shared_data,
                                                     const SpliceSettings& settings) {
-  auto bandai = load_pool(shared_data, settings, false);
-  if (!bandai) return bandai.error();
-  auto mixed_pool = load_pool(shared_data, settings, true);
-  if (!mixed_pool) return mixed_pool.error();
+  // Read once: the Bandai-only sessions draw from the pool's Bandai prefix.
+  auto pool = load_pool(shared_data, settings);
+  if (!pool) return pool.error();
+  const std::span<const LoadedClip> mixed_pool(pool->clips);
+  const std::span<const LoadedClip> bandai = mixed_pool.first(pool->bandai);
   std::vector<SplicedSession> sessions;
   for (int i = 0; i < settings.sessions; ++i) {
     const bool mixed = settings.mixed_every > 0 && (i + 1) % settings.mixed_every == 0;
-    auto session = splice_one(mixed ? *mixed_pool : *bandai, settings, i, mixed);
+    auto session = splice_one(mixed ? mixed_pool : bandai, settings, i, mixed);
     if (!session) return session.error();
     sessions.push_back(std::move(*session));
   }
