@@ -37,9 +37,12 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
     if (!map.has(role)) missing += std::string(missing.empty() ? "" : ", ") + std::string(joint_role_name(role));
   }
   if (!missing.empty()) return Error{"segment: the skeleton has no joint for " + missing};
-  const double height_m = skeleton.rest_height();
+  // The body's size along its rest bones (root to head plus hip to ankle), the measure the rest of the library
+  // scales bodies by; the rest pose's vertical extent where the chains are not known.
+  const BodyLengths lengths = rest_body_lengths(skeleton, map);
+  const double height_m = lengths.known() ? lengths.body_m() : skeleton.rest_height();
   if (!std::isfinite(height_m) || height_m < 0.1) {
-    return Error{"segment: the skeleton's rest height (" + std::to_string(height_m) + " m) is too small to scale by"};
+    return Error{"segment: the skeleton's body size (" + std::to_string(height_m) + " m) is too small to scale by"};
   }
 
   BodySignals signals;

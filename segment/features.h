@@ -15,7 +15,9 @@ struct BodySignals {
   double frame_rate = 0.0;
   int frame_count = 0;
   int feature_count = 0;  // values per frame in pose_features
-  double height_m = 0.0;  // the body height every length is divided by
+  // The body size every length is divided by: rest_body_lengths' body_m (root to head plus hip to ankle, along the
+  // rest bones), or Skeleton::rest_height where those chains are not mapped. "Heights" below are this length.
+  double height_m = 0.0;
   // The roles whose positions make up the features, in order: x (left), y (up), z (forward) of each relative to
   // the root, in the root's heading frame, in heights; the last feature is the root's height above the world
   // origin, in heights.

@@ -18,7 +18,8 @@ TEST(SegmentFeatures, AreInTheHeadingFrameAndInBodyHeights) {
   ASSERT_TRUE(base.ok()) << base.error().message;
   EXPECT_EQ(base->frame_count, 300);
   EXPECT_EQ(base->feature_count, 3 * 13 + 1);  // every feature role present, plus the root height
-  EXPECT_NEAR(base->height_m, 1.69, 0.01);
+  // The body size along the rest bones: root to head 0.60 m plus hip to ankle 0.84 m (the rest pose stands 1.69 m).
+  EXPECT_NEAR(base->height_m, 1.44, 0.01);
 
   // Turned by 2 rad, moved 3 m away and 1.3 times as tall: the features and the energy are unchanged.
   const Skeleton tall = humanoid(1.3f);

@@ -51,6 +51,33 @@ TEST(SegmentPpca, KeepsUnitsWithinTheLengths) {
   }
 }
 
+// localise_s: once the PPCA test has found a change, the cut goes where the means of localise_s before and after
+// differ most (a change-point localisation). On joins without pauses it still cuts once per join, near it; the
+// option is recorded in the parameters only when on, and a negative value is refused.
+TEST(SegmentPpca, LocalisedCutsStayAtTheJoins) {
+  for (double rate : {60.0, 120.0}) {
+    std::vector<int> joins;
+    const Motion motion =
+        join({{arm_circles(6.0, 0.8), 6.0}, {squats(0.6), 6.0}, {side_bends(0.5), 6.0}, {march(1.5), 6.0}}, rate,
+             &joins, 0.3);
+    SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
+    options.ppca.localise_s = 0.6;
+    auto result = segment_motion(humanoid(), motion, options);
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    ASSERT_EQ(result->boundaries.size(), joins.size()) << "at " << rate << " fps";
+    for (size_t i = 0; i < joins.size(); ++i) {
+      EXPECT_NEAR(result->boundaries[i] / rate, joins[i] / rate, 0.5) << "join " << i << " at " << rate << " fps";
+    }
+    EXPECT_NE(to_json(options).find("\"localise_s\":0.6"), std::string::npos) << to_json(options);
+  }
+  EXPECT_EQ(to_json(default_segment_options(SegmentMethod::Ppca)).find("localise_s"), std::string::npos);
+  SegmentOptions negative = default_segment_options(SegmentMethod::Ppca);
+  negative.ppca.localise_s = -0.1;
+  const Status status = check_segment_options(negative);
+  ASSERT_FALSE(status.ok());
+  EXPECT_NE(status.error().message.find("localise_s"), std::string::npos) << status.error().message;
+}
+
 TEST(SegmentPpca, IsDeterministic) {
   const Motion motion = join({{arm_circles(5.0), 5.0}, {squats(), 5.0}, {side_bends(), 5.0}}, 60.0, nullptr, 0.3);
   const SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
