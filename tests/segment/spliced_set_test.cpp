@@ -71,7 +71,8 @@ TEST_F(SplicedSet, TheDefaultMethodFindsTheBoundaries) {
   const EvaluationTotals totals = total_evaluations(evaluations);
   std::printf("spliced set, ppca defaults: %d trials, %d labelled, %d detected, %d hits: P %.3f R %.3f F1 %.3f\n",
               totals.trials, totals.labelled, totals.detected, totals.hits, totals.precision, totals.recall, totals.f1);
-  EXPECT_GE(totals.f1, 0.40);  // the target is 0.85 (not reached: docs/segmentation.md, "The spliced set")
+  EXPECT_GE(totals.f1,
+            0.55);  // measured 0.573; the target is 0.85 (not reached: docs/segmentation.md, "The spliced set")
 }
 
 }  // namespace

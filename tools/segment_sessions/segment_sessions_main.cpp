@@ -119,7 +119,7 @@ void sensitivity(const SegmentOptions& defaults, const std::vector<sessions::Lab
       SegmentOptions options = defaults;
       parameter.set(options, value * factor);
       if (!check_segment_options(options)) {
-        std::printf(" | %.4g | (out of range) | |", value * factor);
+        std::printf(" | %.4g | (out of range) |", value * factor);
         continue;
       }
       const double a = f1_of(spliced, options);
