@@ -45,10 +45,6 @@ struct Moments {
   }
 };
 
-// The model's covariance grows more certain as K grows; its eigen-decomposition (almost all of the method's time)
-// is made again only once the model has this many times the frames of the last one; the mean is always current.
-// 1: at every test, as the paper does (1.1 made ppca about 3x faster but moved one 86_01 cut out of its band).
-
 struct Test {
   int k;     // frames in the model
   double h;  // H(K) / D
