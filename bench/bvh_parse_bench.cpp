@@ -153,12 +153,7 @@ BenchOptions parse_options(int argc, char** argv) {
   return options;
 }
 
-bool has_bvh_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".bvh";
-}
+bool has_bvh_extension(const fs::path& path) { return lower_extension(path) == ".bvh"; }
 
 std::string load_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -11,16 +11,12 @@
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "db/library.h"
+#include "motion/text_scan.h"
 
 namespace mw::cli {
 namespace {
 
-std::string lower_extension_of(const std::string& name) {
-  std::string extension = std::filesystem::path(name).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return extension;
-}
+std::string lower_extension_of(const std::string& name) { return lower_extension(std::filesystem::path(name)); }
 
 // A stored name as a plain file name: never a path that leaves the folder.
 std::optional<std::string> plain_file_name(const std::string& stored) {

@@ -31,11 +31,13 @@ std::optional<SegmentOptions> parse_segment_options(const Context& context, cons
   SegmentOptions segment_options = default_segment_options(*method);
   if (options.min_length && options.min_length->count() > 0) segment_options.min_length_s = options.min_length_s;
   if (options.max_length && options.max_length->count() > 0) segment_options.max_length_s = options.max_length_s;
-  // The length rule is segment/'s (check_segment_options); the command adds which flags set the lengths.
+  // The length rule is segment/'s (check_segment_lengths); the command adds which flags set the lengths.
+  if (auto status = check_segment_lengths(segment_options); !status) {
+    context.error(command + ": " + status.error().message + " (set with --min-length and --max-length)");
+    return std::nullopt;
+  }
   if (auto status = check_segment_options(segment_options); !status) {
-    const bool lengths = status.error().message.find("length_s") != std::string::npos;
-    context.error(command + ": " + status.error().message +
-                  (lengths ? " (set with --min-length and --max-length)" : ""));
+    context.error(command + ": " + status.error().message);
     return std::nullopt;
   }
   return segment_options;

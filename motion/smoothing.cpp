@@ -40,4 +40,36 @@ std::vector<float> smooth_gaussian_channels(std::span<const float> samples, int 
   return out;
 }
 
+namespace {
+
+// One pass of a centred box of odd width over `in`, the ends extended by their value.
+void box_pass(const std::vector<float>& in, std::vector<float>& out, int radius) {
+  const int n = static_cast<int>(in.size());
+  out.resize(n);
+  if (n == 0) return;
+  auto at = [&](int i) { return static_cast<double>(in[std::clamp(i, 0, n - 1)]); };
+  double sum = 0.0;
+  for (int i = -radius; i <= radius; ++i) sum += at(i);
+  const double width = 2.0 * radius + 1.0;
+  for (int i = 0; i < n; ++i) {
+    out[i] = static_cast<float>(sum / width);
+    sum += at(i + radius + 1) - at(i - radius);
+  }
+}
+
+}  // namespace
+
+std::vector<float> smooth_gaussian_box(const std::vector<float>& values, double sigma_frames) {
+  // Three passes of a box of width w have variance 3 (w^2 - 1) / 12: the nearest odd w to sqrt(4 sigma^2 + 1).
+  const double width = std::sqrt(4.0 * sigma_frames * sigma_frames + 1.0);
+  const int radius = std::max(0, static_cast<int>(std::lround((width - 1.0) / 2.0)));
+  if (radius == 0) return values;
+  std::vector<float> a;
+  std::vector<float> b;
+  box_pass(values, a, radius);
+  box_pass(a, b, radius);
+  box_pass(b, a, radius);
+  return a;
+}
+
 }  // namespace mw

@@ -23,6 +23,42 @@ constexpr JointRole kFeatureRoles[] = {JointRole::Head,       JointRole::LeftSho
                                        JointRole::LeftAnkle,  JointRole::RightAnkle,   JointRole::LeftToe,
                                        JointRole::RightToe};
 
+// The mean squared speed of the tracked points (`world`: [frames x tracked x 3], in body sizes) per frame.
+std::vector<float> body_energy(const std::vector<float>& world, int frames, int tracked, float rate) {
+  std::vector<float> energy(frames, 0.0f);
+  // Speed from the lesser of the backward and forward differences, then a 3-frame median: one bad frame (a
+  // T-pose prepended to the take, a marker swap) then leaves no spike that would pass for movement.
+  auto squared_speed = [&](int a, int b) {
+    const float* p = world.data() + static_cast<size_t>(a) * tracked * 3;
+    const float* q = world.data() + static_cast<size_t>(b) * tracked * 3;
+    float sum = 0.0f;
+    for (int k = 0; k < tracked * 3; ++k) {
+      const float v = (q[k] - p[k]) * rate;
+      sum += v * v;
+    }
+    return sum / static_cast<float>(tracked);
+  };
+  std::vector<float> raw(frames, 0.0f);
+  for (int f = 0; f < frames && frames > 1; ++f) {
+    const float backward = f > 0 ? squared_speed(f - 1, f) : std::numeric_limits<float>::max();
+    const float forward = f + 1 < frames ? squared_speed(f, f + 1) : std::numeric_limits<float>::max();
+    raw[f] = std::min(backward, forward);
+  }
+  for (int f = 0; f < frames; ++f) {
+    if (frames < 3) {
+      energy[f] = raw[f];
+      continue;
+    }
+    // The window moves inwards at the ends, so that the first and last frames are filtered too.
+    const int first = std::clamp(f - 1, 0, frames - 3);
+    const float a = raw[first];
+    const float b = raw[first + 1];
+    const float c = raw[first + 2];
+    energy[f] = std::max(std::min(a, b), std::min(std::max(a, b), c));
+  }
+  return energy;
+}
+
 }  // namespace
 
 Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion) {
@@ -96,37 +132,7 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
     out[3 * roles] = root_position.y() * inverse_height;
   }
 
-  // Speed from the lesser of the backward and forward differences, then a 3-frame median: one bad frame (a
-  // T-pose prepended to the take, a marker swap) then leaves no spike that would pass for movement.
-  const float rate = static_cast<float>(motion.frame_rate);
-  auto squared_speed = [&](int a, int b) {
-    const float* p = world.data() + static_cast<size_t>(a) * tracked * 3;
-    const float* q = world.data() + static_cast<size_t>(b) * tracked * 3;
-    float sum = 0.0f;
-    for (int k = 0; k < tracked * 3; ++k) {
-      const float v = (q[k] - p[k]) * rate;
-      sum += v * v;
-    }
-    return sum / static_cast<float>(tracked);
-  };
-  std::vector<float> raw(frames, 0.0f);
-  for (int f = 0; f < frames && frames > 1; ++f) {
-    const float backward = f > 0 ? squared_speed(f - 1, f) : std::numeric_limits<float>::max();
-    const float forward = f + 1 < frames ? squared_speed(f, f + 1) : std::numeric_limits<float>::max();
-    raw[f] = std::min(backward, forward);
-  }
-  for (int f = 0; f < frames; ++f) {
-    if (frames < 3) {
-      signals.energy[f] = raw[f];
-      continue;
-    }
-    // The window moves inwards at the ends, so that the first and last frames are filtered too.
-    const int first = std::clamp(f - 1, 0, frames - 3);
-    const float a = raw[first];
-    const float b = raw[first + 1];
-    const float c = raw[first + 2];
-    signals.energy[f] = std::max(std::min(a, b), std::min(std::max(a, b), c));
-  }
+  signals.energy = body_energy(world, frames, tracked, static_cast<float>(motion.frame_rate));
   return signals;
 }
 

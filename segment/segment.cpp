@@ -22,21 +22,6 @@ std::string field_error(std::string_view field, std::string_view constraint, dou
          ")";
 }
 
-// One pass of a centred box of odd width over `in`, the ends extended by their value.
-void box_pass(const std::vector<float>& in, std::vector<float>& out, int radius) {
-  const int n = static_cast<int>(in.size());
-  out.resize(n);
-  if (n == 0) return;
-  auto at = [&](int i) { return static_cast<double>(in[std::clamp(i, 0, n - 1)]); };
-  double sum = 0.0;
-  for (int i = -radius; i <= radius; ++i) sum += at(i);
-  const double width = 2.0 * radius + 1.0;
-  for (int i = 0; i < n; ++i) {
-    out[i] = static_cast<float>(sum / width);
-    sum += at(i + radius + 1) - at(i - radius);
-  }
-}
-
 }  // namespace
 
 std::string_view segment_method_name(SegmentMethod method) {
@@ -65,15 +50,22 @@ SegmentOptions default_segment_options(SegmentMethod method) {
   return options;
 }
 
-Status check_segment_options(const SegmentOptions& options) {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(options.min_length_s)) return Error{field_error("min_length_s", "> 0", options.min_length_s)};
+Status check_segment_lengths(const SegmentOptions& options) {
+  if (!std::isfinite(options.min_length_s) || options.min_length_s <= 0) {
+    return Error{field_error("min_length_s", "> 0", options.min_length_s)};
+  }
   if (!std::isfinite(options.max_length_s) || options.max_length_s < 2.0 * options.min_length_s) {
     return Error{field_error("max_length_s",
                              "at least twice min_length_s (" + number(options.min_length_s) +
                                  " s), so that every take can be cut into units within both",
                              options.max_length_s)};
   }
+  return {};
+}
+
+Status check_segment_options(const SegmentOptions& options) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  MW_TRY(check_segment_lengths(options));
   const EnergyOptions& e = options.energy;
   if (!std::isfinite(e.smoothing_s) || e.smoothing_s < 0) {
     return Error{field_error("smoothing_s", ">= 0", e.smoothing_s)};
@@ -141,19 +133,6 @@ std::vector<SegmentUnit> Segmentation::units(int frame_count) const {
   }
   if (frame_count > begin) out.push_back({begin, frame_count});
   return out;
-}
-
-std::vector<float> smooth_gaussian_box(const std::vector<float>& values, double sigma_frames) {
-  // Three passes of a box of width w have variance 3 (w^2 - 1) / 12: the nearest odd w to sqrt(4 sigma^2 + 1).
-  const double width = std::sqrt(4.0 * sigma_frames * sigma_frames + 1.0);
-  const int radius = std::max(0, static_cast<int>(std::lround((width - 1.0) / 2.0)));
-  if (radius == 0) return values;
-  std::vector<float> a;
-  std::vector<float> b;
-  box_pass(values, a, radius);
-  box_pass(a, b, radius);
-  box_pass(b, a, radius);
-  return a;
 }
 
 std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_frames, int max_frames) {

@@ -14,6 +14,7 @@
 #include "motion/motion.h"
 #include "motion/result.h"
 #include "motion/skeleton.h"
+#include "motion/smoothing.h"
 #include "segment/features.h"
 
 namespace mw {
@@ -69,7 +70,12 @@ UnitLengthFrames unit_length_frames(const SegmentOptions& options, double frame_
 // The defaults of a method: energy 0.4..4 s (steps and gestures), ppca 2..60 s (behaviours).
 SegmentOptions default_segment_options(SegmentMethod method);
 
-// Every field within its range; the message names the field and the constraint.
+// The unit length rule: min_length_s > 0 and max_length_s at least twice it, so that every take can be cut into
+// units within both. The message names the field and the constraint.
+Status check_segment_lengths(const SegmentOptions& options);
+
+// Every field within its range (the lengths by check_segment_lengths); the message names the field and the
+// constraint.
 Status check_segment_options(const SegmentOptions& options);
 
 // The options as one JSON object, every field of the method in use (what a clip records of how it was made).
@@ -99,10 +105,5 @@ Result<Segmentation> segment_motion(const Skeleton& skeleton, const Motion& moti
 // frame (index 0 is never a boundary). A take shorter than min_frames stays one unit. Linear time: a dynamic
 // programme over frames with a sliding-window minimum.
 std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_frames, int max_frames);
-
-// Gaussian smoothing of standard deviation sigma_frames approximated by three box filters (linear time whatever the
-// width, which the segmenter needs over hours of capture; motion/smoothing.h is the exact sampled kernel);
-// the ends are extended by their value.
-std::vector<float> smooth_gaussian_box(const std::vector<float>& values, double sigma_frames);
 
 }  // namespace mw

@@ -77,5 +77,19 @@ TEST(SmoothGaussianChannels, SmoothsEachChannelOnItsOwn) {
   }
 }
 
+// The segmenter's linear-time approximation (three boxes).
+TEST(SmoothGaussianBox, KeepsTheSumAndSpreadsAsAGaussian) {
+  std::vector<float> impulse(201, 0.0f);
+  impulse[100] = 1.0f;
+  const std::vector<float> smoothed = smooth_gaussian_box(impulse, 6.0);
+  EXPECT_NEAR(std::accumulate(smoothed.begin(), smoothed.end(), 0.0), 1.0, 1e-5);
+  double variance = 0.0;
+  for (int i = 0; i < 201; ++i) variance += smoothed[i] * (i - 100.0) * (i - 100.0);
+  EXPECT_NEAR(std::sqrt(variance), 6.0, 0.5);
+  EXPECT_EQ(smooth_gaussian_box(impulse, 0.0), impulse);
+  const std::vector<float> flat(50, 2.0f);
+  for (float v : smooth_gaussian_box(flat, 4.0)) EXPECT_NEAR(v, 2.0f, 1e-6);
+}
+
 }  // namespace
 }  // namespace mw

@@ -58,5 +58,18 @@ TEST(LineCursor, AFinalNewlineStartsNoLine) {
   EXPECT_FALSE(empty.next(line));
 }
 
+TEST(TextScan, JoinTextPutsTheSeparatorBetweenItemsOnly) {
+  EXPECT_EQ(join_text({}, ", "), "");
+  EXPECT_EQ(join_text({"solo"}, ", "), "solo");
+  EXPECT_EQ(join_text({"a", "", "b"}, " + "), "a +  + b");  // an empty item keeps its place
+}
+
+TEST(TextScan, FormatFixedRoundsToTheDigitsAsked) {
+  EXPECT_EQ(format_fixed(1.23456, 2), "1.23");
+  EXPECT_EQ(format_fixed(2.5, 0), "2");  // round half to even, as printf does
+  EXPECT_EQ(format_fixed(-0.004, 2), "-0.00");
+  EXPECT_EQ(format_fixed(1e300, 1).size(), 303u);  // the whole number, not cut at a buffer's end
+}
+
 }  // namespace
 }  // namespace mw
