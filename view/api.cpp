@@ -316,7 +316,8 @@ namespace {
 std::string cache_key(OwnerKind kind, int64_t id) { return std::string(kind_name(kind)) + "/" + std::to_string(id); }
 
 size_t motion_bytes(const Motion& motion) {
-  return sizeof(float) * (motion.local_rotations.size() + motion.root_positions.size());
+  return sizeof(float) *
+         (motion.local_rotations.size() + motion.root_positions.size() + motion.joint_translations.size());
 }
 
 }  // namespace
@@ -325,8 +326,7 @@ size_t motion_bytes(const Motion& motion) {
 // the motion itself when it is on the standard skeleton already, else retargeted (limbs a rig lacks held at rest).
 Result<std::shared_ptr<const LibraryApi::CachedMotion>> LibraryApi::standard_motion(OwnerKind kind, int64_t id,
                                                                                     bool& retarget_failed) {
-  retarget_failed = false;
-  check_cache_generation();
+  retarget_failed = false;  // the caller has checked the cache's generation
   const std::string key = cache_key(kind, id);
   if (auto kept = standard_motions_.find(key)) return kept;
   auto loaded = load(kind, id);
@@ -337,6 +337,11 @@ Result<std::shared_ptr<const LibraryApi::CachedMotion>> LibraryApi::standard_mot
   auto cached = std::make_shared<const CachedMotion>(CachedMotion{std::move(standard->motion), loaded->name});
   standard_motions_.insert(key, cached, motion_bytes(cached->motion));
   return cached;
+}
+
+// A rig that cannot be retargeted is the request's failure (400); a missing item is 404.
+Reply LibraryApi::motion_failure(const Error& error, bool retarget_failed) const {
+  return retarget_failed ? error_reply(400, error.message) : library_error(error, library_);
 }
 
 Result<const GlbBody*> LibraryApi::glb_body(const BodyRecord& body) {
@@ -365,10 +370,7 @@ Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::stri
   if (!kept) {
     bool retarget_failed = false;
     auto standard = standard_motion(kind, *id, retarget_failed);
-    if (!standard) {
-      // A rig that cannot be retargeted is the request's failure (400); a missing item is 404.
-      return retarget_failed ? error_reply(400, standard.error().message) : library_error(standard.error(), library_);
-    }
+    if (!standard) return motion_failure(standard.error(), retarget_failed);
     auto prepared = glb_body(*known);
     if (!prepared) return error_reply(400, prepared.error().message);
     GlbExportOptions options;
@@ -394,9 +396,7 @@ Reply LibraryApi::motion_frames(OwnerKind kind, std::string_view id_text, std::m
   if (!kept) {
     bool retarget_failed = false;
     auto standard = standard_motion(kind, *id, retarget_failed);
-    if (!standard) {
-      return retarget_failed ? error_reply(400, standard.error().message) : library_error(standard.error(), library_);
-    }
+    if (!standard) return motion_failure(standard.error(), retarget_failed);
     const Motion& motion = (*standard)->motion;
     CachedReply reply;
     const std::vector<float> positions = global_positions(standard_skeleton(), motion);

@@ -126,6 +126,7 @@ class LibraryApi {
   // The owner's motion on the standard skeleton; `retarget_failed` tells a rig that cannot be retargeted from an
   // owner that is not there.
   Result<std::shared_ptr<const CachedMotion>> standard_motion(OwnerKind kind, int64_t id, bool& retarget_failed);
+  Reply motion_failure(const Error& error, bool retarget_failed) const;
   Result<const GlbBody*> glb_body(const BodyRecord& body);
   BoundedCache<CachedMotion> standard_motions_{kCacheBytes};
   BoundedCache<CachedReply> replies_{kCacheBytes};
