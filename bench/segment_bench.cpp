@@ -1,10 +1,10 @@
-// Segmentation benchmark: frames per second of both methods on a real take repeated to one hour, and the ratio
+// Segmentation benchmark: frames per second of each method on a real take repeated to one hour, and the ratio
 // to real time. Also runs a quarter of the length, so that the time ratio shows the methods are linear.
 //
 //   segment_bench [--take FILE.bvh|FILE.amc] [--hours H] [--rounds R] [--json FILE]
 //
 // Each round times, on the same long motion: the features (forward kinematics, heading frame, energy curve), the
-// energy method on them, and the ppca method on them. The median round is reported. docs/segmentation.md has
+// energy, ppca and partition methods on them. The median round is reported. docs/segmentation.md has
 // the figures.
 #include <algorithm>
 #include <chrono>
@@ -25,12 +25,14 @@ using mw::bench::median;
 using mw::bench::repeat_to;
 using mw::bench::seconds_since;
 
+constexpr mw::SegmentMethod kMethods[] = {mw::SegmentMethod::Energy, mw::SegmentMethod::Ppca,
+                                          mw::SegmentMethod::Partition};
+constexpr size_t kMethodCount = std::size(kMethods);
+
 struct Timing {
   double features_s = 0;
-  double energy_s = 0;
-  double ppca_s = 0;
-  size_t energy_units = 0;
-  size_t ppca_units = 0;
+  double method_s[kMethodCount] = {};
+  size_t units[kMethodCount] = {};
 };
 
 Timing time_once(const mw::Skeleton& skeleton, const mw::Motion& motion) {
@@ -42,20 +44,20 @@ Timing time_once(const mw::Skeleton& skeleton, const mw::Motion& motion) {
     std::fprintf(stderr, "segment_bench: %s\n", signals.error().message.c_str());
     std::exit(1);
   }
-  start = Clock::now();
-  auto energy = mw::segment_signals(*signals, mw::default_segment_options(mw::SegmentMethod::Energy));
-  timing.energy_s = seconds_since(start);
-  start = Clock::now();
-  auto ppca = mw::segment_signals(*signals, mw::default_segment_options(mw::SegmentMethod::Ppca));
-  timing.ppca_s = seconds_since(start);
-  if (!energy || !ppca) {
-    std::fprintf(stderr, "segment_bench: segmentation failed\n");
-    std::exit(1);
+  for (size_t m = 0; m < kMethodCount; ++m) {
+    start = Clock::now();
+    auto cut = mw::segment_signals(*signals, mw::default_segment_options(kMethods[m]));
+    timing.method_s[m] = seconds_since(start);
+    if (!cut) {
+      std::fprintf(stderr, "segment_bench: %s\n", cut.error().message.c_str());
+      std::exit(1);
+    }
+    timing.units[m] = cut->boundaries.size() + 1;
   }
-  timing.energy_units = energy->boundaries.size() + 1;
-  timing.ppca_units = ppca->boundaries.size() + 1;
   return timing;
 }
+
+std::string name_of(size_t m) { return std::string(mw::segment_method_name(kMethods[m])); }
 
 }  // namespace
 
@@ -105,37 +107,44 @@ int main(int argc, char** argv) {
     const mw::Motion motion = repeat_to(take, hours * 3600.0 * fraction);
     std::vector<Timing> timings;
     for (int round = 0; round < rounds; ++round) timings.push_back(time_once(parsed->skeleton, motion));
-    auto pick = [&](double Timing::*field) {
+    auto pick = [&](auto field) {
       std::vector<double> v;
-      for (const Timing& t : timings) v.push_back(t.*field);
+      for (const Timing& t : timings) v.push_back(field(t));
       return median(v);
     };
     Timing m = timings.front();
-    m.features_s = pick(&Timing::features_s);
-    m.energy_s = pick(&Timing::energy_s);
-    m.ppca_s = pick(&Timing::ppca_s);
+    m.features_s = pick([](const Timing& t) { return t.features_s; });
+    for (size_t k = 0; k < kMethodCount; ++k) m.method_s[k] = pick([k](const Timing& t) { return t.method_s[k]; });
     rows.push_back({motion.duration_s(), motion.frame_count, m});
   }
 
-  std::printf("\n%10s %9s | %9s | %-28s | %-28s\n", "motion", "frames", "features", "energy (features + method)",
-              "ppca (features + method)");
+  std::printf("\n%10s %9s | %9s", "motion", "frames", "features");
+  for (size_t k = 0; k < kMethodCount; ++k) std::printf(" | %-28s", (name_of(k) + " (features + method)").c_str());
+  std::printf("\n");
   for (const Row& row : rows) {
-    const double energy_total = row.median.features_s + row.median.energy_s;
-    const double ppca_total = row.median.features_s + row.median.ppca_s;
-    std::printf("%8.1f s %9d | %7.3f s | %6.3f s %9.0f f/s x%-6.0f | %6.3f s %9.0f f/s x%-6.0f\n", row.duration_s,
-                row.frames, row.median.features_s, energy_total, row.frames / energy_total,
-                row.duration_s / energy_total, ppca_total, row.frames / ppca_total, row.duration_s / ppca_total);
+    std::printf("%8.1f s %9d | %7.3f s", row.duration_s, row.frames, row.median.features_s);
+    for (size_t k = 0; k < kMethodCount; ++k) {
+      const double total = row.median.features_s + row.median.method_s[k];
+      std::printf(" | %6.3f s %9.0f f/s x%-6.0f", total, row.frames / total, row.duration_s / total);
+    }
+    std::printf("\n");
   }
   const Row& quarter = rows[0];
   const Row& full = rows[1];
-  std::printf("\nmethod alone on the full length: energy %.3f s (%.0f frames/s), ppca %.3f s (%.0f frames/s)\n",
-              full.median.energy_s, full.frames / full.median.energy_s, full.median.ppca_s,
-              full.frames / full.median.ppca_s);
-  std::printf("units on the full length: energy %zu, ppca %zu\n", full.median.energy_units, full.median.ppca_units);
-  std::printf("time for 4x the frames: features x%.2f, energy x%.2f, ppca x%.2f (linear: x4)\n",
-              full.median.features_s / quarter.median.features_s, full.median.energy_s / quarter.median.energy_s,
-              full.median.ppca_s / quarter.median.ppca_s);
-  std::printf("(x N: times faster than real time; median of %d rounds)\n", rounds);
+  std::printf("\nmethod alone on the full length:");
+  for (size_t k = 0; k < kMethodCount; ++k) {
+    std::printf(" %s %.3f s (%.0f frames/s)%s", name_of(k).c_str(), full.median.method_s[k],
+                full.frames / full.median.method_s[k], k + 1 < kMethodCount ? "," : "\n");
+  }
+  std::printf("units on the full length:");
+  for (size_t k = 0; k < kMethodCount; ++k) {
+    std::printf(" %s %zu%s", name_of(k).c_str(), full.median.units[k], k + 1 < kMethodCount ? "," : "\n");
+  }
+  std::printf("time for 4x the frames: features x%.2f", full.median.features_s / quarter.median.features_s);
+  for (size_t k = 0; k < kMethodCount; ++k) {
+    std::printf(", %s x%.2f", name_of(k).c_str(), full.median.method_s[k] / quarter.median.method_s[k]);
+  }
+  std::printf(" (linear: x4)\n(x N: times faster than real time; median of %d rounds)\n", rounds);
 
   if (!json_path.empty()) {
     std::ofstream out(json_path);
@@ -144,9 +153,12 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < rows.size(); ++i) {
       const Row& row = rows[i];
       out << (i ? "," : "") << "{\"duration_s\":" << row.duration_s << ",\"frames\":" << row.frames
-          << ",\"features_s\":" << row.median.features_s << ",\"energy_s\":" << row.median.energy_s
-          << ",\"ppca_s\":" << row.median.ppca_s << ",\"energy_units\":" << row.median.energy_units
-          << ",\"ppca_units\":" << row.median.ppca_units << "}";
+          << ",\"features_s\":" << row.median.features_s;
+      for (size_t k = 0; k < kMethodCount; ++k) {
+        out << ",\"" << name_of(k) << "_s\":" << row.median.method_s[k] << ",\"" << name_of(k)
+            << "_units\":" << row.median.units[k];
+      }
+      out << "}";
     }
     out << "]}\n";
     if (!out) {

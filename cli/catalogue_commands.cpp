@@ -278,7 +278,7 @@ void add_list_commands(CLI::App& app, Context& context, Commands& commands) {
     if (kind.filters & Dance) sub->add_option("--dance", options->dance, "Only this dance (title)");
     if (kind.filters & Take) sub->add_option("--take", options->take, "Only this take's clips");
     if (kind.filters & Method) {
-      sub->add_option("--method", options->method, "Only clips made by this method (manual, energy, ppca)");
+      sub->add_option("--method", options->method, "Only clips made by this method (manual, energy, ppca, partition)");
     }
     sub->footer(examples_footer(kind.examples));
     commands.push_back({sub, kind.run});

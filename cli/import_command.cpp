@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/progress.h"
+#include "segment/segment.h"
 #include "workflow/import_files.h"
 
 namespace mw::cli {
@@ -175,8 +176,9 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
   import->add_option("--asf", options->asf, "The ASF skeleton for .amc files (default: the .asf beside them)");
   import
       ->add_option("--segment", options->segment,
-                   "Segment each imported take into clips with this method (energy or ppca, default parameters)")
-      ->check(CLI::IsMember({"energy", "ppca"}))
+                   "Segment each imported take into clips with this method (energy, ppca or partition, default "
+                   "parameters)")
+      ->check(CLI::IsMember(segment_method_names()))
       ->type_name("METHOD");
   import->footer(
       "Each file is one transaction: a file that fails leaves the library as it was, the others are still\n"

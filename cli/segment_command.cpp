@@ -25,7 +25,8 @@ std::optional<SegmentOptions> parse_segment_options(const Context& context, cons
                                                     const std::string& command) {
   const auto method = parse_segment_method(options.method);
   if (!method) {
-    context.error(command + ": --method must be energy or ppca, not '" + options.method + "'");
+    context.error(command + ": --method must be one of " + join_text(segment_method_names(), ", ") + ", not '" +
+                  options.method + "'");
     return std::nullopt;
   }
   SegmentOptions segment_options = default_segment_options(*method);
@@ -196,15 +197,17 @@ void add_method_options(CLI::App* command, MethodOptions& options, const std::ve
                         const std::string& kind_help) {
   command->add_option("kind", options.kind, kind_help)->check(CLI::IsMember(kinds));
   command->add_option("id", options.id, "The take's id (see 'motionwave list takes')");
-  command->add_option("--method", options.method, "energy (fine: steps, gestures) or ppca (behaviours)")
-      ->check(CLI::IsMember({"energy", "ppca"}))
+  command
+      ->add_option("--method", options.method,
+                   "energy (fine: steps, gestures), ppca or partition (behaviours; docs/segmentation.md compares them)")
+      ->check(CLI::IsMember(segment_method_names()))
       ->capture_default_str();
   options.min_length = command->add_option("--min-length", options.min_length_s,
-                                           "Shortest unit in seconds (default: energy 0.4, ppca 2)");
+                                           "Shortest unit in seconds (default: energy 0.4, ppca 2, partition 1.5)");
   options.min_length->type_name("S");
   options.max_length = command->add_option("--max-length", options.max_length_s,
                                            "Longest unit in seconds, at least twice the shortest (default: energy 4, "
-                                           "ppca 60)");
+                                           "ppca and partition 60)");
   options.max_length->type_name("S");
 }
 
@@ -224,6 +227,7 @@ void add_segment_command(CLI::App& app, Context& context, Commands& commands) {
       "Examples:\n"
       "  motionwave segment take 3\n"
       "  motionwave segment take 3 --method ppca --min-length 2 --max-length 30\n"
+      "  motionwave segment take 3 --method partition\n"
       "  motionwave segment take 3 --dry-run --json\n"
       "  motionwave segment take 3 --force\n"
       "  motionwave segment evaluate take 7 --labels data/amc/cmu86/86_01.segments.csv --method ppca");

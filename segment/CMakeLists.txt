@@ -4,6 +4,7 @@ add_library(mw_segment STATIC
   segment.cpp
   energy.cpp
   ppca.cpp
+  partition.cpp
   evaluate.cpp
 )
 mw_install_module(mw_segment segment)

@@ -96,6 +96,7 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
   const int frames = motion.frame_count;
   signals.pose_features.resize(static_cast<size_t>(frames) * signals.feature_count);
   signals.energy.assign(frames, 0.0f);
+  signals.root_track.resize(static_cast<size_t>(frames) * BodySignals::kRootTrackValues);
   if (frames == 0) return signals;
 
   // World positions of the root and the feature roles, kept for the speeds below.
@@ -130,6 +131,11 @@ Result<BodySignals> body_signals(const Skeleton& skeleton, const Motion& motion)
       out[3 * r + 2] = d.z();
     }
     out[3 * roles] = root_position.y() * inverse_height;
+    float* track = signals.root_track.data() + static_cast<size_t>(f) * BodySignals::kRootTrackValues;
+    track[0] = root_position.x() * inverse_height;
+    track[1] = root_position.z() * inverse_height;
+    track[2] = facing.left.x();
+    track[3] = facing.left.z();
   }
 
   signals.energy = body_energy(world, frames, tracked, static_cast<float>(motion.frame_rate));

@@ -26,6 +26,10 @@ struct BodySignals {
   // Per frame, the mean over the roles and the root of the squared world-frame speed, (heights / s)^2, robust to
   // a single bad frame (see body_signals).
   std::vector<float> energy;
+  // Per frame, where the body is on the floor and which way it faces: the root's x and z (world, in heights), then
+  // the heading's left vector's x and z (unit, horizontal). The partition method reads its travel and turning.
+  std::vector<float> root_track;  // [frames x kRootTrackValues]
+  static constexpr int kRootTrackValues = 4;
 
   const float* features(int frame) const { return pose_features.data() + static_cast<size_t>(frame) * feature_count; }
 };

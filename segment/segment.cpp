@@ -30,6 +30,8 @@ std::string_view segment_method_name(SegmentMethod method) {
       return "energy";
     case SegmentMethod::Ppca:
       return "ppca";
+    case SegmentMethod::Partition:
+      return "partition";
   }
   return "energy";
 }
@@ -37,7 +39,16 @@ std::string_view segment_method_name(SegmentMethod method) {
 std::optional<SegmentMethod> parse_segment_method(std::string_view name) {
   if (name == "energy") return SegmentMethod::Energy;
   if (name == "ppca") return SegmentMethod::Ppca;
+  if (name == "partition") return SegmentMethod::Partition;
   return std::nullopt;
+}
+
+std::vector<std::string> segment_method_names() {
+  std::vector<std::string> names;
+  for (SegmentMethod method : {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::Partition}) {
+    names.emplace_back(segment_method_name(method));
+  }
+  return names;
 }
 
 SegmentOptions default_segment_options(SegmentMethod method) {
@@ -45,6 +56,10 @@ SegmentOptions default_segment_options(SegmentMethod method) {
   options.method = method;
   if (method == SegmentMethod::Ppca) {
     options.min_length_s = 2.0;
+    options.max_length_s = 60.0;
+  }
+  if (method == SegmentMethod::Partition) {
+    options.min_length_s = 1.5;
     options.max_length_s = 60.0;
   }
   return options;
@@ -91,6 +106,16 @@ Status check_segment_options(const SegmentOptions& options) {
   if (!std::isfinite(p.localise_s) || p.localise_s < 0) {
     return Error{field_error("localise_s", ">= 0", p.localise_s)};
   }
+  const PartitionOptions& q = options.partition;
+  if (!positive(q.penalty)) return Error{field_error("penalty", "> 0", q.penalty)};
+  if (!positive(q.step_s) || q.step_s > options.min_length_s) {
+    return Error{field_error("partition step_s", "> 0 and at most min_length_s", q.step_s)};
+  }
+  if (!positive(q.noise_floor)) return Error{field_error("partition noise_floor", "> 0", q.noise_floor)};
+  if (!positive(q.travel_window_s)) return Error{field_error("travel_window_s", "> 0", q.travel_window_s)};
+  if (!std::isfinite(q.motion_weight) || q.motion_weight < 0) {
+    return Error{field_error("motion_weight", ">= 0", q.motion_weight)};
+  }
   return {};
 }
 
@@ -104,6 +129,12 @@ std::string to_json(const SegmentOptions& options) {
     add("window_s", options.energy.window_s);
     add("min_depth", options.energy.min_depth);
     add("activity_floor", options.energy.activity_floor);
+  } else if (options.method == SegmentMethod::Partition) {
+    add("penalty", options.partition.penalty);
+    add("step_s", options.partition.step_s);
+    add("noise_floor", options.partition.noise_floor);
+    add("travel_window_s", options.partition.travel_window_s);
+    add("motion_weight", options.partition.motion_weight);
   } else {
     add("window_s", options.ppca.window_s);
     add("step_s", options.ppca.step_s);
@@ -167,9 +198,18 @@ std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_f
 Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOptions& options) {
   if (auto status = check_segment_options(options); !status) return status.error();
   Segmentation segmentation;
-  const std::vector<float> costs = options.method == SegmentMethod::Energy
-                                       ? impl::energy_cut_costs(signals, options, segmentation.curve)
-                                       : impl::ppca_cut_costs(signals, options, segmentation.curve);
+  std::vector<float> costs;
+  switch (options.method) {
+    case SegmentMethod::Energy:
+      costs = impl::energy_cut_costs(signals, options, segmentation.curve);
+      break;
+    case SegmentMethod::Ppca:
+      costs = impl::ppca_cut_costs(signals, options, segmentation.curve);
+      break;
+    case SegmentMethod::Partition:
+      costs = impl::partition_cut_costs(signals, options, segmentation.curve);
+      break;
+  }
   const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
   segmentation.boundaries = choose_boundaries(costs, lengths.min_frames, lengths.max_frames);
   return segmentation;

@@ -1,8 +1,11 @@
-// Cutting a take into unit motions. Two methods, both linear in the number of frames:
+// Cutting a take into unit motions. Three methods, all linear in the number of frames:
 //   energy: the fine level (steps, gestures): boundaries at the minima of a smoothed kinetic-energy curve.
 //   ppca:   the behaviour level, after Barbic et al. 2004, "Segmenting Motion Capture Data into Distinct
 //           Behaviors" (section 3.2): a probabilistic PCA model of the frames since the last cut, a cut where the
 //           following frames stop fitting it (a peak of their Mahalanobis distance).
+//   partition: the behaviour level, as a whole: the cuts that make the take's likeliest piecewise-Gaussian model
+//           of pose, travel, turning and energy, one penalty per unit (optimal partitioning with PELT pruning,
+//           Killick, Fearnhead and Eckley 2012; the Gaussian cost of Truong, Oudre and Vayatis 2020, section 4.1.1).
 // Both keep every unit between the minimum and the maximum length. docs/segmentation.md explains the parameters.
 #pragma once
 
@@ -19,10 +22,12 @@
 
 namespace mw {
 
-enum class SegmentMethod { Energy, Ppca };
+enum class SegmentMethod { Energy, Ppca, Partition };
 
-std::string_view segment_method_name(SegmentMethod method);  // "energy", "ppca"
+std::string_view segment_method_name(SegmentMethod method);  // "energy", "ppca", "partition"
 std::optional<SegmentMethod> parse_segment_method(std::string_view name);
+// Every method's name, in the order of the enum (what a command offers as --method).
+std::vector<std::string> segment_method_names();
 
 struct EnergyOptions {
   double smoothing_s = 0.1;  // standard deviation of the Gaussian that smooths the energy curve
@@ -47,6 +52,22 @@ struct PpcaOptions {
   double localise_s = 0.0;
 };
 
+struct PartitionOptions {
+  // What one more unit costs, in nats x seconds of the Gaussian cost: a cut is made where it makes the motion on
+  // both sides that much more likely (each side under its own Gaussian) than one Gaussian over both.
+  double penalty = 100.0;
+  double step_s = 0.1;  // cuts are looked for on this grid
+  // Lower bound on every feature's standard deviation (heights, heights / s or rad / s): a still stretch does not
+  // become infinitely likely, so a few millimetres of novelty do not look like a new behaviour.
+  double noise_floor = 0.01;
+  // The root's travel (sideways, forwards) and turning are measured over this window, one gait cycle or so, so
+  // that walking's sway averages out and its direction stays.
+  double travel_window_s = 1.0;
+  // How much each of the four motion features (travel sideways and forwards, turning, energy) counts against one
+  // pose feature.
+  double motion_weight = 3.0;
+};
+
 struct SegmentOptions {
   SegmentMethod method = SegmentMethod::Energy;
   // No unit is shorter (unless the whole take is) nor longer; in frames the minimum is rounded up and the maximum
@@ -56,6 +77,7 @@ struct SegmentOptions {
   double max_length_s = 4.0;
   EnergyOptions energy;
   PpcaOptions ppca;
+  PartitionOptions partition;
 };
 
 // The unit length rule in frames, the one place it is computed: the minimum rounded up and the maximum down, so that
@@ -67,7 +89,8 @@ struct UnitLengthFrames {
 };
 UnitLengthFrames unit_length_frames(const SegmentOptions& options, double frame_rate);
 
-// The defaults of a method: energy 0.4..4 s (steps and gestures), ppca 2..60 s (behaviours).
+// The defaults of a method: energy 0.4..4 s (steps and gestures), ppca 2..60 s and partition 1.5..60 s
+// (behaviours).
 SegmentOptions default_segment_options(SegmentMethod method);
 
 // The unit length rule: min_length_s > 0 and max_length_s at least twice it, so that every take can be cut into

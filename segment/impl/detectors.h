@@ -2,6 +2,7 @@
 // choose_boundaries: negative at the candidates it found, positive elsewhere (paid only for a forced cut).
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "segment/features.h"
@@ -19,6 +20,33 @@ std::vector<float> energy_cut_costs(const BodySignals& signals, const SegmentOpt
 
 // Fills `curve` with H / D at the tested frames and returns the cut costs.
 std::vector<float> ppca_cut_costs(const BodySignals& signals, const SegmentOptions& options, std::vector<float>& curve);
+
+// Fills `curve` with the smoothed energy and returns the cut costs: the optimal partition's cuts as candidates.
+std::vector<float> partition_cut_costs(const BodySignals& signals, const SegmentOptions& options,
+                                       std::vector<float>& curve);
+
+// The partition method's search, apart from its features (tests compare it with and without pruning).
+// Running sums of a [frames x dims] signal and of its squares at grid points 0, step, 2 step, ..., then frames.
+struct GridSums {
+  std::vector<int> grid;
+  int dims = 0;
+  std::vector<double> sum;          // [points x dims]: sum over frames [0, grid[k])
+  std::vector<double> sum_squares;  // the same of the squares
+};
+// `row(f, x)` writes frame f's dims values to x.
+GridSums grid_sums(int frames, int dims, int step, const std::function<void(int, double*)>& row);
+
+struct PartitionCost {
+  std::vector<double> weights;  // per dim
+  double floor_variance = 1e-4;
+  double penalty = 100.0;
+  double frame_rate = 30.0;
+};
+// The grid points that cut [0, frames) into units within the lengths at the least total cost: each unit's weighted
+// diagonal-Gaussian negative log-likelihood per second plus the penalty. `prune`: PELT (the same answer, faster).
+// Empty when no cutting fits the lengths (or none is worth its penalty).
+std::vector<int> optimal_partition(const GridSums& sums, const PartitionCost& cost, UnitLengthFrames lengths,
+                                   bool prune);
 
 // Frames from seconds, at least `at_least`.
 int frames_from_seconds(double seconds, double frame_rate, int at_least);

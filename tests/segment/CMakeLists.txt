@@ -1,10 +1,11 @@
-# Segmentation: features, both methods, the length constraints, boundary evaluation, the real takes, the command.
+# Segmentation: features, the three methods, the length constraints, boundary evaluation, the real takes, the command.
 mw_add_gtest(segment_tests
   SOURCES
     features_test.cpp
     boundaries_test.cpp
     energy_test.cpp
     ppca_test.cpp
+    partition_test.cpp
     evaluate_test.cpp
     trial_labels_test.cpp
     real_takes_test.cpp

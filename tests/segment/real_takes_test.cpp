@@ -1,4 +1,4 @@
-// Both methods on the real takes in data/: the CMU 86_01 figure against its labels, the fine level on the CMU
+// The methods on the real takes in data/: the CMU 86_01 figure against its labels, the fine level on the CMU
 // subject 5 dance takes, and the unit lengths on every dance take with the default parameters.
 #include <gtest/gtest.h>
 
@@ -19,17 +19,20 @@ ParsedMotion read(const std::string& relative) {
   return parsed.ok() ? std::move(*parsed) : ParsedMotion{};
 }
 
-TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
+// 86_01 against its label bands with a method's defaults; prints the matches and returns F1.
+double cmu86_01_f1(SegmentMethod method) {
   const ParsedMotion take = read("amc/cmu86/86_01.amc");
-  const SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
+  const SegmentOptions options = default_segment_options(method);
   auto segmentation = segment_motion(take.skeleton, take.motion, options);
-  ASSERT_TRUE(segmentation.ok()) << segmentation.error().message;
+  EXPECT_TRUE(segmentation.ok()) << segmentation.error().message;
   auto labels = read_boundary_labels(data_path("amc/cmu86/86_01.segments.csv"));
-  ASSERT_TRUE(labels.ok()) << labels.error().message;
+  EXPECT_TRUE(labels.ok()) << labels.error().message;
+  if (!segmentation.ok() || !labels.ok()) return 0.0;
   auto score =
       evaluate_boundaries(segmentation->boundaries, *labels, take.motion.frame_count, take.motion.frame_rate, 0.5);
-  ASSERT_TRUE(score.ok()) << score.error().message;
-  std::printf("CMU 86_01, ppca %s\n", to_json(options).c_str());
+  EXPECT_TRUE(score.ok()) << score.error().message;
+  if (!score.ok()) return 0.0;
+  std::printf("CMU 86_01, %s\n", to_json(options).c_str());
   for (const BoundaryMatch& match : score->matches) {
     std::printf("  label %4d band %4d-%4d: %s\n", match.label_frame, match.band_lo, match.band_hi,
                 match.detected_frame ? ("detected " + std::to_string(*match.detected_frame)).c_str() : "missed");
@@ -37,7 +40,17 @@ TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
   for (int frame : score->false_positives) std::printf("  false boundary %d\n", frame);
   std::printf("  precision %.3f recall %.3f F1 %.3f (%d hits, %d detected, %d labelled)\n", score->precision,
               score->recall, score->f1, score->hits, score->detected, score->labelled);
-  EXPECT_GE(score->f1, 0.90);  // issue 13: at least 0.90 with the defaults
+  return score->f1;
+}
+
+TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
+  EXPECT_GE(cmu86_01_f1(SegmentMethod::Ppca), 0.90);  // issue 13: at least 0.90 with the defaults
+}
+
+// Measured 0.833 (5 of 6 hits, the walk to kick cut at the kick's start, after the pause the labeller gives to the
+// kick); issue 13's 0.90 is not reached (docs/segmentation.md).
+TEST(SegmentRealTakes, Cmu86_01PartitionAgainstTheLabelBands) {
+  EXPECT_GE(cmu86_01_f1(SegmentMethod::Partition), 0.80);
 }
 
 TEST(SegmentRealTakes, FineLevelOnCmuSubject5Dances) {
@@ -65,7 +78,7 @@ TEST(SegmentRealTakes, DefaultsKeepUnitsWithinTheLengths) {
                          "amc/cmu86/86_01.amc"};
   for (const char* path : takes) {
     const ParsedMotion take = read(path);
-    for (SegmentMethod method : {SegmentMethod::Energy, SegmentMethod::Ppca}) {
+    for (SegmentMethod method : {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::Partition}) {
       const SegmentOptions options = default_segment_options(method);
       auto segmentation = segment_motion(take.skeleton, take.motion, options);
       ASSERT_TRUE(segmentation.ok()) << path << ": " << segmentation.error().message;

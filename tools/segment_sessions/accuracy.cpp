@@ -31,6 +31,12 @@ std::vector<SegmentParameter> method_parameters(SegmentMethod method) {
     out.push_back(MW_PARAMETER("window_s", energy.window_s));
     out.push_back(MW_PARAMETER("min_depth", energy.min_depth));
     out.push_back(MW_PARAMETER("activity_floor", energy.activity_floor));
+  } else if (method == SegmentMethod::Partition) {
+    out.push_back(MW_PARAMETER("penalty", partition.penalty));
+    out.push_back(MW_PARAMETER("step_s", partition.step_s));
+    out.push_back(MW_PARAMETER("noise_floor", partition.noise_floor));
+    out.push_back(MW_PARAMETER("travel_window_s", partition.travel_window_s));
+    out.push_back(MW_PARAMETER("motion_weight", partition.motion_weight));
   } else {
     out.push_back(MW_PARAMETER("window_s", ppca.window_s));
     out.push_back(MW_PARAMETER("step_s", ppca.step_s));

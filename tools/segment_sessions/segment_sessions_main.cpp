@@ -4,8 +4,8 @@
 //       the sessions as DIR/spliced_NN.bvh and their labels as DIR/spliced_sessions.segments.csv
 //   segment_sessions accuracy [--shared DIR | --sessions DIR] [--method M]... [--set NAME=VALUE]... [--per-trial]
 //   [--sensitivity]
-//       precision, recall and F1 per method (both by default) over the spliced set and CMU 86_01, with the method's
-//       defaults (and the settings given), the sessions composed again or read from what `write` made in DIR
+//       precision, recall and F1 per method (all three by default) over the spliced set and CMU 86_01, with the
+//       method's defaults (and the settings given), the sessions composed again or read from what `write` made in DIR
 //       (BVH, so a little less precise); with --sensitivity, F1 when each parameter moves by -20% and +20%
 //
 // Used by bench/segment_accuracy.sh; docs/segmentation.md has the figures.
@@ -224,6 +224,6 @@ int main(int argc, char** argv) {
     if (out.empty()) fail("write needs --out DIR");
     return write_sessions(shared, out);
   }
-  if (methods.empty()) methods = {SegmentMethod::Energy, SegmentMethod::Ppca};
+  if (methods.empty()) methods = {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::Partition};
   return accuracy(shared, written, per_trial, with_sensitivity, methods, settings);
 }

@@ -1,0 +1,156 @@
+// The partition method: on synthetic sessions of distinct behaviours it cuts at the joins and nowhere inside a
+// behaviour; the root's travel alone (the same steps sideways one way, then the other) makes a cut; PELT's pruning
+// gives the cuts of the full search; and its options are checked and recorded.
+#include <gtest/gtest.h>
+
+#include "common/test_data.h"
+#include "motion/motion_file.h"
+#include "segment/impl/detectors.h"
+#include "segment/segment.h"
+#include "synthetic_motion.h"
+
+namespace mw {
+namespace {
+
+using namespace mw::synthetic;
+
+TEST(SegmentPartition, CutsWhereTheBehaviourChanges) {
+  for (double rate : {30.0, 120.0}) {
+    std::vector<int> joins;
+    const Motion motion =
+        join({{arm_circles(6.0, 0.8), 6.0}, {squats(0.6), 6.0}, {side_bends(0.5), 6.0}, {march(1.5), 6.0}}, rate,
+             &joins, 0.3);
+    auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::Partition));
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    ASSERT_EQ(result->boundaries.size(), joins.size()) << "at " << rate << " fps";
+    for (size_t i = 0; i < joins.size(); ++i) {
+      EXPECT_NEAR(result->boundaries[i] / rate, joins[i] / rate, 0.4) << "join " << i << " at " << rate << " fps";
+    }
+  }
+}
+
+TEST(SegmentPartition, OneBehaviourIsOneUnit) {
+  for (const Movement& movement : {squats(0.6), march(1.5), arm_circles(20.0, 0.8)}) {
+    const Motion motion = join({{movement, 20.0}}, 60.0);
+    auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::Partition));
+    ASSERT_TRUE(result.ok());
+    EXPECT_TRUE(result->boundaries.empty())
+        << result->boundaries.size() << " cuts, the first at " << result->boundaries.front();
+  }
+}
+
+// Marching while travelling sideways at 0.8 m/s to the left for 6 s, then as long to the right: every pose the
+// same, only the travel differs. The travel features cut it at the change; without them (motion_weight 0) nothing
+// does. Over the default 1 s window the change is smeared over a second, which then becomes a unit of its own;
+// a 0.25 s window keeps it sharp.
+TEST(SegmentPartition, TravelAloneMakesACut) {
+  const double rate = 60.0;
+  const Movement steps = march(1.5);
+  const Movement sideways = [&](double t) {
+    Pose pose = steps(t);
+    pose.root.x() = static_cast<float>(t < 6.0 ? 0.8 * t : 0.8 * 6.0 - 0.8 * (t - 6.0));
+    return pose;
+  };
+  const Motion motion = join({{sideways, 12.0}}, rate);
+  SegmentOptions options = default_segment_options(SegmentMethod::Partition);
+  options.partition.travel_window_s = 0.25;
+  auto result = segment_motion(humanoid(), motion, options);
+  ASSERT_TRUE(result.ok());
+  ASSERT_EQ(result->boundaries.size(), 1u) << ::testing::PrintToString(result->boundaries);
+  EXPECT_NEAR(result->boundaries[0] / rate, 6.0, 0.4);
+  options.partition.motion_weight = 0.0;
+  result = segment_motion(humanoid(), motion, options);
+  ASSERT_TRUE(result.ok());
+  EXPECT_TRUE(result->boundaries.empty());
+}
+
+TEST(SegmentPartition, KeepsUnitsWithinTheLengths) {
+  const Motion motion = join({{arm_circles(3.0, 0.8), 3.0},
+                              {squats(0.6), 1.0},
+                              {side_bends(0.5), 9.0},
+                              {march(1.5), 25.0},
+                              {arm_circles(1.0, 0.8), 1.0}},
+                             120.0, nullptr, 0.2);
+  SegmentOptions options = default_segment_options(SegmentMethod::Partition);
+  options.min_length_s = 2.0;
+  options.max_length_s = 12.0;
+  auto result = segment_motion(humanoid(), motion, options);
+  ASSERT_TRUE(result.ok());
+  ASSERT_FALSE(result->boundaries.empty());
+  for (const SegmentUnit& unit : result->units(motion.frame_count)) {
+    const double length_s = (unit.end_frame - unit.begin_frame) / 120.0;
+    EXPECT_GE(length_s, 2.0 - 1e-9);
+    EXPECT_LE(length_s, 12.0 + 1e-9);
+  }
+}
+
+// PELT drops starts that cannot win again; the answer must be that of the search over every start. Checked on a
+// real take (CMU 86_01's signals) at several penalties and lengths.
+TEST(SegmentPartition, PruningKeepsTheFullSearchAnswer) {
+  auto parsed = read_motion_file(mw::testing::data_path("amc/cmu86/86_01.amc"));
+  ASSERT_TRUE(parsed.ok()) << parsed.error().message;
+  auto signals = body_signals(parsed->skeleton, parsed->motion);
+  ASSERT_TRUE(signals.ok());
+  const int dims = signals->feature_count;
+  const impl::GridSums sums = impl::grid_sums(signals->frame_count, dims, 12, [&](int f, double* x) {
+    for (int d = 0; d < dims; ++d) x[d] = signals->features(f)[d];
+  });
+  impl::PartitionCost cost;
+  cost.weights.assign(dims, 1.0);
+  cost.frame_rate = signals->frame_rate;
+  for (double penalty : {20.0, 100.0, 400.0}) {
+    for (UnitLengthFrames lengths : {UnitLengthFrames{180, 7200}, UnitLengthFrames{300, 720}}) {
+      cost.penalty = penalty;
+      const std::vector<int> pruned = impl::optimal_partition(sums, cost, lengths, true);
+      const std::vector<int> full = impl::optimal_partition(sums, cost, lengths, false);
+      EXPECT_EQ(pruned, full) << "penalty " << penalty << ", lengths " << lengths.min_frames << ".."
+                              << lengths.max_frames;
+      if (penalty <= 100.0 || lengths.max_frames < signals->frame_count) {
+        EXPECT_FALSE(full.empty()) << penalty;
+      }
+    }
+  }
+}
+
+TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
+  const SegmentOptions defaults = default_segment_options(SegmentMethod::Partition);
+  EXPECT_EQ(parse_segment_method("partition"), SegmentMethod::Partition);
+  EXPECT_EQ(segment_method_name(SegmentMethod::Partition), "partition");
+  EXPECT_EQ(segment_method_names(), (std::vector<std::string>{"energy", "ppca", "partition"}));
+  EXPECT_DOUBLE_EQ(defaults.min_length_s, 1.5);
+  EXPECT_DOUBLE_EQ(defaults.max_length_s, 60.0);
+  const std::string json = to_json(defaults);
+  for (const char* field : {"\"method\":\"partition\"", "\"penalty\":100", "\"step_s\":0.1", "\"noise_floor\":0.01",
+                            "\"travel_window_s\":1", "\"motion_weight\":3"}) {
+    EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
+  }
+  EXPECT_EQ(json.find("rise_fraction"), std::string::npos) << json;
+  struct Bad {
+    void (*set)(SegmentOptions&);
+    const char* field;
+  };
+  for (const Bad& bad : {Bad{[](SegmentOptions& o) { o.partition.penalty = 0; }, "penalty"},
+                         Bad{[](SegmentOptions& o) { o.partition.step_s = 2.0; }, "step_s"},
+                         Bad{[](SegmentOptions& o) { o.partition.noise_floor = -1; }, "noise_floor"},
+                         Bad{[](SegmentOptions& o) { o.partition.travel_window_s = 0; }, "travel_window_s"},
+                         Bad{[](SegmentOptions& o) { o.partition.motion_weight = -0.5; }, "motion_weight"}}) {
+    SegmentOptions options = defaults;
+    bad.set(options);
+    const Status status = check_segment_options(options);
+    ASSERT_FALSE(status.ok()) << bad.field;
+    EXPECT_NE(status.error().message.find(bad.field), std::string::npos) << status.error().message;
+  }
+}
+
+TEST(SegmentPartition, IsDeterministic) {
+  const Motion motion = join({{squats(0.6), 5.0}, {side_bends(0.5), 5.0}, {arm_circles(5.0, 0.8), 5.0}}, 60.0);
+  const SegmentOptions options = default_segment_options(SegmentMethod::Partition);
+  auto first = segment_motion(humanoid(), motion, options);
+  auto second = segment_motion(humanoid(), motion, options);
+  ASSERT_TRUE(first.ok() && second.ok());
+  EXPECT_EQ(first->boundaries, second->boundaries);
+  EXPECT_EQ(first->curve, second->curve);
+}
+
+}  // namespace
+}  // namespace mw
