@@ -13,6 +13,7 @@
 // keeps about one unit's worth of starts alive, and the maximum length bounds them.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 
@@ -21,15 +22,13 @@
 namespace mw::impl {
 namespace {
 
-constexpr int kMotionFeatures = 4;  // travel sideways, travel forwards, turning, energy
+constexpr int kMotionFeatures = 5;  // travel sideways, travel forwards, turning, speed, energy
 
-// Per frame: the root's travel in the heading frame (the heading averaged over the window) and its turning rate, over
-// `half` frames each side (clipped at the take's ends), and the square root of the smoothed energy.
-struct MotionFeatures {
-  std::vector<float> values;  // [frames x kMotionFeatures]
-};
-
-MotionFeatures motion_features(const BodySignals& s, const std::vector<float>& smoothed_energy, int half) {
+// Per frame: the root's travel in the heading frame over the travel window, its turning rate over the turn window,
+// its speed over the speed window (each centred on the frame, clipped at the take's ends), and the square root
+// of the smoothed energy.
+std::vector<float> motion_features(const BodySignals& s, const PartitionOptions& p,
+                                   const std::vector<float>& smoothed_energy) {
   const int n = s.frame_count;
   const float* track = s.root_track.data();
   auto at = [&](int f, int k) { return track[static_cast<size_t>(f) * BodySignals::kRootTrackValues + k]; };
@@ -40,36 +39,113 @@ MotionFeatures motion_features(const BodySignals& s, const std::vector<float>& s
     const double dot = at(f - 1, 2) * at(f, 2) + at(f - 1, 3) * at(f, 3);
     turned[f] = turned[f - 1] + std::atan2(cross, dot);
   }
-  // The heading's left vector summed from the first frame: its mean over a window is the heading with the gait's
-  // sway of the hips averaged out, so that travel sideways is the walk's direction, not the sway's.
-  std::vector<double> left_x_sum(n + 1, 0.0), left_z_sum(n + 1, 0.0);
-  for (int f = 0; f < n; ++f) {
-    left_x_sum[f + 1] = left_x_sum[f] + at(f, 2);
-    left_z_sum[f + 1] = left_z_sum[f] + at(f, 3);
-  }
-  MotionFeatures out;
-  out.values.resize(static_cast<size_t>(n) * kMotionFeatures);
-  for (int f = 0; f < n; ++f) {
+  // The window [f - half, f + half] clipped to the take, and its length in seconds.
+  struct Window {
+    int a, b;
+    double seconds;
+  };
+  auto window = [&](int f, double window_s) {
+    const int half = frames_from_seconds(window_s / 2, s.frame_rate, 1);
     const int a = std::max(0, f - half);
     const int b = std::min(n - 1, f + half);
-    const double seconds = std::max(1, b - a) / s.frame_rate;
-    const double dx = (at(b, 0) - at(a, 0)) / seconds;
-    const double dz = (at(b, 1) - at(a, 1)) / seconds;
-    double left_x = left_x_sum[b + 1] - left_x_sum[a];
-    double left_z = left_z_sum[b + 1] - left_z_sum[a];
-    const double length = std::hypot(left_x, left_z);
-    left_x = length > 1e-9 ? left_x / length : at(f, 2);
-    left_z = length > 1e-9 ? left_z / length : at(f, 3);
-    float* v = out.values.data() + static_cast<size_t>(f) * kMotionFeatures;
+    return Window{a, b, std::max(1, b - a) / s.frame_rate};
+  };
+  std::vector<float> out(static_cast<size_t>(n) * kMotionFeatures);
+  for (int f = 0; f < n; ++f) {
+    float* v = out.data() + static_cast<size_t>(f) * kMotionFeatures;
+    const Window travel = window(f, p.travel_window_s);
+    const double dx = (at(travel.b, 0) - at(travel.a, 0)) / travel.seconds;
+    const double dz = (at(travel.b, 1) - at(travel.a, 1)) / travel.seconds;
+    const double left_x = at(f, 2);
+    const double left_z = at(f, 3);
     v[0] = static_cast<float>(dx * left_x + dz * left_z);   // towards the body's left
     v[1] = static_cast<float>(-dx * left_z + dz * left_x);  // forwards (left x up)
-    v[2] = static_cast<float>((turned[b] - turned[a]) / seconds);
-    v[3] = std::sqrt(std::max(0.0f, smoothed_energy[f]));
+    const Window turn = window(f, p.turn_window_s);
+    v[2] = static_cast<float>((turned[turn.b] - turned[turn.a]) / turn.seconds);
+    const Window speed = window(f, p.speed_window_s);
+    v[3] = static_cast<float>(std::hypot(at(speed.b, 0) - at(speed.a, 0), at(speed.b, 1) - at(speed.a, 1)) /
+                              speed.seconds);
+    v[4] = std::sqrt(std::max(0.0f, smoothed_energy[f]));
   }
   return out;
 }
 
+// A pose feature's weight by the body part of its joint: the arms carry most of what distinguishes one gesture from
+// another; the legs and trunk also move with the steps and the balance inside one behaviour.
+double part_weight(JointRole role, const PartitionOptions& p) {
+  switch (role) {
+    case JointRole::Head:
+    case JointRole::LeftShoulder:
+    case JointRole::RightShoulder:
+      return p.trunk_weight;
+    case JointRole::LeftElbow:
+    case JointRole::RightElbow:
+    case JointRole::LeftWrist:
+    case JointRole::RightWrist:
+      return p.arm_weight;
+    default:
+      return p.leg_weight;
+  }
+}
+
 }  // namespace
+
+double gaussian_unit_cost(const double* sum_begin, const double* sum_end, const double* squares_begin,
+                          const double* squares_end, int frames, const PartitionCost& cost) {
+  double total = 0.0;
+  const double count = frames;
+  for (size_t d = 0; d < cost.weights.size(); ++d) {
+    const double mean = (sum_end[d] - sum_begin[d]) / count;
+    const double variance = std::max(0.0, (squares_end[d] - squares_begin[d]) / count - mean * mean);
+    total += cost.weights[d] * std::log(variance + cost.floor_variance);
+  }
+  return 0.5 * count / cost.frame_rate * total;
+}
+
+std::vector<int> place_cuts(const std::vector<int>& cuts, int frames, const std::function<void(int, double*)>& row,
+                            const PartitionCost& cost, int min_frames, int reach_frames, double tolerance) {
+  const size_t dims = cost.weights.size();
+  std::vector<int> placed;
+  std::vector<double> total(dims), total_squares(dims), left(dims), left_squares(dims), x(dims);
+  const std::vector<double> zero(dims, 0.0);
+  std::vector<double> split;  // the cost of the two units, cut at first + k
+  for (size_t i = 0; i < cuts.size(); ++i) {
+    const int a = placed.empty() ? 0 : placed.back();
+    const int b = i + 1 < cuts.size() ? cuts[i + 1] : frames;
+    const int first = std::max(a + min_frames, cuts[i] - reach_frames);
+    const int last = std::min(b - min_frames, cuts[i] + reach_frames);
+    if (last < first) {
+      placed.push_back(cuts[i]);
+      continue;
+    }
+    // Sums over [a, b), and over [a, f) as f moves through [first, last].
+    std::fill(total.begin(), total.end(), 0.0);
+    std::fill(total_squares.begin(), total_squares.end(), 0.0);
+    std::fill(left.begin(), left.end(), 0.0);
+    std::fill(left_squares.begin(), left_squares.end(), 0.0);
+    auto add = [&](int f, std::vector<double>& sum, std::vector<double>& squares) {
+      row(f, x.data());
+      for (size_t d = 0; d < dims; ++d) {
+        sum[d] += x[d];
+        squares[d] += x[d] * x[d];
+      }
+    };
+    for (int f = a; f < b; ++f) add(f, total, total_squares);
+    for (int f = a; f < first; ++f) add(f, left, left_squares);
+    split.clear();
+    for (int f = first; f <= last; ++f) {
+      split.push_back(
+          gaussian_unit_cost(zero.data(), left.data(), zero.data(), left_squares.data(), f - a, cost) +
+          gaussian_unit_cost(left.data(), total.data(), left_squares.data(), total_squares.data(), b - f, cost));
+      add(f, left, left_squares);
+    }
+    const double least = *std::min_element(split.begin(), split.end());
+    size_t k = 0;
+    while (split[k] > least + tolerance) ++k;
+    placed.push_back(first + static_cast<int>(k));
+  }
+  return placed;
+}
 
 GridSums grid_sums(int frames, int dims, int step, const std::function<void(int, double*)>& row) {
   GridSums out;
@@ -103,22 +179,11 @@ std::vector<int> optimal_partition(const GridSums& sums, const PartitionCost& co
   const std::vector<int>& grid = sums.grid;
   const int dims = sums.dims;
   const int points = static_cast<int>(grid.size());
-  // The unit [grid[a], grid[b]): its negative log-likelihood (without the constant), per second of motion so that
-  // the penalty does not depend on the frame rate.
   auto unit_cost = [&](int a, int b) {
-    const double frames = grid[b] - grid[a];
-    const double* s1a = sums.sum.data() + static_cast<size_t>(a) * dims;
-    const double* s1b = sums.sum.data() + static_cast<size_t>(b) * dims;
-    const double* s2a = sums.sum_squares.data() + static_cast<size_t>(a) * dims;
-    const double* s2b = sums.sum_squares.data() + static_cast<size_t>(b) * dims;
-    double total = 0.0;
-    for (int d = 0; d < dims; ++d) {
-      const double mean = (s1b[d] - s1a[d]) / frames;
-      const double variance = std::max(0.0, (s2b[d] - s2a[d]) / frames - mean * mean);
-      const double v = std::max(variance, cost.floor_variance);
-      total += cost.weights[d] * (std::log(v) + variance / v);
-    }
-    return 0.5 * frames / cost.frame_rate * total;
+    return gaussian_unit_cost(sums.sum.data() + static_cast<size_t>(a) * dims,
+                              sums.sum.data() + static_cast<size_t>(b) * dims,
+                              sums.sum_squares.data() + static_cast<size_t>(a) * dims,
+                              sums.sum_squares.data() + static_cast<size_t>(b) * dims, grid[b] - grid[a], cost);
   };
 
   constexpr double kUnreachable = std::numeric_limits<double>::infinity();
@@ -176,21 +241,41 @@ std::vector<float> partition_cut_costs(const BodySignals& signals, const Segment
   if (n < 2) return costs;
   const int pose = signals.feature_count;
   const int dims = pose + kMotionFeatures;
-  const MotionFeatures motion =
-      motion_features(signals, curve, frames_from_seconds(p.travel_window_s / 2, signals.frame_rate, 1));
-  const GridSums sums = grid_sums(n, dims, frames_from_seconds(p.step_s, signals.frame_rate, 1), [&](int f, double* x) {
-    const float* features = signals.features(f);
+  const std::vector<float> motion = motion_features(signals, p, curve);
+  // The pose low-passed, column by column (three box filters: linear time whatever the width).
+  std::vector<float> smoothed(static_cast<size_t>(n) * pose);
+  {
+    std::vector<float> column(n);
+    for (int d = 0; d < pose; ++d) {
+      for (int f = 0; f < n; ++f) column[f] = signals.features(f)[d];
+      const std::vector<float> low = smooth_gaussian_box(column, p.pose_smoothing_s * signals.frame_rate);
+      for (int f = 0; f < n; ++f) smoothed[static_cast<size_t>(f) * pose + d] = low[f];
+    }
+  }
+  const std::function<void(int, double*)> row = [&](int f, double* x) {
+    const float* features = smoothed.data() + static_cast<size_t>(f) * pose;
     for (int d = 0; d < pose; ++d) x[d] = features[d];
-    for (int d = 0; d < kMotionFeatures; ++d) x[pose + d] = motion.values[static_cast<size_t>(f) * kMotionFeatures + d];
-  });
+    for (int d = 0; d < kMotionFeatures; ++d) x[pose + d] = motion[static_cast<size_t>(f) * kMotionFeatures + d];
+  };
+  const GridSums sums = grid_sums(n, dims, frames_from_seconds(p.step_s, signals.frame_rate, 1), row);
   PartitionCost cost;
+  // Pose features are x, y, z per role in signals.roles, then the root's height (weight 1).
   cost.weights.assign(dims, 1.0);
-  for (int d = pose; d < dims; ++d) cost.weights[d] = p.motion_weight;
+  for (size_t r = 0; r < signals.roles.size(); ++r) {
+    for (int c = 0; c < 3; ++c) cost.weights[3 * r + c] = part_weight(signals.roles[r], p);
+  }
+  const double motion_weights[kMotionFeatures] = {p.travel_weight, p.travel_weight, p.turn_weight, p.speed_weight,
+                                                  p.energy_weight};
+  for (int d = 0; d < kMotionFeatures; ++d) cost.weights[pose + d] = motion_weights[d];
   cost.floor_variance = p.noise_floor * p.noise_floor;
   cost.penalty = p.penalty;
   cost.frame_rate = signals.frame_rate;
-  for (int cut : optimal_partition(sums, cost, unit_length_frames(options, signals.frame_rate), true))
-    costs[cut] = -1.0f;
+  const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
+  const std::vector<int> cuts =
+      place_cuts(optimal_partition(sums, cost, lengths, true), n, row, cost, lengths.min_frames,
+                 p.placement_reach_s > 0 ? frames_from_seconds(p.placement_reach_s, signals.frame_rate, 1) : 0,
+                 p.placement_tolerance);
+  for (int cut : cuts) costs[cut] = -1.0f;
   return costs;
 }
 

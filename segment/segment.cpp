@@ -60,7 +60,7 @@ SegmentOptions default_segment_options(SegmentMethod method) {
   }
   if (method == SegmentMethod::Partition) {
     options.min_length_s = 1.5;
-    options.max_length_s = 60.0;
+    options.max_length_s = 20.0;
   }
   return options;
 }
@@ -112,9 +112,25 @@ Status check_segment_options(const SegmentOptions& options) {
     return Error{field_error("partition step_s", "> 0 and at most min_length_s", q.step_s)};
   }
   if (!positive(q.noise_floor)) return Error{field_error("partition noise_floor", "> 0", q.noise_floor)};
-  if (!positive(q.travel_window_s)) return Error{field_error("travel_window_s", "> 0", q.travel_window_s)};
-  if (!std::isfinite(q.motion_weight) || q.motion_weight < 0) {
-    return Error{field_error("motion_weight", ">= 0", q.motion_weight)};
+  for (auto [name, value] :
+       {std::pair{"travel_window_s", q.travel_window_s}, std::pair{"turn_window_s", q.turn_window_s},
+        std::pair{"speed_window_s", q.speed_window_s}}) {
+    if (!positive(value)) return Error{field_error(name, "> 0", value)};
+  }
+  if (!std::isfinite(q.pose_smoothing_s) || q.pose_smoothing_s < 0) {
+    return Error{field_error("pose_smoothing_s", ">= 0", q.pose_smoothing_s)};
+  }
+  for (auto [name, value] : {std::pair{"trunk_weight", q.trunk_weight}, std::pair{"arm_weight", q.arm_weight},
+                             std::pair{"leg_weight", q.leg_weight}, std::pair{"travel_weight", q.travel_weight},
+                             std::pair{"turn_weight", q.turn_weight}, std::pair{"speed_weight", q.speed_weight},
+                             std::pair{"energy_weight", q.energy_weight}}) {
+    if (!std::isfinite(value) || value < 0) return Error{field_error(name, ">= 0", value)};
+  }
+  if (!std::isfinite(q.placement_reach_s) || q.placement_reach_s < 0) {
+    return Error{field_error("placement_reach_s", ">= 0", q.placement_reach_s)};
+  }
+  if (!std::isfinite(q.placement_tolerance) || q.placement_tolerance < 0) {
+    return Error{field_error("placement_tolerance", ">= 0", q.placement_tolerance)};
   }
   return {};
 }
@@ -130,11 +146,23 @@ std::string to_json(const SegmentOptions& options) {
     add("min_depth", options.energy.min_depth);
     add("activity_floor", options.energy.activity_floor);
   } else if (options.method == SegmentMethod::Partition) {
-    add("penalty", options.partition.penalty);
-    add("step_s", options.partition.step_s);
-    add("noise_floor", options.partition.noise_floor);
-    add("travel_window_s", options.partition.travel_window_s);
-    add("motion_weight", options.partition.motion_weight);
+    const PartitionOptions& q = options.partition;
+    add("penalty", q.penalty);
+    add("step_s", q.step_s);
+    add("noise_floor", q.noise_floor);
+    add("pose_smoothing_s", q.pose_smoothing_s);
+    add("trunk_weight", q.trunk_weight);
+    add("arm_weight", q.arm_weight);
+    add("leg_weight", q.leg_weight);
+    add("travel_window_s", q.travel_window_s);
+    add("travel_weight", q.travel_weight);
+    add("turn_window_s", q.turn_window_s);
+    add("turn_weight", q.turn_weight);
+    add("speed_window_s", q.speed_window_s);
+    add("speed_weight", q.speed_weight);
+    add("energy_weight", q.energy_weight);
+    add("placement_reach_s", q.placement_reach_s);
+    add("placement_tolerance", q.placement_tolerance);
   } else {
     add("window_s", options.ppca.window_s);
     add("step_s", options.ppca.step_s);

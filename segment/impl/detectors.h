@@ -37,16 +37,26 @@ struct GridSums {
 GridSums grid_sums(int frames, int dims, int step, const std::function<void(int, double*)>& row);
 
 struct PartitionCost {
-  std::vector<double> weights;  // per dim
-  double floor_variance = 1e-4;
+  std::vector<double> weights;   // per dim
+  double floor_variance = 1e-4;  // added to every variance
   double penalty = 100.0;
   double frame_rate = 30.0;
 };
-// The grid points that cut [0, frames) into units within the lengths at the least total cost: each unit's weighted
-// diagonal-Gaussian negative log-likelihood per second plus the penalty. `prune`: PELT (the same answer, faster).
+// A unit's cost from the sums of x and x^2 at its ends: 0.5 x seconds x sum over dims of w log(variance + floor).
+// Concave in the variance, so cutting a unit never raises the total (what PELT's pruning needs).
+double gaussian_unit_cost(const double* sum_begin, const double* sum_end, const double* squares_begin,
+                          const double* squares_end, int frames, const PartitionCost& cost);
+
+// The grid points that cut [0, frames) into units within the lengths at the least total cost: each unit's
+// gaussian_unit_cost plus the penalty. `prune`: PELT (the same answer, faster).
 // Empty when no cutting fits the lengths (or none is worth its penalty).
 std::vector<int> optimal_partition(const GridSums& sums, const PartitionCost& cost, UnitLengthFrames lengths,
                                    bool prune);
+
+// Each cut moved, at frame resolution within reach_frames of where it is (its units staying min_frames long), to
+// the earliest frame at which the cost of its two units is within `tolerance` of their least.
+std::vector<int> place_cuts(const std::vector<int>& cuts, int frames, const std::function<void(int, double*)>& row,
+                            const PartitionCost& cost, int min_frames, int reach_frames, double tolerance);
 
 // Frames from seconds, at least `at_least`.
 int frames_from_seconds(double seconds, double frame_rate, int at_least);

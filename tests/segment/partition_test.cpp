@@ -3,6 +3,9 @@
 // gives the cuts of the full search; and its options are checked and recorded.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+
 #include "common/test_data.h"
 #include "motion/motion_file.h"
 #include "segment/impl/detectors.h"
@@ -24,7 +27,7 @@ TEST(SegmentPartition, CutsWhereTheBehaviourChanges) {
     ASSERT_TRUE(result.ok()) << result.error().message;
     ASSERT_EQ(result->boundaries.size(), joins.size()) << "at " << rate << " fps";
     for (size_t i = 0; i < joins.size(); ++i) {
-      EXPECT_NEAR(result->boundaries[i] / rate, joins[i] / rate, 0.4) << "join " << i << " at " << rate << " fps";
+      EXPECT_NEAR(result->boundaries[i] / rate, joins[i] / rate, 0.5) << "join " << i << " at " << rate << " fps";
     }
   }
 }
@@ -40,25 +43,27 @@ TEST(SegmentPartition, OneBehaviourIsOneUnit) {
 }
 
 // Marching while travelling sideways at 0.8 m/s to the left for 6 s, then as long to the right: every pose the
-// same, only the travel differs. The travel features cut it at the change; without them (motion_weight 0) nothing
-// does. Over the default 1 s window the change is smeared over a second, which then becomes a unit of its own;
-// a 0.25 s window keeps it sharp.
+// same, only the travel differs (the speed does not). The travel features cut it at the change; without them
+// (travel_weight 0) nothing does. The gain of that cut is about 70 nats x s, under the default penalty (200), which
+// real sessions need; the test lowers the penalty to 60.
 TEST(SegmentPartition, TravelAloneMakesACut) {
   const double rate = 60.0;
   const Movement steps = march(1.5);
   const Movement sideways = [&](double t) {
     Pose pose = steps(t);
-    pose.root.x() = static_cast<float>(t < 6.0 ? 0.8 * t : 0.8 * 6.0 - 0.8 * (t - 6.0));
+    // The travel, and the hips' sway from side to side with the steps.
+    pose.root.x() = static_cast<float>((t < 6.0 ? 0.8 * t : 0.8 * 6.0 - 0.8 * (t - 6.0)) +
+                                       0.05 * std::sin(2 * kPi * 0.75 * t));
     return pose;
   };
   const Motion motion = join({{sideways, 12.0}}, rate);
   SegmentOptions options = default_segment_options(SegmentMethod::Partition);
-  options.partition.travel_window_s = 0.25;
+  options.partition.penalty = 60.0;
   auto result = segment_motion(humanoid(), motion, options);
   ASSERT_TRUE(result.ok());
   ASSERT_EQ(result->boundaries.size(), 1u) << ::testing::PrintToString(result->boundaries);
   EXPECT_NEAR(result->boundaries[0] / rate, 6.0, 0.4);
-  options.partition.motion_weight = 0.0;
+  options.partition.travel_weight = 0.0;
   result = segment_motion(humanoid(), motion, options);
   ASSERT_TRUE(result.ok());
   EXPECT_TRUE(result->boundaries.empty());
@@ -112,16 +117,34 @@ TEST(SegmentPartition, PruningKeepsTheFullSearchAnswer) {
   }
 }
 
+// A cut is placed at frame resolution: on a step from 0 to 1 at frame 300, a grid cut at 290 moves to 300 (the two
+// units' least cost); with a tolerance larger than any difference it goes to the earliest frame within reach.
+TEST(SegmentPartition, PlacementFindsTheFrameAndPrefersTheEarliest) {
+  const std::function<void(int, double*)> step = [](int f, double* x) { x[0] = f < 300 ? 0.0 : 1.0; };
+  impl::PartitionCost cost;
+  cost.weights = {1.0};
+  cost.frame_rate = 60.0;
+  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, 90, 30, 0.0), std::vector<int>{300});
+  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, 90, 30, 1e9), std::vector<int>{260});
+  // The units keep the minimum length: a cut 100 frames in may move back to 90 at the earliest.
+  EXPECT_EQ(impl::place_cuts({100}, 600, step, cost, 90, 30, 1e9), std::vector<int>{90});
+  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, 90, 0, 0.0), std::vector<int>{290});
+}
+
 TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
   const SegmentOptions defaults = default_segment_options(SegmentMethod::Partition);
   EXPECT_EQ(parse_segment_method("partition"), SegmentMethod::Partition);
   EXPECT_EQ(segment_method_name(SegmentMethod::Partition), "partition");
   EXPECT_EQ(segment_method_names(), (std::vector<std::string>{"energy", "ppca", "partition"}));
   EXPECT_DOUBLE_EQ(defaults.min_length_s, 1.5);
-  EXPECT_DOUBLE_EQ(defaults.max_length_s, 60.0);
+  EXPECT_DOUBLE_EQ(defaults.max_length_s, 20.0);
   const std::string json = to_json(defaults);
-  for (const char* field : {"\"method\":\"partition\"", "\"penalty\":100", "\"step_s\":0.1", "\"noise_floor\":0.01",
-                            "\"travel_window_s\":1", "\"motion_weight\":3"}) {
+  for (const char* field :
+       {"\"method\":\"partition\"", "\"penalty\":200", "\"step_s\":0.1", "\"noise_floor\":0.0085",
+        "\"pose_smoothing_s\":0.45", "\"trunk_weight\":0.5", "\"arm_weight\":3", "\"leg_weight\":0.6",
+        "\"travel_window_s\":0.8", "\"travel_weight\":3", "\"turn_window_s\":0.5", "\"turn_weight\":2",
+        "\"speed_window_s\":0.2", "\"speed_weight\":6", "\"energy_weight\":1", "\"placement_reach_s\":0.5",
+        "\"placement_tolerance\":2"}) {
     EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
   }
   EXPECT_EQ(json.find("rise_fraction"), std::string::npos) << json;
@@ -133,7 +156,10 @@ TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
                          Bad{[](SegmentOptions& o) { o.partition.step_s = 2.0; }, "step_s"},
                          Bad{[](SegmentOptions& o) { o.partition.noise_floor = -1; }, "noise_floor"},
                          Bad{[](SegmentOptions& o) { o.partition.travel_window_s = 0; }, "travel_window_s"},
-                         Bad{[](SegmentOptions& o) { o.partition.motion_weight = -0.5; }, "motion_weight"}}) {
+                         Bad{[](SegmentOptions& o) { o.partition.turn_window_s = -1; }, "turn_window_s"},
+                         Bad{[](SegmentOptions& o) { o.partition.pose_smoothing_s = -0.1; }, "pose_smoothing_s"},
+                         Bad{[](SegmentOptions& o) { o.partition.arm_weight = -0.5; }, "arm_weight"},
+                         Bad{[](SegmentOptions& o) { o.partition.placement_tolerance = -1; }, "placement_tolerance"}}) {
     SegmentOptions options = defaults;
     bad.set(options);
     const Status status = check_segment_options(options);

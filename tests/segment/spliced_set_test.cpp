@@ -1,10 +1,11 @@
 // The spliced evaluation set (tools/segment_sessions): made again from the shared Bandai Namco, CMU and wspr takes
-// (read from ../shared/data, skipped where absent), it gives the labels stored in data/; the default method's F1 on
-// it is printed and held above a floor. Issue 13 asks for 0.85; the defaults measured 0.55 (bench/
-// segment_accuracy.sh), so the target is not met yet and the floor only guards against a fall.
+// (read from ../shared/data, skipped where absent), it gives the labels stored in data/; the behaviour-level
+// methods' F1 on it with their defaults is printed and held above a floor (bench/segment_accuracy.sh prints the
+// same figures).
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 
 #include "common/test_data.h"
 #include "segment/evaluate.h"
@@ -57,22 +58,35 @@ TEST_F(SplicedSet, IsReproducibleAndMatchesTheStoredLabels) {
   EXPECT_EQ(mixed, 6);  // every fourth session also has CMU or wspr clips
 }
 
-TEST_F(SplicedSet, TheDefaultMethodFindsTheBoundaries) {
-  const SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
+// A method's defaults over the 24 sessions, micro-averaged; prints the totals.
+EvaluationTotals spliced_totals(const std::vector<sessions::SplicedSession>& sessions, SegmentMethod method) {
+  const SegmentOptions options = default_segment_options(method);
   std::vector<BoundaryEvaluation> evaluations;
-  for (const sessions::SplicedSession& session : *sessions_) {
+  for (const sessions::SplicedSession& session : sessions) {
     auto segmentation = segment_motion(session.skeleton, session.motion, options);
-    ASSERT_TRUE(segmentation.ok()) << session.name << ": " << segmentation.error().message;
+    EXPECT_TRUE(segmentation.ok()) << session.name << ": " << segmentation.error().message;
+    if (!segmentation.ok()) return {};
     auto evaluation = evaluate_boundaries(segmentation->boundaries, session.labels, session.motion.frame_count,
                                           session.motion.frame_rate, 0.4);
-    ASSERT_TRUE(evaluation.ok()) << evaluation.error().message;
+    EXPECT_TRUE(evaluation.ok()) << evaluation.error().message;
+    if (!evaluation.ok()) return {};
     evaluations.push_back(*evaluation);
   }
   const EvaluationTotals totals = total_evaluations(evaluations);
-  std::printf("spliced set, ppca defaults: %d trials, %d labelled, %d detected, %d hits: P %.3f R %.3f F1 %.3f\n",
-              totals.trials, totals.labelled, totals.detected, totals.hits, totals.precision, totals.recall, totals.f1);
-  EXPECT_GE(totals.f1,
-            0.55);  // measured 0.573; the target is 0.85 (not reached: docs/segmentation.md, "The spliced set")
+  std::printf("spliced set, %s defaults: %d trials, %d labelled, %d detected, %d hits: P %.3f R %.3f F1 %.3f\n",
+              std::string(segment_method_name(method)).c_str(), totals.trials, totals.labelled, totals.detected,
+              totals.hits, totals.precision, totals.recall, totals.f1);
+  return totals;
+}
+
+// Issue 13's target on this set, F1 >= 0.85: met by partition (measured 0.856), not by ppca (0.573; its floor
+// only guards against a fall).
+TEST_F(SplicedSet, PartitionFindsTheBoundaries) {
+  EXPECT_GE(spliced_totals(*sessions_, SegmentMethod::Partition).f1, 0.85);
+}
+
+TEST_F(SplicedSet, PpcaFindsSomeOfTheBoundaries) {
+  EXPECT_GE(spliced_totals(*sessions_, SegmentMethod::Ppca).f1, 0.55);
 }
 
 }  // namespace

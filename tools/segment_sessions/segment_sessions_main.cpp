@@ -1,9 +1,10 @@
 // segment_sessions: the spliced segmentation set (issue 13) and the methods measured on it.
 //
-//   segment_sessions write --out DIR [--shared DIR]
-//       the sessions as DIR/spliced_NN.bvh and their labels as DIR/spliced_sessions.segments.csv
-//   segment_sessions accuracy [--shared DIR | --sessions DIR] [--method M]... [--set NAME=VALUE]... [--per-trial]
-//   [--sensitivity]
+//   segment_sessions write --out DIR [--shared DIR] [--seed N]
+//       the sessions as DIR/spliced_NN.bvh and their labels as DIR/spliced_sessions.segments.csv; --seed N draws
+//       another set (session i from std::mt19937(N + i); the stored set is seed 13)
+//   segment_sessions accuracy [--shared DIR | --sessions DIR] [--seed N] [--method M]... [--set NAME=VALUE]...
+//   [--per-trial] [--sensitivity]
 //       precision, recall and F1 per method (all three by default) over the spliced set and CMU 86_01, with the
 //       method's defaults (and the settings given), the sessions composed again or read from what `write` made in DIR
 //       (BVH, so a little less precise); with --sensitivity, F1 when each parameter moves by -20% and +20%
@@ -49,9 +50,10 @@ std::vector<sessions::LabelledTake> written_takes(const fs::path& dir) {
   return takes;
 }
 
-std::vector<sessions::LabelledTake> spliced_takes(const fs::path& shared, const fs::path& written) {
+std::vector<sessions::LabelledTake> spliced_takes(const fs::path& shared, const fs::path& written,
+                                                  const sessions::SpliceSettings& settings) {
   if (!written.empty()) return written_takes(written);
-  auto spliced = sessions::splice_sessions(shared);
+  auto spliced = sessions::splice_sessions(shared, settings);
   if (!spliced) fail(spliced.error().message);
   std::vector<sessions::LabelledTake> takes;
   for (sessions::SplicedSession& session : *spliced) {
@@ -73,8 +75,8 @@ std::vector<sessions::LabelledTake> cmu86_takes() {
   return {{"86_01", std::move(*signals), std::move(*labels)}};
 }
 
-int write_sessions(const fs::path& shared, const fs::path& out) {
-  auto spliced = sessions::splice_sessions(shared);
+int write_sessions(const fs::path& shared, const fs::path& out, const sessions::SpliceSettings& settings) {
+  auto spliced = sessions::splice_sessions(shared, settings);
   if (!spliced) fail(spliced.error().message);
   fs::create_directories(out);
   for (const sessions::SplicedSession& session : *spliced) {
@@ -148,9 +150,10 @@ SegmentOptions options_with(SegmentMethod method, const std::vector<std::string>
   return options;
 }
 
-int accuracy(const fs::path& shared, const fs::path& written, bool per_trial, bool with_sensitivity,
-             const std::vector<SegmentMethod>& methods, const std::vector<std::string>& settings) {
-  const auto spliced = spliced_takes(shared, written);
+int accuracy(const fs::path& shared, const fs::path& written, const sessions::SpliceSettings& splice, bool per_trial,
+             bool with_sensitivity, const std::vector<SegmentMethod>& methods,
+             const std::vector<std::string>& settings) {
+  const auto spliced = spliced_takes(shared, written, splice);
   const auto cmu86 = cmu86_takes();
   for (SegmentMethod method : methods) {
     for (const auto* set : {&spliced, &cmu86}) {
@@ -182,10 +185,10 @@ int accuracy(const fs::path& shared, const fs::path& written, bool per_trial, bo
 int main(int argc, char** argv) {
   if (argc < 2 || (std::strcmp(argv[1], "write") != 0 && std::strcmp(argv[1], "accuracy") != 0)) {
     std::printf(
-        "usage: segment_sessions write --out DIR [--shared DIR]\n"
-        "       segment_sessions accuracy [--shared DIR | --sessions DIR] [--method M]... [--set NAME=VALUE]... "
-        "[--per-trial]\n"
-        "                                  [--sensitivity]\n");
+        "usage: segment_sessions write --out DIR [--shared DIR] [--seed N]\n"
+        "       segment_sessions accuracy [--shared DIR | --sessions DIR] [--seed N] [--method M]... "
+        "[--set NAME=VALUE]...\n"
+        "                                  [--per-trial] [--sensitivity]\n");
     return argc < 2 ? 2 : (std::strcmp(argv[1], "--help") == 0 ? 0 : 2);
   }
   const std::string command = argv[1];
@@ -196,12 +199,17 @@ int main(int argc, char** argv) {
   bool with_sensitivity = false;
   std::vector<SegmentMethod> methods;
   std::vector<std::string> settings;
+  sessions::SpliceSettings splice;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--method" && i + 1 < argc) {
       const auto method = parse_segment_method(argv[++i]);
       if (!method) fail(std::string("unknown method ") + argv[i]);
       methods.push_back(*method);
+      continue;
+    }
+    if (arg == "--seed" && i + 1 < argc) {
+      splice.seed = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
       continue;
     }
     if (arg == "--set" && i + 1 < argc) {
@@ -222,8 +230,8 @@ int main(int argc, char** argv) {
   if (!fs::is_directory(shared / "bvh/bandai-dataset1")) fail("no Bandai takes under " + shared.string());
   if (command == "write") {
     if (out.empty()) fail("write needs --out DIR");
-    return write_sessions(shared, out);
+    return write_sessions(shared, out, splice);
   }
   if (methods.empty()) methods = {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::Partition};
-  return accuracy(shared, written, per_trial, with_sensitivity, methods, settings);
+  return accuracy(shared, written, splice, per_trial, with_sensitivity, methods, settings);
 }
