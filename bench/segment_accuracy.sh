@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Precision, recall and F1 of each segmentation method over the spliced set (24 sessions made from the shared
 # Bandai Namco, CMU and wspr clips) and over CMU 86_01, two ways: the segment_sessions tool (in memory, with the
-# sensitivity table of docs/segmentation.md) and the command itself (`motionwave segment evaluate trials` on the
-# sessions imported into a scratch library).
+# sensitivity table of docs/segmentation.md, and two more sets drawn with other seeds) and the command itself
+# (`motionwave segment evaluate trials` on the sessions imported into a scratch library).
 #
 #   bench/segment_accuracy.sh [BUILD_DIR]   (default build-asan; any build with motionwave and segment_sessions)
 #
@@ -18,15 +18,21 @@ done
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 
-echo "== segment_sessions accuracy --sensitivity (in memory)"
+echo "== segment_sessions accuracy --sensitivity (in memory; the stored set, seed 13)"
 "$tool" accuracy --sensitivity
+
+echo
+echo "== the behaviour-level methods on sets drawn with other seeds (sessions no parameter was chosen on)"
+for seed in 3000 4000; do
+  "$tool" accuracy --seed "$seed" --method partition --method ppca | grep spliced | sed "s/^/seed $seed: /"
+done
 
 echo
 echo "== motionwave segment evaluate trials (the sessions written as BVH and imported)"
 "$tool" write --out "$scratch/sessions" >/dev/null
 "$mw" --library "$scratch/lib.db" init >/dev/null
 "$mw" --library "$scratch/lib.db" import "$scratch"/sessions/*.bvh "$here/data/amc/cmu86/86_01.amc" >/dev/null
-for method in energy ppca; do
+for method in energy ppca partition; do
   echo "-- $method, spliced set"
   "$mw" --library "$scratch/lib.db" segment evaluate trials --labels "$scratch/sessions/spliced_sessions.segments.csv" \
     --method "$method" | tail -n 1

@@ -55,19 +55,19 @@ struct PpcaOptions {
 struct PartitionOptions {
   // What one more unit costs, in nats x seconds of the Gaussian cost: a cut is made where it makes the motion on
   // both sides that much more likely (each side under its own Gaussian) than one Gaussian over both.
-  double penalty = 200.0;
+  double penalty = 170.0;
   double step_s = 0.1;  // cuts are looked for on this grid
   // Added, squared, to every feature's variance (heights, heights / s or rad / s): a still stretch does not become
   // infinitely likely, so a few millimetres of novelty do not look like a new behaviour.
-  double noise_floor = 0.0085;
+  double noise_floor = 0.009;
   // The pose features are low-passed by a Gaussian of this standard deviation: what a behaviour holds (where the
   // hands are), not the phase of its cycles.
-  double pose_smoothing_s = 0.45;
+  double pose_smoothing_s = 0.4;
   // Weights of the pose features by body part, against the root height's 1: head and shoulders; elbows and
   // wrists; knees, ankles and toes.
   double trunk_weight = 0.5;
   double arm_weight = 3.0;
-  double leg_weight = 0.6;
+  double leg_weight = 0.5;
   // The root's travel sideways and forwards in the heading frame, measured over this window, and its weight.
   double travel_window_s = 0.8;
   double travel_weight = 3.0;
@@ -76,14 +76,14 @@ struct PartitionOptions {
   double turn_weight = 2.0;
   // The root's horizontal speed over this window, and its weight.
   double speed_window_s = 0.2;
-  double speed_weight = 6.0;
+  double speed_weight = 3.5;
   // The weight of the square root of the smoothed energy.
   double energy_weight = 1.0;
   // Each cut is then placed, within this reach of where the grid put it, at the earliest frame whose cost (of its
   // two units) is within placement_tolerance (nats x seconds) of the least: where the model finds a pause equally
   // likely on either side, the new behaviour starts where the old one ends. A reach of 0 leaves the grid's cuts.
   double placement_reach_s = 0.5;
-  double placement_tolerance = 2.0;
+  double placement_tolerance = 1.6;
 };
 
 struct SegmentOptions {

@@ -44,7 +44,7 @@ TEST(SegmentPartition, OneBehaviourIsOneUnit) {
 
 // Marching while travelling sideways at 0.8 m/s to the left for 6 s, then as long to the right: every pose the
 // same, only the travel differs (the speed does not). The travel features cut it at the change; without them
-// (travel_weight 0) nothing does. The gain of that cut is about 70 nats x s, under the default penalty (200), which
+// (travel_weight 0) nothing does. The gain of that cut is about 70 nats x s, under the default penalty (170), which
 // real sessions need; the test lowers the penalty to 60.
 TEST(SegmentPartition, TravelAloneMakesACut) {
   const double rate = 60.0;
@@ -140,11 +140,11 @@ TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
   EXPECT_DOUBLE_EQ(defaults.max_length_s, 20.0);
   const std::string json = to_json(defaults);
   for (const char* field :
-       {"\"method\":\"partition\"", "\"penalty\":200", "\"step_s\":0.1", "\"noise_floor\":0.0085",
-        "\"pose_smoothing_s\":0.45", "\"trunk_weight\":0.5", "\"arm_weight\":3", "\"leg_weight\":0.6",
+       {"\"method\":\"partition\"", "\"penalty\":170", "\"step_s\":0.1", "\"noise_floor\":0.009",
+        "\"pose_smoothing_s\":0.4", "\"trunk_weight\":0.5", "\"arm_weight\":3", "\"leg_weight\":0.5",
         "\"travel_window_s\":0.8", "\"travel_weight\":3", "\"turn_window_s\":0.5", "\"turn_weight\":2",
-        "\"speed_window_s\":0.2", "\"speed_weight\":6", "\"energy_weight\":1", "\"placement_reach_s\":0.5",
-        "\"placement_tolerance\":2"}) {
+        "\"speed_window_s\":0.2", "\"speed_weight\":3.5", "\"energy_weight\":1", "\"placement_reach_s\":0.5",
+        "\"placement_tolerance\":1.6"}) {
     EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
   }
   EXPECT_EQ(json.find("rise_fraction"), std::string::npos) << json;

@@ -47,10 +47,9 @@ TEST(SegmentRealTakes, Cmu86_01PpcaAgainstTheLabelBands) {
   EXPECT_GE(cmu86_01_f1(SegmentMethod::Ppca), 0.90);  // issue 13: at least 0.90 with the defaults
 }
 
-// Measured 0.833 (5 of 6 hits, the walk to kick cut at the kick's start, after the pause the labeller gives to the
-// kick); issue 13's 0.90 is not reached (docs/segmentation.md).
+// Issue 13: at least 0.90 with the defaults (measured 1.000: 6 of 6, docs/segmentation.md).
 TEST(SegmentRealTakes, Cmu86_01PartitionAgainstTheLabelBands) {
-  EXPECT_GE(cmu86_01_f1(SegmentMethod::Partition), 0.80);
+  EXPECT_GE(cmu86_01_f1(SegmentMethod::Partition), 0.90);
 }
 
 TEST(SegmentRealTakes, FineLevelOnCmuSubject5Dances) {
