@@ -52,8 +52,8 @@ TEST(SegmentPartition, TravelAloneMakesACut) {
   const Movement sideways = [&](double t) {
     Pose pose = steps(t);
     // The travel, and the hips' sway from side to side with the steps.
-    pose.root.x() = static_cast<float>((t < 6.0 ? 0.8 * t : 0.8 * 6.0 - 0.8 * (t - 6.0)) +
-                                       0.05 * std::sin(2 * kPi * 0.75 * t));
+    pose.root.x() =
+        static_cast<float>((t < 6.0 ? 0.8 * t : 0.8 * 6.0 - 0.8 * (t - 6.0)) + 0.05 * std::sin(2 * kPi * 0.75 * t));
     return pose;
   };
   const Motion motion = join({{sideways, 12.0}}, rate);
