@@ -1,19 +1,20 @@
 // The partition detector: the take cut where a piecewise-Gaussian model of its frames is likeliest, each unit
-// paying one penalty. Each frame is a vector of the pose features, the root's travel sideways and forwards in the
-// heading frame, its turning rate and the square root of the smoothed energy; a unit's cost is its negative
-// log-likelihood under a Gaussian with its own mean and (diagonal) variances, every variance at least the noise
-// floor squared. Optimal partitioning over a grid of cut positions (B. Jackson et al. 2005, "An algorithm for
-// optimal partitioning of data on an interval") with the PELT pruning of R. Killick, P. Fearnhead and I. A. Eckley
-// 2012, "Optimal detection of changepoints with a linear computational cost": the cost is a minimum over each
-// unit's parameters, so cutting a unit never raises it, and a start that cannot win now never wins later. The
-// cost is that of C. Truong, L. Oudre and N. Vayatis 2020, "Selective review of offline change point detection
-// methods", section 4.1.1 (the Gaussian model), with a diagonal covariance.
+// paying one penalty. Each frame is a vector of the pose features (low-passed, weighted by body part), the root's
+// travel sideways and forwards in the heading frame, its turning rate and speed, and the square root of the
+// smoothed energy; a unit's cost is its negative log-likelihood under a Gaussian with its own mean and (diagonal)
+// variances, the noise floor squared added to each variance. Optimal partitioning over a grid of cut positions
+// (B. Jackson et al. 2005, "An algorithm for optimal partitioning of data on an interval") with the PELT pruning of
+// R. Killick, P. Fearnhead and I. A. Eckley 2012, "Optimal detection of changepoints with a linear computational
+// cost": log(variance + floor) is concave and a unit's variance is at least the mean of its parts', so cutting a
+// unit never raises its cost, and a start that cannot win now never wins later. The cost is that of C. Truong,
+// L. Oudre and N. Vayatis 2020, "Selective review of offline change point detection methods", section 4.1.1 (the
+// Gaussian model), with a diagonal covariance. Each cut is then placed at frame resolution (place_cuts).
 //
 // Linear time: running sums of the features and their squares at the grid points make a unit's cost O(D); PELT
-// keeps about one unit's worth of starts alive, and the maximum length bounds them.
+// keeps about one unit's worth of starts alive, and the maximum length bounds them; the placement reads each frame
+// about twice.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 

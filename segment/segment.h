@@ -130,8 +130,8 @@ struct SegmentUnit {
 struct Segmentation {
   // Interior boundaries, ascending: a unit starts at each one. Frame 0 and frame_count are not listed.
   std::vector<int> boundaries;
-  // The curve the method read, one value per frame: the smoothed energy for energy; for ppca H(K) / D at the
-  // frame where each test's window ahead starts (0 where no test was made).
+  // The curve the method read, one value per frame: the smoothed energy for energy and partition; for ppca H(K) / D
+  // at the frame where each test's window ahead starts (0 where no test was made).
   std::vector<float> curve;
 
   std::vector<SegmentUnit> units(int frame_count) const;

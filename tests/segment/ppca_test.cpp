@@ -13,9 +13,7 @@ using namespace mw::synthetic;
 TEST(SegmentPpca, CutsWhereTheBehaviourChanges) {
   for (double rate : {60.0, 120.0}) {
     std::vector<int> joins;
-    const Motion motion =
-        join({{arm_circles(6.0, 0.8), 6.0}, {squats(0.6), 6.0}, {side_bends(0.5), 6.0}, {march(1.5), 6.0}}, rate,
-             &joins, 0.3);
+    const Motion motion = four_behaviours(rate, &joins);
     auto result = segment_motion(humanoid(), motion, default_segment_options(SegmentMethod::Ppca));
     ASSERT_TRUE(result.ok()) << result.error().message;
     ASSERT_EQ(result->boundaries.size(), joins.size()) << "at " << rate << " fps";
@@ -57,9 +55,7 @@ TEST(SegmentPpca, KeepsUnitsWithinTheLengths) {
 TEST(SegmentPpca, LocalisedCutsStayAtTheJoins) {
   for (double rate : {60.0, 120.0}) {
     std::vector<int> joins;
-    const Motion motion =
-        join({{arm_circles(6.0, 0.8), 6.0}, {squats(0.6), 6.0}, {side_bends(0.5), 6.0}, {march(1.5), 6.0}}, rate,
-             &joins, 0.3);
+    const Motion motion = four_behaviours(rate, &joins);
     SegmentOptions options = default_segment_options(SegmentMethod::Ppca);
     options.ppca.localise_s = 0.6;
     auto result = segment_motion(humanoid(), motion, options);

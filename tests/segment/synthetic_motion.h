@@ -205,4 +205,11 @@ inline Motion join(const std::vector<Piece>& pieces, double frame_rate, std::vec
   return motion;
 }
 
+// Four behaviours of 6 s each (arm circles, squats, side bends, marching), crossfaded over 0.3 s: the session the
+// behaviour-level methods are checked on. `joins` receives the three boundaries.
+inline Motion four_behaviours(double frame_rate, std::vector<int>* joins) {
+  return join({{arm_circles(6.0, 0.8), 6.0}, {squats(0.6), 6.0}, {side_bends(0.5), 6.0}, {march(1.5), 6.0}}, frame_rate,
+              joins, 0.3);
+}
+
 }  // namespace mw::synthetic
