@@ -62,12 +62,12 @@ struct PartitionOptions {
   double noise_floor = 0.009;
   // The pose features are low-passed by a Gaussian of this standard deviation: what a behaviour holds (where the
   // hands are), not the phase of its cycles.
-  double pose_smoothing_s = 0.4;
+  double pose_smoothing_s = 0.36;
   // Weights of the pose features by body part, against the root height's 1: head and shoulders; elbows and
   // wrists; knees, ankles and toes.
   double trunk_weight = 0.5;
   double arm_weight = 3.0;
-  double leg_weight = 0.5;
+  double leg_weight = 0.8;
   // The root's travel sideways and forwards in the heading frame, measured over this window, and its weight.
   double travel_window_s = 0.8;
   double travel_weight = 3.0;
@@ -83,7 +83,7 @@ struct PartitionOptions {
   // two units) is within placement_tolerance (nats x seconds) of the least: where the model finds a pause equally
   // likely on either side, the new behaviour starts where the old one ends. A reach of 0 leaves the grid's cuts.
   double placement_reach_s = 0.5;
-  double placement_tolerance = 1.6;
+  double placement_tolerance = 2.0;
 };
 
 struct SegmentOptions {

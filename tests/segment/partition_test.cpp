@@ -139,10 +139,10 @@ TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
   const std::string json = to_json(defaults);
   for (const char* field :
        {"\"method\":\"partition\"", "\"penalty\":170", "\"step_s\":0.1", "\"noise_floor\":0.009",
-        "\"pose_smoothing_s\":0.4", "\"trunk_weight\":0.5", "\"arm_weight\":3", "\"leg_weight\":0.5",
+        "\"pose_smoothing_s\":0.36", "\"trunk_weight\":0.5", "\"arm_weight\":3", "\"leg_weight\":0.8",
         "\"travel_window_s\":0.8", "\"travel_weight\":3", "\"turn_window_s\":0.5", "\"turn_weight\":2",
         "\"speed_window_s\":0.2", "\"speed_weight\":3.5", "\"energy_weight\":1", "\"placement_reach_s\":0.5",
-        "\"placement_tolerance\":1.6"}) {
+        "\"placement_tolerance\":2"}) {
     EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
   }
   EXPECT_EQ(json.find("rise_fraction"), std::string::npos) << json;

@@ -79,7 +79,7 @@ EvaluationTotals spliced_totals(const std::vector<sessions::SplicedSession>& ses
   return totals;
 }
 
-// Issue 13's target on this set, F1 >= 0.85: met by partition (measured 0.895), not by ppca (0.573; its floor
+// Issue 13's target on this set, F1 >= 0.85: met by partition (measured 0.885), not by ppca (0.573; its floor
 // only guards against a fall).
 TEST_F(SplicedSet, PartitionFindsTheBoundaries) {
   EXPECT_GE(spliced_totals(*sessions_, SegmentMethod::Partition).f1, 0.85);
