@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Precision, recall and F1 of each segmentation method over the spliced set (24 sessions made from the shared
 # Bandai Namco, CMU and wspr clips) and over CMU 86_01, two ways: the segment_sessions tool (in memory, with the
-# sensitivity table of docs/segmentation.md, and two more sets drawn with other seeds) and the command itself
+# sensitivity table of docs/segmentation.md, and four more sets drawn with other seeds) and the command itself
 # (`motionwave segment evaluate trials` on the sessions imported into a scratch library).
 #
 #   bench/segment_accuracy.sh [BUILD_DIR]   (default build-asan; any build with motionwave and segment_sessions)
@@ -23,7 +23,7 @@ echo "== segment_sessions accuracy --sensitivity (in memory; the stored set, see
 
 echo
 echo "== the behaviour-level methods on sets drawn with other seeds (sessions no parameter was chosen on)"
-for seed in 3000 4000; do
+for seed in 11000 12000 13000 14000; do
   "$tool" accuracy --seed "$seed" --method partition --method ppca | grep spliced | sed "s/^/seed $seed: /"
 done
 
