@@ -207,7 +207,7 @@ void add_method_options(CLI::App* command, MethodOptions& options, const std::ve
   options.min_length->type_name("S");
   options.max_length = command->add_option("--max-length", options.max_length_s,
                                            "Longest unit in seconds, at least twice the shortest (default: energy 4, "
-                                           "ppca and partition 60)");
+                                           "ppca 60, partition 20)");
   options.max_length->type_name("S");
 }
 

@@ -5,18 +5,19 @@
 // variances, the noise floor squared added to each variance. Optimal partitioning over a grid of cut positions
 // (B. Jackson et al. 2005, "An algorithm for optimal partitioning of data on an interval") with the PELT pruning of
 // R. Killick, P. Fearnhead and I. A. Eckley 2012, "Optimal detection of changepoints with a linear computational
-// cost": log(variance + floor) is concave and a unit's variance is at least the mean of its parts', so cutting a
+// cost": log(variance + floor^2) is concave and a unit's variance is at least the mean of its parts', so cutting a
 // unit never raises its cost, and a start that cannot win now never wins later. The cost is that of C. Truong,
 // L. Oudre and N. Vayatis 2020, "Selective review of offline change point detection methods", section 4.1.1 (the
 // Gaussian model), with a diagonal covariance. Each cut is then placed at frame resolution (place_cuts).
 //
 // Linear time: running sums of the features and their squares at the grid points make a unit's cost O(D); PELT
 // keeps about one unit's worth of starts alive, and the maximum length bounds them; the placement reads each frame
-// about twice.
+// about three times.
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 
 #include "segment/impl/detectors.h"
 
@@ -31,6 +32,14 @@ constexpr int kMotionFeatures = 5;  // travel sideways, travel forwards, turning
 std::vector<float> motion_features(const BodySignals& s, const PartitionOptions& p,
                                    const std::vector<float>& smoothed_energy) {
   const int n = s.frame_count;
+  std::vector<float> out(static_cast<size_t>(n) * kMotionFeatures, 0.0f);
+  // Signals made without a root track (by hand, not by body_signals) have no travel, turning or speed.
+  const bool tracked = s.root_track.size() == static_cast<size_t>(n) * BodySignals::kRootTrackValues;
+  if (!tracked) {
+    for (int f = 0; f < n; ++f)
+      out[static_cast<size_t>(f) * kMotionFeatures + 4] = std::sqrt(std::max(0.0f, smoothed_energy[f]));
+    return out;
+  }
   const float* track = s.root_track.data();
   auto at = [&](int f, int k) { return track[static_cast<size_t>(f) * BodySignals::kRootTrackValues + k]; };
   // The heading turned since the first frame, summed frame by frame so that a full turn is not lost.
@@ -51,7 +60,6 @@ std::vector<float> motion_features(const BodySignals& s, const PartitionOptions&
     const int b = std::min(n - 1, f + half);
     return Window{a, b, std::max(1, b - a) / s.frame_rate};
   };
-  std::vector<float> out(static_cast<size_t>(n) * kMotionFeatures);
   for (int f = 0; f < n; ++f) {
     float* v = out.data() + static_cast<size_t>(f) * kMotionFeatures;
     const Window travel = window(f, p.travel_window_s);
@@ -104,17 +112,20 @@ double gaussian_unit_cost(const double* sum_begin, const double* sum_end, const 
 }
 
 std::vector<int> place_cuts(const std::vector<int>& cuts, int frames, const std::function<void(int, double*)>& row,
-                            const PartitionCost& cost, int min_frames, int reach_frames, double tolerance) {
+                            const PartitionCost& cost, UnitLengthFrames lengths, int reach_frames, double tolerance) {
+  if (reach_frames <= 0) return cuts;
   const size_t dims = cost.weights.size();
   std::vector<int> placed;
   std::vector<double> total(dims), total_squares(dims), left(dims), left_squares(dims), x(dims);
   const std::vector<double> zero(dims, 0.0);
   std::vector<double> split;  // the cost of the two units, cut at first + k
   for (size_t i = 0; i < cuts.size(); ++i) {
+    // The units on either side: from the cut placed before, to the next cut where the grid put it (it is placed
+    // in its turn); both stay within the lengths.
     const int a = placed.empty() ? 0 : placed.back();
     const int b = i + 1 < cuts.size() ? cuts[i + 1] : frames;
-    const int first = std::max(a + min_frames, cuts[i] - reach_frames);
-    const int last = std::min(b - min_frames, cuts[i] + reach_frames);
+    const int first = std::max({a + lengths.min_frames, b - lengths.max_frames, cuts[i] - reach_frames});
+    const int last = std::min({b - lengths.min_frames, a + lengths.max_frames, cuts[i] + reach_frames});
     if (last < first) {
       placed.push_back(cuts[i]);
       continue;
@@ -175,8 +186,8 @@ GridSums grid_sums(int frames, int dims, int step, const std::function<void(int,
   return out;
 }
 
-std::vector<int> optimal_partition(const GridSums& sums, const PartitionCost& cost, UnitLengthFrames lengths,
-                                   bool prune) {
+std::optional<std::vector<int>> optimal_partition(const GridSums& sums, const PartitionCost& cost,
+                                                  UnitLengthFrames lengths, bool prune) {
   const std::vector<int>& grid = sums.grid;
   const int dims = sums.dims;
   const int points = static_cast<int>(grid.size());
@@ -226,8 +237,8 @@ std::vector<int> optimal_partition(const GridSums& sums, const PartitionCost& co
       if (reached[i] > best[j] && alive[i].beaten_at < 0) alive[i].beaten_at = j;
     }
   }
+  if (best[points - 1] == kUnreachable) return std::nullopt;
   std::vector<int> cuts;
-  if (best[points - 1] == kUnreachable) return cuts;
   for (int k = previous[points - 1]; k > 0; k = previous[k]) cuts.push_back(grid[k]);
   std::reverse(cuts.begin(), cuts.end());
   return cuts;
@@ -258,7 +269,6 @@ std::vector<float> partition_cut_costs(const BodySignals& signals, const Segment
     for (int d = 0; d < pose; ++d) x[d] = features[d];
     for (int d = 0; d < kMotionFeatures; ++d) x[pose + d] = motion[static_cast<size_t>(f) * kMotionFeatures + d];
   };
-  const GridSums sums = grid_sums(n, dims, frames_from_seconds(p.step_s, signals.frame_rate, 1), row);
   PartitionCost cost;
   // Pose features are x, y, z per role in signals.roles, then the root's height (weight 1).
   cost.weights.assign(dims, 1.0);
@@ -272,8 +282,16 @@ std::vector<float> partition_cut_costs(const BodySignals& signals, const Segment
   cost.penalty = p.penalty;
   cost.frame_rate = signals.frame_rate;
   const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
+  // A take shorter than twice the minimum stays one unit (choose_boundaries' rule).
+  if (n < 2 * lengths.min_frames) return costs;
+  std::optional<std::vector<int>> grid_cuts = optimal_partition(
+      grid_sums(n, dims, frames_from_seconds(p.step_s, signals.frame_rate, 1), row), cost, lengths, true);
+  // Units on the grid are whole steps long; where no cutting into such units fits the lengths (a step coarse
+  // against them), the search runs again on every frame.
+  if (!grid_cuts) grid_cuts = optimal_partition(grid_sums(n, dims, 1, row), cost, lengths, true);
+  if (!grid_cuts) return costs;
   const std::vector<int> cuts =
-      place_cuts(optimal_partition(sums, cost, lengths, true), n, row, cost, lengths.min_frames,
+      place_cuts(*grid_cuts, n, row, cost, lengths,
                  p.placement_reach_s > 0 ? frames_from_seconds(p.placement_reach_s, signals.frame_rate, 1) : 0,
                  p.placement_tolerance);
   for (int cut : cuts) costs[cut] = -1.0f;

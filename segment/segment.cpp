@@ -106,31 +106,34 @@ Status check_segment_options(const SegmentOptions& options) {
   if (!std::isfinite(p.localise_s) || p.localise_s < 0) {
     return Error{field_error("localise_s", ">= 0", p.localise_s)};
   }
-  const PartitionOptions& q = options.partition;
-  if (!positive(q.penalty)) return Error{field_error("penalty", "> 0", q.penalty)};
-  if (!positive(q.step_s) || q.step_s > options.min_length_s) {
-    return Error{field_error("partition step_s", "> 0 and at most min_length_s", q.step_s)};
-  }
-  if (!positive(q.noise_floor)) return Error{field_error("partition noise_floor", "> 0", q.noise_floor)};
-  for (auto [name, value] :
-       {std::pair{"travel_window_s", q.travel_window_s}, std::pair{"turn_window_s", q.turn_window_s},
-        std::pair{"speed_window_s", q.speed_window_s}}) {
-    if (!positive(value)) return Error{field_error(name, "> 0", value)};
-  }
-  if (!std::isfinite(q.pose_smoothing_s) || q.pose_smoothing_s < 0) {
-    return Error{field_error("pose_smoothing_s", ">= 0", q.pose_smoothing_s)};
-  }
-  for (auto [name, value] : {std::pair{"trunk_weight", q.trunk_weight}, std::pair{"arm_weight", q.arm_weight},
-                             std::pair{"leg_weight", q.leg_weight}, std::pair{"travel_weight", q.travel_weight},
-                             std::pair{"turn_weight", q.turn_weight}, std::pair{"speed_weight", q.speed_weight},
-                             std::pair{"energy_weight", q.energy_weight}}) {
-    if (!std::isfinite(value) || value < 0) return Error{field_error(name, ">= 0", value)};
-  }
-  if (!std::isfinite(q.placement_reach_s) || q.placement_reach_s < 0) {
-    return Error{field_error("placement_reach_s", ">= 0", q.placement_reach_s)};
-  }
-  if (!std::isfinite(q.placement_tolerance) || q.placement_tolerance < 0) {
-    return Error{field_error("placement_tolerance", ">= 0", q.placement_tolerance)};
+  if (options.method == SegmentMethod::Partition) {  // the other methods do not read these
+    const PartitionOptions& q = options.partition;
+    if (!positive(q.penalty)) return Error{field_error("partition penalty", "> 0", q.penalty)};
+    if (!positive(q.step_s) || q.step_s > options.min_length_s / 2) {
+      return Error{field_error("partition step_s", "> 0 and at most half of min_length_s", q.step_s)};
+    }
+    if (!positive(q.noise_floor)) return Error{field_error("partition noise_floor", "> 0", q.noise_floor)};
+    for (auto [name, value] :
+         {std::pair{"travel_window_s", q.travel_window_s}, std::pair{"turn_window_s", q.turn_window_s},
+          std::pair{"speed_window_s", q.speed_window_s}}) {
+      if (!positive(value)) return Error{field_error(std::string("partition ") + name, "> 0", value)};
+    }
+    if (!std::isfinite(q.pose_smoothing_s) || q.pose_smoothing_s < 0) {
+      return Error{field_error("partition pose_smoothing_s", ">= 0", q.pose_smoothing_s)};
+    }
+    for (auto [name, value] : {std::pair{"trunk_weight", q.trunk_weight}, std::pair{"arm_weight", q.arm_weight},
+                               std::pair{"leg_weight", q.leg_weight}, std::pair{"travel_weight", q.travel_weight},
+                               std::pair{"turn_weight", q.turn_weight}, std::pair{"speed_weight", q.speed_weight},
+                               std::pair{"energy_weight", q.energy_weight}}) {
+      if (!std::isfinite(value) || value < 0)
+        return Error{field_error(std::string("partition ") + name, ">= 0", value)};
+    }
+    if (!std::isfinite(q.placement_reach_s) || q.placement_reach_s < 0) {
+      return Error{field_error("partition placement_reach_s", ">= 0", q.placement_reach_s)};
+    }
+    if (!std::isfinite(q.placement_tolerance) || q.placement_tolerance < 0) {
+      return Error{field_error("partition placement_tolerance", ">= 0", q.placement_tolerance)};
+    }
   }
   return {};
 }
@@ -177,9 +180,11 @@ std::string to_json(const SegmentOptions& options) {
 
 UnitLengthFrames unit_length_frames(const SegmentOptions& options, double frame_rate) {
   UnitLengthFrames out;
-  out.min_frames = std::max(1, static_cast<int>(std::ceil(options.min_length_s * frame_rate - 1e-9)));
-  out.max_frames =
-      std::max(2 * out.min_frames - 1, static_cast<int>(std::floor(options.max_length_s * frame_rate + 1e-9)));
+  // Clamped to impl::kFrameLimit, so that a huge length is no undefined conversion.
+  const double limit = impl::kFrameLimit;
+  out.min_frames = std::max(1, static_cast<int>(std::min(std::ceil(options.min_length_s * frame_rate - 1e-9), limit)));
+  out.max_frames = std::max(2 * out.min_frames - 1,
+                            static_cast<int>(std::min(std::floor(options.max_length_s * frame_rate + 1e-9), limit)));
   return out;
 }
 
@@ -223,8 +228,30 @@ std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_f
   return boundaries;
 }
 
+// The first frame whose signals hold a value that is not finite (a motion built in code can hold one; the file
+// readers refuse them), or -1.
+static int first_non_finite_frame(const BodySignals& signals) {
+  auto finite = [](const std::vector<float>& values, size_t per_frame, int frame) {
+    for (size_t k = 0; k < per_frame; ++k) {
+      if (!std::isfinite(values[static_cast<size_t>(frame) * per_frame + k])) return false;
+    }
+    return true;
+  };
+  for (int f = 0; f < signals.frame_count; ++f) {
+    if (!finite(signals.pose_features, static_cast<size_t>(signals.feature_count), f) ||
+        !finite(signals.energy, 1, f) ||
+        (!signals.root_track.empty() && !finite(signals.root_track, BodySignals::kRootTrackValues, f))) {
+      return f;
+    }
+  }
+  return -1;
+}
+
 Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOptions& options) {
   if (auto status = check_segment_options(options); !status) return status.error();
+  if (const int bad = first_non_finite_frame(signals); bad >= 0) {
+    return Error{"segment: frame " + std::to_string(bad) + " of the motion holds a value that is not finite"};
+  }
   Segmentation segmentation;
   std::vector<float> costs;
   switch (options.method) {
@@ -253,7 +280,9 @@ Result<Segmentation> segment_motion(const Skeleton& skeleton, const Motion& moti
 namespace impl {
 
 int frames_from_seconds(double seconds, double frame_rate, int at_least) {
-  return std::max(at_least, static_cast<int>(std::lround(seconds * frame_rate)));
+  // Clamped, so that a huge time neither wraps nor overflows when added to a frame index.
+  const double frames = std::min(std::round(seconds * frame_rate), static_cast<double>(kFrameLimit));
+  return std::max(at_least, static_cast<int>(frames));
 }
 
 std::vector<float> forced_cut_costs(const std::vector<float>& smoothed_energy) {

@@ -6,7 +6,7 @@
 //   partition: the behaviour level, as a whole: the cuts that make the take's likeliest piecewise-Gaussian model
 //           of pose, travel, turning and energy, one penalty per unit (optimal partitioning with PELT pruning,
 //           Killick, Fearnhead and Eckley 2012; the Gaussian cost of Truong, Oudre and Vayatis 2020, section 4.1.1).
-// Both keep every unit between the minimum and the maximum length. docs/segmentation.md explains the parameters.
+// All keep every unit between the minimum and the maximum length. docs/segmentation.md explains the parameters.
 #pragma once
 
 #include <optional>
@@ -107,7 +107,7 @@ struct UnitLengthFrames {
 };
 UnitLengthFrames unit_length_frames(const SegmentOptions& options, double frame_rate);
 
-// The defaults of a method: energy 0.4..4 s (steps and gestures), ppca 2..60 s and partition 1.5..60 s
+// The defaults of a method: energy 0.4..4 s (steps and gestures), ppca 2..60 s and partition 1.5..20 s
 // (behaviours).
 SegmentOptions default_segment_options(SegmentMethod method);
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "segment/features.h"
@@ -48,17 +49,21 @@ double gaussian_unit_cost(const double* sum_begin, const double* sum_end, const 
                           const double* squares_end, int frames, const PartitionCost& cost);
 
 // The grid points that cut [0, frames) into units within the lengths at the least total cost: each unit's
-// gaussian_unit_cost plus the penalty. `prune`: PELT (the same answer, faster).
-// Empty when no cutting fits the lengths (or none is worth its penalty).
-std::vector<int> optimal_partition(const GridSums& sums, const PartitionCost& cost, UnitLengthFrames lengths,
-                                   bool prune);
+// gaussian_unit_cost plus the penalty. `prune`: PELT (the same answer, faster). Empty when one unit is best;
+// nullopt when no cutting into units of whole grid steps fits the lengths.
+std::optional<std::vector<int>> optimal_partition(const GridSums& sums, const PartitionCost& cost,
+                                                  UnitLengthFrames lengths, bool prune);
 
-// Each cut moved, at frame resolution within reach_frames of where it is (its units staying min_frames long), to
-// the earliest frame at which the cost of its two units is within `tolerance` of their least.
+// Each cut moved, at frame resolution within reach_frames of where it is (its two units staying within the
+// lengths), to the earliest frame at which the cost of its two units is within `tolerance` of their least. The
+// unit after a cut is taken to the next cut where it stands before its own placement.
 std::vector<int> place_cuts(const std::vector<int>& cuts, int frames, const std::function<void(int, double*)>& row,
-                            const PartitionCost& cost, int min_frames, int reach_frames, double tolerance);
+                            const PartitionCost& cost, UnitLengthFrames lengths, int reach_frames, double tolerance);
 
-// Frames from seconds, at least `at_least`.
+// The most frames any length or window counts: about 26 days at 120 fps, far below int's limit.
+inline constexpr int kFrameLimit = 1 << 28;
+
+// Frames from seconds, at least `at_least`, at most kFrameLimit.
 int frames_from_seconds(double seconds, double frame_rate, int at_least);
 
 }  // namespace mw::impl

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "common/test_data.h"
 #include "motion/motion_file.h"
@@ -104,8 +105,8 @@ TEST(SegmentPartition, PruningKeepsTheFullSearchAnswer) {
   for (double penalty : {20.0, 100.0, 400.0}) {
     for (UnitLengthFrames lengths : {UnitLengthFrames{180, 7200}, UnitLengthFrames{300, 720}}) {
       cost.penalty = penalty;
-      const std::vector<int> pruned = impl::optimal_partition(sums, cost, lengths, true);
-      const std::vector<int> full = impl::optimal_partition(sums, cost, lengths, false);
+      const std::vector<int> pruned = impl::optimal_partition(sums, cost, lengths, true).value();
+      const std::vector<int> full = impl::optimal_partition(sums, cost, lengths, false).value();
       EXPECT_EQ(pruned, full) << "penalty " << penalty << ", lengths " << lengths.min_frames << ".."
                               << lengths.max_frames;
       if (penalty <= 100.0 || lengths.max_frames < signals->frame_count) {
@@ -122,11 +123,81 @@ TEST(SegmentPartition, PlacementFindsTheFrameAndPrefersTheEarliest) {
   impl::PartitionCost cost;
   cost.weights = {1.0};
   cost.frame_rate = 60.0;
-  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, 90, 30, 0.0), std::vector<int>{300});
-  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, 90, 30, 1e9), std::vector<int>{260});
+  const UnitLengthFrames lengths{90, 600};
+  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, lengths, 30, 0.0), std::vector<int>{300});
+  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, lengths, 30, 1e9), std::vector<int>{260});
   // The units keep the minimum length: a cut 100 frames in may move back to 90 at the earliest.
-  EXPECT_EQ(impl::place_cuts({100}, 600, step, cost, 90, 30, 1e9), std::vector<int>{90});
-  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, 90, 0, 0.0), std::vector<int>{290});
+  EXPECT_EQ(impl::place_cuts({100}, 600, step, cost, lengths, 30, 1e9), std::vector<int>{90});
+  EXPECT_EQ(impl::place_cuts({290}, 600, step, cost, lengths, 0, 0.0), std::vector<int>{290});
+  // And the maximum: with units of at most 300 frames, a cut at 300 of 600 cannot move at all.
+  EXPECT_EQ(impl::place_cuts({300}, 600, step, cost, UnitLengthFrames{90, 300}, 30, 1e9), std::vector<int>{300});
+}
+
+// With a short maximum, every unit of real takes stays within it: the cuts the method itself makes, before
+// choose_boundaries (which would otherwise add forced cuts to mend a unit the placement made too long).
+TEST(SegmentPartition, PlacedCutsKeepTheMaximum) {
+  for (const char* path : {"amc/cmu86/86_01.amc", "amc/hdm05/HDM_bd_03-03_01_120.amc"}) {
+    auto parsed = read_motion_file(mw::testing::data_path(path));
+    ASSERT_TRUE(parsed.ok()) << parsed.error().message;
+    auto signals = body_signals(parsed->skeleton, parsed->motion);
+    ASSERT_TRUE(signals.ok());
+    SegmentOptions options = default_segment_options(SegmentMethod::Partition);
+    options.max_length_s = 3.0;
+    std::vector<float> curve;
+    const std::vector<float> costs = impl::partition_cut_costs(*signals, options, curve);
+    const UnitLengthFrames lengths = unit_length_frames(options, signals->frame_rate);
+    int previous = 0;
+    int cuts = 0;
+    for (int f = 1; f < signals->frame_count; ++f) {
+      if (costs[f] >= 0) continue;
+      EXPECT_GE(f - previous, lengths.min_frames) << path << " at " << f;
+      EXPECT_LE(f - previous, lengths.max_frames) << path << " at " << f;
+      previous = f;
+      ++cuts;
+    }
+    EXPECT_LE(signals->frame_count - previous, lengths.max_frames) << path;
+    EXPECT_GT(cuts, 0) << path;
+  }
+}
+
+// A coarse grid step still gives units within the lengths, and where units of whole steps cannot fit the lengths
+// the search says so (the method then searches every frame); short takes stay one unit; a value that is not finite
+// is an error naming its frame.
+TEST(SegmentPartition, CoarseGridsShortTakesAndBadValues) {
+  const Motion motion = four_behaviours(30.0, nullptr);
+  auto signals = body_signals(humanoid(), motion);
+  ASSERT_TRUE(signals.ok());
+  SegmentOptions options = default_segment_options(SegmentMethod::Partition);
+  options.min_length_s = 3.0;
+  options.max_length_s = 6.5;
+  options.partition.step_s = 1.4;
+  auto coarse = segment_signals(*signals, options);
+  ASSERT_TRUE(coarse.ok()) << coarse.error().message;
+  EXPECT_FALSE(coarse->boundaries.empty());
+  for (const SegmentUnit& unit : coarse->units(motion.frame_count)) {
+    EXPECT_GE(unit.end_frame - unit.begin_frame, 90);
+    EXPECT_LE(unit.end_frame - unit.begin_frame, 195);
+  }
+  // 114 frames into units of 45 to 90 frames, cut only every 42: no such cutting, which the search says (the
+  // method then searches every frame).
+  const impl::GridSums grid = impl::grid_sums(114, 1, 42, [](int f, double* x) { x[0] = f % 7; });
+  impl::PartitionCost cost;
+  cost.weights = {1.0};
+  EXPECT_FALSE(impl::optimal_partition(grid, cost, UnitLengthFrames{45, 90}, true).has_value());
+  EXPECT_TRUE(impl::optimal_partition(impl::grid_sums(114, 1, 1, [](int f, double* x) { x[0] = f % 7; }), cost,
+                                      UnitLengthFrames{45, 90}, true)
+                  .has_value());
+  for (int frames : {0, 1, 2, 44}) {
+    const Motion short_take = join({{squats(0.6), frames / 30.0}}, 30.0);
+    auto cut = segment_motion(humanoid(), short_take, default_segment_options(SegmentMethod::Partition));
+    ASSERT_TRUE(cut.ok()) << frames << " frames: " << cut.error().message;
+    EXPECT_TRUE(cut->boundaries.empty()) << frames << " frames";
+  }
+  BodySignals bad = *signals;
+  bad.pose_features[static_cast<size_t>(100) * bad.feature_count + 3] = std::numeric_limits<float>::quiet_NaN();
+  auto refused = segment_signals(bad, default_segment_options(SegmentMethod::Partition));
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("frame 100"), std::string::npos) << refused.error().message;
 }
 
 TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
@@ -157,13 +228,26 @@ TEST(SegmentPartition, OptionsAreCheckedAndRecorded) {
                          Bad{[](SegmentOptions& o) { o.partition.turn_window_s = -1; }, "turn_window_s"},
                          Bad{[](SegmentOptions& o) { o.partition.pose_smoothing_s = -0.1; }, "pose_smoothing_s"},
                          Bad{[](SegmentOptions& o) { o.partition.arm_weight = -0.5; }, "arm_weight"},
-                         Bad{[](SegmentOptions& o) { o.partition.placement_tolerance = -1; }, "placement_tolerance"}}) {
+                         Bad{[](SegmentOptions& o) { o.partition.placement_tolerance = -1; }, "placement_tolerance"},
+                         Bad{[](SegmentOptions& o) { o.partition.step_s = 0.8; }, "step_s"}}) {
     SegmentOptions options = defaults;
     bad.set(options);
     const Status status = check_segment_options(options);
     ASSERT_FALSE(status.ok()) << bad.field;
     EXPECT_NE(status.error().message.find(bad.field), std::string::npos) << status.error().message;
+    EXPECT_NE(status.error().message.find("partition"), std::string::npos) << status.error().message;
   }
+  // The other methods do not read partition's options: a minimum shorter than its grid step is theirs to take.
+  SegmentOptions energy = default_segment_options(SegmentMethod::Energy);
+  energy.min_length_s = 0.05;
+  energy.max_length_s = 1.0;
+  EXPECT_TRUE(check_segment_options(energy).ok());
+  // Huge windows and reaches are clamped, not wrapped.
+  SegmentOptions huge = defaults;
+  huge.partition.placement_reach_s = 1e8;
+  huge.partition.travel_window_s = 1e8;
+  huge.max_length_s = 1e300;
+  EXPECT_TRUE(segment_motion(humanoid(), four_behaviours(30.0, nullptr), huge).ok());
 }
 
 TEST(SegmentPartition, IsDeterministic) {

@@ -200,6 +200,7 @@ int main(int argc, char** argv) {
   std::vector<SegmentMethod> methods;
   std::vector<std::string> settings;
   sessions::SpliceSettings splice;
+  bool seeded = false;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--method" && i + 1 < argc) {
@@ -209,7 +210,11 @@ int main(int argc, char** argv) {
       continue;
     }
     if (arg == "--seed" && i + 1 < argc) {
-      splice.seed = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      char* end = nullptr;
+      const unsigned long seed = std::strtoul(argv[++i], &end, 10);
+      if (end == argv[i] || *end != '\0') fail(std::string("--seed ") + argv[i] + ": not a whole number");
+      splice.seed = static_cast<uint32_t>(seed);
+      seeded = true;
       continue;
     }
     if (arg == "--set" && i + 1 < argc) {
@@ -227,6 +232,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (seeded && !written.empty()) fail("--seed draws sessions; --sessions DIR reads written ones: give one");
   if (!fs::is_directory(shared / "bvh/bandai-dataset1")) fail("no Bandai takes under " + shared.string());
   if (command == "write") {
     if (out.empty()) fail("write needs --out DIR");
