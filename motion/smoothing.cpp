@@ -27,17 +27,33 @@ std::vector<float> smooth_gaussian(std::span<const float> signal, double sigma_f
   return out;
 }
 
-std::vector<float> smooth_gaussian_channels(std::span<const float> samples, int channels, double sigma_frames) {
+namespace {
+
+// `smooth` applied to each of the interleaved channels of [samples x channels] on its own.
+template <typename Smooth>
+std::vector<float> smooth_each_channel(std::span<const float> samples, int channels, Smooth smooth) {
   assert(channels > 0 && samples.size() % static_cast<size_t>(channels) == 0);
   const size_t count = samples.size() / static_cast<size_t>(channels);
   std::vector<float> out(samples.size());
   std::vector<float> channel(count);
   for (int c = 0; c < channels; ++c) {
     for (size_t i = 0; i < count; ++i) channel[i] = samples[i * channels + c];
-    const std::vector<float> smoothed = smooth_gaussian(channel, sigma_frames);
+    const std::vector<float> smoothed = smooth(channel);
     for (size_t i = 0; i < count; ++i) out[i * channels + c] = smoothed[i];
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<float> smooth_gaussian_channels(std::span<const float> samples, int channels, double sigma_frames) {
+  return smooth_each_channel(samples, channels,
+                             [&](const std::vector<float>& channel) { return smooth_gaussian(channel, sigma_frames); });
+}
+
+std::vector<float> smooth_gaussian_box_channels(std::span<const float> samples, int channels, double sigma_frames) {
+  return smooth_each_channel(
+      samples, channels, [&](const std::vector<float>& channel) { return smooth_gaussian_box(channel, sigma_frames); });
 }
 
 namespace {

@@ -16,7 +16,9 @@ std::vector<float> smooth_gaussian(std::span<const float> signal, double sigma_f
 // width); the ends are extended by their value. A sigma that rounds to a box of one sample leaves the signal as it is.
 std::vector<float> smooth_gaussian_box(const std::vector<float>& values, double sigma_frames);
 
-// The same on each of the `channels` interleaved channels of [samples x channels] (x, y, z of a trajectory).
+// The same on each of the `channels` interleaved channels of [samples x channels] (x, y, z of a trajectory, the
+// features of a frame): with the sampled kernel, and with the three boxes.
 std::vector<float> smooth_gaussian_channels(std::span<const float> samples, int channels, double sigma_frames);
+std::vector<float> smooth_gaussian_box_channels(std::span<const float> samples, int channels, double sigma_frames);
 
 }  // namespace mw

@@ -33,13 +33,11 @@ std::vector<float> motion_features(const BodySignals& s, const PartitionOptions&
                                    const std::vector<float>& smoothed_energy) {
   const int n = s.frame_count;
   std::vector<float> out(static_cast<size_t>(n) * kMotionFeatures, 0.0f);
-  // Signals made without a root track (by hand, not by body_signals) have no travel, turning or speed.
-  const bool tracked = s.root_track.size() == static_cast<size_t>(n) * BodySignals::kRootTrackValues;
-  if (!tracked) {
-    for (int f = 0; f < n; ++f)
-      out[static_cast<size_t>(f) * kMotionFeatures + 4] = std::sqrt(std::max(0.0f, smoothed_energy[f]));
-    return out;
+  for (int f = 0; f < n; ++f) {
+    out[static_cast<size_t>(f) * kMotionFeatures + 4] = std::sqrt(std::max(0.0f, smoothed_energy[f]));
   }
+  // Signals made without a root track (by hand, not by body_signals) have no travel, turning or speed.
+  if (s.root_track.size() != static_cast<size_t>(n) * BodySignals::kRootTrackValues) return out;
   const float* track = s.root_track.data();
   auto at = [&](int f, int k) { return track[static_cast<size_t>(f) * BodySignals::kRootTrackValues + k]; };
   // The heading turned since the first frame, summed frame by frame so that a full turn is not lost.
@@ -54,27 +52,28 @@ std::vector<float> motion_features(const BodySignals& s, const PartitionOptions&
     int a, b;
     double seconds;
   };
-  auto window = [&](int f, double window_s) {
-    const int half = frames_from_seconds(window_s / 2, s.frame_rate, 1);
+  const int travel_half = frames_from_seconds(p.travel_window_s / 2, s.frame_rate, 1);
+  const int turn_half = frames_from_seconds(p.turn_window_s / 2, s.frame_rate, 1);
+  const int speed_half = frames_from_seconds(p.speed_window_s / 2, s.frame_rate, 1);
+  auto window = [&](int f, int half) {
     const int a = std::max(0, f - half);
     const int b = std::min(n - 1, f + half);
     return Window{a, b, std::max(1, b - a) / s.frame_rate};
   };
   for (int f = 0; f < n; ++f) {
     float* v = out.data() + static_cast<size_t>(f) * kMotionFeatures;
-    const Window travel = window(f, p.travel_window_s);
+    const Window travel = window(f, travel_half);
     const double dx = (at(travel.b, 0) - at(travel.a, 0)) / travel.seconds;
     const double dz = (at(travel.b, 1) - at(travel.a, 1)) / travel.seconds;
     const double left_x = at(f, 2);
     const double left_z = at(f, 3);
     v[0] = static_cast<float>(dx * left_x + dz * left_z);   // towards the body's left
     v[1] = static_cast<float>(-dx * left_z + dz * left_x);  // forwards (left x up)
-    const Window turn = window(f, p.turn_window_s);
+    const Window turn = window(f, turn_half);
     v[2] = static_cast<float>((turned[turn.b] - turned[turn.a]) / turn.seconds);
-    const Window speed = window(f, p.speed_window_s);
+    const Window speed = window(f, speed_half);
     v[3] = static_cast<float>(std::hypot(at(speed.b, 0) - at(speed.a, 0), at(speed.b, 1) - at(speed.a, 1)) /
                               speed.seconds);
-    v[4] = std::sqrt(std::max(0.0f, smoothed_energy[f]));
   }
   return out;
 }
@@ -250,20 +249,15 @@ std::vector<float> partition_cut_costs(const BodySignals& signals, const Segment
   const int n = signals.frame_count;
   curve = smooth_gaussian_box(signals.energy, options.energy.smoothing_s * signals.frame_rate);
   std::vector<float> costs = forced_cut_costs(curve);
-  if (n < 2) return costs;
+  const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
+  // A take shorter than twice the minimum stays one unit (choose_boundaries' rule): nothing to compute.
+  if (n < 2 || n < 2 * lengths.min_frames) return costs;
   const int pose = signals.feature_count;
   const int dims = pose + kMotionFeatures;
   const std::vector<float> motion = motion_features(signals, p, curve);
-  // The pose low-passed, column by column (three box filters: linear time whatever the width).
-  std::vector<float> smoothed(static_cast<size_t>(n) * pose);
-  {
-    std::vector<float> column(n);
-    for (int d = 0; d < pose; ++d) {
-      for (int f = 0; f < n; ++f) column[f] = signals.features(f)[d];
-      const std::vector<float> low = smooth_gaussian_box(column, p.pose_smoothing_s * signals.frame_rate);
-      for (int f = 0; f < n; ++f) smoothed[static_cast<size_t>(f) * pose + d] = low[f];
-    }
-  }
+  // The pose low-passed, feature by feature (three box filters: linear time whatever the width).
+  const std::vector<float> smoothed =
+      smooth_gaussian_box_channels(signals.pose_features, pose, p.pose_smoothing_s * signals.frame_rate);
   const std::function<void(int, double*)> row = [&](int f, double* x) {
     const float* features = smoothed.data() + static_cast<size_t>(f) * pose;
     for (int d = 0; d < pose; ++d) x[d] = features[d];
@@ -281,9 +275,6 @@ std::vector<float> partition_cut_costs(const BodySignals& signals, const Segment
   cost.floor_variance = p.noise_floor * p.noise_floor;
   cost.penalty = p.penalty;
   cost.frame_rate = signals.frame_rate;
-  const UnitLengthFrames lengths = unit_length_frames(options, signals.frame_rate);
-  // A take shorter than twice the minimum stays one unit (choose_boundaries' rule).
-  if (n < 2 * lengths.min_frames) return costs;
   std::optional<std::vector<int>> grid_cuts = optimal_partition(
       grid_sums(n, dims, frames_from_seconds(p.step_s, signals.frame_rate, 1), row), cost, lengths, true);
   // Units on the grid are whole steps long; where no cutting into such units fits the lengths (a step coarse

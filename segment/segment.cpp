@@ -17,6 +17,27 @@ std::string number(double value) {
   return ec == std::errc() ? std::string(buffer, end) : std::string("null");
 }
 
+constexpr SegmentMethod kSegmentMethods[] = {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::Partition};
+
+// The first frame whose signals hold a value that is not finite (a motion built in code can hold one; the file
+// readers refuse them), or -1.
+int first_non_finite_frame(const BodySignals& signals) {
+  auto finite = [](const std::vector<float>& values, size_t per_frame, int frame) {
+    for (size_t k = 0; k < per_frame; ++k) {
+      if (!std::isfinite(values[static_cast<size_t>(frame) * per_frame + k])) return false;
+    }
+    return true;
+  };
+  for (int f = 0; f < signals.frame_count; ++f) {
+    if (!finite(signals.pose_features, static_cast<size_t>(signals.feature_count), f) ||
+        !finite(signals.energy, 1, f) ||
+        (!signals.root_track.empty() && !finite(signals.root_track, BodySignals::kRootTrackValues, f))) {
+      return f;
+    }
+  }
+  return -1;
+}
+
 std::string field_error(std::string_view field, std::string_view constraint, double value) {
   return "segment option " + std::string(field) + " must be " + std::string(constraint) + " (got " + number(value) +
          ")";
@@ -37,17 +58,35 @@ std::string_view segment_method_name(SegmentMethod method) {
 }
 
 std::optional<SegmentMethod> parse_segment_method(std::string_view name) {
-  if (name == "energy") return SegmentMethod::Energy;
-  if (name == "ppca") return SegmentMethod::Ppca;
-  if (name == "partition") return SegmentMethod::Partition;
+  for (SegmentMethod method : kSegmentMethods) {
+    if (name == segment_method_name(method)) return method;
+  }
   return std::nullopt;
+}
+
+std::span<const PartitionField> partition_fields() {
+  static constexpr PartitionField kFields[] = {{"penalty", &PartitionOptions::penalty},
+                                               {"step_s", &PartitionOptions::step_s},
+                                               {"noise_floor", &PartitionOptions::noise_floor},
+                                               {"pose_smoothing_s", &PartitionOptions::pose_smoothing_s},
+                                               {"trunk_weight", &PartitionOptions::trunk_weight},
+                                               {"arm_weight", &PartitionOptions::arm_weight},
+                                               {"leg_weight", &PartitionOptions::leg_weight},
+                                               {"travel_window_s", &PartitionOptions::travel_window_s},
+                                               {"travel_weight", &PartitionOptions::travel_weight},
+                                               {"turn_window_s", &PartitionOptions::turn_window_s},
+                                               {"turn_weight", &PartitionOptions::turn_weight},
+                                               {"speed_window_s", &PartitionOptions::speed_window_s},
+                                               {"speed_weight", &PartitionOptions::speed_weight},
+                                               {"energy_weight", &PartitionOptions::energy_weight},
+                                               {"placement_reach_s", &PartitionOptions::placement_reach_s},
+                                               {"placement_tolerance", &PartitionOptions::placement_tolerance}};
+  return kFields;
 }
 
 std::vector<std::string> segment_method_names() {
   std::vector<std::string> names;
-  for (SegmentMethod method : {SegmentMethod::Energy, SegmentMethod::Ppca, SegmentMethod::Partition}) {
-    names.emplace_back(segment_method_name(method));
-  }
+  for (SegmentMethod method : kSegmentMethods) names.emplace_back(segment_method_name(method));
   return names;
 }
 
@@ -149,23 +188,7 @@ std::string to_json(const SegmentOptions& options) {
     add("min_depth", options.energy.min_depth);
     add("activity_floor", options.energy.activity_floor);
   } else if (options.method == SegmentMethod::Partition) {
-    const PartitionOptions& q = options.partition;
-    add("penalty", q.penalty);
-    add("step_s", q.step_s);
-    add("noise_floor", q.noise_floor);
-    add("pose_smoothing_s", q.pose_smoothing_s);
-    add("trunk_weight", q.trunk_weight);
-    add("arm_weight", q.arm_weight);
-    add("leg_weight", q.leg_weight);
-    add("travel_window_s", q.travel_window_s);
-    add("travel_weight", q.travel_weight);
-    add("turn_window_s", q.turn_window_s);
-    add("turn_weight", q.turn_weight);
-    add("speed_window_s", q.speed_window_s);
-    add("speed_weight", q.speed_weight);
-    add("energy_weight", q.energy_weight);
-    add("placement_reach_s", q.placement_reach_s);
-    add("placement_tolerance", q.placement_tolerance);
+    for (const PartitionField& field : partition_fields()) add(field.name, options.partition.*field.member);
   } else {
     add("window_s", options.ppca.window_s);
     add("step_s", options.ppca.step_s);
@@ -226,25 +249,6 @@ std::vector<int> choose_boundaries(const std::vector<float>& cut_cost, int min_f
   for (int t = previous[n]; t > 0; t = previous[t]) boundaries.push_back(t);
   std::reverse(boundaries.begin(), boundaries.end());
   return boundaries;
-}
-
-// The first frame whose signals hold a value that is not finite (a motion built in code can hold one; the file
-// readers refuse them), or -1.
-static int first_non_finite_frame(const BodySignals& signals) {
-  auto finite = [](const std::vector<float>& values, size_t per_frame, int frame) {
-    for (size_t k = 0; k < per_frame; ++k) {
-      if (!std::isfinite(values[static_cast<size_t>(frame) * per_frame + k])) return false;
-    }
-    return true;
-  };
-  for (int f = 0; f < signals.frame_count; ++f) {
-    if (!finite(signals.pose_features, static_cast<size_t>(signals.feature_count), f) ||
-        !finite(signals.energy, 1, f) ||
-        (!signals.root_track.empty() && !finite(signals.root_track, BodySignals::kRootTrackValues, f))) {
-      return f;
-    }
-  }
-  return -1;
 }
 
 Result<Segmentation> segment_signals(const BodySignals& signals, const SegmentOptions& options) {

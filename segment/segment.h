@@ -10,6 +10,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -85,6 +86,13 @@ struct PartitionOptions {
   double placement_reach_s = 0.5;
   double placement_tolerance = 2.0;
 };
+
+// partition's options by name, in the order a clip records them (to_json); the one list of them.
+struct PartitionField {
+  const char* name;
+  double PartitionOptions::*member;
+};
+std::span<const PartitionField> partition_fields();
 
 struct SegmentOptions {
   SegmentMethod method = SegmentMethod::Energy;

@@ -75,6 +75,17 @@ TEST(SmoothGaussianChannels, SmoothsEachChannelOnItsOwn) {
     EXPECT_EQ(out[3 * i + 1], sy[i]);
     EXPECT_EQ(out[3 * i + 2], sz[i]);
   }
+  // The box version (the segmenter's pose low-pass) likewise, channel by channel.
+  const std::vector<float> boxed = smooth_gaussian_box_channels(xyz, 3, 2.5);
+  const std::vector<float> bx = smooth_gaussian_box(x, 2.5), by = smooth_gaussian_box(y, 2.5),
+                           bz = smooth_gaussian_box(z, 2.5);
+  ASSERT_EQ(boxed.size(), xyz.size());
+  for (int i = 0; i < 30; ++i) {
+    EXPECT_EQ(boxed[3 * i], bx[i]);
+    EXPECT_EQ(boxed[3 * i + 1], by[i]);
+    EXPECT_EQ(boxed[3 * i + 2], bz[i]);
+  }
+  EXPECT_NE(boxed, out);
 }
 
 // The segmenter's linear-time approximation (three boxes).

@@ -32,22 +32,11 @@ std::vector<SegmentParameter> method_parameters(SegmentMethod method) {
     out.push_back(MW_PARAMETER("min_depth", energy.min_depth));
     out.push_back(MW_PARAMETER("activity_floor", energy.activity_floor));
   } else if (method == SegmentMethod::Partition) {
-    out.push_back(MW_PARAMETER("penalty", partition.penalty));
-    out.push_back(MW_PARAMETER("step_s", partition.step_s));
-    out.push_back(MW_PARAMETER("noise_floor", partition.noise_floor));
-    out.push_back(MW_PARAMETER("pose_smoothing_s", partition.pose_smoothing_s));
-    out.push_back(MW_PARAMETER("trunk_weight", partition.trunk_weight));
-    out.push_back(MW_PARAMETER("arm_weight", partition.arm_weight));
-    out.push_back(MW_PARAMETER("leg_weight", partition.leg_weight));
-    out.push_back(MW_PARAMETER("travel_window_s", partition.travel_window_s));
-    out.push_back(MW_PARAMETER("travel_weight", partition.travel_weight));
-    out.push_back(MW_PARAMETER("turn_window_s", partition.turn_window_s));
-    out.push_back(MW_PARAMETER("turn_weight", partition.turn_weight));
-    out.push_back(MW_PARAMETER("speed_window_s", partition.speed_window_s));
-    out.push_back(MW_PARAMETER("speed_weight", partition.speed_weight));
-    out.push_back(MW_PARAMETER("energy_weight", partition.energy_weight));
-    out.push_back(MW_PARAMETER("placement_reach_s", partition.placement_reach_s));
-    out.push_back(MW_PARAMETER("placement_tolerance", partition.placement_tolerance));
+    for (const PartitionField& field : partition_fields()) {
+      const auto member = field.member;
+      out.push_back({field.name, [member](const SegmentOptions& o) { return o.partition.*member; },
+                     [member](SegmentOptions& o, double v) { o.partition.*member = v; }});
+    }
   } else {
     out.push_back(MW_PARAMETER("window_s", ppca.window_s));
     out.push_back(MW_PARAMETER("step_s", ppca.step_s));

@@ -2,6 +2,7 @@
 // parameter moves by a fraction (the sensitivity table of docs/segmentation.md).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,8 @@ Result<EvaluationTotals> evaluate_takes(const std::vector<LabelledTake>& takes, 
 // A parameter of the options by name: its value, and the options with it changed.
 struct SegmentParameter {
   std::string name;
-  double (*get)(const SegmentOptions&);
-  void (*set)(SegmentOptions&, double);
+  std::function<double(const SegmentOptions&)> get;
+  std::function<void(SegmentOptions&, double)> set;
 };
 // Every parameter the method reads (the lengths included).
 std::vector<SegmentParameter> method_parameters(SegmentMethod method);
