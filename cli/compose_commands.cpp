@@ -18,6 +18,7 @@
 #include "laban/score_file.h"
 #include "laban/splice.h"
 #include "workflow/composition.h"
+#include "workflow/json_records.h"
 #include "workflow/motion_encoding.h"
 #include "workflow/next_clips.h"
 
@@ -26,13 +27,14 @@ namespace {
 
 struct ComposeOptions {
   std::vector<std::string> refs;
-  std::string policy = "add";
-  int frames = -1;
-  std::string join = "best";
-  double search_window_s = 1.0;
-  std::string root_motion = "auto";
-  std::string blend = "hermite";
-  std::string feet = "keep";
+  // The defaults are JoinSettings' own, as in recipes and the viewer.
+  std::string policy{policy_name(JoinSettings{}.policy)};
+  int frames = JoinSettings{}.transition_frames;
+  std::string join{join_mode_name(JoinSettings{}.join)};
+  double search_window_s = JoinSettings{}.search_window_s;
+  std::string root_motion{root_motion_name(JoinSettings{}.root_motion)};
+  std::string blend{blend_name(JoinSettings{}.blend)};
+  std::string feet{feet_policy_name(JoinSettings{}.feet)};
   std::filesystem::path out;
   std::filesystem::path score_out;
   std::string save;
@@ -72,48 +74,22 @@ class LibrarySource {
 
 Result<JoinSettings> join_settings(const ComposeOptions& options) {
   JoinSettings settings;
-  settings.policy = *parse_policy(options.policy);
+  MW_ASSIGN_OR_RETURN(settings.policy, parse_policy(options.policy));
   settings.transition_frames = options.frames;
-  settings.join = *parse_join_mode(options.join);
+  MW_ASSIGN_OR_RETURN(settings.join, parse_join_mode(options.join));
   settings.search_window_s = options.search_window_s;
-  settings.root_motion = *parse_root_motion(options.root_motion);
-  settings.blend = *parse_blend(options.blend);
-  settings.feet = *parse_feet_policy(options.feet);
+  MW_ASSIGN_OR_RETURN(settings.root_motion, parse_root_motion(options.root_motion));
+  MW_ASSIGN_OR_RETURN(settings.blend, parse_blend(options.blend));
+  MW_ASSIGN_OR_RETURN(settings.feet, parse_feet_policy(options.feet));
+  MW_TRY(check_join_settings(settings));
   return settings;
 }
 
-nlohmann::ordered_json alignment_json(const RootAlignment& alignment) {
-  return {{"yaw_rad", alignment.yaw_rad}, {"dx_m", alignment.dx_m}, {"dz_m", alignment.dz_m}, {"dy_m", alignment.dy_m}};
-}
-
-nlohmann::ordered_json join_json(const JoinReport& join) {
-  nlohmann::ordered_json alignment = {{"yaw_rad", join.b_alignment.yaw_rad},
-                                      {"dx_m", join.b_alignment.dx_m},
-                                      {"dz_m", join.b_alignment.dz_m},
-                                      {"cost_closed_form", join.window_alignment.cost_closed_form},
-                                      {"cost_refined", join.window_alignment.cost_refined},
-                                      {"window_distance_m2", join.window_distance_m2},
-                                      {"closed_form", alignment_json(join.window_alignment.closed_form)},
-                                      {"refined", alignment_json(join.window_alignment.refined)}};
-  return {{"clip", join.b_name},
-          {"policy", policy_name(join.layout.policy)},
-          {"blend", blend_name(join.blend)},
-          {"feet",
-           {{"policy", feet_policy_name(join.feet_policy)},
-            {"kept", join.feet.feet_kept},
-            {"root_drop_m", join.feet.root_drop_m}}},
-          {"frames", join.layout.transition_frames},
-          {"join", {{"a_frame", join.join.a_frame}, {"b_frame", join.join.b_frame}}},
-          {"alignment", alignment},
-          {"pairs_evaluated", join.pairs_evaluated},
-          {"transition",
-           {{"begin_frame", join.layout.transition_begin_frame}, {"end_frame", join.layout.transition_end_frame}}}};
-}
-
-nlohmann::ordered_json seam_json(const SeamQuality& seam) {
-  nlohmann::ordered_json out;
-  for (const SeamField& field : seam_report_fields(seam)) out[std::string(field.name)] = field.value;
-  return out;
+// The join modes a command line may ask for: "fixed" belongs to recipes, which give its frames.
+std::vector<std::string> command_join_names() {
+  std::vector<std::string> names = join_mode_names();
+  names.erase(std::remove(names.begin(), names.end(), join_mode_name(JoinMode::Fixed)), names.end());
+  return names;
 }
 
 // The recipe the command line asks for: a stored composition's, a recipe file, or REF_A REF_B with the join
@@ -139,11 +115,12 @@ std::optional<Recipe> requested_recipe(const Context& context, const ComposeOpti
     context.error("compose: needs REF_A and REF_B (or --recipe FILE); see 'motionwave help compose'");
     return std::nullopt;
   }
-  if (options.search_window_s <= 0) {
-    context.error("compose: --search-window must be > 0 seconds");
+  auto settings = join_settings(options);
+  if (!settings) {
+    context.error("compose: " + settings.error().message);
     return std::nullopt;
   }
-  return workflow::recipe_of_pair(options.refs[0], options.refs[1], *join_settings(options));
+  return workflow::recipe_of_pair(options.refs[0], options.refs[1], *settings);
 }
 
 // --out and --score-out, opened and written but not yet published (cli/output_file.h). Prints the error and
@@ -214,19 +191,19 @@ void print_compose_json(const Context& context, const ComposeOptions& options, c
   const Composition& composition = composed.composition;
   nlohmann::ordered_json document;
   if (options.recipe.empty() && !options.stored) {
-    document = join_json(composition.joins.front());
+    document = to_json(composition.joins.front());
     document.erase("clip");
     document.erase("pairs_evaluated");
     document["output_frames"] = composition.motion.frame_count;
     auto transition = document["transition"];
     document.erase("transition");
     document["transition"] = transition;
-    if (options.report) document["seam"] = seam_json(seams.front());
+    if (options.report) document["seam"] = to_json(seams.front());
   } else {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (size_t k = 0; k < composition.joins.size(); ++k) {
-      nlohmann::ordered_json join = join_json(composition.joins[k]);
-      if (options.report) join["seam"] = seam_json(seams[k]);
+      nlohmann::ordered_json join = to_json(composition.joins[k]);
+      if (options.report) join["seam"] = to_json(seams[k]);
       list.push_back(std::move(join));
     }
     document["clips"] = composed.clips.size();
@@ -407,12 +384,12 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
   composer->add_option("refs", options->refs, "REF_A REF_B: clip:ID, take:ID, take:ID:BEGIN-END or a motion file")
       ->expected(0, 2);
   composer->add_option("--policy", options->policy, "Interpolation policy: add, front or back (paper, section 6.4)")
-      ->check(CLI::IsMember({"add", "front", "back"}))
+      ->check(CLI::IsMember(policy_names()))
       ->capture_default_str();
   composer->add_option("--frames", options->frames, "Interpolation frames H (default: a quarter of a second)")
-      ->check(CLI::Range(0, 100000));
+      ->check(CLI::Range(0, kMaxTransitionFrames));
   composer->add_option("--join", options->join, "best (search the transition) or end (A's end to B's start)")
-      ->check(CLI::IsMember({"best", "end"}))
+      ->check(CLI::IsMember(command_join_names()))
       ->capture_default_str();
   composer
       ->add_option("--search-window", options->search_window_s,
@@ -421,15 +398,15 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
   composer
       ->add_option("--root-motion", options->root_motion,
                    "hold (the paper), carry the root's travel, or auto (hold with --blend linear, else carry)")
-      ->check(CLI::IsMember({"hold", "carry", "auto"}))
+      ->check(CLI::IsMember(root_motion_names()))
       ->capture_default_str();
   composer
       ->add_option("--blend", options->blend,
                    "Transition curve: linear (the paper), hermite (velocity-continuous) or inertial (Bollo 2018)")
-      ->check(CLI::IsMember({"linear", "hermite", "inertial"}))
+      ->check(CLI::IsMember(blend_names()))
       ->capture_default_str();
   composer->add_option("--feet", options->feet, "keep feet planted at both end poses in place (two-bone IK), or free")
-      ->check(CLI::IsMember({"keep", "free"}))
+      ->check(CLI::IsMember(feet_policy_names()))
       ->capture_default_str();
   composer->add_option("--out,-o", options->out, "Write the composed motion as BVH (- for standard output)")
       ->type_name("FILE.bvh");

@@ -5,29 +5,37 @@
 #include <set>
 
 #include "compose/score_splice.h"
+#include "motion/enum_names.h"
 #include "motion/joint_roles.h"
 #include "motion/kinematics.h"
 #include "motion/motion_ops.h"
 
 namespace mw {
 
-std::string_view join_mode_name(JoinMode mode) {
-  switch (mode) {
-    case JoinMode::Best:
-      return "best";
-    case JoinMode::End:
-      return "end";
-    case JoinMode::Fixed:
-      return "fixed";
-  }
-  return "best";
-}
+namespace {
 
-std::optional<JoinMode> parse_join_mode(std::string_view name) {
-  if (name == "best") return JoinMode::Best;
-  if (name == "end") return JoinMode::End;
-  if (name == "fixed") return JoinMode::Fixed;
-  return std::nullopt;
+constexpr EnumName<JoinMode> kJoinModes[] = {
+    {JoinMode::Best, "best"}, {JoinMode::End, "end"}, {JoinMode::Fixed, "fixed"}};
+
+}  // namespace
+
+std::string_view join_mode_name(JoinMode mode) { return enum_name(kJoinModes, mode); }
+Result<JoinMode> parse_join_mode(std::string_view name) { return parse_enum_name(kJoinModes, name, "join"); }
+std::vector<std::string> join_mode_names() { return enum_names(kJoinModes); }
+
+Status check_join_settings(const JoinSettings& settings) {
+  if (settings.transition_frames < -1 || settings.transition_frames > kMaxTransitionFrames) {
+    return Error{"frames must be a whole number 0-" + std::to_string(kMaxTransitionFrames) + ", not " +
+                     std::to_string(settings.transition_frames),
+                 ErrorKind::Invalid};
+  }
+  if (!std::isfinite(settings.search_window_s) || settings.search_window_s <= 0 || settings.search_window_s > 60) {
+    return Error{"search_window_s must be more than 0 and at most 60 seconds", ErrorKind::Invalid};
+  }
+  if (settings.join == JoinMode::Fixed && (settings.fixed_join.a_frame < 0 || settings.fixed_join.b_frame < 0)) {
+    return Error{"a fixed join's a_frame and b_frame must be frame numbers >= 0", ErrorKind::Invalid};
+  }
+  return {};
 }
 
 std::vector<int> comparison_joints(const Skeleton& skeleton) {

@@ -35,8 +35,14 @@ enum class JoinMode : unsigned char {
   Fixed,  // the join frames given (a pinned recipe reproduces its result exactly)
 };
 std::string_view join_mode_name(JoinMode mode);  // "best", "end", "fixed"
-std::optional<JoinMode> parse_join_mode(std::string_view name);
+Result<JoinMode> parse_join_mode(std::string_view name);
+std::vector<std::string> join_mode_names();
 
+// The most interpolation frames a join may ask for (83 s at 120 fps), for the command, recipes and the viewer.
+inline constexpr int kMaxTransitionFrames = 10000;
+
+// How one clip joins the one before. These defaults are the defaults of the command, of a recipe's join and of
+// the viewer's POST /api/compose alike (docs/composition.md).
 struct JoinSettings {
   InterpolationPolicy policy = InterpolationPolicy::AddFrameMix;
   int transition_frames = -1;  // h; -1: a quarter of a second at the motion's frame rate
@@ -52,6 +58,10 @@ struct JoinSettings {
   // Candidate end poses from the pose index (A's frame numbers in the motion composed so far); empty: a scan.
   std::vector<TransitionCandidates> candidates;
 };
+
+// Whether the settings are within their limits: frames -1 (the default) or 0-kMaxTransitionFrames, a search
+// window of (0, 60] seconds, a fixed join's frames >= 0. Invalid otherwise, naming the field.
+Status check_join_settings(const JoinSettings& settings);
 
 // The frames in A for the transition's end pose, as a search range, for a policy and a search window.
 struct JoinSearchPlan {

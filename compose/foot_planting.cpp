@@ -8,18 +8,23 @@
 #include <vector>
 
 #include "motion/body_root.h"
+#include "motion/enum_names.h"
 #include "motion/joint_roles.h"
 #include "motion/kinematics.h"
 
 namespace mw {
 
-std::string_view feet_policy_name(FeetPolicy feet) { return feet == FeetPolicy::Free ? "free" : "keep"; }
+namespace {
 
-std::optional<FeetPolicy> parse_feet_policy(std::string_view name) {
-  if (name == "keep") return FeetPolicy::Keep;
-  if (name == "free") return FeetPolicy::Free;
-  return std::nullopt;
+constexpr EnumName<FeetPolicy> kFeetPolicies[] = {{FeetPolicy::Keep, "keep"}, {FeetPolicy::Free, "free"}};
+
+}  // namespace
+
+std::string_view feet_policy_name(FeetPolicy feet) { return enum_name(kFeetPolicies, feet); }
+Result<FeetPolicy> parse_feet_policy(std::string_view name) {
+  return parse_enum_name(kFeetPolicies, name, "feet policy");
 }
+std::vector<std::string> feet_policy_names() { return enum_names(kFeetPolicies); }
 
 namespace {
 

@@ -20,7 +20,8 @@ namespace mw {
 
 enum class FeetPolicy : unsigned char { Keep, Free };
 std::string_view feet_policy_name(FeetPolicy feet);  // "keep", "free"
-std::optional<FeetPolicy> parse_feet_policy(std::string_view name);
+Result<FeetPolicy> parse_feet_policy(std::string_view name);
+std::vector<std::string> feet_policy_names();
 
 struct FootPlantOptions {
   double contact_height_m = 0.05;  // above the foot's lowest height in its clip

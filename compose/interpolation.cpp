@@ -5,45 +5,29 @@
 #include <string>
 #include <type_traits>
 
+#include "motion/enum_names.h"
+
 namespace mw {
 
-std::string_view policy_name(InterpolationPolicy policy) {
-  switch (policy) {
-    case InterpolationPolicy::AddFrameMix:
-      return "add";
-    case InterpolationPolicy::FrontFrameMix:
-      return "front";
-    case InterpolationPolicy::BackFrameMix:
-      return "back";
-  }
-  return "add";
-}
+namespace {
 
-std::optional<InterpolationPolicy> parse_policy(std::string_view name) {
-  if (name == "add") return InterpolationPolicy::AddFrameMix;
-  if (name == "front") return InterpolationPolicy::FrontFrameMix;
-  if (name == "back") return InterpolationPolicy::BackFrameMix;
-  return std::nullopt;
-}
+constexpr EnumName<InterpolationPolicy> kPolicies[] = {{InterpolationPolicy::AddFrameMix, "add"},
+                                                       {InterpolationPolicy::FrontFrameMix, "front"},
+                                                       {InterpolationPolicy::BackFrameMix, "back"}};
+constexpr EnumName<RootMotion> kRootMotions[] = {
+    {RootMotion::Hold, "hold"}, {RootMotion::Carry, "carry"}, {RootMotion::Auto, "auto"}};
 
-std::string_view root_motion_name(RootMotion root_motion) {
-  switch (root_motion) {
-    case RootMotion::Hold:
-      return "hold";
-    case RootMotion::Carry:
-      return "carry";
-    case RootMotion::Auto:
-      return "auto";
-  }
-  return "hold";
-}
+}  // namespace
 
-std::optional<RootMotion> parse_root_motion(std::string_view name) {
-  if (name == "hold") return RootMotion::Hold;
-  if (name == "carry") return RootMotion::Carry;
-  if (name == "auto") return RootMotion::Auto;
-  return std::nullopt;
+std::string_view policy_name(InterpolationPolicy policy) { return enum_name(kPolicies, policy); }
+Result<InterpolationPolicy> parse_policy(std::string_view name) { return parse_enum_name(kPolicies, name, "policy"); }
+std::vector<std::string> policy_names() { return enum_names(kPolicies); }
+
+std::string_view root_motion_name(RootMotion root_motion) { return enum_name(kRootMotions, root_motion); }
+Result<RootMotion> parse_root_motion(std::string_view name) {
+  return parse_enum_name(kRootMotions, name, "root motion");
 }
+std::vector<std::string> root_motion_names() { return enum_names(kRootMotions); }
 
 RootMotion resolved_root_motion(RootMotion root_motion, TransitionBlend blend) {
   if (root_motion != RootMotion::Auto) return root_motion;

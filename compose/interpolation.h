@@ -10,7 +10,9 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "compose/root_alignment.h"
 #include "compose/transition_blend.h"
@@ -22,7 +24,8 @@ namespace mw {
 
 enum class InterpolationPolicy : unsigned char { AddFrameMix, FrontFrameMix, BackFrameMix };
 std::string_view policy_name(InterpolationPolicy policy);  // "add", "front", "back"
-std::optional<InterpolationPolicy> parse_policy(std::string_view name);
+Result<InterpolationPolicy> parse_policy(std::string_view name);
+std::vector<std::string> policy_names();
 
 // What the root does during the interpolated frames. Hold (the paper): its position is lerped between the two end
 // poses, which the alignment puts on the same X-Z spot. Carry: B is moved on so that the root travels across the
@@ -30,7 +33,8 @@ std::optional<InterpolationPolicy> parse_policy(std::string_view name);
 // velocity-continuous ones (which would otherwise walk the root forward and back to the same spot).
 enum class RootMotion : unsigned char { Hold, Carry, Auto };
 std::string_view root_motion_name(RootMotion root_motion);  // "hold", "carry", "auto"
-std::optional<RootMotion> parse_root_motion(std::string_view name);
+Result<RootMotion> parse_root_motion(std::string_view name);
+std::vector<std::string> root_motion_names();
 
 // Where A is cut and B starts: A keeps frames [0, a_frame], B starts at b_frame.
 struct JoinFrames {

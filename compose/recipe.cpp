@@ -1,5 +1,6 @@
 #include "compose/recipe.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 namespace mw {
@@ -8,71 +9,27 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 Error field_error(std::string_view file_name, const std::string& field, const std::string& what) {
-  return Error{std::string(file_name) + ": " + field + ": " + what};
+  return Error{std::string(file_name) + ": " + field + ": " + what, ErrorKind::Invalid};
 }
 
-Result<JoinSettings> read_join(const Json& node, std::string_view file_name, const std::string& field, int version) {
-  JoinSettings join;
-  if (version == 1) {
-    // Version 1 recipes (saved before the blends existed) replay as they were made: the paper's linear blend,
-    // feet free, the root held.
-    join.blend = TransitionBlend::Linear;
-    join.feet = FeetPolicy::Free;
-    join.root_motion = RootMotion::Hold;
+// "PREFIX.FIELD: what", or "FIELD: what" without a prefix; Invalid.
+Error join_error(std::string_view prefix, std::string_view key, const std::string& what) {
+  const std::string at = prefix.empty() ? std::string(key) : std::string(prefix) + "." + std::string(key);
+  return Error{at + ": " + what, ErrorKind::Invalid};
+}
+
+// The named value of a string field, through its enum's table (the error lists the accepted names).
+template <class E>
+Result<E> read_named(const Json& value, std::string_view prefix, std::string_view key,
+                     Result<E> (*parse)(std::string_view), const std::vector<std::string>& names) {
+  if (!value.is_string()) {
+    std::string list;
+    for (size_t k = 0; k < names.size(); ++k) list += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
+    return join_error(prefix, key, "must be " + list);
   }
-  if (!node.is_object()) return field_error(file_name, field, "must be an object");
-  for (const auto& [key, value] : node.items()) {
-    const std::string at = field + "." + key;
-    if (key == "policy") {
-      if (!value.is_string()) return field_error(file_name, at, "must be add, front or back");
-      const auto policy = parse_policy(value.get<std::string>());
-      if (!policy) return field_error(file_name, at, "unknown policy '" + value.get<std::string>() + "'");
-      join.policy = *policy;
-    } else if (key == "frames") {
-      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 100000) {
-        return field_error(file_name, at, "must be a whole number of frames >= 0");
-      }
-      join.transition_frames = value.get<int>();
-    } else if (key == "join") {
-      if (!value.is_string()) return field_error(file_name, at, "must be best, end or fixed");
-      const auto mode = parse_join_mode(value.get<std::string>());
-      if (!mode) return field_error(file_name, at, "unknown join '" + value.get<std::string>() + "'");
-      join.join = *mode;
-    } else if (key == "search_window_s") {
-      if (!value.is_number() || !(value.get<double>() > 0)) return field_error(file_name, at, "must be > 0");
-      join.search_window_s = value.get<double>();
-    } else if (key == "root_motion") {
-      if (!value.is_string()) return field_error(file_name, at, "must be hold, carry or auto");
-      const auto root_motion = parse_root_motion(value.get<std::string>());
-      if (!root_motion) return field_error(file_name, at, "unknown root motion '" + value.get<std::string>() + "'");
-      join.root_motion = *root_motion;
-    } else if (key == "feet") {
-      if (!value.is_string()) return field_error(file_name, at, "must be keep or free");
-      const auto feet = parse_feet_policy(value.get<std::string>());
-      if (!feet) return field_error(file_name, at, "unknown feet policy '" + value.get<std::string>() + "'");
-      join.feet = *feet;
-    } else if (key == "blend") {
-      if (!value.is_string()) return field_error(file_name, at, "must be linear, hermite or inertial");
-      const auto blend = parse_blend(value.get<std::string>());
-      if (!blend) return field_error(file_name, at, "unknown blend '" + value.get<std::string>() + "'");
-      join.blend = *blend;
-    } else if (key == "a_frame" || key == "b_frame") {
-      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > (int64_t(1) << 30)) {
-        return field_error(file_name, at, "must be a frame number >= 0");
-      }
-      (key == "a_frame" ? join.fixed_join.a_frame : join.fixed_join.b_frame) = value.get<int>();
-    } else {
-      return field_error(file_name, at, "unknown field");
-    }
-  }
-  const bool has_frames = node.contains("a_frame") && node.contains("b_frame");
-  if (join.join == JoinMode::Fixed && !has_frames) {
-    return field_error(file_name, field, "a fixed join needs a_frame and b_frame");
-  }
-  if (join.join != JoinMode::Fixed && (node.contains("a_frame") || node.contains("b_frame"))) {
-    return field_error(file_name, field, "a_frame and b_frame belong to a fixed join (\"join\": \"fixed\")");
-  }
-  return join;
+  auto parsed = parse(value.get<std::string>());
+  if (!parsed) return join_error(prefix, key, parsed.error().message);
+  return parsed;
 }
 
 Json write_join(const JoinSettings& join) {
@@ -92,6 +49,60 @@ Json write_join(const JoinSettings& join) {
 }
 
 }  // namespace
+
+Result<JoinSettings> read_join_settings(const nlohmann::ordered_json& node, std::string_view prefix, int version,
+                                        std::span<const std::string_view> other_fields) {
+  JoinSettings join;
+  if (version == 1) {
+    // Version 1 recipes (saved before the blends existed) replay as they were made: the paper's linear blend,
+    // feet free, the root held.
+    join.blend = TransitionBlend::Linear;
+    join.feet = FeetPolicy::Free;
+    join.root_motion = RootMotion::Hold;
+  }
+  if (!node.is_object()) return Error{std::string(prefix) + ": must be an object", ErrorKind::Invalid};
+  for (const auto& [key, value] : node.items()) {
+    if (std::find(other_fields.begin(), other_fields.end(), key) != other_fields.end()) continue;
+    if (key == "policy") {
+      MW_ASSIGN_OR_RETURN(join.policy, read_named(value, prefix, key, parse_policy, policy_names()));
+    } else if (key == "frames") {
+      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > kMaxTransitionFrames) {
+        return join_error(prefix, key, "must be a whole number of frames 0-" + std::to_string(kMaxTransitionFrames));
+      }
+      join.transition_frames = value.get<int>();
+    } else if (key == "join") {
+      MW_ASSIGN_OR_RETURN(join.join, read_named(value, prefix, key, parse_join_mode, join_mode_names()));
+    } else if (key == "search_window_s") {
+      if (!value.is_number() || !(value.get<double>() > 0) || value.get<double>() > 60) {
+        return join_error(prefix, key, "must be more than 0 and at most 60 seconds");
+      }
+      join.search_window_s = value.get<double>();
+    } else if (key == "root_motion") {
+      MW_ASSIGN_OR_RETURN(join.root_motion, read_named(value, prefix, key, parse_root_motion, root_motion_names()));
+    } else if (key == "feet") {
+      MW_ASSIGN_OR_RETURN(join.feet, read_named(value, prefix, key, parse_feet_policy, feet_policy_names()));
+    } else if (key == "blend") {
+      MW_ASSIGN_OR_RETURN(join.blend, read_named(value, prefix, key, parse_blend, blend_names()));
+    } else if (key == "a_frame" || key == "b_frame") {
+      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > (int64_t(1) << 30)) {
+        return join_error(prefix, key, "must be a frame number >= 0");
+      }
+      (key == "a_frame" ? join.fixed_join.a_frame : join.fixed_join.b_frame) = value.get<int>();
+    } else {
+      return join_error(prefix, key, "unknown field");
+    }
+  }
+  const std::string whole = prefix.empty() ? std::string("the join") : std::string(prefix);
+  const bool has_frames = node.contains("a_frame") && node.contains("b_frame");
+  if (join.join == JoinMode::Fixed && !has_frames) {
+    return Error{whole + ": a fixed join needs a_frame and b_frame", ErrorKind::Invalid};
+  }
+  if (join.join != JoinMode::Fixed && (node.contains("a_frame") || node.contains("b_frame"))) {
+    return Error{whole + ": a_frame and b_frame belong to a fixed join (\"join\": \"fixed\")", ErrorKind::Invalid};
+  }
+  if (Status checked = check_join_settings(join); !checked) return with_context(whole + ": ", checked.error());
+  return join;
+}
 
 Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
   Json document;
@@ -140,7 +151,7 @@ Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
         step.score = value.get<std::string>();
       } else if (key == "join") {
         if (k == 0) return field_error(file_name, field + ".join", "the first clip joins nothing");
-        auto join = read_join(value, file_name, field + ".join", version);
+        auto join = read_join_settings(value, std::string(file_name) + ": " + field + ".join", version);
         if (!join) return join.error();
         step.join = std::move(*join);
       } else {

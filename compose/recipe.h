@@ -2,6 +2,8 @@
 // joins are all `fixed` reproduces its composition exactly; pin_recipe makes one from a composition.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +27,16 @@ struct Recipe {
   std::string title;
   std::vector<RecipeStep> steps;
 };
+
+// A join's settings from the fields of a JSON object, as a recipe's "join" holds them and the viewer's POST
+// /api/compose sends them: policy, frames, join, search_window_s, root_motion, blend, feet, a_frame, b_frame (the
+// names the command's options also have; docs/composition.md), each absent one JoinSettings' default (version 1:
+// the blends' defaults of then). Fields in `other_fields` are the caller's and skipped; any other field is an
+// error. Errors are Invalid and read "PREFIX.FIELD: what" ("FIELD: what" with no prefix), and the result passed
+// check_join_settings.
+Result<JoinSettings> read_join_settings(const nlohmann::ordered_json& node, std::string_view prefix,
+                                        int version = kRecipeVersion,
+                                        std::span<const std::string_view> other_fields = {});
 
 // Parses and checks. Errors name the file and the field: "r.json: clips[2].join.policy: unknown policy 'mix'".
 Result<Recipe> read_recipe(std::string_view text, std::string_view file_name);

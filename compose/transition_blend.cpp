@@ -2,26 +2,21 @@
 
 #include <cmath>
 
+#include "motion/enum_names.h"
+
 namespace mw {
 
-std::string_view blend_name(TransitionBlend blend) {
-  switch (blend) {
-    case TransitionBlend::Linear:
-      return "linear";
-    case TransitionBlend::Hermite:
-      return "hermite";
-    case TransitionBlend::Inertial:
-      return "inertial";
-  }
-  return "linear";
-}
+namespace {
 
-std::optional<TransitionBlend> parse_blend(std::string_view name) {
-  if (name == "linear") return TransitionBlend::Linear;
-  if (name == "hermite") return TransitionBlend::Hermite;
-  if (name == "inertial") return TransitionBlend::Inertial;
-  return std::nullopt;
-}
+constexpr EnumName<TransitionBlend> kBlends[] = {{TransitionBlend::Linear, "linear"},
+                                                 {TransitionBlend::Hermite, "hermite"},
+                                                 {TransitionBlend::Inertial, "inertial"}};
+
+}  // namespace
+
+std::string_view blend_name(TransitionBlend blend) { return enum_name(kBlends, blend); }
+Result<TransitionBlend> parse_blend(std::string_view name) { return parse_enum_name(kBlends, name, "blend"); }
+std::vector<std::string> blend_names() { return enum_names(kBlends); }
 
 Eigen::Vector3f quaternion_log(const Eigen::Quaternionf& q_in) {
   Eigen::Quaternionf q = q_in.normalized();

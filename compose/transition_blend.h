@@ -20,13 +20,18 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
+
+#include "motion/result.h"
 
 namespace mw {
 
 enum class TransitionBlend : unsigned char { Linear, Hermite, Inertial };
 std::string_view blend_name(TransitionBlend blend);  // "linear", "hermite", "inertial"
-std::optional<TransitionBlend> parse_blend(std::string_view name);
+Result<TransitionBlend> parse_blend(std::string_view name);
+std::vector<std::string> blend_names();
 
 // One track at the transition's ends: A's frame before its end pose and the end pose, B's end pose and the frame
 // after it (the end pose itself at a clip's edge, which means no velocity there).

@@ -11,16 +11,26 @@ namespace mw {
 
 // What kind of failure an Error is, for a caller that answers some kinds differently (the command adds its advice
 // to a refusal it can lift with a flag) without reading the message.
+// Set where the error arises; a caller that adds context keeps the kind (with_context).
 enum class ErrorKind {
-  Failed,        // anything else
+  Failed,        // anything else: the program's or the system's failure, not the request's
   Referenced,    // refused because other rows refer to what would change or go (delete, re-segmenting)
   MissingInput,  // a file the reader needs was not found (an AMC's ASF)
+  NotFound,      // what was asked for (a take, clip, body, composition by id or name) is not there
+  Invalid,       // the request or its input is malformed or outside its limits
+  Conflict,      // the request is well formed but clashes with what is there (a name taken, a stale edit)
+  Forbidden,     // the caller may not do this
 };
 
 struct Error {
   std::string message;
   ErrorKind kind = ErrorKind::Failed;
 };
+
+// The error with `prefix` before its message ("take:3: " + message), its kind kept.
+inline Error with_context(std::string_view prefix, const Error& error) {
+  return Error{std::string(prefix) + error.message, error.kind};
+}
 
 // "file:line:column: what" as compilers print it; line and column are 1-based, 0 leaves them out.
 Error parse_error(std::string_view file, int line, int column, std::string_view what);

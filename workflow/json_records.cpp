@@ -1,5 +1,7 @@
 #include "workflow/json_records.h"
 
+#include "compose/seam_report.h"
+
 namespace mw {
 
 nlohmann::ordered_json to_json(const TakeRecord& take) {
@@ -77,6 +79,44 @@ nlohmann::ordered_json to_json(const PoseMatch& match) {
           {"frame", match.frame},
           {"time_s", match.time_s},
           {"distance", match.distance}};
+}
+
+namespace {
+
+nlohmann::ordered_json alignment_json(const RootAlignment& alignment) {
+  return {{"yaw_rad", alignment.yaw_rad}, {"dx_m", alignment.dx_m}, {"dz_m", alignment.dz_m}, {"dy_m", alignment.dy_m}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json to_json(const JoinReport& join) {
+  nlohmann::ordered_json alignment = {{"yaw_rad", join.b_alignment.yaw_rad},
+                                      {"dx_m", join.b_alignment.dx_m},
+                                      {"dz_m", join.b_alignment.dz_m},
+                                      {"cost_closed_form", join.window_alignment.cost_closed_form},
+                                      {"cost_refined", join.window_alignment.cost_refined},
+                                      {"window_distance_m2", join.window_distance_m2},
+                                      {"closed_form", alignment_json(join.window_alignment.closed_form)},
+                                      {"refined", alignment_json(join.window_alignment.refined)}};
+  return {{"clip", join.b_name},
+          {"policy", policy_name(join.layout.policy)},
+          {"blend", blend_name(join.blend)},
+          {"feet",
+           {{"policy", feet_policy_name(join.feet_policy)},
+            {"kept", join.feet.feet_kept},
+            {"root_drop_m", join.feet.root_drop_m}}},
+          {"frames", join.layout.transition_frames},
+          {"join", {{"a_frame", join.join.a_frame}, {"b_frame", join.join.b_frame}}},
+          {"alignment", alignment},
+          {"pairs_evaluated", join.pairs_evaluated},
+          {"transition",
+           {{"begin_frame", join.layout.transition_begin_frame}, {"end_frame", join.layout.transition_end_frame}}}};
+}
+
+nlohmann::ordered_json to_json(const SeamQuality& seam) {
+  nlohmann::ordered_json out;
+  for (const SeamField& field : seam_report_fields(seam)) out[std::string(field.name)] = field.value;
+  return out;
 }
 
 }  // namespace mw

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compose/composition.h"
+#include "compose/seam_quality.h"
 #include "db/records.h"
 #include "index/pose_index.h"
 
@@ -16,5 +18,10 @@ nlohmann::ordered_json to_json(const ClipRecord& clip, double frame_rate);
 nlohmann::ordered_json to_json(const SearchHit& hit);
 // A pose-query match (`query pose --json`, the viewer's pose query).
 nlohmann::ordered_json to_json(const PoseMatch& match);
+// One join of a composition: the clip, policy, blend, feet, frames, join frames, alignment and transition
+// (`compose --json`, `export composition --json`, the viewer's compose results and compositions).
+nlohmann::ordered_json to_json(const JoinReport& join);
+// A seam's quality figures (`compose --report --json`), named as compose/seam_report.h lists them.
+nlohmann::ordered_json to_json(const SeamQuality& seam);
 
 }  // namespace mw

@@ -14,7 +14,7 @@ mw_add_gtest(compose_tests
     foot_planting_test.cpp
     seam_pairs.h
     seam_targets_test.cpp
-  LIBS mw_compose mw_motion mw_laban mw_index mw_segment)
+  LIBS mw_compose mw_motion mw_laban mw_index mw_segment nlohmann_json::nlohmann_json)
 
 # The `motionwave compose` commands end to end.
 mw_add_gtest(compose_cli_tests

@@ -1,6 +1,8 @@
 // Recipes: the JSON reads back to what was written, errors name the field, pinned recipes reproduce a composition.
 #include "compose/recipe.h"
 
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
 
 #include "compose_test_support.h"
@@ -110,6 +112,63 @@ TEST(Recipe, APinnedRecipeReproducesTheCompositionExactly) {
   EXPECT_EQ(again->motion.root_positions, first->motion.root_positions);
   EXPECT_EQ(again->motion.local_rotations, first->motion.local_rotations);
   EXPECT_EQ(*again->score, *first->score);
+}
+
+}  // namespace
+}  // namespace mw
+
+namespace mw {
+namespace {
+
+// Each enum's names read back to their values through its one table; an unknown name lists the accepted ones.
+template <class E>
+void expect_names_round_trip(const std::vector<std::string>& names, Result<E> (*parse)(std::string_view),
+                             std::string_view (*name_of)(E)) {
+  ASSERT_FALSE(names.empty());
+  for (const std::string& name : names) {
+    auto value = parse(name);
+    ASSERT_TRUE(value.ok()) << name;
+    EXPECT_EQ(name_of(*value), name);
+  }
+  auto unknown = parse("nonesuch");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.error().kind, ErrorKind::Invalid);
+  for (const std::string& name : names) EXPECT_NE(unknown.error().message.find(name), std::string::npos) << name;
+}
+
+TEST(JoinSettingsNames, EveryEnumHasOneTable) {
+  expect_names_round_trip(policy_names(), parse_policy, policy_name);
+  expect_names_round_trip(join_mode_names(), parse_join_mode, join_mode_name);
+  expect_names_round_trip(blend_names(), parse_blend, blend_name);
+  expect_names_round_trip(feet_policy_names(), parse_feet_policy, feet_policy_name);
+  expect_names_round_trip(root_motion_names(), parse_root_motion, root_motion_name);
+  EXPECT_EQ(parse_policy("mix").error().message, "unknown policy 'mix' (expected add, front or back)");
+}
+
+TEST(JoinSettingsNames, OneFrameLimitForEveryReader) {
+  JoinSettings settings;
+  EXPECT_TRUE(check_join_settings(settings).ok());
+  settings.transition_frames = kMaxTransitionFrames;
+  EXPECT_TRUE(check_join_settings(settings).ok());
+  settings.transition_frames = kMaxTransitionFrames + 1;
+  EXPECT_FALSE(check_join_settings(settings).ok());
+  settings.transition_frames = 10;
+  settings.search_window_s = 0;
+  EXPECT_FALSE(check_join_settings(settings).ok());
+  // A recipe's join reads the same limit, and the same names, as the command and the viewer.
+  const nlohmann::ordered_json over = {{"frames", kMaxTransitionFrames + 1}};
+  auto read = read_join_settings(over, "");
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.error().message, "frames: must be a whole number of frames 0-10000");
+  const nlohmann::ordered_json request = {{"a", "clip:1"}, {"policy", "back"}, {"blend", "linear"}, {"frames", 12}};
+  const std::string_view mine[] = {"a"};
+  auto joined = read_join_settings(request, "", kRecipeVersion, mine);
+  ASSERT_TRUE(joined.ok()) << joined.error().message;
+  EXPECT_EQ(joined->policy, InterpolationPolicy::BackFrameMix);
+  EXPECT_EQ(joined->blend, TransitionBlend::Linear);
+  EXPECT_EQ(joined->transition_frames, 12);
+  EXPECT_EQ(joined->feet, JoinSettings{}.feet);
+  EXPECT_FALSE(read_join_settings(request, "").ok());  // "a" is nobody's field then
 }
 
 }  // namespace
