@@ -24,6 +24,7 @@ struct ViewOptions {
   std::string host = "127.0.0.1";
   int port = 8470;
   bool open = false;
+  std::vector<std::string> allow_hosts;
 };
 
 bool is_loopback(const std::string& host) {
@@ -62,7 +63,8 @@ pid_t open_in_browser(const Context& context, const std::string& url) {
 int run_view(const Context& context, const ViewOptions& options) {
   if (!is_loopback(options.host)) {
     context.error("warning: serving on " + options.host +
-                  ", not loopback: anyone who can reach this machine can read the library");
+                  ", not loopback: anyone who can reach this machine can read and change the library (it has no "
+                  "accounts; keep it to a network you trust)");
   }
   // SIGINT and SIGTERM are taken by one thread, which stops the server; the server's threads never see them.
   sigset_t stop_signals;
@@ -71,6 +73,7 @@ int run_view(const Context& context, const ViewOptions& options) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   view::ServerOptions server_options{context.library_path, options.host, options.port};
+  server_options.allow_hosts = options.allow_hosts;
   auto server = view::ViewServer::start(server_options);
   if (!server) {
     context.error("view: " + server.error().message);
@@ -112,13 +115,17 @@ void add_view_command(CLI::App& app, Context& context, Commands& commands) {
   view->add_option("--port", options->port, "Port (0 picks a free one)")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
+  view->add_option("--allow-host", options->allow_hosts,
+                   "Another name the server answers to in the Host header (a DNS name of this machine, a proxy's); "
+                   "any other is refused")
+      ->type_name("NAME");
   view->add_flag("--open", options->open,
                  "Open the address in the desktop's browser: runs $BROWSER URL, else xdg-open URL");
   view->footer(
       "Examples:\n"
       "  motionwave view\n"
       "  motionwave view --library demo/motionwave.db --port 0\n"
-      "  motionwave view --host 0.0.0.0 --port 8080\n"
+      "  motionwave view --host 0.0.0.0 --port 8080 --allow-host studio.example.org\n"
       "  motionwave view --open            # runs $BROWSER URL, or xdg-open URL\n"
       "The first line of standard output is the address, e.g. http://127.0.0.1:8470/; Ctrl-C stops the server.");
   commands.push_back({view, [&context, options] { return run_view(context, *options); }});

@@ -168,7 +168,9 @@ Result<BodyRecord> Library::get_body(std::string_view name) const {
     select->bind(1, name);
     auto row = select->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no body named \"" + std::string(name) + "\" (motionwave body list shows them)"};
+    if (!*row)
+      return Error{"no body named \"" + std::string(name) + "\" (motionwave body list shows them)",
+                   ErrorKind::NotFound};
     return body_from_row(*select);
   });
 }
@@ -180,7 +182,9 @@ Result<std::string> Library::body_glb(std::string_view name) const {
     select->bind(1, name);
     auto row = select->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no body named \"" + std::string(name) + "\" (motionwave body list shows them)"};
+    if (!*row)
+      return Error{"no body named \"" + std::string(name) + "\" (motionwave body list shows them)",
+                   ErrorKind::NotFound};
     return std::string(select->blob(0));
   });
 }

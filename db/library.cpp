@@ -307,7 +307,7 @@ Result<TakeRecord> impl::get_take_record(sqlite3* db, int64_t take_id) {
   statement->bind(1, take_id);
   auto row = statement->step();
   if (!row) return row.error();
-  if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+  if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
   return take_from_row(db, *statement);
 }
 
@@ -330,7 +330,7 @@ Result<DanceRecord> Library::get_dance(int64_t dance_id) const {
     statement->bind(1, dance_id);
     auto row = statement->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no dance with id " + std::to_string(dance_id)};
+    if (!*row) return Error{"no dance with id " + std::to_string(dance_id), ErrorKind::NotFound};
     return dance_from_row(db, *statement);
   });
 }
@@ -342,7 +342,7 @@ Result<ClipRecord> Library::get_clip(int64_t clip_id) const {
     statement->bind(1, clip_id);
     auto row = statement->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no clip with id " + std::to_string(clip_id)};
+    if (!*row) return Error{"no clip with id " + std::to_string(clip_id), ErrorKind::NotFound};
     return clip_from_row(impl_->db, *statement);
   });
 }
@@ -359,7 +359,7 @@ Result<ParsedMotion> Library::load_motion(int64_t take_id) const {
     statement->bind(1, take_id);
     auto row = statement->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+    if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
     if (statement->is_null(4) || statement->is_null(5)) return Error{where + "the skeleton or motion is missing"};
     ParsedMotion parsed;
     parsed.unit_source = statement->text(3);
@@ -388,7 +388,7 @@ Result<std::string> Library::original_bytes(int64_t take_id) const {
     statement->bind(1, take_id);
     auto row = statement->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+    if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
     const std::string where = "take " + std::to_string(take_id) + ": ";
     if (statement->is_null(1)) return Error{where + "the original bytes are missing"};
     std::string bytes(statement->blob(1));

@@ -236,7 +236,7 @@ Status Library::remove_clip(int64_t clip_id) {
     if (!remove) return remove.error();
     remove->bind(1, clip_id);
     MW_TRY(remove->run());
-    if (sqlite3_changes(db) != 1) return Error{"no clip with id " + std::to_string(clip_id)};
+    if (sqlite3_changes(db) != 1) return Error{"no clip with id " + std::to_string(clip_id), ErrorKind::NotFound};
     MW_TRY(bump_generation(db));
     return transaction->commit();
   });

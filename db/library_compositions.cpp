@@ -52,7 +52,7 @@ Result<CompositionRecord> read_composition_record(sqlite3* db, int64_t compositi
                       Statement::prepare(db, "SELECT id, name, recipe, created_at FROM composition WHERE id = ?1"));
   statement.bind(1, composition_id);
   MW_ASSIGN_OR_RETURN(const bool row, statement.step());
-  if (!row) return Error{"no composition with id " + std::to_string(composition_id)};
+  if (!row) return Error{"no composition with id " + std::to_string(composition_id), ErrorKind::NotFound};
   return CompositionRecord{statement.int64(0), statement.text(1), statement.text(2), statement.text(3)};
 }
 

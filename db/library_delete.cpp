@@ -73,7 +73,8 @@ Status delete_row(sqlite3* db, std::string_view table, int64_t id) {
   if (!remove) return remove.error();
   remove->bind(1, id);
   MW_TRY(remove->run());
-  if (sqlite3_changes(db) != 1) return Error{"no " + std::string(table) + " with id " + std::to_string(id)};
+  if (sqlite3_changes(db) != 1)
+    return Error{"no " + std::string(table) + " with id " + std::to_string(id), ErrorKind::NotFound};
   return {};
 }
 

@@ -166,7 +166,7 @@ Result<std::vector<std::string>> Library::edit_clip(int64_t clip_id, const ClipE
     if (!current) return current.error();
     current->bind(1, clip_id);
     MW_ASSIGN_OR_RETURN(const bool found, current->step());
-    if (!found) return Error{"no clip with id " + std::to_string(clip_id)};
+    if (!found) return Error{"no clip with id " + std::to_string(clip_id), ErrorKind::NotFound};
     const struct {
       const char* column;
       std::string before;

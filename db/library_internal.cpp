@@ -123,7 +123,7 @@ Result<int> take_frame_count(sqlite3* db, int64_t take_id) {
   statement->bind(1, take_id);
   auto row = statement->step();
   if (!row) return row.error();
-  if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+  if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
   return static_cast<int>(statement->int64(0));
 }
 

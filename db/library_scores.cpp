@@ -45,7 +45,7 @@ Result<int64_t> owner_take(sqlite3* db, const ScoreOwner& owner) {
   statement->bind(1, owner.id);
   auto row = statement->step();
   if (!row) return row.error();
-  if (!*row) return Error{"no " + owner_label(owner)};
+  if (!*row) return Error{"no " + owner_label(owner), ErrorKind::NotFound};
   return statement->int64(0);
 }
 
@@ -193,7 +193,7 @@ Result<CompositionRecord> Library::get_composition(int64_t composition_id) const
     statement->bind(1, composition_id);
     auto row = statement->step();
     if (!row) return row.error();
-    if (!*row) return Error{"no composition with id " + std::to_string(composition_id)};
+    if (!*row) return Error{"no composition with id " + std::to_string(composition_id), ErrorKind::NotFound};
     return composition_from_row(*statement);
   });
 }

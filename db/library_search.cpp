@@ -45,7 +45,7 @@ Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id)
   statement->bind(1, dance_id);
   auto row = statement->step();
   if (!row) return row.error();
-  if (!*row) return Error{"no dance with id " + std::to_string(dance_id)};
+  if (!*row) return Error{"no dance with id " + std::to_string(dance_id), ErrorKind::NotFound};
   std::vector<std::string> values;
   for (int i = 0; i < 5; ++i) values.push_back(statement->text(i));
   auto tags = dance_tags(db, dance_id);
@@ -63,7 +63,7 @@ Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id) {
   statement->bind(1, take_id);
   auto row = statement->step();
   if (!row) return row.error();
-  if (!*row) return Error{"no take with id " + std::to_string(take_id)};
+  if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
   std::vector<std::string> values(std::size(kDanceFtsColumns));
   if (!statement->is_null(0)) {
     auto dance = dance_fts_values(db, statement->int64(0));

@@ -38,6 +38,8 @@ add_library(mw_view STATIC
   api_query.cpp
   api_compose.cpp
   static_files.cpp
+  request_guard.cpp
+  connection_guard.cpp
   ${mw_view_embedded}
 )
 target_include_directories(mw_view PUBLIC ${MW_INCLUDE_ROOT})

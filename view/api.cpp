@@ -1,5 +1,7 @@
 #include "view/api.h"
 
+#include <sys/stat.h>
+
 #include <charconv>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -15,12 +17,34 @@
 
 namespace mw::view {
 
+// Text from the library or the request that is not UTF-8 (a damaged row) is sent with U+FFFD for each bad byte
+// rather than failing the reply.
 Reply error_reply(int status, const std::string& message) {
-  return Reply{status, "application/json", nlohmann::ordered_json{{"error", message}}.dump()};
+  return Reply{
+      status, "application/json",
+      nlohmann::ordered_json{{"error", message}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)};
+}
+
+int http_status(ErrorKind kind, int otherwise) {
+  switch (kind) {
+    case ErrorKind::NotFound:
+      return 404;
+    case ErrorKind::Invalid:
+    case ErrorKind::MissingInput:
+      return 400;
+    case ErrorKind::Forbidden:
+      return 403;
+    case ErrorKind::Conflict:
+    case ErrorKind::Referenced:
+      return 409;
+    case ErrorKind::Failed:
+      break;
+  }
+  return otherwise;
 }
 
 Reply json_reply(const nlohmann::ordered_json& document, int status) {
-  return Reply{status, "application/json", document.dump()};
+  return Reply{status, "application/json", document.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)};
 }
 
 std::optional<int64_t> parse_positive_id(std::string_view text) {
@@ -46,15 +70,12 @@ const char* kind_name(OwnerKind kind) {
   return "take";
 }
 
-// A library error as a reply: "no take 7" and the like are 404, anything else is the server's own failure. The
-// library's file name is left out of the message.
+// A library error as a reply, its status from its kind; the library's file name is left out of the message.
 Reply library_error(const Error& error, const Library& library) {
   std::string m = error.message;
   const std::string prefix = library.path().string() + ": ";
   if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
-  const bool missing = m.rfind("no ", 0) == 0 || m.find(" no ") != std::string::npos ||
-                       m.find("not found") != std::string::npos || m.find("does not exist") != std::string::npos;
-  return error_reply(missing ? 404 : 500, m);
+  return error_reply(http_status(error.kind, 500), m);
 }
 
 nlohmann::ordered_json body_json(const BodyRecord& body) {
@@ -89,7 +110,13 @@ LibraryApi::~LibraryApi() = default;
 Result<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::filesystem::path& library_path) {
   auto library = Library::open(library_path, OpenMode::MustExist);
   if (!library) return library.error();
-  return std::unique_ptr<LibraryApi>(new LibraryApi(std::move(*library)));
+  struct stat status {};
+  if (::stat(library_path.c_str(), &status) != 0)
+    return Error{library_path.string() + ": cannot stat the library file"};
+  std::unique_ptr<LibraryApi> api(new LibraryApi(std::move(*library)));
+  api->library_device_ = static_cast<uint64_t>(status.st_dev);
+  api->library_inode_ = static_cast<uint64_t>(status.st_ino);
+  return api;
 }
 
 Result<LibraryApi::LoadedMotion> LibraryApi::load(OwnerKind kind, int64_t id) {
@@ -108,13 +135,24 @@ Result<LibraryApi::LoadedMotion> LibraryApi::load(OwnerKind kind, int64_t id) {
                       std::string(kind_name(kind)) + " " + std::to_string(id), owner};
 }
 
-Result<const ComposedMotion*> LibraryApi::composed(OwnerKind kind, int64_t id) {
+Result<std::shared_ptr<const ComposedMotion>> LibraryApi::composed(OwnerKind kind, int64_t id) {
+  check_cache_generation();
   if (kind == OwnerKind::Composition) return composition_motion(id);
-  const auto found = results_.find(id);
-  if (found == results_.end()) {
-    return Error{"no result " + std::to_string(id) + " (compose results are kept until the server stops; at most 16)"};
-  }
-  return &found->second;
+  if (auto kept = composed_.find("result/" + std::to_string(id))) return kept;
+  return Error{"no result " + std::to_string(id) + " (the viewer keeps the last " + std::to_string(kResultsKept) +
+                   " compose results while memory allows, until it stops; compose again)",
+               ErrorKind::NotFound};
+}
+
+std::optional<std::string> LibraryApi::library_file_problem() {
+  struct stat status {};
+  const bool same = ::stat(library_.path().c_str(), &status) == 0 &&
+                    static_cast<uint64_t>(status.st_dev) == library_device_ &&
+                    static_cast<uint64_t>(status.st_ino) == library_inode_;
+  if (same) return std::nullopt;
+  return "the library file " + library_.path().filename().string() +
+         " was replaced or removed while the viewer ran; the viewer no longer reads or writes it (restart the "
+         "viewer on the new file)";
 }
 
 Reply LibraryApi::composed_info(OwnerKind kind, std::string_view id_text) {
@@ -303,6 +341,8 @@ void LibraryApi::check_cache_generation() {
   if (now && cache_generation_ == now) return;
   standard_motions_.clear();
   replies_.clear();
+  composed_.erase_prefix("composition/");
+  pose_index_.reset();
   cache_generation_ = now;
 }
 
@@ -365,6 +405,10 @@ Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::stri
   auto known = library_.get_body(body);
   if (!known) return library_error(known.error(), library_);
   check_cache_generation();
+  if (kind == OwnerKind::Composition) {
+    // Its replay, made again if the row changed (which drops what the cache made of the old one).
+    if (auto current = composed(kind, *id); !current) return library_error(current.error(), library_);
+  }
   const std::string key = cache_key(kind, *id) + "/glb/" + known->name + "/" + known->sha256;
   auto kept = replies_.find(key);
   if (!kept) {
@@ -391,6 +435,9 @@ Reply LibraryApi::motion_frames(OwnerKind kind, std::string_view id_text, std::m
   }
   std::lock_guard lock(mutex_);
   check_cache_generation();
+  if (kind == OwnerKind::Composition) {
+    if (auto current = composed(kind, *id); !current) return library_error(current.error(), library_);
+  }
   const std::string key = cache_key(kind, *id) + "/frames";
   auto kept = replies_.find(key);
   if (!kept) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,16 +25,29 @@
 namespace mw::view {
 
 struct Reply {
+  Reply(int status_ = 200, std::string content_type_ = "application/json", std::string body_ = "",
+        std::shared_ptr<const std::string> shared_body_ = nullptr)
+      : status(status_),
+        content_type(std::move(content_type_)),
+        body(std::move(body_)),
+        shared_body(std::move(shared_body_)) {}
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
   // Instead of `body`: bytes the API keeps (its motion cache), sent from where they are without a copy.
   std::shared_ptr<const std::string> shared_body = nullptr;
+  // Instead of `body`: bytes that live as long as the program (the embedded page), sent without a copy.
+  std::string_view static_body;
+  std::string cache_control = "no-store";
 };
 
 // {"error": message} with the status (400 for a malformed request, 404 for something that is not there).
 Reply error_reply(int status, const std::string& message);
 Reply json_reply(const nlohmann::ordered_json& document, int status = 200);
+// The HTTP status for an error of `kind` (404 NotFound, 400 Invalid and MissingInput, 403 Forbidden, 409 Conflict
+// and Referenced); `otherwise` for a plain failure: 500 where the server failed, 400 where the request's own
+// input did (a composition that cannot be made of the clips it names).
+int http_status(ErrorKind kind, int otherwise);
 
 // A motion's owner: a take, a clip (its take's frame range), a stored composition, or a result of POST /api/compose
 // (kept in memory until the server stops).
@@ -49,7 +63,9 @@ struct ComposedMotion {
   nlohmann::ordered_json joins;
   std::vector<std::string> warnings;
   std::string retarget_note;
+  std::string source;  // a stored composition's row as replayed (created_at and recipe), to tell it is current
   nlohmann::ordered_json info(const std::string& kind, int64_t id) const;
+  size_t bytes() const;  // about what it holds in memory, for the cache's bound
 };
 
 class LibraryApi {
@@ -81,9 +97,10 @@ class LibraryApi {
   // shape in the X-MotionWave-* headers (see docs/viewer.md); `headers` receives them.
   Reply motion_frames(OwnerKind kind, std::string_view id_text, std::map<std::string, std::string>& headers);
   // What the motion cache holds at most, in bytes: the motions on the standard skeleton (about 4.7 MB per
-  // 10,000 frames) and the replies made from them (a 10,000-frame GLB on the female body is 6.6 MB, its joint
-  // positions 3.5 MB), each bounded by this, least recently used dropped first. Everything is dropped when the
-  // library's generation changes (a take imported, a clip added or removed).
+  // 10,000 frames), the replies made from them (a 10,000-frame GLB on the female body is 6.6 MB, its joint
+  // positions 3.5 MB) and the composed motions (stored compositions replayed, compose results), each bounded by
+  // this, least recently used dropped first: at most 3 x kCacheBytes in all. Everything but the compose results
+  // is dropped when the library's generation changes (a take imported, a clip or composition added or removed).
   static constexpr size_t kCacheBytes = size_t(256) << 20;
   // Bytes held by the motion cache now (motions, replies), for tests.
   std::pair<size_t, size_t> cache_bytes();
@@ -95,6 +112,10 @@ class LibraryApi {
   Reply laban_query(const std::string& text, std::string_view within_text);
   // A stored composition (replayed once, then kept) or a compose result: its frames, rate, marks and joins.
   Reply composed_info(OwnerKind kind, std::string_view id_text);
+  // Why the server must not touch its library any more, or nothing: the file at the library's path is no longer
+  // the one opened (replaced by `mv`, or removed), and SQLite would write the old file's journal beside the new
+  // one. Checked before every route.
+  std::optional<std::string> library_file_problem();
   // Composes two library references with the request's settings (JSON, see docs/viewer.md); saves the recipe as a
   // composition only when "save" names it. view/api_compose.cpp.
   Reply compose(const std::string& body);
@@ -106,11 +127,20 @@ class LibraryApi {
 
   std::mutex mutex_;
   Library library_;
-  std::unique_ptr<PoseIndex> pose_index_;           // loaded by the first pose query
-  std::map<int64_t, ComposedMotion> compositions_;  // replayed stored compositions, by id
-  std::map<int64_t, ComposedMotion> results_;       // compose results, by their own id (at most 16 kept)
+  std::unique_ptr<PoseIndex> pose_index_;  // loaded by the first pose query
+  // Replayed stored compositions ("composition/ID", dropped with the rest when the library's generation changes)
+  // and compose results ("result/ID", at most kResultsKept, the oldest dropped first), bounded by bytes as the
+  // motion cache is.
+  BoundedCache<ComposedMotion> composed_{kCacheBytes};
+  static constexpr size_t kResultsKept = 16;
+  std::deque<int64_t> result_ids_;
   int64_t last_result_id_ = 0;
-  Result<const ComposedMotion*> composition_motion(int64_t id);
+  Result<std::shared_ptr<const ComposedMotion>> composition_motion(int64_t id);
+  void keep_result(int64_t id, ComposedMotion result);
+  void drop_composed(const std::string& key);
+  // The library file as opened (device and inode), to refuse requests once it has been replaced or removed.
+  uint64_t library_device_ = 0;
+  uint64_t library_inode_ = 0;
 
   // The motion cache (under mutex_). A cached reply: its bytes and its headers.
   struct CachedMotion {
@@ -132,7 +162,7 @@ class LibraryApi {
   BoundedCache<CachedReply> replies_{kCacheBytes};
   std::map<std::string, GlbBody> glb_bodies_;  // parsed bodies, by name and SHA-256
   std::optional<int64_t> cache_generation_;
-  Result<const ComposedMotion*> composed(OwnerKind kind, int64_t id);
+  Result<std::shared_ptr<const ComposedMotion>> composed(OwnerKind kind, int64_t id);
 };
 
 // A positive whole number, or nullopt.

@@ -3,9 +3,11 @@
 // and `motionwave export composition` use.
 #include <nlohmann/json.hpp>
 
+#include "compose/recipe.h"
 #include "view/api.h"
 #include "workflow/clip_source.h"
 #include "workflow/composition.h"
+#include "workflow/json_records.h"
 
 namespace mw::view {
 namespace {
@@ -41,13 +43,8 @@ ComposedMotion composed_motion(workflow::ComposedRecipe composed, const std::str
   ComposedMotion out;
   out.marks = composition_marks(composed);
   out.name = name;
-  for (const JoinReport& join : composed.composition.joins) {
-    out.joins.push_back({{"b", join.b_name},
-                         {"policy", std::string(policy_name(join.layout.policy))},
-                         {"a_frame", join.join.a_frame},
-                         {"b_frame", join.join.b_frame},
-                         {"transition_frames", join.layout.transition_frames}});
-  }
+  out.joins = nlohmann::ordered_json::array();
+  for (const JoinReport& join : composed.composition.joins) out.joins.push_back(to_json(join));
   out.warnings = composed.composition.warnings;
   out.retarget_note = composed.retarget_note;
   out.skeleton = std::move(composed.composition.skeleton);
@@ -56,13 +53,20 @@ ComposedMotion composed_motion(workflow::ComposedRecipe composed, const std::str
   return out;
 }
 
-Result<std::string> text_field(const nlohmann::json& request, const char* name, const std::string& fallback) {
+Result<std::string> text_field(const nlohmann::ordered_json& request, const char* name, const std::string& fallback) {
   if (!request.contains(name)) return fallback;
   if (!request[name].is_string()) return Error{std::string(name) + " must be a string"};
   return request[name].get<std::string>();
 }
 
 }  // namespace
+
+size_t ComposedMotion::bytes() const {
+  // The motion's tracks, and a rough allowance for the score, marks and names.
+  return sizeof(float) *
+             (motion.local_rotations.size() + motion.root_positions.size() + motion.joint_translations.size()) +
+         (score ? score->symbols.size() * 128 : 0) + 4096;
+}
 
 nlohmann::ordered_json ComposedMotion::info(const std::string& kind, int64_t id) const {
   return {{"kind", kind},
@@ -78,8 +82,14 @@ nlohmann::ordered_json ComposedMotion::info(const std::string& kind, int64_t id)
           {"retargeted", retarget_note}};
 }
 
-Result<const ComposedMotion*> LibraryApi::composition_motion(int64_t id) {
-  if (auto found = compositions_.find(id); found != compositions_.end()) return &found->second;
+Result<std::shared_ptr<const ComposedMotion>> LibraryApi::composition_motion(int64_t id) {
+  // Deleting a composition does not change the library's generation (no motion or clip changes), so the kept
+  // replay is served only while its row is still the one it was made from.
+  MW_ASSIGN_OR_RETURN(const CompositionRecord record, library_.get_composition(id));
+  const std::string key = "composition/" + std::to_string(id);
+  if (auto kept = composed_.find(key); kept && kept->source == record.created_at + "\n" + record.recipe_json) {
+    return kept;
+  }
   MW_ASSIGN_OR_RETURN(const workflow::StoredRecipe stored, workflow::load_composition_recipe(library_, id));
   for (const RecipeStep& step : stored.recipe.steps) {
     if (!workflow::is_library_ref(step.ref) || !step.score.empty()) {
@@ -87,20 +97,40 @@ Result<const ComposedMotion*> LibraryApi::composition_motion(int64_t id) {
     }
   }
   MW_ASSIGN_OR_RETURN(workflow::ComposedRecipe composed, workflow::replay_composition(library_, stored));
-  return &compositions_.emplace(id, composed_motion(std::move(composed), stored.label)).first->second;
+  ComposedMotion replayed = composed_motion(std::move(composed), stored.label);
+  replayed.source = record.created_at + "\n" + record.recipe_json;
+  auto motion = std::make_shared<const ComposedMotion>(std::move(replayed));
+  drop_composed(key);  // and what the motion cache made of an older one under this id
+  composed_.insert(key, motion, motion->bytes());
+  return motion;
+}
+
+// Everything kept of a composed motion: itself and what the motion cache made of it.
+void LibraryApi::drop_composed(const std::string& key) {
+  composed_.erase(key);
+  standard_motions_.erase(key);
+  replies_.erase_prefix(key + "/");
+}
+
+void LibraryApi::keep_result(int64_t id, ComposedMotion result) {
+  while (result_ids_.size() >= kResultsKept) {
+    drop_composed("result/" + std::to_string(result_ids_.front()));
+    result_ids_.pop_front();
+  }
+  auto motion = std::make_shared<const ComposedMotion>(std::move(result));
+  composed_.insert("result/" + std::to_string(id), motion, motion->bytes());
+  result_ids_.push_back(id);
 }
 
 Reply LibraryApi::compose(const std::string& body) {
-  const nlohmann::json request = nlohmann::json::parse(body, nullptr, false);
+  const nlohmann::ordered_json request = nlohmann::ordered_json::parse(body, nullptr, false);
   if (request.is_discarded() || !request.is_object()) {
     return error_reply(400, "compose takes a JSON object: {\"a\": \"clip:3\", \"b\": \"clip:7\", ...}");
   }
   auto a = text_field(request, "a", "");
   auto b = text_field(request, "b", "");
-  auto policy = text_field(request, "policy", "front");
-  auto join = text_field(request, "join", "best");
   auto save = text_field(request, "save", "");
-  for (const auto* field : {&a, &b, &policy, &join, &save}) {
+  for (const auto* field : {&a, &b, &save}) {
     if (!*field) return error_reply(400, field->error().message);
   }
   for (const std::string& ref : {*a, *b}) {
@@ -108,50 +138,28 @@ Reply LibraryApi::compose(const std::string& body) {
       return error_reply(400, "'" + ref + "' is not a library reference (clip:ID, take:ID or take:ID:BEGIN-END)");
     }
   }
-  JoinSettings settings;
-  const auto parsed_policy = parse_policy(*policy);
-  if (!parsed_policy) return error_reply(400, "policy must be add, front or back");
-  settings.policy = *parsed_policy;
-  const auto parsed_join = parse_join_mode(*join);
-  if (!parsed_join || *parsed_join == JoinMode::Fixed) return error_reply(400, "join must be best or end");
-  settings.join = *parsed_join;
-  if (request.contains("frames")) {
-    if (!request["frames"].is_number_integer() || request["frames"].get<int>() < 1 ||
-        request["frames"].get<int>() > 10000) {
-      return error_reply(400, "frames must be a whole number 1-10000");
-    }
-    settings.transition_frames = request["frames"].get<int>();
-  }
+  // The join's settings as a recipe's join holds them, with the same names and defaults (compose/recipe.h).
+  static constexpr std::string_view kRequestFields[] = {"a", "b", "save"};
+  auto settings = read_join_settings(request, "", kRecipeVersion, kRequestFields);
+  if (!settings) return error_reply(400, settings.error().message);
+  if (settings->join == JoinMode::Fixed) return error_reply(400, "join: must be best or end (fixed is for recipes)");
   std::lock_guard lock(mutex_);
-  const Recipe recipe = workflow::recipe_of_pair(*a, *b, settings);
+  const Recipe recipe = workflow::recipe_of_pair(*a, *b, *settings);
   auto composed = workflow::compose_recipe(recipe, [this]() -> const Library* { return &library_; });
-  if (!composed)
-    return error_reply(composed.error().message.rfind("no ", 0) == 0 ? 404 : 400, composed.error().message);
+  if (!composed) return error_reply(http_status(composed.error().kind, 400), composed.error().message);
   std::optional<int64_t> saved;
   if (!save->empty()) {
     auto id = workflow::save_composed_recipe(library_, *save, recipe, composed->composition);
-    if (!id) return error_reply(400, id.error().message);
+    if (!id) return error_reply(http_status(id.error().kind, 400), id.error().message);
     saved = *id;
   }
   const int64_t result_id = ++last_result_id_;
-  if (results_.size() >= 16) {
-    // The oldest result goes, and what the motion cache made of it.
-    const std::string key = "result/" + std::to_string(results_.begin()->first);
-    standard_motions_.erase(key);
-    replies_.erase_prefix(key + "/");
-    results_.erase(results_.begin());
-  }
-  const ComposedMotion& result =
-      results_.emplace(result_id, composed_motion(std::move(*composed), *a + " then " + *b)).first->second;
+  ComposedMotion result = composed_motion(std::move(*composed), *a + " then " + *b);
   nlohmann::ordered_json document = result.info("result", result_id);
   document["saved_composition"] = saved ? nlohmann::ordered_json(*saved) : nlohmann::ordered_json(nullptr);
-  if (saved) {
-    // A composition saved under an id the server has seen before (one since deleted) is made anew.
-    compositions_.erase(*saved);
-    const std::string key = "composition/" + std::to_string(*saved);
-    standard_motions_.erase(key);
-    replies_.erase_prefix(key + "/");
-  }
+  keep_result(result_id, std::move(result));
+  // A composition saved under an id the server has seen before (one since deleted) is made anew.
+  if (saved) drop_composed("composition/" + std::to_string(*saved));
   return json_reply(document);
 }
 

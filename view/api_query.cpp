@@ -1,4 +1,5 @@
 // The viewer's queries: "find moments like this pose" (the pose index) and the Laban query box (stored scores).
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "index/pose_index_store.h"
@@ -15,7 +16,7 @@ std::optional<double> parse_number(std::string_view text) {
   try {
     size_t used = 0;
     const double value = std::stod(std::string(text), &used);
-    if (used != text.size()) return std::nullopt;
+    if (used != text.size() || !std::isfinite(value)) return std::nullopt;  // "nan" and "inf" are no numbers here
     return value;
   } catch (const std::exception&) {
     return std::nullopt;
@@ -36,11 +37,12 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
   const auto k = k_text.empty() ? std::optional<double>(10) : parse_number(k_text);
   if (!k || *k < 1 || *k > 1000 || *k != static_cast<int>(*k)) return error_reply(400, "k must be 1-1000");
   std::lock_guard lock(mutex_);
+  check_cache_generation();  // a pose index loaded at another generation is dropped, and opened again below
   int64_t take_id = *id;
   int take_frame = static_cast<int>(*frame);
   if (kind == OwnerKind::Clip) {
     auto clip = library_.get_clip(*id);
-    if (!clip) return error_reply(404, clip.error().message);
+    if (!clip) return error_reply(http_status(clip.error().kind, 500), clip.error().message);
     take_id = clip->take_id;
     take_frame += clip->begin_frame;
     if (take_frame >= clip->end_frame)

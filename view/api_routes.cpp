@@ -1,7 +1,10 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "motion/utf8.h"
 #include "view/api.h"
+#include "view/connection_guard.h"
+#include "view/request_guard.h"
 #include "view/routes.h"
 #include "view/static_files.h"
 
@@ -14,7 +17,16 @@ namespace {
 void send(httplib::Response& response, Reply reply) {
   response.status = reply.status;
   response.set_header("X-Content-Type-Options", "nosniff");
-  response.set_header("Cache-Control", "no-store");
+  response.set_header("Referrer-Policy", "no-referrer");
+  response.set_header("X-Frame-Options", "DENY");
+  response.set_header("Cache-Control", reply.cache_control);
+  if (!reply.static_body.empty()) {
+    const std::string_view bytes = reply.static_body;
+    return response.set_content_provider(
+        bytes.size(), reply.content_type.c_str(), [bytes](size_t offset, size_t length, httplib::DataSink& sink) {
+          return sink.write(bytes.data() + offset, std::min(length, bytes.size() - offset));
+        });
+  }
   if (!reply.shared_body) return response.set_content(std::move(reply.body), reply.content_type.c_str());
   // Kept bytes (a cached motion) are written to the socket from where they are, in the pieces httplib asks for.
   std::shared_ptr<const std::string> bytes = std::move(reply.shared_body);
@@ -37,102 +49,166 @@ std::optional<std::string> parameter(const httplib::Request& request, const char
   return request.get_param_value(name);
 }
 
-void add_catalogue_routes(httplib::Server& server, LibraryApi& api) {
-  server.Get("/api/library",
-             [&api](const httplib::Request&, httplib::Response& res) { send(res, api.library_summary()); });
-  server.Get("/api/takes", [&api](const httplib::Request&, httplib::Response& res) { send(res, api.takes()); });
-  server.Get(R"(/api/takes/([^/]+))", [&api](const httplib::Request& req, httplib::Response& res) {
-    send(res, api.take(req.matches[1].str()));
-  });
-  server.Get("/api/clips", [&api](const httplib::Request& req, httplib::Response& res) {
-    send(res, api.clips(parameter(req, "take")));
-  });
-  server.Get(R"(/api/clips/([^/]+))", [&api](const httplib::Request& req, httplib::Response& res) {
-    send(res, api.clip(req.matches[1].str()));
-  });
-  server.Get("/api/dances", [&api](const httplib::Request&, httplib::Response& res) { send(res, api.dances()); });
-  server.Get("/api/compositions",
-             [&api](const httplib::Request&, httplib::Response& res) { send(res, api.compositions()); });
-  server.Get("/api/bodies", [&api](const httplib::Request&, httplib::Response& res) { send(res, api.bodies()); });
-  server.Get(R"(/api/bodies/([^/]+)/glb)", [&api](const httplib::Request& req, httplib::Response& res) {
-    send(res, api.body_glb(req.matches[1].str()));
-  });
-  server.Get(R"(/api/bodies/([^/]+))", [&api](const httplib::Request& req, httplib::Response& res) {
-    send(res, api.body(req.matches[1].str()));
-  });
-  server.Get("/api/search", [&api](const httplib::Request& req, httplib::Response& res) {
-    const auto text = parameter(req, "q");
-    if (!text || text->empty()) return send(res, error_reply(400, "search needs ?q=WORDS"));
-    send(res, api.search(*text));
-  });
+// What a route's handler is given besides the request: the library's API, the request guard (the page carries
+// its token), and the response, for a route that sets headers of its own.
+struct RouteContext {
+  LibraryApi& api;
+  const RequestGuard& guard;
+  httplib::Response& response;
+};
+
+using Handler = Reply (*)(const RouteContext&, const httplib::Request&);
+
+struct Route {
+  const char* method;
+  const char* pattern;
+  const char* example;
+  Handler handler;
+};
+
+Reply motion_frames(const RouteContext& c, const httplib::Request& req) {
+  std::map<std::string, std::string> headers;
+  Reply reply = c.api.motion_frames(owner_of(req.matches[1].str()), req.matches[2].str(), headers);
+  for (const auto& [name, value] : headers) c.response.set_header(name.c_str(), value);
+  return reply;
 }
 
-void add_motion_routes(httplib::Server& server, LibraryApi& api) {
-  server.Get(R"(/api/(takes|clips|compositions|results)/([^/]+)/score\.(json|svg))",
-             [&api](const httplib::Request& req, httplib::Response& res) {
-               send(res, api.score(owner_of(req.matches[1].str()), req.matches[2].str(), req.matches[3].str()));
-             });
-  server.Get(R"(/api/(takes|clips|compositions|results)/([^/]+)/motion\.glb)",
-             [&api](const httplib::Request& req, httplib::Response& res) {
-               send(res, api.motion_glb(owner_of(req.matches[1].str()), req.matches[2].str(),
-                                        parameter(req, "body").value_or("")));
-             });
-  server.Get(R"(/api/(takes|clips|compositions|results)/([^/]+)/frames)",
-             [&api](const httplib::Request& req, httplib::Response& res) {
-               std::map<std::string, std::string> headers;
-               Reply reply = api.motion_frames(owner_of(req.matches[1].str()), req.matches[2].str(), headers);
-               for (const auto& [name, value] : headers) res.set_header(name.c_str(), value);
-               send(res, std::move(reply));
-             });
+Reply pose_query(const RouteContext& c, const httplib::Request& req) {
+  const bool clip = req.has_param("clip");
+  const auto id = parameter(req, clip ? "clip" : "take");
+  const auto frame = parameter(req, "frame");
+  if (!id || !frame) return error_reply(400, "pose query needs ?take=ID (or clip=ID) and frame=N");
+  return c.api.pose_query(clip ? OwnerKind::Clip : OwnerKind::Take, *id, *frame, parameter(req, "k").value_or(""));
 }
 
-void add_compose_routes(httplib::Server& server, LibraryApi& api) {
-  server.Get(R"(/api/(compositions|results)/([^/]+))", [&api](const httplib::Request& req, httplib::Response& res) {
-    send(res, api.composed_info(owner_of(req.matches[1].str()), req.matches[2].str()));
-  });
-  server.Post("/api/compose",
-              [&api](const httplib::Request& req, httplib::Response& res) { send(res, api.compose(req.body)); });
+// The page and its files, and a 404 for an /api/ path no route above took.
+Reply page_file(const RouteContext& c, const httplib::Request& req) {
+  if (req.path.rfind("/api/", 0) == 0 || req.path == "/api") {
+    return error_reply(404, "no API route " + req.path + " (see docs/viewer.md)");
+  }
+  return static_file(req.path, c.guard.token);
 }
 
-void add_query_routes(httplib::Server& server, LibraryApi& api) {
-  server.Get("/api/query/pose", [&api](const httplib::Request& req, httplib::Response& res) {
-    const bool clip = req.has_param("clip");
-    const auto id = parameter(req, clip ? "clip" : "take");
-    const auto frame = parameter(req, "frame");
-    if (!id || !frame) return send(res, error_reply(400, "pose query needs ?take=ID (or clip=ID) and frame=N"));
-    send(res, api.pose_query(clip ? OwnerKind::Clip : OwnerKind::Take, *id, *frame, parameter(req, "k").value_or("")));
-  });
-  server.Get("/api/query/laban", [&api](const httplib::Request& req, httplib::Response& res) {
-    const auto text = parameter(req, "q");
-    if (!text || text->empty()) return send(res, error_reply(400, "Laban query needs ?q=QUERY"));
-    send(res, api.laban_query(*text, parameter(req, "within").value_or("")));
-  });
+// The router, in the order routes are matched.
+
+const std::vector<Route>& routes() {
+  static const std::vector<Route> table = {
+      {"GET", "/api/library", "/api/library",
+       [](const RouteContext& c, const httplib::Request&) { return c.api.library_summary(); }},
+      {"GET", "/api/takes", "/api/takes", [](const RouteContext& c, const httplib::Request&) { return c.api.takes(); }},
+      {"GET", R"(/api/takes/([^/]+))", "/api/takes/1",
+       [](const RouteContext& c, const httplib::Request& req) { return c.api.take(req.matches[1].str()); }},
+      {"GET", "/api/clips", "/api/clips",
+       [](const RouteContext& c, const httplib::Request& req) { return c.api.clips(parameter(req, "take")); }},
+      {"GET", R"(/api/clips/([^/]+))", "/api/clips/1",
+       [](const RouteContext& c, const httplib::Request& req) { return c.api.clip(req.matches[1].str()); }},
+      {"GET", "/api/dances", "/api/dances",
+       [](const RouteContext& c, const httplib::Request&) { return c.api.dances(); }},
+      {"GET", "/api/compositions", "/api/compositions",
+       [](const RouteContext& c, const httplib::Request&) { return c.api.compositions(); }},
+      {"GET", "/api/bodies", "/api/bodies",
+       [](const RouteContext& c, const httplib::Request&) { return c.api.bodies(); }},
+      {"GET", R"(/api/bodies/([^/]+)/glb)", "/api/bodies/stick/glb",
+       [](const RouteContext& c, const httplib::Request& req) { return c.api.body_glb(req.matches[1].str()); }},
+      {"GET", R"(/api/bodies/([^/]+))", "/api/bodies/stick",
+       [](const RouteContext& c, const httplib::Request& req) { return c.api.body(req.matches[1].str()); }},
+      {"GET", "/api/search", "/api/search?q=walk",
+       [](const RouteContext& c, const httplib::Request& req) {
+         const auto text = parameter(req, "q");
+         if (!text || text->empty()) return error_reply(400, "search needs ?q=WORDS");
+         return c.api.search(*text);
+       }},
+      {"GET", R"(/api/(takes|clips|compositions|results)/([^/]+)/score\.(json|svg))", "/api/takes/1/score.svg",
+       [](const RouteContext& c, const httplib::Request& req) {
+         return c.api.score(owner_of(req.matches[1].str()), req.matches[2].str(), req.matches[3].str());
+       }},
+      {"GET", R"(/api/(takes|clips|compositions|results)/([^/]+)/motion\.glb)", "/api/takes/1/motion.glb?body=stick",
+       [](const RouteContext& c, const httplib::Request& req) {
+         return c.api.motion_glb(owner_of(req.matches[1].str()), req.matches[2].str(),
+                                 parameter(req, "body").value_or(""));
+       }},
+      {"GET", R"(/api/(takes|clips|compositions|results)/([^/]+)/frames)", "/api/takes/1/frames", motion_frames},
+      {"GET", "/api/query/pose", "/api/query/pose?take=1&frame=10", pose_query},
+      {"GET", "/api/query/laban", "/api/query/laban?q=support",
+       [](const RouteContext& c, const httplib::Request& req) {
+         const auto text = parameter(req, "q");
+         if (!text || text->empty()) return error_reply(400, "Laban query needs ?q=QUERY");
+         return c.api.laban_query(*text, parameter(req, "within").value_or(""));
+       }},
+      {"GET", R"(/api/(compositions|results)/([^/]+))", "/api/compositions/1",
+       [](const RouteContext& c, const httplib::Request& req) {
+         return c.api.composed_info(owner_of(req.matches[1].str()), req.matches[2].str());
+       }},
+      {"POST", "/api/compose", "/api/compose",
+       [](const RouteContext& c, const httplib::Request& req) { return c.api.compose(req.body); }},
+      {"GET", R"(/.*)", "/index.html", page_file},
+  };
+  return table;
+}
+
+// What every route does first: the request has been read (the connection's deadline stops), and a library file
+// replaced under the server is refused before anything reads or writes it.
+std::optional<Reply> before_route(LibraryApi& api) {
+  connection_request_read();
+  if (auto problem = api.library_file_problem()) return error_reply(503, *problem);
+  return std::nullopt;
+}
+
+// A path or query parameter that is not UTF-8 (/api/takes/%ff) names nothing the library holds.
+std::optional<std::string> non_utf8_reason(const httplib::Request& req) {
+  if (first_invalid_utf8(req.path)) return "the request's path is not UTF-8 text";
+  for (const auto& [name, value] : req.params) {
+    if (first_invalid_utf8(name) || first_invalid_utf8(value)) return "a query parameter is not UTF-8 text";
+  }
+  return std::nullopt;
 }
 
 }  // namespace
 
-void add_routes(httplib::Server& server, LibraryApi& api) {
-  // Nothing outside the served root: a path that could climb out is refused before any route sees it.
-  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+std::vector<RouteInfo> route_list() {
+  std::vector<RouteInfo> out;
+  for (const Route& route : routes()) out.push_back({route.method, route.pattern, route.example});
+  return out;
+}
+
+void add_routes(httplib::Server& server, LibraryApi& api, const RequestGuard& guard) {
+  // Nothing outside the served root, and nothing for a request the guard refuses: both before any route.
+  server.set_pre_routing_handler([&guard](const httplib::Request& req, httplib::Response& res) {
     const std::string_view reason = unsafe_path_reason(req.path, req.target);
-    if (reason.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    send(res, error_reply(400, std::string(reason)));
+    if (!reason.empty()) {
+      send(res, error_reply(400, std::string(reason)));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (auto not_text = non_utf8_reason(req)) {
+      connection_request_read();
+      send(res, error_reply(400, *not_text));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const auto refusal =
+        refuse_request(guard, req.method, req.get_header_value("Host"), req.get_header_value("Origin"),
+                       req.get_header_value("Content-Type"), req.get_header_value("X-MotionWave-Token"));
+    if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+    connection_request_read();
+    send(res, error_reply(refusal->status, refusal->message));
     return httplib::Server::HandlerResponse::Handled;
   });
-  add_catalogue_routes(server, api);
-  add_motion_routes(server, api);
-  add_query_routes(server, api);
-  add_compose_routes(server, api);
-  server.Get(R"(/.*)", [](const httplib::Request& req, httplib::Response& res) {
-    if (req.path.rfind("/api/", 0) == 0 || req.path == "/api") {
-      return send(res, error_reply(404, "no API route " + req.path + " (see docs/viewer.md)"));
+  for (const Route& route : routes()) {
+    const Handler handler = route.handler;
+    httplib::Server::Handler wrapped = [&api, &guard, handler](const httplib::Request& req, httplib::Response& res) {
+      if (auto refused = before_route(api)) return send(res, std::move(*refused));
+      send(res, handler(RouteContext{api, guard, res}, req));
+    };
+    if (std::string_view(route.method) == "GET") {
+      server.Get(route.pattern, std::move(wrapped));
+    } else {
+      server.Post(route.pattern, std::move(wrapped));
     }
-    send(res, static_file(req.path));
-  });
+  }
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
-    const std::string message = res.status == 404 ? "no route " + req.method + " " + req.path
-                                                  : "HTTP " + std::to_string(res.status) + " for " + req.path;
+    const std::string message = res.status == 404   ? "no route " + req.method + " " + req.path
+                                : res.status == 413 ? "the request is larger than the viewer takes"
+                                                    : "HTTP " + std::to_string(res.status) + " for " + req.path;
     send(res, error_reply(res.status, message));
   });
   server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {

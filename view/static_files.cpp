@@ -43,10 +43,22 @@ std::string_view unsafe_path_reason(std::string_view path, std::string_view raw_
   return "";
 }
 
-Reply static_file(std::string_view path) {
+Reply static_file(std::string_view path, std::string_view token) {
   const std::string_view wanted = path == "/" ? std::string_view("/index.html") : path;
   for (const EmbeddedFile& file : embedded_files()) {
-    if (file.path == wanted) return Reply{200, std::string(content_type_of(wanted)), std::string(file.bytes)};
+    if (file.path != wanted) continue;
+    Reply reply{200, std::string(content_type_of(wanted))};
+    if (wanted == "/index.html") {
+      static constexpr std::string_view kSlot = "content=\"MOTIONWAVE-TOKEN\"";
+      reply.body = std::string(file.bytes);
+      if (const size_t at = reply.body.find(kSlot); at != std::string::npos) {
+        reply.body.replace(at, kSlot.size(), "content=\"" + std::string(token) + "\"");
+      }
+      return reply;
+    }
+    reply.static_body = file.bytes;
+    if (wanted.rfind("/vendor/", 0) == 0) reply.cache_control = "max-age=86400";
+    return reply;
   }
   return error_reply(404, "no file " + std::string(path) + " in the viewer");
 }

@@ -13,7 +13,10 @@ namespace mw::view {
 // escape in the raw target, whatever case.
 std::string_view unsafe_path_reason(std::string_view path, std::string_view raw_target);
 
-// The embedded file at `path` ("/" is /index.html) with its content type, or a 404 JSON reply.
-Reply static_file(std::string_view path);
+// The embedded file at `path` ("/" is /index.html) with its content type, or a 404 JSON reply. Files are sent
+// from the binary without a copy, except the page itself, which carries `token` (the per-run token the page
+// sends back with every request that changes the library) in its <meta name="motionwave-token">. The vendored
+// files (vendor/) may be kept by the browser for a day; the page's own files are always asked for again.
+Reply static_file(std::string_view path, std::string_view token);
 
 }  // namespace mw::view

@@ -69,7 +69,7 @@ Result<SourceClip> load_clip_source(const ClipRef& ref, const LibraryAccess& lib
   auto parsed = load_item_motion(*library, item);
   if (!parsed) {
     // A clip or range the motion cannot be cut to is the reference's fault: say which one.
-    return ref.kind == ClipRef::Kind::Clip || ref.range ? Error{ref.text + ": " + parsed.error().message}
+    return ref.kind == ClipRef::Kind::Clip || ref.range ? with_context(ref.text + ": ", parsed.error())
                                                         : parsed.error();
   }
   MW_ASSIGN_OR_RETURN(std::optional<Score> score, find_item_score(*library, item));

@@ -28,7 +28,7 @@ Result<SourceClip> read_pinned_source(const Library& library, const CompositionS
     return Error{where + "take " + std::to_string(pin.take_id) + ", which it read, is no longer in the library"};
   }
   auto parsed = load_item_motion(library, *item);
-  if (!parsed) return Error{where + parsed.error().message};
+  if (!parsed) return with_context(where, parsed.error());
   MW_ASSIGN_OR_RETURN(const std::string hash, motion_content_sha256(parsed->skeleton, parsed->motion));
   if (hash != pin.motion_sha256) {
     return Error{where + "frames " + std::to_string(pin.begin_frame) + "-" + std::to_string(pin.end_frame) +
@@ -81,7 +81,7 @@ Result<std::vector<CompositionSource>> pin_recipe_sources(const Recipe& recipe, 
     }
     MW_ASSIGN_OR_RETURN(const LibraryItem item, find_referenced_item(library, ref));
     auto parsed = load_item_motion(library, item);
-    if (!parsed) return Error{step.ref + ": " + parsed.error().message};
+    if (!parsed) return with_context(step.ref + ": ", parsed.error());
     CompositionSource pin;
     pin.position = static_cast<int>(k);
     pin.ref = step.ref;

@@ -262,6 +262,38 @@ try {
 
   check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
 
+  // A page of another origin (a server of its own on another port) tries to store a composition through the
+  // viewer, as a "simple" text/plain POST (no preflight), as JSON, and as a form; and to read the library.
+  const evil = http.createServer((request, response) => {
+    response.writeHead(200, { 'Content-Type': 'text/html' });
+    response.end('<!doctype html><title>evil</title><form id="f" method="POST" enctype="text/plain" action="' + url +
+                 'api/compose"><input name=\'{"a":"take:1","b":"take:2","save":"planted-by-form","x":"\' value=\'"}\'></form>');
+  });
+  await new Promise((resolve) => evil.listen(0, '127.0.0.1', resolve));
+  const evilPage = await browser.newPage();
+  await evilPage.goto('http://127.0.0.1:' + evil.address().port + '/');
+  const attempts = await evilPage.evaluate(async (target) => {
+    const out = [];
+    for (const [type, save] of [['text/plain', 'planted-by-evil-page'], ['application/json', 'planted-as-json']]) {
+      try {
+        await fetch(target + 'api/compose', { method: 'POST', mode: 'no-cors', headers: { 'Content-Type': type },
+                                              body: JSON.stringify({ a: 'take:1', b: 'take:2', save }) });
+        out.push(type + ': sent');
+      } catch (error) { out.push(type + ': ' + error.message); }
+    }
+    try { await (await fetch(target + 'api/library')).json(); out.push('read: allowed'); } catch (error) { out.push('read: refused'); }
+    return out;
+  }, url);
+  await evilPage.evaluate(() => document.getElementById('f').submit()).catch(() => {});
+  await sleep(1000);
+  await evilPage.close();
+  evil.close();
+  const stored = JSON.parse(motionwave('list', 'compositions', '--json'));
+  const names = (stored.compositions || stored).map((c) => c.name);
+  check(!names.some((n) => /planted/.test(n)), 'a page of another origin stores nothing through the viewer',
+        names.join(', ') + ' after ' + attempts.join('; '));
+  check(attempts.includes('read: refused'), 'a page of another origin cannot read the library', attempts.join('; '));
+
   // The API's errors and path traversal, as a hostile client would send them.
   for (const [target, status] of [['/api/takes/abc', 400], ['/api/takes/999', 404], ['/api/nothing', 404],
                                   ['/../../etc/passwd', 400], ['/%2e%2e/%2e%2e/etc/passwd', 400],

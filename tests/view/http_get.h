@@ -22,8 +22,10 @@ struct HttpReply {
   }
 };
 
-inline HttpReply http_request(int port, const std::string& method, const std::string& target,
-                              const std::string& body = "") {
+// `headers` are sent as given, after a Host header naming 127.0.0.1 and the port unless they hold one of their
+// own ("Host" with an empty value sends none).
+inline HttpReply http_request(int port, const std::string& method, const std::string& target, const std::string& body,
+                              const std::map<std::string, std::string>& headers) {
   HttpReply reply;
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return reply;
@@ -35,9 +37,19 @@ inline HttpReply http_request(int port, const std::string& method, const std::st
     close(fd);
     return reply;
   }
-  std::string request = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n";
-  if (!body.empty()) {
-    request += "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) + "\r\n";
+  std::string request = method + " " + target + " HTTP/1.1\r\nConnection: close\r\n";
+  const auto host = headers.find("Host");
+  if (host == headers.end()) {
+    request += "Host: 127.0.0.1:" + std::to_string(port) + "\r\n";
+  } else if (!host->second.empty()) {
+    request += "Host: " + host->second + "\r\n";
+  }
+  for (const auto& [name, value] : headers) {
+    if (name != "Host") request += name + ": " + value + "\r\n";
+  }
+  if (!body.empty() || method == "POST") {
+    if (headers.count("Content-Type") == 0) request += "Content-Type: application/json\r\n";
+    request += "Content-Length: " + std::to_string(body.size()) + "\r\n";
   }
   request += "\r\n" + body;
   for (size_t sent = 0; sent < request.size();) {
@@ -68,6 +80,16 @@ inline HttpReply http_request(int port, const std::string& method, const std::st
   return reply;
 }
 
+inline HttpReply http_request(int port, const std::string& method, const std::string& target,
+                              const std::string& body = "") {
+  return http_request(port, method, target, body, {});
+}
+
 inline HttpReply http_get(int port, const std::string& target) { return http_request(port, "GET", target); }
+
+// What the viewer's own page sends with a request that changes the library: its origin and the server's token.
+inline std::map<std::string, std::string> page_headers(int port, const std::string& token) {
+  return {{"Origin", "http://127.0.0.1:" + std::to_string(port)}, {"X-MotionWave-Token", token}};
+}
 
 }  // namespace mw::testing

@@ -235,7 +235,8 @@ TEST_F(ViewApiTest, AnswersLabanQueries) {
 
 TEST_F(ViewApiTest, ComposesWithoutSavingAndTitlesTheScore) {
   const std::string request = R"({"a": "take:1:0-150", "b": "take:1:180-344", "policy": "front", "frames": 20})";
-  const HttpReply reply = http_request(server_->port(), "POST", "/api/compose", request);
+  const HttpReply reply =
+      http_request(server_->port(), "POST", "/api/compose", request, page_headers(server_->port(), server_->token()));
   ASSERT_EQ(reply.status, 200) << reply.body;
   const nlohmann::json result = json_of(reply);
   EXPECT_EQ(result["kind"], "result");
@@ -265,6 +266,12 @@ TEST_F(ViewApiTest, ErrorsAreJson) {
   expect_error("/api/compositions/7", 404);
   expect_error("/api/results/3/motion.glb?body=female", 404);
   expect_error("/api/no-such-route", 404);
+  // Text that is not UTF-8 names nothing; numbers that are not finite are no numbers.
+  expect_error("/api/takes/%ff", 400);
+  expect_error("/api/search?q=%ff%fe", 400);
+  expect_error("/api/query/laban?q=support&within=nan", 400);
+  expect_error("/api/query/laban?q=support&within=inf", 400);
+  expect_error("/api/query/pose?take=1&frame=nan", 400);
   expect_error("/no-such-page.html", 404);
   const HttpReply post = http_request(server_->port(), "DELETE", "/api/takes/1");
   EXPECT_GE(post.status, 400);

@@ -111,13 +111,17 @@ export class LibraryPanel {
 
   // Composes A and B with the panel's settings and plays the result; with a name, also saves it.
   async compose(saveName) {
+    // The command's defaults where a field is left as it is (add, a quarter of a second, best).
     const request = { a: $('compose-a').value.trim(), b: $('compose-b').value.trim(),
-                      policy: $('compose-policy').value, join: $('compose-join').value,
-                      frames: Number($('compose-frames').value) };
+                      policy: $('compose-policy').value, join: $('compose-join').value };
+    if ($('compose-frames').value !== '') request.frames = Number($('compose-frames').value);
     if (saveName) request.save = saveName;
     $('compose-status').textContent = 'composing…';
-    const result = await this.json('/api/compose', { method: 'POST', headers: { 'Content-Type': 'application/json' },
-                                                     body: JSON.stringify(request) });
+    // The server takes a change only with the token it wrote into this page (docs/viewer.md).
+    const token = document.querySelector('meta[name="motionwave-token"]').content;
+    const result = await this.json('/api/compose', {
+      method: 'POST', headers: { 'Content-Type': 'application/json', 'X-MotionWave-Token': token },
+      body: JSON.stringify(request) });
     $('compose-status').textContent = result.frames + ' frames' +
         (result.saved_composition ? ', saved as composition ' + result.saved_composition : ', not saved');
     if (result.saved_composition) {
