@@ -1,12 +1,14 @@
 #include "laban/lbn.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <optional>
+#include <queue>
 
 #include "motion/text_scan.h"
 #include "motion/utf8.h"
@@ -106,13 +108,13 @@ std::vector<Staff> find_staves(const std::vector<Item>& items) {
     for (size_t i = 0; i + 2 < all.size(); i += 3) staves.push_back({all[i], all[i + 1], all[i + 2]});
     return staves;
   }
+  // The nearest outer line either side of each centre, by binary search (a file of 100,000 staff lines is read
+  // in n log n, not n²).
+  std::sort(outer.begin(), outer.end());
   for (double centre : centres) {
-    double left = -1e18, right = 1e18;
-    for (double x : outer) {
-      if (x < centre) left = std::max(left, x);
-      if (x > centre) right = std::min(right, x);
-    }
-    if (left > -1e18 && right < 1e18) staves.push_back({left, centre, right});
+    const auto below = std::lower_bound(outer.begin(), outer.end(), centre);
+    const auto above = std::upper_bound(outer.begin(), outer.end(), centre);
+    if (below != outer.begin() && above != outer.end()) staves.push_back({*(below - 1), centre, *above});
   }
   return staves;
 }
@@ -187,36 +189,68 @@ std::optional<std::string_view> mark_kind(std::string_view menu) {
 // Symbols of one column that overlap (hand-placed symbols drift; two starting together are a starting pose and
 // the movement from it): of two starting together the shorter comes first and the longer follows it; a symbol
 // starting inside another cuts it short. Returns how many were moved or cut.
+//
+// One sweep per column over the symbols in (start, duration) order, the symbol placed last against the earliest
+// not yet placed (a min-heap, since a moved symbol starts again later): the same pairs, in the same order, with the
+// same arithmetic as fixing the first overlapping pair of the sorted list and sorting again until none is left, in
+// n log n rather than the n² sorts that took minutes for 10,000 coinciding symbols. Ties keep the file's order.
 int resolve_overlaps(std::vector<Symbol>& symbols) {
-  auto order = [](const Symbol& a, const Symbol& b) {
-    if (a.dancer != b.dancer) return a.dancer < b.dancer;
-    if (a.part != b.part) return a.part < b.part;
-    if (a.start_s != b.start_s) return a.start_s < b.start_s;
-    return a.duration_s < b.duration_s;
+  struct Pending {
+    Symbol symbol;
+    size_t sequence = 0;  // position in the file's order, for ties
   };
+  auto order = [](const Pending& a, const Pending& b) {
+    const Symbol &x = a.symbol, &y = b.symbol;
+    if (x.dancer != y.dancer) return x.dancer < y.dancer;
+    if (x.part != y.part) return x.part < y.part;
+    if (x.start_s != y.start_s) return x.start_s < y.start_s;
+    if (x.duration_s != y.duration_s) return x.duration_s < y.duration_s;
+    return a.sequence < b.sequence;
+  };
+  std::vector<Pending> sorted;
+  sorted.reserve(symbols.size());
+  for (size_t i = 0; i < symbols.size(); ++i) sorted.push_back({symbols[i], i});
+  std::sort(sorted.begin(), sorted.end(), order);
+  auto later = [&](const Pending& a, const Pending& b) { return order(b, a); };
   int changed = 0;
-  for (bool again = true; again;) {
-    again = false;
-    std::sort(symbols.begin(), symbols.end(), order);
-    for (size_t i = 1; i < symbols.size(); ++i) {
-      Symbol& before = symbols[i - 1];
-      Symbol& after = symbols[i];
-      if (before.part != after.part || before.dancer != after.dancer || after.start_s >= before.end_s() - 1e-9) {
+  std::vector<Symbol> resolved;
+  resolved.reserve(symbols.size());
+  for (size_t begin = 0; begin < sorted.size();) {
+    size_t end = begin + 1;
+    while (end < sorted.size() && sorted[end].symbol.dancer == sorted[begin].symbol.dancer &&
+           sorted[end].symbol.part == sorted[begin].symbol.part) {
+      ++end;
+    }
+    // The column's symbols after the first, earliest on top.
+    std::priority_queue<Pending, std::vector<Pending>, decltype(later)> pending(
+        later,
+        std::vector<Pending>(sorted.begin() + static_cast<long>(begin) + 1, sorted.begin() + static_cast<long>(end)));
+    Pending before = sorted[begin];
+    while (!pending.empty()) {
+      Pending after = pending.top();
+      pending.pop();
+      if (after.symbol.start_s >= before.symbol.end_s() - 1e-9) {
+        resolved.push_back(before.symbol);
+        before = std::move(after);
         continue;
       }
       ++changed;
-      again = true;
-      if (std::abs(after.start_s - before.start_s) < 1e-9) {
-        const double end = after.end_s();
-        after.start_s = before.end_s();
-        after.duration_s = end - after.start_s;
-        if (after.duration_s <= 1e-9) symbols.erase(symbols.begin() + static_cast<long>(i));
+      if (std::abs(after.symbol.start_s - before.symbol.start_s) < 1e-9) {
+        // Starting together: the longer follows the shorter, ending where it did (gone if nothing is left).
+        const double end_s = after.symbol.end_s();
+        after.symbol.start_s = before.symbol.end_s();
+        after.symbol.duration_s = end_s - after.symbol.start_s;
+        if (after.symbol.duration_s > 1e-9) pending.push(std::move(after));
       } else {
-        before.duration_s = after.start_s - before.start_s;
+        before.symbol.duration_s = after.symbol.start_s - before.symbol.start_s;
+        resolved.push_back(before.symbol);
+        before = std::move(after);
       }
-      break;
     }
+    resolved.push_back(before.symbol);
+    begin = end;
   }
+  symbols = std::move(resolved);
   return changed;
 }
 
@@ -297,12 +331,20 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
   const std::vector<Item>& items = *parsed;
   const std::vector<Staff> staves = find_staves(items);
   if (staves.empty()) return parse_error(file_name, 0, 0, "no staff: expected three Stav lines");
+  // The staff whose centre is nearest (the first of equals); staves are sorted by centre, so a binary search.
   auto staff_of = [&](const Item& item) {
-    size_t best = 0;
-    for (size_t i = 1; i < staves.size(); ++i) {
-      if (std::abs(item.centre_x() - staves[i].centre) < std::abs(item.centre_x() - staves[best].centre)) best = i;
-    }
-    return static_cast<int>(best);
+    const double x = item.centre_x();
+    auto first_at_or_after = [&](double centre) {
+      return static_cast<size_t>(
+          std::lower_bound(staves.begin(), staves.end(), centre,
+                           [](const Staff& staff, double value) { return staff.centre < value; }) -
+          staves.begin());
+    };
+    const size_t above = first_at_or_after(x);
+    if (above == 0) return 0;
+    const size_t below = first_at_or_after(staves[above - 1].centre);  // the first of its equals
+    if (above == staves.size()) return static_cast<int>(below);
+    return static_cast<int>(std::abs(x - staves[above].centre) < std::abs(x - staves[below].centre) ? above : below);
   };
 
   // Time: y runs up the page from the lowest bar line; a count is four steps, measured from the symbols.
@@ -358,7 +400,25 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
                                std::move(words)});
   };
 
-  // Pins inside a turn sign give its amount.
+  // Pins inside a turn sign give its amount: the first pin of the file inside it. Pins are looked up by the height
+  // of their centre, and a turn sign drawn again at the same place finds the same pin without a search.
+  std::vector<size_t> pins;  // items that are amount pins, by the height of their centre
+  for (size_t j = 0; j < items.size(); ++j) {
+    if (items[j].menu == "Pins" && pin_eighths(items[j].item, TurnDirection::Right)) pins.push_back(j);
+  }
+  auto pin_height = [&](size_t j) { return items[j].y + items[j].height / 2.0; };
+  std::stable_sort(pins.begin(), pins.end(), [&](size_t a, size_t b) { return pin_height(a) < pin_height(b); });
+  std::map<std::array<int, 4>, std::optional<size_t>> pin_in_sign;
+  auto first_pin_inside = [&](const Item& sign) {
+    const auto [found, inserted] = pin_in_sign.try_emplace({sign.x, sign.y, sign.width, sign.height});
+    if (!inserted) return found->second;
+    const auto from = std::lower_bound(pins.begin(), pins.end(), double(sign.y),
+                                       [&](size_t j, double value) { return pin_height(j) < value; });
+    for (auto it = from; it != pins.end() && pin_height(*it) <= sign.y + sign.height; ++it) {
+      if (sign.contains(items[*it]) && (!found->second || *it < *found->second)) found->second = *it;
+    }
+    return found->second;
+  };
   std::vector<bool> consumed(items.size(), false);
   for (size_t i = 0; i < items.size(); ++i) {
     const Item& item = items[i];
@@ -380,12 +440,9 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
                      : item.centre_x() < staff.centre                            ? TurnSupport::Left
                                                                                  : TurnSupport::Right;
       bool amount = false;
-      for (size_t j = 0; j < items.size() && !amount; ++j) {
-        if (items[j].menu != "Pins" || !item.contains(items[j])) continue;
-        if (const auto eighths = pin_eighths(items[j].item, turn.direction)) {
-          turn.angle_rad = *eighths * std::numbers::pi / 4;
-          consumed[j] = amount = true;
-        }
+      if (const std::optional<size_t> pin = first_pin_inside(item)) {
+        turn.angle_rad = *pin_eighths(items[*pin].item, turn.direction) * std::numbers::pi / 4;
+        consumed[*pin] = amount = true;
       }
       if (!amount && warnings != nullptr) {
         warnings->push_back(std::string(file_name) + ":" + std::to_string(item.line) +

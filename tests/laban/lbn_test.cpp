@@ -149,6 +149,35 @@ TEST(Lbn, MalformedLinesGiveLineAndColumn) {
   ASSERT_FALSE(no_staff.ok());
 }
 
+// The hardening issue: one Dirn line repeated 10,000 times took 5.1 s to read, 100,000 more than a minute (each
+// overlap sorted every symbol again). The repeats start together and last as long: the first is kept, the others
+// have nothing left once moved after it.
+TEST(Lbn, CoincidingSymbolsResolveToTheFirst) {
+  const std::string staff = "Stav 0 96 12 1 1 200 B\nStav 1 170 12 1 1 200 B\nStav 2 133 48 1 1 164 L\n";
+  std::string text = staff + "Dirn 3 186 97 4 10 23 M\n";
+  for (int k = 0; k < 100000; ++k) text += "Dirn 1 186 97 4 10 23 H\n";
+  std::vector<std::string> warnings;
+  const Result<Score> score = read_lbn(text, "repeated.lbn", {}, &warnings);
+  ASSERT_TRUE(score.ok()) << score.error().message;
+  ASSERT_EQ(score->symbols.size(), 2u);  // the right arm's upper and lower segments
+  for (const Symbol& symbol : score->symbols) EXPECT_EQ(symbol.direction, Direction::Right);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("200000 direction symbol(s) overlapped"), std::string::npos) << warnings[0];
+
+  // Starting together with different lengths, each follows the one before, to its own end.
+  const Result<Score> chain =
+      read_lbn(staff + "Dirn 1 186 97 12 10 71 H\nDirn 3 186 97 4 10 23 M\nDirn 5 186 97 8 10 47 L\n", "chain.lbn");
+  ASSERT_TRUE(chain.ok()) << chain.error().message;
+  const std::vector<Symbol> arm = chain->symbols_of(BodyPart::ArmUpperRight);
+  ASSERT_EQ(arm.size(), 3u);
+  EXPECT_EQ(arm[0].direction, Direction::Right);
+  EXPECT_EQ(arm[1].direction, Direction::Backward);
+  EXPECT_EQ(arm[2].direction, Direction::Forward);
+  EXPECT_NEAR(arm[1].start_s, arm[0].end_s(), 1e-12);
+  EXPECT_NEAR(arm[2].start_s, arm[1].end_s(), 1e-12);
+  EXPECT_NEAR(arm[2].end_s(), arm[0].start_s + 3 * 0.5, 1e-12);  // 12 steps: three counts of 0.5 s
+}
+
 TEST(Lbn, SharedScoresImportWhenPresent) {
   // The shared data beside the checkout, when it is there.
   const fs::path folder = fs::path(MW_DATA_DIR).parent_path().parent_path() / "shared/data/laban/lbn";
