@@ -131,6 +131,8 @@ struct Keyframe {
   double facing_right_deg = 0.0;  // absolute facing, clockwise positive
 };
 
+// The text of a value kept as data (an unsupported column, a support's words): parse_json has refused anything
+// nested deeper than kMaxJsonDepth, so dumping it is bounded.
 std::string join_strings(const ordered_json& value) {
   if (value.is_string()) return value.get<std::string>();
   if (!value.is_array()) return value.dump();
@@ -160,7 +162,7 @@ Result<Keyframe> read_keyframe(const std::string& name, const ordered_json& item
       const std::string side = (*it)[0].get<std::string>();
       const std::optional<double> angle = number_from((*it)[1]);
       if (!angle || (side != "ToLeft" && side != "ToRight")) {
-        return Error{where + ": rotation: expected [\"ToLeft\"|\"ToRight\", angle], got " + it->dump()};
+        return Error{where + ": rotation: expected [\"ToLeft\"|\"ToRight\", angle], got " + impl::describe_json(*it)};
       }
       keyframe.facing_right_deg = side == "ToRight" ? *angle : -*angle;
       continue;
@@ -171,7 +173,7 @@ Result<Keyframe> read_keyframe(const std::string& name, const ordered_json& item
       for (const ordered_json& entry : *it) {
         if (!entry.is_array() || entry.size() < 3 || !entry[0].is_string() || !entry[1].is_string() ||
             !entry[2].is_string()) {
-          return Error{where + ": support: expected [direction, kind, side], got " + entry.dump()};
+          return Error{where + ": support: expected [direction, kind, side], got " + impl::describe_json(entry)};
         }
         const std::string kind = entry[1].get<std::string>(), side = entry[2].get<std::string>();
         SupportValue value;
@@ -202,7 +204,7 @@ Result<Keyframe> read_keyframe(const std::string& name, const ordered_json& item
       continue;
     }
     if (!it->is_array() || it->size() < 2 || !(*it)[0].is_string() || !(*it)[1].is_string()) {
-      return Error{where + ": " + key + ": expected [direction, level], got " + it->dump()};
+      return Error{where + ": " + key + ": expected [direction, level], got " + impl::describe_json(*it)};
     }
     const std::string direction_string = (*it)[0].get<std::string>(), level_string = (*it)[1].get<std::string>();
     const std::optional<Direction> direction = direction_from(direction_string);

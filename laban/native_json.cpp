@@ -45,7 +45,7 @@ class ScoreReader {
     double version = 0;
     if (auto e = get_number(root, "version", version); !e.empty()) return error("(top)", e);
     if (version != kNativeScoreVersion) {
-      return error("version", "unsupported version " + root["version"].dump() + " (this build reads " +
+      return error("version", "unsupported version " + impl::describe_json(root["version"]) + " (this build reads " +
                                   std::to_string(kNativeScoreVersion) + ")");
     }
     if (auto it = root.find("title"); it != root.end() && it->is_string()) score_.title = it->get<std::string>();
@@ -158,7 +158,7 @@ class ScoreReader {
       const Result<BodyPart> p =
           part->is_string() ? parse_body_part(part->get<std::string>()) : Result<BodyPart>(Error{});
       if (!p || body_part_name(*p) != part->get<std::string>()) {
-        return error(field + ".part", "unknown body part " + part->dump());
+        return error(field + ".part", "unknown body part " + impl::describe_json(*part));
       }
       mark.part = *p;
     }

@@ -1,7 +1,9 @@
 #include "motion/text_scan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace mw {
 namespace {
@@ -65,6 +67,45 @@ TextPosition text_position(std::string_view text, size_t offset) {
   }
   position.column = static_cast<int>(offset - line_start) + 1;
   return position;
+}
+
+bool fits_float(double value) { return std::abs(value) <= double(std::numeric_limits<float>::max()); }
+
+std::string outside_float_range(double value) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.6g is outside the range of a 32-bit float (+-%.2g)", value,
+                double(std::numeric_limits<float>::max()));
+  return text;
+}
+
+std::optional<size_t> json_too_deep_at(std::string_view text, int max_depth) {
+  int depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;  // the escaped character, a quote included
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_depth) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::nullopt;
+}
+
+Status check_json_depth(std::string_view text, std::string_view file_name, int max_depth) {
+  const std::optional<size_t> at = json_too_deep_at(text, max_depth);
+  if (!at) return {};
+  const TextPosition position = text_position(text, *at);
+  return parse_error(file_name, position.line, position.column,
+                     "JSON nested deeper than " + std::to_string(max_depth) + " levels of arrays and objects");
 }
 
 bool LineCursor::next(std::string_view& line) {

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -41,6 +42,21 @@ struct TextPosition {
 };
 // The position of byte `offset` (the end of the text when past it), counting the '\n's before it.
 TextPosition text_position(std::string_view text, size_t offset);
+
+// Whether a number read as a double can be kept in a motion's 32-bit floats: finite, and at most the largest
+// float in magnitude (1e39 is a finite double but an infinite float; a rotation of 1e300 degrees would turn NaN).
+bool fits_float(double value);
+// What a reader says of a value that does not: "1e+39 is outside the range of a 32-bit float (+-3.4e+38)".
+std::string outside_float_range(double value);
+
+// How deep JSON may nest (arrays and objects) in any file the library reads: nlohmann's parser does not recurse,
+// but dumping, copying or comparing a value does, and 100,000 levels overflow the stack.
+inline constexpr int kMaxJsonDepth = 64;
+// The byte offset of the first '[' or '{' outside strings that opens level max_depth + 1, or nullopt. A cheap scan
+// before parsing: the tree of a file nested too deep is never built.
+std::optional<size_t> json_too_deep_at(std::string_view text, int max_depth = kMaxJsonDepth);
+// "file:line:column: JSON nested deeper than 64 levels ..." for such a text, else success.
+Status check_json_depth(std::string_view text, std::string_view file_name, int max_depth = kMaxJsonDepth);
 
 // The lines of a text one at a time, each without its '\n'. A '\r' before the '\n' stays on the line: readers that
 // accept CRLF strip it or take it for white space. A final '\n' starts no empty line.

@@ -169,5 +169,34 @@ TEST(LabanotationSuiteJson, ErrorsNameTheKeyframeAndField) {
   EXPECT_EQ(bad.error().message, "x.json: Position0: head: unknown direction 'Up'");
 }
 
+// The hardening issue: a value nested 100,000 arrays deep overflowed the stack when the error quoted it (dump()).
+// Such a text is refused before it is parsed, at the bracket that goes past the limit.
+TEST(LabanotationSuiteJson, DeepNestingIsRefusedBeforeParsing) {
+  std::string text = slurp(kSuite / "library" / "hello.json");
+  const std::string head = "\"head\": [";
+  const size_t at = text.find(head);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + head.size(), std::string(100000, '[') + std::string(100000, ']') + ", ");
+  const Result<Score> deep = read_labanotationsuite_json(text, "hello.json");
+  ASSERT_FALSE(deep.ok());
+  EXPECT_EQ(deep.error().message, "hello.json:10:82: JSON nested deeper than 64 levels of arrays and objects");
+
+  // At the limit (the head's list is the fourth level) it parses, and the error quotes the value two levels deep, in at
+  // most 60 characters.
+  text = slurp(kSuite / "library" / "hello.json");
+  text.insert(text.find(head) + head.size(), std::string(60, '[') + std::string(60, ']') + ", ");
+  const Result<Score> nested = read_labanotationsuite_json(text, "hello.json");
+  ASSERT_FALSE(nested.ok());
+  EXPECT_EQ(nested.error().message,
+            "hello.json: Position0: head: expected [direction, level], got [[[...]], \"Forward\", \"Normal\"]");
+  const Result<Score> wide = read_labanotationsuite_json(
+      R"({"x": {"Position0": {"head": [1, [2, [3]], "a long enough string to be cut at sixty characters"]}}})",
+      "x.json");
+  ASSERT_FALSE(wide.ok());
+  const std::string quoted = R"([1, [2, [...]], "a long enough string to be cut at sixty ...)";
+  EXPECT_EQ(wide.error().message, "x.json: Position0: head: expected [direction, level], got " + quoted);
+  EXPECT_LE(quoted.size(), 60u);
+}
+
 }  // namespace
 }  // namespace mw

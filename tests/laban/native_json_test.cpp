@@ -50,6 +50,23 @@ TEST(NativeJson, ContentErrorsNameTheField) {
   EXPECT_NE(bad.error().message.find("symbols[1].level: unknown level 'hi'"), std::string::npos) << bad.error().message;
 }
 
+// The hardening issue: deep nesting is refused before parsing (dumping or copying such a tree overflows the stack).
+TEST(NativeJson, DeepNestingIsRefusedBeforeParsing) {
+  std::string text = write_native_json(sample_score());
+  const size_t at = text.find("\"title\": ") + 9;
+  text.replace(at, text.find(',', at) - at, std::string(100000, '[') + std::string(100000, ']'));
+  const Result<Score> deep = read_native_json(text, "deep.json");
+  ASSERT_FALSE(deep.ok());
+  EXPECT_EQ(deep.error().message.rfind("deep.json:", 0), 0u) << deep.error().message;
+  EXPECT_NE(deep.error().message.find("nested deeper than 64 levels"), std::string::npos) << deep.error().message;
+  // Brackets inside strings are text, not nesting.
+  Score score = sample_score();
+  score.title = std::string(1000, '[') + "\"{";
+  const Result<Score> back = read_native_json(write_native_json(score), "brackets.json");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back->title, score.title);
+}
+
 TEST(NativeJson, RejectsOtherVersionsAndInvalidScores) {
   std::string text = write_native_json(sample_score());
   std::string newer = text;
