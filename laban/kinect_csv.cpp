@@ -54,7 +54,14 @@ Result<PositionCapture> read_kinect_csv(std::string_view text, std::string_view 
       }
       if (!parse_field(field, values[field_index])) {
         return parse_error(file_name, line_number, static_cast<int>(field_start) + 1,
-                           "expected a number, got '" + std::string(field) + "'");
+                           "expected a number, got '" + std::string(field.substr(0, 40)) + "'");
+      }
+      // std::from_chars reads "inf" and "nan"; positions are kept as floats, so 1e39 is as bad.
+      if (!std::isfinite(values[field_index]) || (field_index > 0 && !fits_float(values[field_index]))) {
+        return parse_error(file_name, line_number, static_cast<int>(field_start) + 1,
+                           std::isfinite(values[field_index])
+                               ? outside_float_range(values[field_index])
+                               : "expected a finite number, got '" + std::string(trim(field).substr(0, 40)) + "'");
       }
       ++field_index;
       if (comma == std::string_view::npos) break;

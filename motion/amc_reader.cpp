@@ -255,6 +255,8 @@ class AmcParser {
         return fail(line, token,
                     "expected a finite number for " + in_quotes(name.text) + ", got " + in_quotes(token.text));
       }
+      // The motion keeps floats: a value finite as a double but not as a float would be stored as inf or NaN.
+      if (!fits_float(value)) return fail(line, token, in_quotes(name.text) + ": " + outside_float_range(value));
       const Dof dof = dofs[k];
       if (is_rotation(dof)) {
         // About fixed axes, the first listed applied first.
@@ -269,7 +271,12 @@ class AmcParser {
     if (j == 0) {
       // The root's values are global; the `position` and `orientation` presets offset the whole motion.
       const Eigen::Vector3d position = layout_.root_position + translation * layout_.metres_per_unit;
-      for (int c = 0; c < 3; ++c) motion_.root_positions[3 * frame + c] = static_cast<float>(position[c]);
+      for (int c = 0; c < 3; ++c) {
+        if (!fits_float(position[c])) {
+          return fail(line, name, "root position in metres: " + outside_float_range(position[c]));
+        }
+        motion_.root_positions[3 * frame + c] = static_cast<float>(position[c]);
+      }
       rotation = track.axis * rotation;
     } else {
       rotation = track.axis * rotation * track.axis.conjugate();

@@ -130,6 +130,7 @@ class AsfParser {
         return fail(line, token,
                     "expected a finite number for " + in_quotes(key.text) + ", got " + in_quotes(token.text));
       }
+      if (!fits_float(out[k])) return fail(line, token, in_quotes(key.text) + ": " + outside_float_range(out[k]));
     }
     return {};
   }

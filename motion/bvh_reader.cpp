@@ -203,8 +203,11 @@ Result<double> Parser::parse_number(std::string_view what) {
 Status Parser::parse_offset(Eigen::Vector3f& offset) {
   if (auto status = expect("OFFSET", "after '{'"); !status) return status;
   for (int k = 0; k < 3; ++k) {
+    skip_space();
+    const size_t at = pos_;
     auto value = parse_number("OFFSET");
     if (!value) return value.error();
+    if (!fits_float(*value)) return error_at(at, "OFFSET: " + outside_float_range(*value));
     offset[k] = static_cast<float>(*value);
   }
   return {};
@@ -382,7 +385,7 @@ Status Parser::parse_frames() {
       }
       if (const char* after = parse_plain_decimal(p, end, values[c])) {
         p = after;
-        continue;
+        continue;  // a plain decimal has at most a few digits before its point: it fits a float
       }
       const char* first = (*p == '+') ? p + 1 : p;
       const auto parsed = fast_float::from_chars(first, end, values[c]);
@@ -390,6 +393,12 @@ Status Parser::parse_frames() {
         pos_ = static_cast<size_t>(p - begin);
         return error_here("expected a finite number for channel " + std::to_string(c + 1) + " of frame " +
                           std::to_string(f) + ", found '" + std::string(peek_token().substr(0, 40)) + "'");
+      }
+      // Finite as a double is not enough: the motion keeps floats (1e39 would be inf, a rotation of 1e300 NaN).
+      if (!fits_float(values[c])) {
+        pos_ = static_cast<size_t>(p - begin);
+        return error_here("channel " + std::to_string(c + 1) + " of frame " + std::to_string(f) + ": " +
+                          outside_float_range(values[c]));
       }
       p = parsed.ptr;
     }

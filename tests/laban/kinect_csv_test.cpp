@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "motion/motion_file.h"
+
 namespace mw {
 namespace {
 
@@ -47,6 +49,29 @@ TEST(KinectCsv, MalformedLinesAreErrorsWithPositions) {
   const Result<PositionCapture> backwards = read_kinect_csv(text, "time.csv");
   ASSERT_FALSE(backwards.ok());
   EXPECT_EQ(backwards.error().message, "time.csv:2:1: timestamp does not increase");
+}
+
+// The hardening issue: positions are kept as floats; from_chars reads "inf" and "nan", and 1e39 is finite only as a
+// double. Each is refused where it is in the real capture.
+TEST(KinectCsv, RefusesValuesNoFloatHolds) {
+  std::string text;
+  {
+    auto bytes = read_file_bytes(kCapture);
+    ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+    text = *bytes;
+  }
+  const std::string first = "89810293609,0.0111604,";
+  ASSERT_EQ(text.rfind(first, 0), 0u);
+  for (const char* value : {"1e39", "inf", "nan"}) {
+    const std::string bad = "89810293609," + std::string(value) + "," + text.substr(first.size());
+    const Result<PositionCapture> capture = read_kinect_csv(bad, "Ges01_wavehand.csv");
+    ASSERT_FALSE(capture.ok()) << value;
+    EXPECT_EQ(capture.error().message.rfind("Ges01_wavehand.csv:1:13: ", 0), 0u) << capture.error().message;
+  }
+  const Result<PositionCapture> huge =
+      read_kinect_csv("89810293609,1e39," + text.substr(first.size()), "Ges01_wavehand.csv");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.error().message, "Ges01_wavehand.csv:1:13: 1e+39 is outside the range of a 32-bit float (+-3.4e+38)");
 }
 
 }  // namespace

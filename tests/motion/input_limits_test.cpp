@@ -5,6 +5,7 @@
 #include <chrono>
 #include <string>
 
+#include "common/test_data.h"
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/skeleton.h"
@@ -163,6 +164,59 @@ TEST(AsfAmcLimits, FrameNumbersAtTheEndOfAnIntAreAnErrorNotAnOverflow) {
   // Before the fix the check computed 2147483647 + 1 in int (undefined; the sanitizer reports it).
   EXPECT_NE(wrapped.error().message.find("frame number 1; expected 2147483648"), std::string::npos)
       << wrapped.error().message;
+}
+
+// The hardening issue: values finite as doubles but not as floats (a rotation of 1e300, a position of 1e39) were
+// stored as inf or NaN in the float motion. Each reader refuses them where they are, on one line.
+std::string replace_first(std::string text, const std::string& what, const std::string& with) {
+  const size_t at = text.find(what);
+  EXPECT_NE(at, std::string::npos) << what;
+  return at == std::string::npos ? text : text.replace(at, what.size(), with);
+}
+
+TEST(FloatRange, BvhRefusesValuesNoFloatHolds) {
+  const std::string bvh = testing::read_data_file("bvh/cmu05/005_02.bvh");
+  // The first frame line (line 669): 0.692115 -2.003822 1.204242 -3.637916 25.714600 ...
+  const std::string first_frame = "\n0.692115 -2.003822 1.204242 -3.637916 ";
+  auto rotation = read_bvh(replace_first(bvh, first_frame, "\n0.692115 -2.003822 1.204242 1e300 "), "005_02.bvh");
+  ASSERT_FALSE(rotation.ok());
+  EXPECT_EQ(rotation.error().message,
+            "005_02.bvh:669:29: channel 4 of frame 0: 1e+300 is outside the range of a 32-bit float (+-3.4e+38)");
+  auto position = read_bvh(replace_first(bvh, first_frame, "\n1e39 -2.003822 1.204242 -3.637916 "), "005_02.bvh");
+  ASSERT_FALSE(position.ok());
+  EXPECT_EQ(position.error().message,
+            "005_02.bvh:669:1: channel 1 of frame 0: 1e+39 is outside the range of a 32-bit float (+-3.4e+38)");
+  auto offset = read_bvh(replace_first(bvh, "OFFSET 0.000000 105.214226 0.000021", "OFFSET 0.000000 -4e38 0.000021"),
+                         "005_02.bvh");
+  ASSERT_FALSE(offset.ok());
+  EXPECT_NE(offset.error().message.find("OFFSET: -4e+38 is outside the range of a 32-bit float"), std::string::npos)
+      << offset.error().message;
+  EXPECT_TRUE(one_line(offset.error().message));
+  // The largest float itself is a value like any other.
+  EXPECT_TRUE(read_bvh(replace_first(bvh, first_frame, "\n0.692115 -2.003822 1.204242 3.4e38 "), "005_02.bvh").ok());
+}
+
+TEST(FloatRange, AsfAmcRefusesValuesNoFloatHolds) {
+  const std::string asf = testing::read_data_file("amc/cmu86/86.asf");
+  const std::string amc = testing::read_data_file("amc/cmu86/86_01.amc");
+  const std::string root = "root 17.3866 18.0959 0.17894 -88.1261 -87.8338 101.641";
+  auto position = read_asf_amc(
+      asf, "86.asf", replace_first(amc, root, "root 1e39 18.0959 0.17894 -88.1261 -87.8338 101.641"), "86_01.amc");
+  ASSERT_FALSE(position.ok());
+  EXPECT_EQ(position.error().message,
+            "86_01.amc:5:6: 'root': 1e+39 is outside the range of a 32-bit float (+-3.4e+38)");
+  auto rotation = read_asf_amc(
+      asf, "86.asf", replace_first(amc, root, "root 17.3866 18.0959 0.17894 1e300 -87.8338 101.641"), "86_01.amc");
+  ASSERT_FALSE(rotation.ok());
+  EXPECT_EQ(rotation.error().message,
+            "86_01.amc:5:30: 'root': 1e+300 is outside the range of a 32-bit float (+-3.4e+38)");
+  const std::string length = "length 2.46425";
+  ASSERT_NE(asf.find(length), std::string::npos);
+  auto bone = read_asf_amc(replace_first(asf, length, "length 2e300"), "86.asf", amc, "86_01.amc");
+  ASSERT_FALSE(bone.ok());
+  EXPECT_NE(bone.error().message.find("'length': 2e+300 is outside the range of a 32-bit float"), std::string::npos)
+      << bone.error().message;
+  EXPECT_TRUE(one_line(bone.error().message));
 }
 
 }  // namespace
