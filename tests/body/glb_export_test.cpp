@@ -192,5 +192,38 @@ TEST(BodyModel, BadGlbsAreRefusedWithOneLineNamingTheFile) {
       << other_names.error().message;
 }
 
+// The hardening issue: `motionwave body import` of a GLB whose node is its own child looped forever (the walk up
+// from each joint to its standard parent never ended). Any cycle in the node graph is refused, naming the node.
+TEST(BodyModel, NodeCyclesAreRefusedNamingTheNode) {
+  auto model = parse_glb(body_bytes("stickfigure_cmu31_tpose.glb"), "stick");
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  const int arm = find_node(*model, "LeftForeArm"), hand = find_node(*model, "LeftHand");
+  ASSERT_GE(arm, 0);
+  ASSERT_GE(hand, 0);
+
+  tinygltf::Model own_child = *model;
+  own_child.nodes[arm].children.push_back(arm);
+  auto self = check_body_glb(write_glb(own_child), "self.glb");
+  ASSERT_FALSE(self.ok());
+  EXPECT_EQ(self.error().message,
+            "self.glb: node " + std::to_string(arm) + " 'LeftForeArm' is its own child (a cycle)");
+
+  // The hand, LeftForeArm's child, made the parent of the arm's parent: arm -> hand -> ... -> arm.
+  tinygltf::Model loop = *model;
+  const int upper = find_node(loop, "LeftArm");
+  for (auto& node : loop.nodes) std::erase(node.children, upper);
+  loop.nodes[hand].children.push_back(upper);
+  auto cycle = check_body_glb(write_glb(loop), "loop.glb");
+  ASSERT_FALSE(cycle.ok());
+  EXPECT_NE(cycle.error().message.find("is its own ancestor (a cycle)"), std::string::npos) << cycle.error().message;
+  EXPECT_EQ(cycle.error().message.rfind("loop.glb: node ", 0), 0u) << cycle.error().message;
+
+  tinygltf::Model two_parents = *model;
+  two_parents.nodes[find_node(two_parents, "RightHand")].children.push_back(hand);
+  auto shared = check_body_glb(write_glb(two_parents), "shared.glb");
+  ASSERT_FALSE(shared.ok());
+  EXPECT_NE(shared.error().message.find("'LeftHand' is a child of both"), std::string::npos) << shared.error().message;
+}
+
 }  // namespace
 }  // namespace mw
