@@ -1,6 +1,8 @@
 // Library::check: the whole file verified, one function per concern (SQLite's own checks, each take's files,
 // skeleton, motion and search row, clips, dances' search rows, scores, compositions' references).
+#include <cmath>
 #include <functional>
+#include <optional>
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
@@ -119,7 +121,28 @@ Status check_take_files(sqlite3* db, const TakeRow& take, Problems& problems) {
   return {};
 }
 
-// The take's skeleton and motion decode, with sizes matching its record.
+// Where a decoded motion holds a value that is not finite (a blob written with a valid CRC by anything but the
+// readers, which refuse such values), or nullopt.
+std::optional<std::string> first_non_finite(const Motion& motion) {
+  struct Track {
+    const std::vector<float>& values;
+    size_t per_frame;
+    const char* name;
+  };
+  const Track tracks[] = {{motion.root_positions, 3, "root position"},
+                          {motion.local_rotations, size_t(motion.joint_count) * 4, "joint rotation"},
+                          {motion.joint_translations, motion.translated_joints.size() * 3, "joint translation"}};
+  for (const Track& track : tracks) {
+    for (size_t i = 0; i < track.values.size(); ++i) {
+      if (std::isfinite(track.values[i])) continue;
+      return "the motion's " + std::string(track.name) + " at frame " + std::to_string(i / track.per_frame) + " is " +
+             (std::isnan(track.values[i]) ? "NaN" : "infinite");
+    }
+  }
+  return std::nullopt;
+}
+
+// The take's skeleton and motion decode, with sizes matching its record; every value of the motion is finite.
 Status check_take_motion(sqlite3* db, const TakeRow& take, Problems& problems) {
   MW_ASSIGN_OR_RETURN(
       Statement skeleton,
@@ -159,6 +182,8 @@ Status check_take_motion(sqlite3* db, const TakeRow& take, Problems& problems) {
                               std::to_string(decoded->joint_count) + " joints at " +
                               std::to_string(decoded->frame_rate) + " fps do not match the record's " +
                               std::to_string(take.frames) + " x " + std::to_string(take.joints));
+  } else if (const std::optional<std::string> bad = first_non_finite(*decoded)) {
+    problems.add(take.id, take.where + *bad);
   }
   return {};
 }

@@ -1,7 +1,11 @@
 // check(): a sound library has no problems; damage made with raw SQL is found and named.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <limits>
+
 #include "db/library.h"
+#include "db/motion_blob.h"
 #include "db_test_support.h"
 
 namespace mw {
@@ -58,6 +62,25 @@ TEST_F(CheckTest, FindsACorruptedMotionBlob) {
   ASSERT_FALSE(loaded);
   EXPECT_NE(loaded.error().message.find("CRC"), std::string::npos);
   EXPECT_TRUE(library.load_motion(1));
+}
+
+// The hardening issue: a stored motion holding inf or NaN (with a valid CRC, as only a writer other than the
+// readers could make it) is a problem check() names, with the frame.
+TEST_F(CheckTest, FindsANonFiniteMotionValue) {
+  Motion motion = test::synthetic_motion(30, 4, 2).motion;
+  motion.local_rotations[4 * (7 * 4 + 2)] = std::numeric_limits<float>::quiet_NaN();
+  auto blob = encode_motion(motion);
+  ASSERT_TRUE(blob.ok()) << blob.error().message;
+  std::string hex;
+  for (unsigned char c : *blob) {
+    char byte[3];
+    std::snprintf(byte, sizeof byte, "%02x", c);
+    hex += byte;
+  }
+  test::raw_exec(path_, "UPDATE motion SET data = x'" + hex + "' WHERE take_id = 2");
+  const auto found = problems();
+  ASSERT_EQ(found.size(), 1u) << describe(found);
+  EXPECT_TRUE(mentions(found, 2, "the motion's joint rotation at frame 7 is NaN")) << describe(found);
 }
 
 TEST_F(CheckTest, FindsATruncatedMotionBlob) {
