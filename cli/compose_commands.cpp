@@ -410,7 +410,7 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
       ->check(CLI::IsMember({"add", "front", "back"}))
       ->capture_default_str();
   composer->add_option("--frames", options->frames, "Interpolation frames H (default: a quarter of a second)")
-      ->check(CLI::Range(0, 100000));
+      ->check(CLI::Range(0, kMaxCompositionFrames));
   composer->add_option("--join", options->join, "best (search the transition) or end (A's end to B's start)")
       ->check(CLI::IsMember({"best", "end"}))
       ->capture_default_str();

@@ -4,8 +4,10 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <memory>
+#include <string>
 
 namespace mw {
 namespace {
@@ -69,6 +71,27 @@ Parameters parameters_of(const RootAlignment& alignment) {
   return parameters;
 }
 
+// Ceres' message as one line of a report: its first line, without pointer addresses, at most 160 characters.
+std::string one_line_reason(const std::string& message) {
+  std::string line = message.substr(0, message.find('\n'));
+  std::string out;
+  for (size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == '0' && i + 1 < line.size() && (line[i + 1] == 'x' || line[i + 1] == 'X')) {
+      size_t end = i + 2;
+      while (end < line.size() && std::isxdigit(static_cast<unsigned char>(line[end]))) ++end;
+      if (end > i + 2) {
+        out += "(address)";
+        i = end - 1;
+        continue;
+      }
+    }
+    out += line[i];
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == '\r' || out.back() == '.')) out.pop_back();
+  if (out.size() > 160) out = out.substr(0, 157) + "...";
+  return out.empty() ? std::string("no reason given") : out;
+}
+
 }  // namespace
 
 WindowPoints sample_window_points(std::span<const float> a_global_positions, int a_frame_count, int a_frame,
@@ -115,6 +138,18 @@ Result<RefinedAlignment> refine_alignment(const WindowPoints& points, const Root
                                           const RefinementOptions& options) {
   if (points.weights.empty()) return Error{"alignment refinement: the window has no points"};
   if (!(options.loss_scale_m > 0)) return Error{"alignment refinement: loss_scale_m must be > 0"};
+  // Ceres would log its multi-line report of a residual it cannot evaluate to standard error: refused here instead.
+  for (size_t k = 0; k < points.weights.size(); ++k) {
+    const bool finite = std::isfinite(points.weights[k]) &&
+                        (k >= points.a_positions.size() || points.a_positions[k].allFinite()) &&
+                        (k >= points.b_positions.size() || points.b_positions[k].allFinite()) &&
+                        (k >= points.a_velocities.size() || points.a_velocities[k].allFinite()) &&
+                        (k >= points.b_velocities.size() || points.b_velocities[k].allFinite());
+    if (!finite) {
+      return Error{"alignment refinement failed (not finite): point " + std::to_string(k) +
+                   " of the window is not finite"};
+    }
+  }
   Parameters parameters = parameters_of(initial);
   ceres::Problem problem;
   build_problem(problem, points, parameters, options);
@@ -135,7 +170,10 @@ Result<RefinedAlignment> refine_alignment(const WindowPoints& points, const Root
   solver_options.gradient_tolerance = 1e-14;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return Error{"alignment refinement failed: " + summary.message};
+  if (!summary.IsSolutionUsable()) {
+    return Error{std::string("alignment refinement failed (") +
+                 ceres::TerminationTypeToString(summary.termination_type) + "): " + one_line_reason(summary.message)};
+  }
 
   RefinedAlignment out;
   out.closed_form = initial;

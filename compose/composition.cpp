@@ -8,6 +8,7 @@
 #include "motion/joint_roles.h"
 #include "motion/kinematics.h"
 #include "motion/motion_ops.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 
@@ -160,6 +161,7 @@ Result<JoinCandidate> search_best_join(const ClipInput& a, const ClipInput& b, c
   search.frame_rate = frame_rate;
   MW_ASSIGN_OR_RETURN(const TransitionSearchResult found,
                       find_transitions(a_features, b_features, range, search, candidates));
+  if (found.transitions.empty()) return Error{"the transition search found no pair of end poses"};
   JoinCandidate candidate;
   candidate.end_poses = found.transitions.front();
   candidate.end_poses.a_frame += a_part.first;
@@ -170,9 +172,27 @@ Result<JoinCandidate> search_best_join(const ClipInput& a, const ClipInput& b, c
   return candidate;
 }
 
+// The clip at the composition's frame rate; refused, before it is made, when it would be longer than a
+// composition may be.
 Result<Motion> at_frame_rate(const Motion& motion, double frame_rate) {
-  if (std::abs(motion.frame_rate - frame_rate) <= 1e-6 * frame_rate) return motion;
+  const bool same_rate = std::abs(motion.frame_rate - frame_rate) <= 1e-6 * frame_rate;
+  const int64_t frames = same_rate ? motion.frame_count : resampled_frame_count(motion, frame_rate);
+  if (frames > kMaxCompositionFrames) {
+    std::string what = std::to_string(frames) + " frames";
+    if (!same_rate)
+      what +=
+          " when resampled from " + format_fixed(motion.frame_rate, 2) + " to " + format_fixed(frame_rate, 2) + " fps";
+    return Error{what + ", more than the " + std::to_string(kMaxCompositionFrames) + " a composition may have"};
+  }
+  if (same_rate) return motion;
   return resample(motion, frame_rate);
+}
+
+// Refuses a join whose output would be longer than a composition may be, before it is made.
+Status check_composed_length(const TransitionLayout& layout) {
+  if (layout.output_frames <= kMaxCompositionFrames) return {};
+  return Error{"the join would make " + std::to_string(layout.output_frames) + " frames, more than the " +
+               std::to_string(kMaxCompositionFrames) + " a composition may have"};
 }
 
 WindowSampling sampling_for(const Skeleton& skeleton, const Motion& motion, const JoinSettings& settings) {
@@ -223,6 +243,9 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
       break;
     }
   }
+  auto layout = plan_transition(a_motion.frame_count, b_motion.frame_count, report.join, settings.policy, h);
+  if (!layout) return Error{b.name + ": " + layout.error().message};
+  if (Status fits = check_composed_length(*layout); !fits) return Error{b.name + ": " + fits.error().message};
   InterpolationOptions interpolation;
   interpolation.policy = settings.policy;
   interpolation.transition_frames = h;

@@ -21,6 +21,11 @@
 
 namespace mw {
 
+// The most frames a composition (and so a transition) may have: 100,000, about 14 minutes at 120 fps but 10 s at
+// 10,000 fps. A clip resampled to the composition's rate, and the motion a join would make, are checked against it
+// before any of the work is done (a short take at 10,000 fps once had B resampled to 400,000 frames, 805 MB).
+inline constexpr int kMaxCompositionFrames = 100000;
+
 // A clip to compose: its motion and, when it has one, its score (generated otherwise).
 struct SourceClip {
   std::string name;  // "clip:3", "walk.bvh": names it in reports and generated scores

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "motion/text_scan.h"
+
 namespace mw {
 namespace {
 
@@ -29,8 +31,9 @@ Result<JoinSettings> read_join(const Json& node, std::string_view file_name, con
       if (!policy) return field_error(file_name, at, "unknown policy '" + value.get<std::string>() + "'");
       join.policy = *policy;
     } else if (key == "frames") {
-      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > 100000) {
-        return field_error(file_name, at, "must be a whole number of frames >= 0");
+      if (!value.is_number_integer() || value.get<int64_t>() < 0 || value.get<int64_t>() > kMaxCompositionFrames) {
+        return field_error(file_name, at,
+                           "must be a whole number of frames from 0 to " + std::to_string(kMaxCompositionFrames));
       }
       join.transition_frames = value.get<int>();
     } else if (key == "join") {
@@ -94,6 +97,7 @@ Json write_join(const JoinSettings& join) {
 }  // namespace
 
 Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
+  if (Status shallow = check_json_depth(text, file_name); !shallow) return shallow.error();
   Json document;
   try {
     document = Json::parse(text);

@@ -122,6 +122,16 @@ Result<TransitionSearchResult> find_transitions(const WindowFeatures& a, const W
     std::vector<int> rows, columns;
     for (int i = range.a_begin + stride / 2; i < range.a_end; i += stride) rows.push_back(i);
     for (int j = range.b_begin + stride / 2; j < range.b_end; j += stride) columns.push_back(j);
+    // The grid's first row and column are half a step in: a side shorter than that has no cell at all (a take of
+    // a few frames at 10,000 fps, whose step is 667 frames).
+    if (rows.empty() || columns.empty()) {
+      const bool a_short = rows.empty();
+      const int frames = a_short ? range.a_end - range.a_begin : range.b_end - range.b_begin;
+      return Error{std::string(a_short ? "A" : "B") + "'s transition search range has " + std::to_string(frames) +
+                   " frame(s), too few for the coarse search's grid step of " + std::to_string(stride) +
+                   " frames: it needs at least " + std::to_string(stride / 2 + 1) +
+                   " (or a step of 1, which scans every pair)"};
+    }
     // The coarse_keep best cells so far, worst on top.
     const size_t keep = size_t(std::max(1, options.coarse_keep));
     std::priority_queue<Transition, std::vector<Transition>, decltype(&by_distance)> best_cells(&by_distance);

@@ -7,12 +7,14 @@
 #include <nlohmann/json.hpp>
 
 #include "index/pose_feature_matrix.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 namespace {
 
 Result<std::string> read_content_label(const std::filesystem::path& json_path) {
   MW_ASSIGN_OR_RETURN(const std::string text, read_file_bytes(json_path));
+  MW_TRY(check_json_depth(text, json_path.string()));
   const nlohmann::json labels = nlohmann::json::parse(text, nullptr, false);
   if (labels.is_discarded() || !labels.is_object() || !labels.contains("content") ||
       !labels["content"].is_number_integer()) {

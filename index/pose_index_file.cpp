@@ -11,6 +11,7 @@
 #include "index/impl/pose_index_impl.h"
 #include "index/pose_index.h"
 #include "motion/file_io.h"
+#include "motion/text_scan.h"
 
 namespace mw {
 
@@ -183,6 +184,7 @@ Result<Header> read_header(FILE* file, const std::string& label) {
   if (header_bytes > (64u << 20)) return Error{label + ": damaged header"};
   std::string text(header_bytes, '\0');
   if (std::fread(text.data(), 1, text.size(), file) != text.size()) return Error{label + ": truncated header"};
+  if (json_too_deep_at(text)) return Error{label + ": damaged header (JSON nested too deep)"};
   const json document = json::parse(text, nullptr, false);
   if (document.is_discarded()) return Error{label + ": damaged header"};
   auto info = info_from_json(document);

@@ -1,6 +1,8 @@
 #include "motion/motion_ops.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 namespace mw {
@@ -10,8 +12,11 @@ Result<Motion> resample(const Motion& motion, double frame_rate) {
     return Error{"resample: frame rate must be a positive number, got " + std::to_string(frame_rate)};
   }
   if (motion.frame_count == 0 || !(motion.frame_rate > 0.0)) return Error{"resample: the motion has no frames"};
-  const double last_time_s = (motion.frame_count - 1) / motion.frame_rate;
-  const int frames = static_cast<int>(std::floor(last_time_s * frame_rate + 1e-9)) + 1;
+  const int64_t count = resampled_frame_count(motion, frame_rate);
+  if (count > std::numeric_limits<int>::max()) {
+    return Error{"resample: " + std::to_string(count) + " frames are more than a motion holds"};
+  }
+  const int frames = static_cast<int>(count);
   Motion out;
   out.frame_rate = frame_rate;
   out.allocate(frames, motion.joint_count, motion.translated_joints);
@@ -30,6 +35,15 @@ Result<Motion> resample(const Motion& motion, double frame_rate) {
     }
   }
   return out;
+}
+
+int64_t resampled_frame_count(const Motion& motion, double frame_rate) {
+  if (motion.frame_count <= 0 || !(motion.frame_rate > 0.0) || !(frame_rate > 0.0) || !std::isfinite(frame_rate)) {
+    return 0;
+  }
+  const double last_time_s = (motion.frame_count - 1) / motion.frame_rate;
+  const double frames = std::floor(last_time_s * frame_rate + 1e-9) + 1;
+  return frames >= 9.0e18 ? INT64_MAX : static_cast<int64_t>(frames);
 }
 
 Result<Motion> extract_frames(const Motion& motion, int begin, int end) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include "compose_test_support.h"
@@ -99,6 +100,26 @@ TEST(RefineAlignment, RobustLossLowersTheCostAgainstAnOutlierJoint) {
 }
 
 TEST(RefineAlignment, RefusesAnEmptyWindow) { EXPECT_FALSE(refine_alignment({}, {}, {}).ok()); }
+
+// The hardening issue: a Ceres failure is one line of text, without Ceres' report or pointer addresses.
+TEST(RefineAlignment, ASolverFailureIsOneLine) {
+  WindowPoints points;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 4; ++k) {
+    points.a_positions.push_back({nan, 1.0, k * 0.1});
+    points.b_positions.push_back({0.0, 1.0, k * 0.1});
+    points.a_velocities.push_back({0.0, 0.0, 0.0});
+    points.b_velocities.push_back({0.0, 0.0, 0.0});
+    points.weights.push_back(1.0);
+  }
+  auto refined = refine_alignment(points, {}, {});
+  ASSERT_FALSE(refined.ok());
+  const std::string& message = refined.error().message;
+  EXPECT_EQ(message.rfind("alignment refinement failed (", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(message.find("0x"), std::string::npos) << message;
+  EXPECT_LE(message.size(), 220u) << message;
+}
 
 }  // namespace
 }  // namespace mw

@@ -138,5 +138,43 @@ TEST(FindTransitions, RefusesAnEmptyRange) {
   EXPECT_FALSE(find_transitions(a, b, {0, 11, 0, 10}, {}).ok());
 }
 
+// The hardening issue: `motionwave compose A B` with A a short take at 10,000 fps crashed (the coarse grid, whose
+// step is a fifteenth of a second, had no row in A's 10 frames, and the empty result was taken for a success);
+// and B was resampled to 10,000 fps whatever its length.
+TEST(FindTransitions, AShortTakeAt10000FpsIsAClearError) {
+  const ParsedMotion source = load_sample("bvh/cmu05/005_02.bvh");  // 60 fps
+  SourceClip a{"a", source.skeleton, cut_or_die(source.motion, 0, 10), std::nullopt};
+  a.motion.frame_rate = 10000.0;
+  const SourceClip b{"b", source.skeleton, cut_or_die(source.motion, 100, 300), std::nullopt};  // 3.3 s
+  auto composed = compose_clips(a, b, JoinSettings{});
+  ASSERT_FALSE(composed.ok());
+  EXPECT_EQ(composed.error().message,
+            "b: A's transition search range has 10 frame(s), too few for the coarse search's grid step of 667 "
+            "frames: it needs at least 334 (or a step of 1, which scans every pair)");
+  auto best = find_best_join(a, b, JoinSettings{});
+  ASSERT_FALSE(best.ok());
+}
+
+TEST(FindTransitions, ACompositionLongerThanTheLimitIsRefusedBeforeItIsMade) {
+  const ParsedMotion source = load_sample("amc/cmu86/86_01.amc");  // 4,579 frames at 120 fps
+  SourceClip a{"a", source.skeleton, cut_or_die(source.motion, 0, 10), std::nullopt};
+  a.motion.frame_rate = 10000.0;
+  const SourceClip b{"86_01.amc", source.skeleton, source.motion, std::nullopt};
+  JoinSettings end_join;
+  end_join.join = JoinMode::End;
+  auto resampled = compose_clips(a, b, end_join);
+  ASSERT_FALSE(resampled.ok());
+  EXPECT_EQ(resampled.error().message,
+            "86_01.amc: 381501 frames when resampled from 120.00 to 10000.00 fps, more than the 100000 a composition "
+            "may have");
+  // At its own rate B fits, but not with 95,000 interpolation frames after all of A.
+  JoinSettings long_transition = end_join;
+  long_transition.transition_frames = 95000;
+  auto too_long = compose_clips(b, b, long_transition);
+  ASSERT_FALSE(too_long.ok());
+  EXPECT_EQ(too_long.error().message,
+            "86_01.amc: the join would make 104158 frames, more than the 100000 a composition may have");
+}
+
 }  // namespace
 }  // namespace mw
