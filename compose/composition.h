@@ -21,6 +21,13 @@
 
 namespace mw {
 
+// The most frames a composition may have: 1,000,000, over two hours at 120 fps (so an hour-long take composes),
+// and the most a clip is resampled up to meet the composition's rate (A's): 4 times its own (a 30 fps capture
+// joined to a 120 fps one). Both are checked before any of the work is done: a short take at 10,000 fps once had a
+// 120 fps B resampled to 400,000 frames (805 MB, more than two minutes).
+inline constexpr int kMaxCompositionFrames = 1000000;
+inline constexpr double kMaxUpsampling = 4.0;
+
 // A clip to compose: its motion and, when it has one, its score (generated otherwise).
 struct SourceClip {
   std::string name;  // "clip:3", "walk.bvh": names it in reports and generated scores

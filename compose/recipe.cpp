@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "motion/text_scan.h"
+
 namespace mw {
 namespace {
 
@@ -105,6 +107,7 @@ Result<JoinSettings> read_join_settings(const nlohmann::ordered_json& node, std:
 }
 
 Result<Recipe> read_recipe(std::string_view text, std::string_view file_name) {
+  if (Status shallow = check_json_depth(text, file_name); !shallow) return shallow.error();
   Json document;
   try {
     document = Json::parse(text);
