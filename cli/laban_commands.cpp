@@ -9,7 +9,7 @@
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "laban/generate.h"
-#include "laban/kinect_csv.h"
+#include "motion/kinect_csv.h"
 #include "laban/query.h"
 #include "laban/score_file.h"
 #include "laban/splice.h"

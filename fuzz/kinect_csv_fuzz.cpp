@@ -4,7 +4,7 @@
 
 #include "fuzz/fuzz_support.h"
 #include "laban/generate.h"
-#include "laban/kinect_csv.h"
+#include "motion/kinect_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto capture = mw::read_kinect_csv(mw::fuzz::as_text(data, size), "fuzz.csv");

@@ -3,7 +3,6 @@ add_library(mw_laban STATIC
   json_util.cpp
   native_json.cpp
   labanotationsuite_json.cpp
-  kinect_csv.cpp
   body_frame.cpp
   key_poses.cpp
   generate.cpp

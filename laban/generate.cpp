@@ -327,12 +327,10 @@ Result<Score> generate_score(const PositionCapture& capture, const GenerateOptio
 
 Result<Score> generate_file_score(const std::filesystem::path& path, const GenerateOptions& options,
                                   std::vector<std::string>* warnings) {
-  if (lower_extension(path) == ".csv") {
-    MW_ASSIGN_OR_RETURN(const PositionCapture capture, read_kinect_csv_file(path));
-    return generate_score(capture, options, warnings);
-  }
-  MW_ASSIGN_OR_RETURN(const ParsedMotion parsed, read_motion_file(path));
-  return generate_score(parsed.skeleton, parsed.motion, options, warnings);
+  // Any kind of motion file: a skeleton's motion, or joint positions (a Kinect CSV).
+  MW_ASSIGN_OR_RETURN(const MotionFile file, read_motion_source(path));
+  if (file.positions) return generate_score(*file.positions, options, warnings);
+  return generate_score(file.motion->skeleton, file.motion->motion, options, warnings);
 }
 
 }  // namespace mw

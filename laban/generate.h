@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "laban/key_poses.h"
-#include "laban/kinect_csv.h"
+#include "motion/kinect_csv.h"
 #include "laban/score.h"
 #include "laban/supports.h"
 #include "motion/joint_roles.h"

@@ -8,6 +8,7 @@ add_library(mw_motion STATIC
   units.cpp
   file_io.cpp
   motion_file.cpp
+  kinect_csv.cpp
   text_scan.cpp
   bvh_reader.cpp
   bvh_writer.cpp

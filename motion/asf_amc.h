@@ -3,7 +3,8 @@
 
 #include <string_view>
 
-#include "motion/motion_file.h"
+#include "motion/parsed_motion.h"
+#include "motion/result.h"
 
 namespace mw {
 

@@ -8,6 +8,7 @@
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
 #include "motion/file_io.h"
+#include "motion/kinect_csv.h"
 #include "motion/text_scan.h"
 
 namespace mw {
@@ -39,30 +40,102 @@ Result<std::filesystem::path> find_asf_for(const std::filesystem::path& amc_path
                ErrorKind::MissingInput};
 }
 
+namespace {
+
+Result<MotionFile> read_bvh_source(const std::filesystem::path& path, std::string bytes, const ReadOptions& options,
+                                   const std::optional<std::filesystem::path>&) {
+  MotionFile out;
+  MW_ASSIGN_OR_RETURN(out.motion, read_bvh(bytes, path.string(), options));
+  out.files.push_back({path.filename().string(), std::move(bytes)});
+  return out;
+}
+
+// The AMC with its ASF (the companion given, else found beside it), both kept as read.
+Result<MotionFile> read_amc_source(const std::filesystem::path& path, std::string bytes, const ReadOptions& options,
+                                   const std::optional<std::filesystem::path>& companion) {
+  std::filesystem::path asf;
+  if (companion) {
+    asf = *companion;
+  } else {
+    MW_ASSIGN_OR_RETURN(asf, find_asf_for(path));
+  }
+  MW_ASSIGN_OR_RETURN(std::string asf_bytes, read_file_bytes(asf));
+  MotionFile out;
+  MW_ASSIGN_OR_RETURN(out.motion, read_asf_amc(asf_bytes, asf.string(), bytes, path.string(), options));
+  out.files.push_back({path.filename().string(), std::move(bytes)});
+  out.files.push_back({asf.filename().string(), std::move(asf_bytes)});
+  return out;
+}
+
+Result<MotionFile> read_kinect_source(const std::filesystem::path& path, std::string bytes, const ReadOptions&,
+                                      const std::optional<std::filesystem::path>&) {
+  MotionFile out;
+  MW_ASSIGN_OR_RETURN(out.positions, read_kinect_csv(bytes, path.string()));
+  out.files.push_back({path.filename().string(), std::move(bytes)});
+  return out;
+}
+
+// The table: a new format is one row here and its reader.
+constexpr MotionFormat kFormats[] = {
+    {".bvh", "BVH", true, read_bvh_source},
+    {".amc", "ASF/AMC", true, read_amc_source},
+    {".csv", "Kinect CSV", false, read_kinect_source},
+};
+
+}  // namespace
+
+std::span<const MotionFormat> motion_formats() { return kFormats; }
+
+const MotionFormat* find_motion_format(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  for (const MotionFormat& format : kFormats) {
+    if (format.extension == ext) return &format;
+  }
+  return nullptr;
+}
+
+std::string motion_format_list(bool skeleton_only) {
+  std::vector<std::string> names;
+  for (const MotionFormat& format : kFormats) {
+    if (!skeleton_only || format.has_skeleton) {
+      names.push_back(std::string(format.kind) + " (" + std::string(format.extension) + ")");
+    }
+  }
+  std::string out;
+  for (size_t k = 0; k < names.size(); ++k) out += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
+  return out;
+}
+
+Result<MotionFile> read_motion_source(const std::filesystem::path& path, std::string bytes, const ReadOptions& options,
+                                      const std::optional<std::filesystem::path>& companion) {
+  const MotionFormat* format = find_motion_format(path);
+  if (!format) {
+    const std::string ext = lower_extension(path);
+    return Error{path.string() + ": " + (ext.empty() ? std::string("a file without an extension") : "'" + ext + "'") +
+                     " is no kind of motion file MotionWave reads; it reads " + motion_format_list(),
+                 ErrorKind::Invalid};
+  }
+  MW_ASSIGN_OR_RETURN(MotionFile out, format->read(path, std::move(bytes), options, companion));
+  out.kind = format->kind;
+  return out;
+}
+
+Result<MotionFile> read_motion_source(const std::filesystem::path& path, const ReadOptions& options,
+                                      const std::optional<std::filesystem::path>& companion) {
+  if (!find_motion_format(path)) return read_motion_source(path, std::string(), options, companion);
+  MW_ASSIGN_OR_RETURN(std::string bytes, read_file_bytes(path));
+  return read_motion_source(path, std::move(bytes), options, companion);
+}
+
 Result<ParsedMotion> read_motion_file(const std::filesystem::path& path, const ReadOptions& options,
                                       const std::optional<std::filesystem::path>& asf_path) {
-  const std::string ext = lower_extension(path);
-  if (ext == ".bvh") {
-    auto bytes = read_file_bytes(path);
-    if (!bytes) return bytes.error();
-    return read_bvh(*bytes, path.string(), options);
+  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_source(path, options, asf_path));
+  if (!file.motion) {
+    return Error{path.string() + ": a " + std::string(file.kind) +
+                     " file holds joint positions only, no skeleton; a skeleton comes from " + motion_format_list(true),
+                 ErrorKind::Invalid};
   }
-  if (ext == ".amc") {
-    std::filesystem::path asf;
-    if (asf_path) {
-      asf = *asf_path;
-    } else {
-      auto found = find_asf_for(path);
-      if (!found) return found.error();
-      asf = *found;
-    }
-    auto asf_bytes = read_file_bytes(asf);
-    if (!asf_bytes) return asf_bytes.error();
-    auto amc_bytes = read_file_bytes(path);
-    if (!amc_bytes) return amc_bytes.error();
-    return read_asf_amc(*asf_bytes, asf.string(), *amc_bytes, path.string(), options);
-  }
-  return Error{path.string() + ": unsupported file type '" + ext + "': expected .bvh or .amc"};
+  return std::move(*file.motion);
 }
 
 }  // namespace mw

@@ -3,8 +3,7 @@
 #include <algorithm>
 
 #include "db/sha256.h"
-#include "motion/asf_amc.h"
-#include "motion/bvh.h"
+#include "motion/motion_file.h"
 #include "motion/text_scan.h"
 #include "workflow/manifest.h"
 #include "workflow/segment_take.h"
@@ -12,9 +11,10 @@
 namespace mw::workflow {
 namespace {
 
+// A file a folder's import takes: one of a kind that gives a skeleton (motion/motion_file.h's table).
 bool is_motion_file(const std::filesystem::path& path) {
-  const std::string ext = lower_extension(path);
-  return ext == ".bvh" || ext == ".amc";
+  const MotionFormat* format = find_motion_format(path);
+  return format != nullptr && format->has_skeleton;
 }
 
 // "a; b ;c" -> {"a", "b", "c"}: a manifest's list columns (performer, tags).
@@ -44,11 +44,24 @@ void expand(const ImportItem& item, ImportPlan& plan) {
   std::error_code ec;
   if (std::filesystem::is_directory(item.path, ec)) {
     std::vector<std::filesystem::path> found;
+    std::vector<std::filesystem::path> others;
     for (auto it = std::filesystem::recursive_directory_iterator(item.path, ec);
          !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-      if (it->is_regular_file() && is_motion_file(it->path())) found.push_back(it->path());
+      if (!it->is_regular_file()) continue;
+      (is_motion_file(it->path()) ? found : others).push_back(it->path());
     }
     std::sort(found.begin(), found.end());
+    if (found.empty()) {
+      // A folder that yields nothing is a failure, not "0 imported": say what it held and what is read.
+      std::sort(others.begin(), others.end());
+      std::string held = others.empty() ? "no files"
+                                        : std::to_string(others.size()) + " file(s) of other kinds, such as " +
+                                              others.front().filename().string();
+      plan.failures.push_back(
+          {item.path.string(), with_origin(item, item.path.string() + ": no motion file to import (" + held +
+                                                     "); import reads " + motion_format_list(true))});
+      return;
+    }
     for (const auto& path : found) {
       ImportItem file = item;
       file.path = path;
@@ -63,35 +76,24 @@ void expand(const ImportItem& item, ImportPlan& plan) {
   plan.items.push_back(item);
 }
 
-// The motion read from an item's bytes, and the companion file it needed (an AMC's ASF), kept with the take.
-struct ReadItem {
-  ParsedMotion parsed;
-  std::string companion_name;
-  std::string companion_bytes;
-};
-
-Result<ReadItem> read_item(const ImportItem& item, std::string_view bytes, const ImportFileOptions& options) {
+// The motion read from an item's bytes through the front door (motion/motion_file.h), with every file it was
+// read from (an AMC's ASF too, kept with the take byte for byte).
+Result<MotionFile> read_item(const ImportItem& item, std::string bytes, const ImportFileOptions& options) {
   ReadOptions read = options.read;
   if (const std::string unit_text = field(item, "unit"); !unit_text.empty()) {
     MW_ASSIGN_OR_RETURN(read.unit, parse_length_unit(unit_text));
   }
-  const std::string path = item.path.string();
-  ReadItem out;
-  if (lower_extension(item.path) != ".amc") {
-    MW_ASSIGN_OR_RETURN(out.parsed, read_bvh(bytes, path, read));
-    return out;
+  std::optional<std::filesystem::path> companion;
+  if (const std::string a = field(item, "asf"); !a.empty()) companion = a;
+  if (options.asf) companion = options.asf;
+  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_source(item.path, std::move(bytes), read, companion));
+  if (!file.motion) {
+    return Error{item.path.string() + ": a " + std::string(file.kind) +
+                     " file holds joint positions only, no skeleton, so it is not imported as a take; import " +
+                     motion_format_list(true),
+                 ErrorKind::Invalid};
   }
-  std::optional<std::filesystem::path> asf;
-  if (const std::string a = field(item, "asf"); !a.empty()) asf = a;
-  if (options.asf) asf = options.asf;
-  if (!asf) {
-    MW_ASSIGN_OR_RETURN(asf, find_asf_for(item.path));
-  }
-  MW_ASSIGN_OR_RETURN(out.companion_bytes, read_file_bytes(*asf));
-  MW_ASSIGN_OR_RETURN(out.parsed, read_asf_amc(out.companion_bytes, asf->string(), bytes, path, read));
-  // The ASF is archived with the take, byte for byte, as the AMC is.
-  out.companion_name = asf->filename().string();
-  return out;
+  return file;
 }
 
 }  // namespace
@@ -163,28 +165,30 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
       return out;
     }
   }
-  auto read = read_item(item, *bytes, options);
+  auto read = read_item(item, std::move(*bytes), options);
   if (!read) return fail(read.error());
   ImportOptions import_options;
   import_options.keep_going = options.keep_going;
-  if (!read->companion_name.empty())
-    import_options.companion_files.push_back({read->companion_name, read->companion_bytes});
-  auto result = library.import_take(import_metadata(item), out.name, *bytes, read->parsed, import_options);
+  for (size_t k = 1; k < read->files.size(); ++k) {
+    import_options.companion_files.push_back({read->files[k].name, read->files[k].bytes});
+  }
+  const ParsedMotion& parsed = *read->motion;
+  auto result = library.import_take(import_metadata(item), out.name, read->files.front().bytes, parsed, import_options);
   if (!result) return fail(result.error());
   out.outcome = result->outcome;
   out.take_id = result->take_id;
   if (result->outcome == ImportOutcome::Skipped) return out;
-  out.frames = read->parsed.motion.frame_count;
-  out.frame_rate = read->parsed.motion.frame_rate;
-  out.joints = read->parsed.skeleton.joint_count();
-  out.unit = read->parsed.unit_source;
-  out.unit_in_doubt = read->parsed.unit_in_doubt;
+  out.frames = parsed.motion.frame_count;
+  out.frame_rate = parsed.motion.frame_rate;
+  out.joints = parsed.skeleton.joint_count();
+  out.unit = parsed.unit_source;
+  out.unit_in_doubt = parsed.unit_in_doubt;
   out.warnings = std::move(result->warnings);
   if (options.segment) {
     // A second transaction: if it fails, the take stays imported without clips and the failure is reported.
     auto segmented = [&]() -> Result<SegmentedTake> {
       MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(result->take_id));
-      return segment_take_into_clips(library, take, read->parsed, default_segment_options(*options.segment), false);
+      return segment_take_into_clips(library, take, parsed, default_segment_options(*options.segment), false);
     }();
     if (segmented) {
       out.clips = segmented->clip_ids.size();

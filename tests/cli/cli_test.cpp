@@ -98,6 +98,25 @@ TEST_F(Cli, GoodFilesAreImportedBesideAFailingOne) {
             std::string::npos);
 }
 
+// Files of other kinds are named as such (not read as BVH), and a folder that yields nothing is a failure.
+TEST_F(Cli, FilesOfUnknownKindsAreNamedAndAnEmptyFolderFails) {
+  const std::filesystem::path folder = dir_ / "others";
+  std::filesystem::create_directories(folder);
+  std::filesystem::copy_file(data_path("bvh/wspr/walk.bvh"), folder / "walk.tsv");
+  std::filesystem::copy_file(data_path("laban/labanotationsuite/kinect/Ges01_wavehand.csv"), folder / "wave.csv");
+  for (const char* name : {"walk.tsv", "wave.csv"}) {
+    const RunResult single = run({"import", (folder / name).string()});
+    EXPECT_EQ(single.status, 1) << name;
+    EXPECT_EQ(single.err.find("HIERARCHY"), std::string::npos) << single.err;
+    EXPECT_NE(single.err.find("BVH (.bvh)"), std::string::npos) << single.err;
+  }
+  EXPECT_NE(run({"import", (folder / "wave.csv").string()}).err.find("joint positions only"), std::string::npos);
+  const RunResult whole = run({"import", folder.string()});
+  EXPECT_EQ(whole.status, 1) << whole.out;
+  EXPECT_NE(whole.err.find("no motion file to import (2 file(s) of other kinds"), std::string::npos) << whole.err;
+  EXPECT_NE(whole.out.find("0 imported, 0 skipped, 1 failed"), std::string::npos) << whole.out;
+}
+
 TEST_F(Cli, ExportOriginalGivesTheBytesBackAndBvhTheMotion) {
   const std::filesystem::path amc = data_path("amc/cmu86/86_01.amc");
   const json report = run_json({"import", amc.string(), "--performer", "CMU subject 86"});

@@ -5,7 +5,6 @@ mw_add_gtest(laban_tests
     labanotationsuite_json_test.cpp
     agreement_test.cpp
     lbn_test.cpp
-    kinect_csv_test.cpp
     body_frame_test.cpp
     generate_test.cpp
     svg_render_test.cpp

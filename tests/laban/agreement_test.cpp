@@ -8,7 +8,7 @@
 #include <string>
 
 #include "laban/generate.h"
-#include "laban/kinect_csv.h"
+#include "motion/kinect_csv.h"
 #include "laban/labanotationsuite_json.h"
 
 namespace mw {

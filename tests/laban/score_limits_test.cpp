@@ -6,7 +6,7 @@
 #include <string>
 
 #include "common/test_data.h"
-#include "laban/kinect_csv.h"
+#include "motion/kinect_csv.h"
 #include "laban/native_json.h"
 #include "laban/score.h"
 #include "laban/score_file.h"

@@ -15,4 +15,6 @@ mw_add_gtest(motion_tests
     body_frame_test.cpp
     smoothing_test.cpp
     text_scan_test.cpp
+    kinect_csv_test.cpp
+    motion_file_test.cpp
   LIBS mw_motion)

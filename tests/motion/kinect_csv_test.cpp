@@ -1,4 +1,4 @@
-#include "laban/kinect_csv.h"
+#include "motion/kinect_csv.h"
 
 #include <gtest/gtest.h>
 
