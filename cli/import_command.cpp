@@ -54,7 +54,9 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
     return;
   }
   for (const std::string& warning : result->warnings) context.error("warning: " + path + ": " + warning);
-  if (result->unit_in_doubt) context.error("warning: " + path + ": check the length unit, or give it with --unit");
+  if (result->unit_in_doubt) {
+    context.error("warning: " + path + ": check the length unit, or give it with --unit (" + result->unit + ")");
+  }
   report.imported.push_back({{"take", result->take_id},
                              {"name", result->name},
                              {"path", path},

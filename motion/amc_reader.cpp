@@ -339,10 +339,11 @@ Result<ParsedMotion> read_asf_amc(std::string_view asf_text, std::string_view as
   parsed.motion = std::move(*motion);
   parsed.unit_source = options.unit ? "given" : "ASF units";
   const double height_m = parsed.skeleton.rest_height();
-  if (height_m < kMinHumanHeightM || height_m > kMaxHumanHeightM) {
-    char note[160];
-    std::snprintf(note, sizeof note, "; rest height %.2f m is outside a standing human's %.1f-%.1f m", height_m,
-                  kMinHumanHeightM, kMaxHumanHeightM);
+  if (height_doubts_unit(height_m)) {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "; rest height %.3f m is outside %.1f-%.1f m, where a wrong unit (by 2.54 or 10) would put it",
+                  height_m, kMinPlausibleHeightM, kMaxPlausibleHeightM);
     parsed.unit_source += note;
     parsed.unit_in_doubt = !options.unit;
   }

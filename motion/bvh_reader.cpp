@@ -525,11 +525,12 @@ Result<ParsedMotion> Parser::run(const ReadOptions& options) {
     const UnitGuess guess = infer_length_unit(height);
     metres_per_source_unit = metres_per_unit(guess.unit);
     char buffer[160];
-    std::snprintf(buffer, sizeof buffer, "inferred: %s (standing height %.2f m%s)",
+    const bool doubt = height_doubts_unit(guess.height_m);
+    std::snprintf(buffer, sizeof buffer, "inferred: %s (standing height %.3f m%s)",
                   std::string(length_unit_name(guess.unit)).c_str(), guess.height_m,
-                  guess.plausible ? "" : "; outside 1.4-2.1 m: check the unit");
+                  doubt ? "; outside 0.9-2.8 m, where a wrong unit (by 2.54 or 10) would put it: check the unit" : "");
     parsed.unit_source = buffer;
-    parsed.unit_in_doubt = !guess.plausible;
+    parsed.unit_in_doubt = doubt;
   }
   // Recorded with the take (the library keeps unit_source), so which reading was chosen can be seen later.
   if (skeleton.joints[0].has_position_channels()) {

@@ -17,9 +17,18 @@ Result<LengthUnit> parse_length_unit(std::string_view text);  // "m", "cm", "mm"
 std::string_view length_unit_name(LengthUnit unit);
 double metres_per_unit(LengthUnit unit);
 
-// A standing human is 1.4 to 2.1 m tall.
+// A standing human is 1.4 to 2.1 m tall: the range a unit is chosen in.
 inline constexpr double kMinHumanHeightM = 1.4;
 inline constexpr double kMaxHumanHeightM = 2.1;
+// Evidence that a unit is wrong: a height outside 0.9-2.8 m. Units differ by factors of 2.54 (inch, cm) or 10, so a
+// wrong one moves a dancer's height out of this range, while raised arms, a crouching or elderly style, or a child
+// move the estimate a little below 1.4 m and are no such evidence (14 of 24 held-out files warned with 1.4 m).
+inline constexpr double kMinPlausibleHeightM = 0.9;
+inline constexpr double kMaxPlausibleHeightM = 2.8;
+// Whether a height in metres is evidence of a wrong length unit.
+inline bool height_doubts_unit(double height_m) {
+  return !(height_m >= kMinPlausibleHeightM && height_m <= kMaxPlausibleHeightM);
+}
 
 struct UnitGuess {
   LengthUnit unit = LengthUnit::Metre;

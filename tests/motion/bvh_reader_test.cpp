@@ -104,6 +104,20 @@ TEST(BvhReader, Cmu05TakesAre60FpsWithCmusFrameCountsAndStandUpright) {
   }
 }
 
+// A standing height a little under 1.4 m (131_03's, printed as 1.40 m) is no evidence of a wrong unit: no doubt,
+// as for every take of data/; a unit that is wrong by a factor of 10 is.
+TEST(BvhReader, OnlyEvidenceOfAWrongUnitIsDoubted) {
+  for (const char* file : {"bvh/cmu131/131_03.bvh", "bvh/cmu05/005_02.bvh", "bvh/wspr/walk.bvh"}) {
+    auto parsed = read_motion_file(data_path(file));
+    ASSERT_TRUE(parsed.ok()) << file;
+    EXPECT_FALSE(parsed->unit_in_doubt) << file << ": " << parsed->unit_source;
+  }
+  EXPECT_FALSE(height_doubts_unit(1.2));
+  EXPECT_TRUE(height_doubts_unit(0.79));  // HDM_bk.asf's stated length
+  EXPECT_TRUE(height_doubts_unit(4.3));   // 1.7 m read in inches as centimetres' 2.54 times
+  EXPECT_TRUE(height_doubts_unit(0.17));  // millimetres read as centimetres
+}
+
 TEST(BvhReader, CmuUnitsAreInferredForTheWalk) {
   auto parsed = read_motion_file(data_path("bvh/wspr/walk.bvh"));
   ASSERT_TRUE(parsed.ok());

@@ -4,20 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "common/test_data.h"
 
 namespace mw::testing {
 namespace {
-
-std::string disk_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
 
 TEST(MotionFile, OneTableOfKinds) {
   std::vector<std::string> extensions;
@@ -37,7 +27,7 @@ TEST(MotionFile, ReturnsEveryFileItReadAsRead) {
   ASSERT_TRUE(bvh->motion);
   ASSERT_EQ(bvh->files.size(), 1u);
   EXPECT_EQ(bvh->files[0].name, "walk.bvh");
-  EXPECT_TRUE(bvh->files[0].bytes == disk_bytes(data_path("bvh/wspr/walk.bvh")));
+  EXPECT_TRUE(bvh->files[0].bytes == *read_file_bytes(data_path("bvh/wspr/walk.bvh")));
 
   auto amc = read_motion_source(data_path("amc/cmu86/86_01.amc"));
   ASSERT_TRUE(amc.ok()) << amc.error().message;
@@ -45,7 +35,7 @@ TEST(MotionFile, ReturnsEveryFileItReadAsRead) {
   ASSERT_EQ(amc->files.size(), 2u);
   EXPECT_EQ(amc->files[0].name, "86_01.amc");
   EXPECT_EQ(amc->files[1].name, "86.asf");
-  EXPECT_TRUE(amc->files[1].bytes == disk_bytes(data_path("amc/cmu86/86.asf")));
+  EXPECT_TRUE(amc->files[1].bytes == *read_file_bytes(data_path("amc/cmu86/86.asf")));
   // The same motion as the skeleton reader's own answer.
   auto parsed = read_motion_file(data_path("amc/cmu86/86_01.amc"));
   ASSERT_TRUE(parsed.ok());

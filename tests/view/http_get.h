@@ -22,21 +22,28 @@ struct HttpReply {
   }
 };
 
-// `headers` are sent as given, after a Host header naming 127.0.0.1 and the port unless they hold one of their
-// own ("Host" with an empty value sends none).
-inline HttpReply http_request(int port, const std::string& method, const std::string& target, const std::string& body,
-                              const std::map<std::string, std::string>& headers) {
-  HttpReply reply;
+// A TCP connection to 127.0.0.1:port, or -1.
+inline int connect_loopback(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return reply;
+  if (fd < 0) return -1;
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_port = htons(static_cast<uint16_t>(port));
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
     close(fd);
-    return reply;
+    return -1;
   }
+  return fd;
+}
+
+// `headers` are sent as given, after a Host header naming 127.0.0.1 and the port unless they hold one of their
+// own ("Host" with an empty value sends none).
+inline HttpReply http_request(int port, const std::string& method, const std::string& target, const std::string& body,
+                              const std::map<std::string, std::string>& headers) {
+  HttpReply reply;
+  const int fd = connect_loopback(port);
+  if (fd < 0) return reply;
   std::string request = method + " " + target + " HTTP/1.1\r\nConnection: close\r\n";
   const auto host = headers.find("Host");
   if (host == headers.end()) {

@@ -72,19 +72,6 @@ class ServerGuardTest : public ::testing::Test {
   std::filesystem::path library_;
 };
 
-int connect_to(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<uint16_t>(port));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
 // Whether the server has closed `fd` within `wait` (whatever it wrote before, read and dropped).
 bool closed_within(int fd, std::chrono::milliseconds wait) {
   const Clock::time_point end = Clock::now() + wait;
@@ -230,7 +217,7 @@ TEST_F(ServerGuardTest, SlowClientsAreCutAndOthersAnswered) {
   // Twice as many clients as workers, each sending a byte of its request head every 200 ms: without deadlines
   // they would hold every worker for as long as they like.
   std::vector<int> clients;
-  for (int k = 0; k < 8; ++k) clients.push_back(connect_to(port));
+  for (int k = 0; k < 8; ++k) clients.push_back(connect_loopback(port));
   std::atomic<bool> dripping{true};
   std::thread drip([&] {
     const std::string head = "GET /api/takes HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\nX-A: ";
