@@ -137,6 +137,10 @@ try {
   // Loop off while reversing, so that a stall of the loaded machine stops the motion at frame 0 instead of
   // wrapping it round to the end.
   await page.getByLabel('Loop').uncheck();
+  // From the last frame, so that reversing has the whole take to run through however long the clicks take on a
+  // loaded machine: a pause that landed past the end had wrapped the playhead to the start (loop on), where
+  // reverse has nowhere to go (seen as "0 -> 0" under ctest -j2 with builds beside it).
+  await page.locator('#frame-slider').fill(String((await state()).frameCount - 1));
   await button('Reverse').click();
   const r0 = await state();
   await sleep(400);
