@@ -217,9 +217,10 @@ struct QueryLabanCommand {
   int limit = 50;
 };
 
+// "4.58..6.83 s": a hyphen between the two would read as a minus sign of the second.
 std::string seconds_span(double begin_s, double end_s) {
   char text[64];
-  std::snprintf(text, sizeof text, "%.2f-%.2f s", begin_s, end_s);
+  std::snprintf(text, sizeof text, "%.2f..%.2f s", begin_s, end_s);
   return text;
 }
 

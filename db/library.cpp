@@ -252,6 +252,15 @@ Result<int64_t> Library::generation() const {
   return impl_->run([&] { return query_int(impl_->db, "SELECT value FROM meta WHERE key = 'generation'"); });
 }
 
+Status Library::read_transaction(const std::function<Status()>& body) const {
+  auto transaction = Transaction::begin(impl_->db, Transaction::Kind::Read);
+  if (!transaction) return Error{impl_->label + ": " + transaction.error().message};
+  // The methods `body` calls name the file in their own errors; a caller's own error is passed on as it is.
+  MW_TRY(body());
+  if (auto committed = transaction->commit(); !committed) return Error{impl_->label + ": " + committed.error().message};
+  return {};
+}
+
 Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) const {
   return impl_->run([&]() -> Result<std::vector<TakeRecord>> {
     sqlite3* db = impl_->db;

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -45,6 +46,12 @@ class Library {
   // Incremented by every write that changes motions or clips (a take imported, a clip added or removed). The pose
   // index records the generation it was built from, to detect that it is stale.
   Result<int64_t> generation() const;
+
+  // Runs `body` inside one read transaction, so that every read it makes through this Library sees the file as it
+  // was at the first of them, whatever other processes write meanwhile (WAL snapshots). `body` may only read: a
+  // write inside it is refused. Returns `body`'s error unchanged, or the error of beginning or ending the
+  // transaction.
+  Status read_transaction(const std::function<Status()>& body) const;
 
   // Imports one take in one transaction. `source_name` is the file's name, `original_bytes` its exact content,
   // `parsed` what the reader made of it (options.companion_files: other files it was read from, kept too). If a

@@ -133,6 +133,12 @@ Result<int64_t> query_int(sqlite3* db, std::string_view sql) {
 }
 
 Result<Transaction> Transaction::begin(sqlite3* db, Kind kind) {
+  if (!sqlite3_get_autocommit(db)) {
+    if (kind == Kind::Write) return Error{"beginning a transaction: a write cannot run inside a read transaction"};
+    Transaction joined(nullptr);
+    joined.joined_ = true;
+    return joined;
+  }
   if (auto status = exec(db, kind == Kind::Write ? "BEGIN IMMEDIATE" : "BEGIN"); !status) {
     return Error{"beginning a transaction: " + status.error().message};
   }
@@ -145,6 +151,7 @@ Transaction::~Transaction() {
 }
 
 Status Transaction::commit() {
+  if (joined_) return {};
   if (!db_) return Error{"committing: the transaction is no longer active"};
   if (auto status = exec(db_, "COMMIT"); !status) return Error{"committing: " + status.error().message};
   db_ = nullptr;

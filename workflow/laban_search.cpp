@@ -118,7 +118,9 @@ void attach_clips(LabanMoment& moment, const Catalogue& catalogue) {
   for (const ClipRecord* clip : clips->second) {
     const double begin_s = clip->begin_frame / rate->second, end_s = clip->end_frame / rate->second;
     if (overlap_s(begin_s, end_s, moment.begin_s, moment.end_s) <= 0.0) continue;
-    moment.clips.push_back({clip->id, moment.begin_s - begin_s, moment.end_s - begin_s});
+    // Only the part inside the clip is of the clip: its time outside [0, duration] names no frame of it.
+    moment.clips.push_back(
+        {clip->id, std::max(moment.begin_s, begin_s) - begin_s, std::min(moment.end_s, end_s) - begin_s});
     if (!moment.clip_id && begin_s <= moment.begin_s + kTimeEpsilonS && moment.begin_s < end_s) {
       moment.clip_id = clip->id;
     }
@@ -136,9 +138,16 @@ void attach_clips(LabanMoment& moment, const Catalogue& catalogue) {
 
 Result<LabanSearch> find_laban_moments(const Library& library, const Query& query, const LabanQueryOptions& options,
                                        int limit) {
-  MW_ASSIGN_OR_RETURN(const std::vector<StoredScore> scores, library.list_scores());
-  MW_ASSIGN_OR_RETURN(const std::vector<TakeRecord> takes, library.list_takes());
-  MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips());
+  std::vector<StoredScore> scores;
+  std::vector<TakeRecord> takes;
+  std::vector<ClipRecord> clips;
+  // One snapshot: read apart, a `segment --force` between the reads leaves scores of clips the list lacks.
+  MW_TRY(library.read_transaction([&]() -> Status {
+    MW_ASSIGN_OR_RETURN(scores, library.list_scores());
+    MW_ASSIGN_OR_RETURN(takes, library.list_takes());
+    MW_ASSIGN_OR_RETURN(clips, library.list_clips());
+    return {};
+  }));
   Catalogue catalogue;
   for (const TakeRecord& take : takes) catalogue.frame_rate[take.id] = take.frame_rate;
   for (const ClipRecord& clip : clips) {  // list_clips orders by take, begin frame, id

@@ -14,8 +14,9 @@
 
 namespace mw::workflow {
 
-// A clip of the moment's take whose frames overlap the moment, and the moment in the clip's own time (seconds from
-// the clip's first frame; begin_s may be negative and end_s past the clip when the moment crosses its ends).
+// A clip of the moment's take whose frames overlap the moment, and the part of the moment inside the clip, in the
+// clip's own time (seconds from the clip's first frame): a moment that crosses the clip's ends is cut to them, so
+// 0 <= begin_s <= end_s <= the clip's duration.
 struct LabanMomentClip {
   int64_t clip_id = 0;
   double begin_s = 0.0;
@@ -43,9 +44,10 @@ struct LabanSearch {
   int match_count = 0;               // matches before merging
 };
 
-// Searches every stored score. Matches of one take (from different scores) whose spans overlap in the take's time
-// are one moment, spanning their union. Best first: the tightest sequence (least gap), then the longest span,
-// then take and time. At most `limit` moments (limit >= 1).
+// Searches every stored score, reading the scores and the catalogue in one read transaction (a concurrent
+// segmenting cannot make a clip's score look orphaned). Matches of one take (from different scores) whose spans overlap
+// in the take's time are one moment, spanning their union. Best first: the tightest sequence (least gap), then the
+// longest span, then take and time. At most `limit` moments (limit >= 1).
 Result<LabanSearch> find_laban_moments(const Library& library, const Query& query, const LabanQueryOptions& options,
                                        int limit);
 

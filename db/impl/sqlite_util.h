@@ -74,12 +74,15 @@ Result<int64_t> query_int(sqlite3* db, std::string_view sql);
 
 // A transaction that rolls back unless committed: every early return, error or exception leaves the file as it
 // was. Writers begin IMMEDIATE so that two writers fail at BEGIN (busy) instead of deadlocking at the first write.
+// A reader begun while a transaction is open (Library::read_transaction) joins it: it commits and rolls back
+// nothing, so that the outer one keeps one snapshot for all its reads. A writer cannot join: it is refused.
 class Transaction {
  public:
   enum class Kind { Read, Write };
   static Result<Transaction> begin(sqlite3* db, Kind kind);
 
-  Transaction(Transaction&& other) noexcept : db_(std::exchange(other.db_, nullptr)) {}
+  Transaction(Transaction&& other) noexcept
+      : db_(std::exchange(other.db_, nullptr)), joined_(std::exchange(other.joined_, false)) {}
   Transaction& operator=(Transaction&&) = delete;
   Transaction(const Transaction&) = delete;
   Transaction& operator=(const Transaction&) = delete;
@@ -89,7 +92,8 @@ class Transaction {
 
  private:
   explicit Transaction(sqlite3* db) : db_(db) {}
-  sqlite3* db_ = nullptr;  // null once committed or rolled back
+  sqlite3* db_ = nullptr;  // null once committed or rolled back, and for a joined reader
+  bool joined_ = false;    // a reader inside an outer transaction: committing it is the outer one's business
 };
 
 }  // namespace mw::impl

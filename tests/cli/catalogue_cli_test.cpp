@@ -2,8 +2,11 @@
 // reference's own frames, `list compositions`, `show composition`, `export clip`, on the sample data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
+#include <sstream>
 
 #include "cli/cli_support.h"
 #include "common/test_data.h"
@@ -52,14 +55,22 @@ TEST_F(CatalogueCli, QueryLabanReportsEachMomentOnceWithTakeAndClips) {
     ++in_clips;
     EXPECT_FALSE(moment["clip"].is_null()) << moment.dump();
     EXPECT_GE(moment["scores"].size(), 2u) << moment.dump();  // the take's score and a clip's slice: one moment
-    // A clip's time is the take's less the clip's start.
+    // A clip's time is the take's less the clip's start, cut to the clip: never before its first frame (a negative
+    // begin_s was reported for a moment that began in the clip before) nor after its last.
     for (const json& clip : moment["clips"]) {
-      double clip_begin_s = -1;
+      double clip_begin_s = -1, clip_end_s = -1;
       for (const json& listed : clips) {
-        if (listed["id"] == clip["id"]) clip_begin_s = listed["begin_s"].get<double>();
+        if (listed["id"] != clip["id"]) continue;
+        clip_begin_s = listed["begin_s"].get<double>();
+        clip_end_s = listed["end_s"].get<double>();
       }
       ASSERT_GE(clip_begin_s, 0.0) << clip.dump();
-      EXPECT_NEAR(clip["begin_s"].get<double>(), moment["begin_s"].get<double>() - clip_begin_s, 1e-9);
+      const double begin_s = clip["begin_s"].get<double>(), end_s = clip["end_s"].get<double>();
+      EXPECT_NEAR(begin_s, std::max(moment["begin_s"].get<double>(), clip_begin_s) - clip_begin_s, 1e-9);
+      EXPECT_NEAR(end_s, std::min(moment["end_s"].get<double>(), clip_end_s) - clip_begin_s, 1e-9);
+      EXPECT_GE(begin_s, 0.0) << clip.dump();
+      EXPECT_LE(begin_s, end_s) << clip.dump();
+      EXPECT_LE(end_s, clip_end_s - clip_begin_s + 1e-9) << clip.dump();
     }
   }
   EXPECT_GE(in_clips, 1);
@@ -68,6 +79,18 @@ TEST_F(CatalogueCli, QueryLabanReportsEachMomentOnceWithTakeAndClips) {
   EXPECT_NE(text.out.find(std::to_string(all.size()) + " moment"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("times from the take's first frame"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("  clip "), std::string::npos) << text.out;
+  // Every span is "B..E s", so that no minus sign can be read as the separator ("clip 22 at -2.13-0.12 s").
+  const std::regex line(R"(take \d+  \d+\.\d\d\.\.\d+\.\d\d s(  clip \d+ at \d+\.\d\d\.\.\d+\.\d\d s)"
+                        R"((, clip \d+ at \d+\.\d\d\.\.\d+\.\d\d s)*)?)");
+  std::istringstream lines(text.out);
+  size_t moments = 0;
+  for (std::string row; std::getline(lines, row);) {
+    if (row.rfind("take ", 0) != 0) continue;
+    ++moments;
+    EXPECT_TRUE(std::regex_match(row, line)) << row;
+    EXPECT_EQ(row.find('-'), std::string::npos) << row;
+  }
+  EXPECT_EQ(moments, all.size());
 }
 
 TEST_F(CatalogueCli, ComposeNextNeverOffersTheReferencesOwnFrames) {

@@ -125,5 +125,42 @@ TEST_F(ClipTest, RawSqlCannotPutAClipOutsideItsTake) {
             "");
 }
 
+// What `query laban` relies on: inside one read transaction every read sees the file as it was at the first, while
+// another process (here another handle on the file) replaces the take's clips and their scores.
+TEST_F(ClipTest, AReadTransactionSeesOneSnapshotWhileAnotherHandleWrites) {
+  ASSERT_TRUE(library_->add_clip(take_, {.begin_frame = 0, .end_frame = 50, .label = "first"}));
+  auto writer = Library::open(library_->path(), OpenMode::MustExist);
+  ASSERT_TRUE(writer) << writer.error().message;
+  size_t before = 0, inside_after_write = 0;
+  const Status read = library_->read_transaction([&]() -> Status {
+    MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> first, library_->list_clips());
+    before = first.size();
+    auto added = writer->add_clip(take_, {.begin_frame = 50, .end_frame = 100, .label = "second"});
+    EXPECT_TRUE(added) << added.error().message;  // WAL: a writer is not blocked by a reader
+    MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> second, library_->list_clips());
+    inside_after_write = second.size();
+    EXPECT_EQ(library_->get_take(take_).value().clip_count, 1);  // a method with its own transaction joins it
+    return {};
+  });
+  ASSERT_TRUE(read) << read.error().message;
+  EXPECT_EQ(before, 1u);
+  EXPECT_EQ(inside_after_write, 1u);                     // still the snapshot of the first read
+  EXPECT_EQ(library_->list_clips().value().size(), 2u);  // after it, the other handle's clip
+}
+
+TEST_F(ClipTest, AReadTransactionRefusesWritesAndPassesTheBodysErrorOn) {
+  const Status write = library_->read_transaction([&]() -> Status {
+    MW_TRY(library_->add_clip(take_, {.begin_frame = 0, .end_frame = 10}));
+    return {};
+  });
+  ASSERT_FALSE(write);
+  EXPECT_NE(write.error().message.find("inside a read transaction"), std::string::npos) << write.error().message;
+  EXPECT_TRUE(library_->list_clips().value().empty());
+  const Status failed = library_->read_transaction([]() -> Status { return Error{"the caller's own"}; });
+  ASSERT_FALSE(failed);
+  EXPECT_EQ(failed.error().message, "the caller's own");
+  EXPECT_TRUE(library_->add_clip(take_, {.begin_frame = 0, .end_frame = 10}));  // no transaction left open
+}
+
 }  // namespace
 }  // namespace mw

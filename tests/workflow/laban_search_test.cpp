@@ -101,8 +101,13 @@ TEST_F(LabanSearchTest, AMomentAcrossAClipBoundaryIsOneMomentWithBothClips) {
   ASSERT_EQ(search->moments[0].clips.size(), 2u);
   EXPECT_EQ(search->moments[0].clips[0].clip_id, first);
   EXPECT_EQ(search->moments[0].clips[1].clip_id, second);
-  EXPECT_NEAR(search->moments[0].clips[1].begin_s, -0.5, 1e-9);  // the moment began before the second clip
-  EXPECT_EQ(search->moments[0].clip_id, first);                  // the clip whose score matched, first by id
+  // Each clip is given the part of the moment inside it, in its own time: the first clip 2.0-2.5 s of its 2.5 s,
+  // the second (from 2.5 s) its first half second; the moment began before it, which names no frame of it.
+  EXPECT_NEAR(search->moments[0].clips[0].begin_s, 2.0, 1e-9);
+  EXPECT_NEAR(search->moments[0].clips[0].end_s, 2.5, 1e-9);
+  EXPECT_NEAR(search->moments[0].clips[1].begin_s, 0.0, 1e-9);
+  EXPECT_NEAR(search->moments[0].clips[1].end_s, 0.5, 1e-9);
+  EXPECT_EQ(search->moments[0].clip_id, first);  // the clip whose score matched, first by id
 }
 
 // On a real generated score sliced into real clips: as many moments as the take's score alone has matches.
