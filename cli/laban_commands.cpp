@@ -1,9 +1,11 @@
 // `motionwave laban generate|import|export|render|convert` (`query laban` is with the other queries).
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/commands.h"
 #include "cli/context.h"
@@ -72,7 +74,7 @@ struct GenerateCommand {
   std::string out;
   std::string format = "native";
   bool save = false;
-  int every_n_frames = 0;
+  std::optional<int> every_n_frames;  // unset: key poses at limb rests
   bool arms_only = false;
   bool force = false;
 };
@@ -86,9 +88,9 @@ void print_warnings(const Context& context, const std::vector<std::string>& warn
 // The generation options the command's flags give.
 GenerateOptions generate_options(const GenerateCommand& command, ScoreFormat format) {
   GenerateOptions options;
-  if (command.every_n_frames > 0) {
+  if (command.every_n_frames) {
     options.key_pose_mode = KeyPoseMode::EveryNFrames;
-    options.every_n_frames = command.every_n_frames;
+    options.every_n_frames = *command.every_n_frames;
   }
   options.whole_body = !command.arms_only && format != ScoreFormat::LabanotationSuite;
   options.title = command.target.file.empty() ? command.target.kind + " " + command.target.id
@@ -146,6 +148,12 @@ int run_generate(const Context& context, const GenerateCommand& command) {
   }
   if (command.save && command.target.kind.empty()) {
     context.error("laban generate: --save stores the score with a take or clip; a --file has none");
+    return kExitUsage;
+  }
+  // --every 0 (or less) was taken and ignored, giving key poses at limb rests as if it had not been given.
+  if (command.every_n_frames && *command.every_n_frames < 1) {
+    context.error("laban generate: --every " + std::to_string(*command.every_n_frames) +
+                  ": give a whole number of frames >= 1, or leave --every out for key poses at limb rests");
     return kExitUsage;
   }
   auto format = parse_score_format(command.format);
@@ -362,6 +370,14 @@ int run_render(const Context& context, const RenderCommand& command) {
     context.error(score.error().message);
     return kExitFailure;
   }
+  // Past the end there is nothing to draw: an empty staff written with exit 0 looks like a score without symbols.
+  if (const double duration_s = score->duration_s(); command.from_s > 0 && command.from_s >= duration_s) {
+    char line[160];
+    std::snprintf(line, sizeof line, "laban render: --from %g s is at or past the end of the score, which lasts %.2f s",
+                  command.from_s, duration_s);
+    context.error(line);
+    return kExitFailure;
+  }
   RenderOptions options;
   options.from_s = command.from_s;
   options.to_s = command.to_s;
@@ -459,7 +475,7 @@ void add_laban_commands(CLI::App& app, Context& context, Commands& commands) {
                      "Write the score to this file (default, or -: standard output)", false, &generate->format,
                      "native or labanotationsuite");
   gen->add_flag("--save", generate->save, "Store the score with the take or clip");
-  gen->add_option("--every", generate->every_n_frames, "Key poses every N frames instead of at limb rests");
+  gen->add_option("--every", generate->every_n_frames, "Key poses every N frames (N >= 1) instead of at limb rests");
   gen->add_flag("--arms-only", generate->arms_only, "Only the arm and head columns");
   gen->footer(
       "Examples:\n"

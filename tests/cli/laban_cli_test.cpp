@@ -1,7 +1,9 @@
 // The laban commands and `query laban`, end to end on the sample data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -125,19 +127,52 @@ TEST_F(LabanCli, ConvertsAnLedDuetAndSaysWhatWasDropped) {
 TEST_F(LabanCli, RenderCountsOnlyWhatItDrawsAndWritesPng) {
   const std::string lbn = data_path("laban/lbn/mw_duet_turns.lbn").string();
   const std::filesystem::path svg = dir_ / "duet.svg";
-  const RunResult empty =
-      run({"laban", "render", "--file", lbn, "--out", svg.string(), "--from", "100", "--to", "110", "--json"});
-  ASSERT_EQ(empty.status, 0) << empty.err;
-  EXPECT_EQ(json::parse(empty.out)["symbols"], 0);
-  const RunResult whole = run({"laban", "render", "--file", lbn, "--out", svg.string(), "--json", "--force"});
+  const RunResult whole = run({"laban", "render", "--file", lbn, "--out", svg.string(), "--json"});
   ASSERT_EQ(whole.status, 0) << whole.err;
-  EXPECT_GT(json::parse(whole.out)["symbols"].get<int>(), 5);
+  const int all = json::parse(whole.out)["symbols"].get<int>();
+  EXPECT_GT(all, 5);
+  const RunResult part =
+      run({"laban", "render", "--file", lbn, "--out", svg.string(), "--from", "0", "--to", "1", "--json", "--force"});
+  ASSERT_EQ(part.status, 0) << part.err;
+  EXPECT_LT(json::parse(part.out)["symbols"].get<int>(), all);
   if (std::system("command -v rsvg-convert > /dev/null 2>&1") != 0) GTEST_SKIP() << "rsvg-convert not installed";
   const std::filesystem::path png = dir_ / "duet.png";
   const RunResult picture = run({"laban", "render", "--file", lbn, "--out", png.string()});
   ASSERT_EQ(picture.status, 0) << picture.err;
   const std::string bytes = *read_file_bytes(png);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
+}
+
+// Past the end of the score there is nothing to draw: an empty staff was written with exit 0. Now one line naming
+// the score's length, and no file.
+TEST_F(LabanCli, RenderFromPastTheEndIsRefusedNamingTheScoresLength) {
+  const std::string lbn = data_path("laban/lbn/mw_duet_turns.lbn").string();
+  const std::filesystem::path svg = dir_ / "late.svg";
+  const RunResult late = run({"laban", "render", "--file", lbn, "--out", svg.string(), "--from", "100"});
+  EXPECT_EQ(late.status, 1) << late.err;
+  EXPECT_NE(late.err.find("--from 100 s is at or past the end of the score, which lasts "), std::string::npos)
+      << late.err;
+  EXPECT_EQ(std::count(late.err.begin(), late.err.end(), '\n'), 1) << late.err;
+  EXPECT_FALSE(std::filesystem::exists(svg));
+  ASSERT_EQ(run({"laban", "generate", "take", "1", "--save"}).status, 0);
+  const RunResult stored = run({"laban", "render", "take", "1", "--out", svg.string(), "--from", "9.5"});
+  EXPECT_EQ(stored.status, 1) << stored.err;  // the take lasts 562 / 60 = 9.37 s
+  EXPECT_NE(stored.err.find("past the end of the score, which lasts 9."), std::string::npos) << stored.err;
+  EXPECT_FALSE(std::filesystem::exists(svg));
+}
+
+// `--every 0` was accepted and ignored (key poses at limb rests, as without it); a count of frames must be >= 1.
+TEST_F(LabanCli, GenerateEveryMustBeAPositiveNumberOfFrames) {
+  for (const char* every : {"0", "-3"}) {
+    const RunResult refused = run({"laban", "generate", "take", "1", "--every", every, "--save"});
+    EXPECT_EQ(refused.status, 2) << every << ": " << refused.err;
+    EXPECT_NE(refused.err.find(std::string("--every ") + every + ": give a whole number of frames >= 1"),
+              std::string::npos)
+        << refused.err;
+  }
+  EXPECT_EQ(run({"laban", "export", "take", "1", "--out", (dir_ / "none.json").string()}).status, 1);  // not saved
+  const RunResult every_30 = run({"laban", "generate", "take", "1", "--every", "30", "--json"});
+  EXPECT_EQ(every_30.status, 0) << every_30.err;
 }
 
 // Segmenting a take with a score gives every clip its slice of the score.
