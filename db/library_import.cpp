@@ -40,22 +40,26 @@ Status check_date(std::string_view date) {
     }
     return value;
   };
-  const Error bad{"date: \"" + std::string(date) + "\" is not YYYY, YYYY-MM or YYYY-MM-DD"};
+  const std::string quoted = "date: \"" + std::string(date) + "\"";
+  const Error bad{quoted + " is not YYYY, YYYY-MM or YYYY-MM-DD"};
   if (date.size() != 4 && date.size() != 7 && date.size() != 10) return bad;
   const int year = digits(0, 4);
   if (year < 0) return bad;
-  if (date.size() >= 7) {
-    if (date[4] != '-') return bad;
-    const int month = digits(5, 2);
-    if (month < 1 || month > 12) return bad;
-    if (date.size() == 10) {
-      if (date[7] != '-') return bad;
-      const int day = digits(8, 2);
-      static constexpr int kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
-      const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
-      const int days = (month == 2 && !leap) ? 28 : kDays[month - 1];
-      if (day < 1 || day > days) return bad;
-    }
+  if (date.size() == 4) return {};
+  if (date[4] != '-' || (date.size() == 10 && date[7] != '-')) return bad;
+  const int month = digits(5, 2), day = date.size() == 10 ? digits(8, 2) : 1;
+  if (month < 0 || day < 0) return bad;
+  // The shape is right from here on: say which number is wrong, not that the shape is ("2012-02-30" is a real
+  // shape with a day February lacks).
+  if (month < 1 || month > 12) {
+    return Error{quoted + ": there is no month " + std::string(date.substr(5, 2)) + " (01 to 12)"};
+  }
+  static constexpr int kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (year % 4 == 0 && year % 100 != 0) || year % 400 == 0;
+  const int days = (month == 2 && !leap) ? 28 : kDays[month - 1];
+  if (day < 1 || day > days) {
+    return Error{quoted + ": day " + std::string(date.substr(8, 2)) + " is not in that month (" +
+                 std::string(date.substr(0, 7)) + " has " + std::to_string(days) + " days)"};
   }
   return {};
 }

@@ -191,6 +191,14 @@ TEST_F(SavedWork, EditChangesTheCatalogueOnly) {
     EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
     EXPECT_EQ(dump(), dumped) << bad[0];
   }
+  // A date of the right shape with a day its month lacks was called the wrong shape; now the day is named.
+  const RunResult day = run({"edit", "take", "1", "--date", "2012-02-30"});
+  EXPECT_EQ(day.status, 1) << day.err;
+  EXPECT_NE(day.err.find("date: \"2012-02-30\": day 30 is not in that month (2012-02 has 29 days)"), std::string::npos)
+      << day.err;
+  EXPECT_EQ(day.err.find("YYYY-MM-DD"), std::string::npos) << day.err;
+  EXPECT_EQ(std::count(day.err.begin(), day.err.end(), '\n'), 1) << day.err;
+  EXPECT_EQ(dump(), dumped);
   EXPECT_EQ(run({"edit", "take", "7", "--place", "x"}).status, 1);
   auto library = Library::open(library_, OpenMode::ReadOnly);
   ASSERT_TRUE(library);

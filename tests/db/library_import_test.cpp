@@ -164,10 +164,19 @@ TEST_F(ImportTest, InvalidInputIsRefusedBeforeAnyWrite) {
   };
   const ParsedMotion good = synthetic_motion(5, 3, 2);
   TakeMetadata metadata;
+  // A date of the right shape names the number that is wrong, not the shape.
   metadata.date = "2024-02-30";
-  refuse(metadata, good, "date");
+  refuse(metadata, good, "date: \"2024-02-30\": day 30 is not in that month (2024-02 has 29 days)");
+  metadata.date = "2023-02-29";
+  refuse(metadata, good, "day 29 is not in that month (2023-02 has 28 days)");
+  metadata.date = "2024-04-00";
+  refuse(metadata, good, "day 00 is not in that month (2024-04 has 30 days)");
+  metadata.date = "2024-13";
+  refuse(metadata, good, "date: \"2024-13\": there is no month 13 (01 to 12)");
   metadata.date = "15/03/2024";
-  refuse(metadata, good, "date");
+  refuse(metadata, good, "date: \"15/03/2024\" is not YYYY, YYYY-MM or YYYY-MM-DD");
+  metadata.date = "2024-1a-01";
+  refuse(metadata, good, "is not YYYY, YYYY-MM or YYYY-MM-DD");
   metadata = {};
   metadata.place = "Kyoto \xff";
   refuse(metadata, good, "place: not valid UTF-8");
