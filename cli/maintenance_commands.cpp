@@ -57,9 +57,9 @@ void add_check_command(CLI::App& app, Context& context, Commands& commands) {
          } else if (problems->empty()) {
            *context.out << "ok: " << context.library_path.string() << " is sound\n";
          } else {
-           for (const CheckProblem& p : *problems) {
-             *context.out << (p.take_id ? "take " + std::to_string(p.take_id) + ": " : "") << p.what << '\n';
-           }
+           // Each problem names its subject (take, clip, score, composition) itself: a "take N: " prefix repeated
+           // it, or named a take that is not the subject.
+           for (const CheckProblem& p : *problems) *context.out << p.what << '\n';
            *context.out << problems->size() << " problem" << (problems->size() == 1 ? "" : "s") << " found\n";
          }
          return problems->empty() ? kExitOk : kExitFailure;

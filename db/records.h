@@ -262,7 +262,7 @@ struct BodyRecord {
 
 struct CheckProblem {
   int64_t take_id = 0;  // 0 when the problem is not about one take
-  std::string what;
+  std::string what;     // one line that begins by naming its subject: "take 3 (walk.bvh): ", "clip 7: ", "score 2: "
 };
 
 }  // namespace mw

@@ -3,6 +3,8 @@
 #include <sqlite3.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
 
 #include "cli/library_cli_support.h"
 #include "common/test_data.h"
@@ -153,6 +155,18 @@ TEST_F(Cli, CheckFindsACorruptedMotionBlob) {
   EXPECT_FALSE(broken["ok"].get<bool>());
   ASSERT_GE(broken["problems"].size(), 1u);
   EXPECT_EQ(broken["problems"][0]["take"], 1);
+  // Each problem line names its subject once: it read "take 1: take 1 (walk.bvh): ...".
+  const RunResult text = run({"check"});
+  EXPECT_EQ(text.status, 1);
+  std::istringstream lines(text.out);
+  size_t problem_lines = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(" problem") != std::string::npos && line.find(" found") != std::string::npos) continue;
+    ++problem_lines;
+    EXPECT_EQ(line.rfind("take 1 (walk.bvh): ", 0), 0u) << line;
+    EXPECT_EQ(line.find("take 1", 1), std::string::npos) << line;
+  }
+  EXPECT_EQ(problem_lines, broken["problems"].size()) << text.out;
 }
 
 TEST_F(Cli, ImportsAManifestWithPerRowFields) {
