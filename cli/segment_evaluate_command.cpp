@@ -59,6 +59,7 @@ void print_json_report(const Context& context, const EvaluateOptionsCli& options
     nlohmann::ordered_json trials = nlohmann::ordered_json::array();
     for (const workflow::TrialResult& trial : report.trials) trials.push_back(trial_json(trial));
     document = {{"trials", trials},
+                {"missing", report.missing},
                 {"overall",
                  {{"trials", t.trials},
                   {"detected", t.detected},
@@ -88,6 +89,18 @@ void print_trial(std::ostream& out, const workflow::TrialResult& trial, bool det
         << '\n';
   }
   for (int frame : e.false_positives) out << "  false boundary at " << frame << '\n';
+}
+
+// One line for the trials not evaluated, said after the others' figures: "L.csv: no take named 'a', 'b' (a file of
+// that name, any extension): 2 of 5 trials not evaluated; the figures are the other 3's".
+std::string missing_line(const std::string& labels, const workflow::SegmentationReport& report) {
+  std::string names;
+  for (const std::string& trial : report.missing) names += (names.empty() ? "'" : ", '") + trial + "'";
+  const size_t all = report.missing.size() + report.trials.size();
+  return labels + ": no take named " + names +
+         " (a file of that name, any extension): " + std::to_string(report.missing.size()) + " of " +
+         std::to_string(all) + " trials not evaluated; the figures " + "are the other " +
+         std::to_string(report.trials.size()) + "'s";
 }
 
 int run_evaluate(const Context& context, const EvaluateOptionsCli& options) {
@@ -123,9 +136,12 @@ int run_evaluate(const Context& context, const EvaluateOptionsCli& options) {
     context.error(report.error().message);
     return kExitFailure;
   }
+  // Figures for the trials there are, then one line for those the library lacks, exit 1.
+  const int status = report->missing.empty() ? kExitOk : kExitFailure;
   if (context.json) {
     print_json_report(context, options, *segment_options, *report, one_take);
-    return kExitOk;
+    if (!report->missing.empty()) context.error(missing_line(options.labels, *report));
+    return status;
   }
   std::ostream& out = *context.out;
   out << segment_method_name(segment_options->method) << " against " << options.labels
@@ -135,7 +151,8 @@ int run_evaluate(const Context& context, const EvaluateOptionsCli& options) {
   out << "overall (" << t.trials << " trial" << (t.trials == 1 ? "" : "s") << "): " << t.detected << " detected, "
       << t.labelled << " labelled, " << t.hits << " hits; precision " << fixed3(t.precision) << "  recall "
       << fixed3(t.recall) << "  F1 " << fixed3(t.f1) << '\n';
-  return kExitOk;
+  if (!report->missing.empty()) context.error(missing_line(options.labels, *report));
+  return status;
 }
 
 }  // namespace
@@ -160,7 +177,8 @@ void add_segment_evaluate_command(CLI::App* segment, Context& context, Commands&
       "A label boundary is a segment's end_frame (1-based), except the last segment's; a detected boundary inside\n"
       "its end_window_lo..end_window_hi band is a hit, or within --tolerance when the row has no band. Each label\n"
       "boundary is matched at most once. With 'trials', each trial is the take whose file name without extension\n"
-      "is the trial's name; the overall figures sum the trials' hits. Nothing is written.\n"
+      "is the trial's name; the overall figures sum the trials' hits. Trials whose take is not in the library are\n"
+      "listed after the others' figures (exit 1). Nothing is written.\n"
       "Examples:\n"
       "  motionwave segment evaluate take 7 --labels data/amc/cmu86/86_01.segments.csv --method ppca\n"
       "  motionwave segment evaluate trials --labels data/segment/spliced_sessions.segments.csv --json\n"

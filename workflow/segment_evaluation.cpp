@@ -40,7 +40,8 @@ Result<TakeRecord> find_trial_take(const Library& library, const std::string& tr
     }
     found = take;
   }
-  if (!found) return Error{"no take named '" + trial + "' (a file " + trial + ".*) for that trial"};
+  if (!found)
+    return Error{"no take named '" + trial + "' (a file " + trial + ".*) for that trial", ErrorKind::NotFound};
   return *found;
 }
 
@@ -65,6 +66,10 @@ Result<SegmentationReport> evaluate_segmentation(const Library& library, const s
   } else {
     for (const BoundaryLabels& labels : trials) {
       auto take = find_trial_take(library, labels.trial);
+      if (!take && take.error().kind == ErrorKind::NotFound) {
+        report.missing.push_back(labels.trial);  // the caller says so after the others' figures
+        continue;
+      }
       if (!take) return Error{labels.source + ": " + take.error().message};
       auto result = evaluate_trial(library, *take, labels, options, tolerance_s);
       if (!result) return result.error();

@@ -1,6 +1,7 @@
 // `motionwave segment`, `motionwave segment evaluate` and `motionwave import --segment`, run as a user runs them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -173,6 +174,36 @@ TEST_F(SegmentCli, EvaluatesEveryTrialOfALabelsFile) {
   EXPECT_NE(missing.err.find("no take named 'nobody'"), std::string::npos) << missing.err;
   EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
   EXPECT_EQ(run({"segment", "evaluate", "trials", "3", "--labels", labels.string()}).status, 2);
+}
+
+// A trial whose take is not in the library stopped the evaluation there, giving no figures for the trials after
+// it; now the others are evaluated and the missing ones are listed at the end, exit 1.
+TEST_F(SegmentCli, EvaluatingTrialsListsTheMissingOnesAfterTheOthersFigures) {
+  import("amc/cmu86/86_01.amc");
+  import("bvh/cmu131/131_03.bvh");
+  const std::filesystem::path labels = dir_ / "three_trials.csv";
+  std::ofstream(labels) << mw::testing::read_data_file("amc/cmu86/86_01.segments.csv")
+                        << "not_imported,1,walk,1,100,100,100\n"
+                        << "131_03,1,start-hop-stop,1,1102,1102,1102\n";
+  const RunResult result =
+      run({"segment", "evaluate", "trials", "--labels", labels.string(), "--method", "ppca", "--json"});
+  EXPECT_EQ(result.status, 1) << result.err;
+  const json report = json::parse(result.out);
+  ASSERT_EQ(report["trials"].size(), 2u) << report.dump();
+  EXPECT_EQ(report["trials"][0]["trial"], "86_01");
+  EXPECT_EQ(report["trials"][1]["trial"], "131_03");  // after the missing one
+  EXPECT_EQ(report["missing"], json::array({"not_imported"}));
+  EXPECT_EQ(report["overall"]["trials"], 2);
+  EXPECT_NE(result.err.find("no take named 'not_imported'"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("1 of 3 trials not evaluated"), std::string::npos) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+
+  const RunResult text = run({"segment", "evaluate", "trials", "--labels", labels.string(), "--method", "ppca"});
+  EXPECT_EQ(text.status, 1) << text.err;
+  EXPECT_NE(text.out.find("trial 86_01"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("trial 131_03"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("overall (2 trials)"), std::string::npos) << text.out;
+  EXPECT_NE(text.err.find("no take named 'not_imported'"), std::string::npos) << text.err;
 }
 
 TEST_F(SegmentCli, ImportSegmentsEachTake) {
