@@ -269,8 +269,12 @@ Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) co
     auto statement =
         Statement::prepare(db, std::string(kTakeColumns) +
                                    "WHERE (?1 IS NULL OR d.genre = ?1 COLLATE NOCASE) "
+                                   // The performer named exactly, if there is one; else every performer whose
+                                   // name holds the text, for a name remembered in part ("subject 86").
                                    "AND (?2 IS NULL OR EXISTS (SELECT 1 FROM take_performer tp JOIN performer p "
-                                   "ON p.id = tp.performer_id WHERE tp.take_id = t.id AND p.name = ?2)) "
+                                   "ON p.id = tp.performer_id WHERE tp.take_id = t.id AND CASE WHEN EXISTS "
+                                   "(SELECT 1 FROM performer WHERE name = ?2) THEN p.name = ?2 "
+                                   "ELSE instr(lower(p.name), lower(?2)) > 0 END)) "
                                    "AND (?3 IS NULL OR d.title = ?3) ORDER BY t.id");
     if (!statement) return statement.error();
     bind_optional(*statement, 1, filter.genre);

@@ -71,9 +71,11 @@ struct TakeRecord {
 
 // Every set field must match (names compared case-insensitively for ASCII).
 struct TakeFilter {
-  std::optional<std::string> genre{};      // the dance's genre
-  std::optional<std::string> performer{};  // one of the take's performers
-  std::optional<std::string> dance{};      // the dance's title
+  std::optional<std::string> genre{};  // the dance's genre
+  // One of the take's performers: the performer of this name (ASCII case-insensitively, as names compare) when
+  // the library has one, else every performer whose name contains it (ASCII case-insensitively).
+  std::optional<std::string> performer{};
+  std::optional<std::string> dance{};  // the dance's title
 };
 
 // A file that the reader needed besides the imported one (the ASF skeleton of an AMC motion).

@@ -93,6 +93,21 @@ TEST_F(CatalogueCli, QueryLabanReportsEachMomentOnceWithTakeAndClips) {
   EXPECT_EQ(moments, all.size());
 }
 
+// `--performer` needed the full name; part of it, in any case, now finds the takes when no one has that name.
+TEST_F(CatalogueCli, ListTakesByPartOfAPerformersName) {
+  ASSERT_EQ(run({"import", data_path("bvh/cmu05/005_06.bvh").string(), "--performer", "CMU subject 5"}).status, 0);
+  ASSERT_EQ(run({"import", data_path("bvh/wspr/walk.bvh").string(), "--performer", "CMU"}).status, 0);
+  const json part = run_json({"list", "takes", "--performer", "SUBJECT 5"});
+  ASSERT_EQ(part.size(), 1u) << part.dump();
+  EXPECT_EQ(part[0]["id"], 2);
+  const json exact = run_json({"list", "takes", "--performer", "cmu"});  // "CMU" has the name: only that take
+  ASSERT_EQ(exact.size(), 1u) << exact.dump();
+  EXPECT_EQ(exact[0]["id"], 3);
+  EXPECT_TRUE(run_json({"list", "takes", "--performer", "subject 6"}).empty());
+  const json clips = run_json({"list", "clips", "--performer", "subject"});
+  EXPECT_TRUE(clips.is_array());
+}
+
 TEST_F(CatalogueCli, ComposeNextNeverOffersTheReferencesOwnFrames) {
   const json clips = segment_scored_take();
   ASSERT_GE(clips.size(), 3u);

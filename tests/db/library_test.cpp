@@ -247,6 +247,31 @@ TEST(Library, ListsAndFiltersTakesAndDances) {
   EXPECT_FALSE(library.original_bytes(999));
 }
 
+// A performer remembered in part was found by nobody: the filter needed the full name. Now a name no performer has
+// exactly is a case-insensitive contains match; a performer of exactly that name still wins.
+TEST(Library, FiltersTakesByPartOfAPerformersNameUnlessOneHasItExactly) {
+  Library library = create_library(temp_library_path());
+  TakeMetadata ann, anna, both;
+  ann.performers = {"Ann"};
+  anna.performers = {"Anna Pavlova"};
+  both.performers = {"Joanna Smith", "Vaslav Nijinsky"};
+  ASSERT_TRUE(library.import_take(ann, "a.bvh", "a", test::synthetic_motion(5, 2, 1)));
+  ASSERT_TRUE(library.import_take(anna, "b.bvh", "b", test::synthetic_motion(5, 2, 2)));
+  ASSERT_TRUE(library.import_take(both, "c.bvh", "c", test::synthetic_motion(5, 2, 3)));
+  const auto names = [](const std::vector<TakeRecord>& takes) {
+    std::vector<std::string> out;
+    for (const auto& take : takes) out.push_back(take.source_name);
+    return out;
+  };
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(names(library.list_takes({.performer = "ann"}).value()), (Names{"a.bvh"}));  // Ann herself
+  EXPECT_EQ(names(library.list_takes({.performer = "ANNA"}).value()), (Names{"b.bvh", "c.bvh"}));
+  EXPECT_EQ(names(library.list_takes({.performer = "pavlov"}).value()), (Names{"b.bvh"}));
+  EXPECT_EQ(names(library.list_takes({.performer = "nijinsky"}).value()), (Names{"c.bvh"}));
+  EXPECT_EQ(names(library.list_takes({.performer = "a%"}).value()), Names{});  // no LIKE wildcards
+  EXPECT_EQ(names(library.list_takes({.performer = "Nobody"}).value()), Names{});
+}
+
 TEST(Library, ReadOnlyReadsButNeverWrites) {
   const auto path = temp_library_path();
   {
