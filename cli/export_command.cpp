@@ -88,7 +88,7 @@ void print_export_report(const Context& context, const ExportOptions& options, c
   if (!written.body_credit.empty()) report << "credit: " << written.body_credit << '\n';
 }
 
-// The take's original file (a single --out file of its extension), or the item's motion encoded.
+// The take's original file (a single --out file, under any name but another format's), or the item's motion encoded.
 Result<workflow::EncodedMotion> export_bytes(const Context& context, const Library& library,
                                              const workflow::LibraryItem& item, const ExportOptions& options,
                                              const std::optional<FrameRange>& range) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "db/library.h"
+#include "motion/result.h"
 #include "motion/text_scan.h"
 
 namespace mw::cli {
@@ -42,20 +44,57 @@ bool names_a_folder(const std::filesystem::path& out) {
 
 bool check_single_original_out(const Context& context, int64_t take_id, const std::string& source_name,
                                const std::vector<std::string>& companions, const std::filesystem::path& out) {
-  if (out == "-" || lower_extension_of(out.string()) == lower_extension_of(source_name)) return true;
+  const std::string extension = lower_extension_of(out.string());
+  if (out == "-" || extension == lower_extension_of(source_name)) return true;
+  // Any name is the user's to choose (x.bin, a dated name without extension); only one that says the file is
+  // something else would mislead: a .bvh or .glb that is not one, or the name of the take's other file.
+  const bool other_export_format = extension == ".bvh" || extension == ".glb";
+  const bool a_companions = std::any_of(companions.begin(), companions.end(), [&](const std::string& companion) {
+    return extension == lower_extension_of(companion);
+  });
+  if (!other_export_format && !a_companions) return true;
   context.error("export take " + std::to_string(take_id) + " --format original: the take was read from " +
                 list_names(source_name, companions) + "; --out " + out.string() + " names another format" +
                 (companions.empty() ? "" : ": give a folder (--out DIR/) to write every file under its own name"));
   return false;
 }
 
-int export_original_files(const Context& context, int64_t take_id, const std::filesystem::path& folder, bool force) {
-  std::error_code ignored;
-  if (!std::filesystem::is_directory(folder, ignored)) {
-    context.error("export take " + std::to_string(take_id) + ": the folder " + folder.string() +
-                  " does not exist; create it first");
-    return kExitFailure;
+// The folder a --out DIR/ names, made if missing and removed again unless kept: a failed export leaves no folder
+// it made. Declared before the outputs, it is removed after their temporaries are.
+class MadeFolder {
+ public:
+  MadeFolder() = default;
+  MadeFolder(const MadeFolder&) = delete;
+  MadeFolder& operator=(const MadeFolder&) = delete;
+  ~MadeFolder() {
+    std::error_code ignored;
+    if (!made_.empty()) std::filesystem::remove(made_, ignored);  // only if empty: never a file it holds
   }
+  // Makes `folder` when it does not exist (one level: a mistyped parent is an error, not a new tree).
+  Status ensure(const std::filesystem::path& folder) {
+    std::error_code error;
+    if (std::filesystem::is_directory(folder, error)) return {};
+    // "out/" has the path "out/" whose parent is "out"; the folder's own parent is that of "out".
+    const std::filesystem::path plain = folder.has_filename() ? folder : folder.parent_path();
+    const std::filesystem::path parent = plain.has_parent_path() ? plain.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(parent, error)) {
+      return Error{"the folder " + folder.string() + " cannot be made: " + parent.string() +
+                   " is not an existing folder (only the last folder is created)"};
+    }
+    if (!std::filesystem::create_directory(plain, error) || error) {
+      return Error{"cannot make the folder " + folder.string() + ": " +
+                   (error ? error.message() : std::string("something else has that name"))};
+    }
+    made_ = plain;
+    return {};
+  }
+  void keep() { made_.clear(); }
+
+ private:
+  std::filesystem::path made_;
+};
+
+int export_original_files(const Context& context, int64_t take_id, const std::filesystem::path& folder, bool force) {
   auto library = context.open_library(OpenMode::MustExist);
   if (!library) return kExitFailure;
   auto take = library->get_take(take_id);
@@ -75,6 +114,11 @@ int export_original_files(const Context& context, int64_t take_id, const std::fi
   }
   std::vector<StoredFile> files{{take->source_name, std::move(*primary)}};
   for (StoredFile& file : *companions) files.push_back(std::move(file));
+  MadeFolder made;
+  if (Status status = made.ensure(folder); !status) {
+    context.error("export take " + std::to_string(take_id) + ": " + status.error().message);
+    return kExitFailure;
+  }
   // Every output is opened and written first: a refused name leaves none of them behind.
   std::vector<OutputFile> outputs;
   nlohmann::ordered_json written = nlohmann::ordered_json::array();
@@ -99,8 +143,9 @@ int export_original_files(const Context& context, int64_t take_id, const std::fi
   for (OutputFile& output : outputs) {
     if (Status status = output.commit(); !status) {
       context.error(status.error().message);
-      return kExitFailure;
+      return kExitFailure;  // a folder it made keeps the files already published, so it stays
     }
+    made.keep();
   }
   if (context.json) {
     context.print_json({{"take", take_id}, {"out", folder.string()}, {"format", "original"}, {"files", written}});

@@ -121,9 +121,36 @@ TEST_F(ArchiveCli, AnAmcTakeExportsWholeIntoAFolder) {
   const RunResult asf = run({"export", "take", id, "--format", "original", "--out", "x.asf"});
   expect_one_line_refusal(asf, {"x.asf", "give a folder (--out DIR/)"});
   EXPECT_FALSE(fs::exists(dir_ / "x.asf"));
-  // A folder that is not there is one line too.
-  const RunResult missing = run({"export", "take", id, "--format", "original", "--out", "nowhere/"});
-  expect_one_line_refusal(missing, {"nowhere", "does not exist"});
+  // So is a name of another export format: this is not a BVH.
+  const RunResult bvh = run({"export", "take", id, "--format", "original", "--out", "x.bvh"});
+  expect_one_line_refusal(bvh, {"x.bvh", "names another format"});
+  EXPECT_FALSE(fs::exists(dir_ / "x.bvh"));
+  // A folder that is not there was refused ("create it first"); now it is made, one level of it.
+  const RunResult made = run({"export", "take", id, "--format", "original", "--out", "new/"});
+  ASSERT_EQ(made.status, 0) << made.err;
+  EXPECT_EQ(read(dir_ / "new/86_01.amc"), read(amc));
+  EXPECT_EQ(read(dir_ / "new/86.asf"), read(data_path("amc/cmu86/86.asf")));
+  const RunResult deep = run({"export", "take", id, "--format", "original", "--out", "no/such/"});
+  expect_one_line_refusal(deep, {"no/such/", "only the last folder is created"});
+  EXPECT_FALSE(fs::exists(dir_ / "no"));
+  // A failed export leaves no folder it made.
+  const RunResult absent = run({"export", "take", "99", "--format", "original", "--out", "later/"});
+  expect_one_line_refusal(absent, {"99"});
+  EXPECT_FALSE(fs::exists(dir_ / "later"));
+}
+
+// An original may be written under any name (it was refused as "names another format" unless it kept the
+// original's extension); only a name of another export format is a mistake.
+TEST_F(ArchiveCli, AnOriginalExportsUnderAnyNameButAnotherFormats) {
+  const std::string walk = read(data_path("bvh/wspr/walk.bvh"));
+  for (const std::string name : {"x.bin", "walk-2004", "copy.BVH"}) {
+    const RunResult written = run({"export", "take", "1", "--format", "original", "--out", name});
+    ASSERT_EQ(written.status, 0) << name << ": " << written.err;
+    EXPECT_TRUE(read(dir_ / name) == walk) << name;
+  }
+  const RunResult glb = run({"export", "take", "1", "--format", "original", "--out", "x.glb"});
+  expect_one_line_refusal(glb, {"x.glb", "names another format"});
+  EXPECT_FALSE(fs::exists(dir_ / "x.glb"));
 }
 
 // A mistyped --library is an error for every command but init, and no file appears.
