@@ -156,8 +156,9 @@ TEST_F(LabanCli, RenderFromPastTheEndIsRefusedNamingTheScoresLength) {
   EXPECT_FALSE(std::filesystem::exists(svg));
   ASSERT_EQ(run({"laban", "generate", "take", "1", "--save"}).status, 0);
   const RunResult stored = run({"laban", "render", "take", "1", "--out", svg.string(), "--from", "9.5"});
-  EXPECT_EQ(stored.status, 1) << stored.err;  // the take lasts 562 / 60 = 9.37 s
-  EXPECT_NE(stored.err.find("past the end of the score, which lasts 9."), std::string::npos) << stored.err;
+  EXPECT_EQ(stored.status, 1) << stored.err;  // the take lasts 562 / 60 = 9.37 s, its score no longer
+  EXPECT_NE(stored.err.find("--from 9.5 s is at or past the end of the score, which lasts "), std::string::npos)
+      << stored.err;
   EXPECT_FALSE(std::filesystem::exists(svg));
 }
 
