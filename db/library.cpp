@@ -252,6 +252,15 @@ Result<int64_t> Library::generation() const {
   return impl_->run([&] { return query_int(impl_->db, "SELECT value FROM meta WHERE key = 'generation'"); });
 }
 
+Status Library::read_transaction(const std::function<Status()>& body) const {
+  auto transaction = Transaction::begin(impl_->db, Transaction::Kind::Read);
+  if (!transaction) return Error{impl_->label + ": " + transaction.error().message};
+  // The methods `body` calls name the file in their own errors; a caller's own error is passed on as it is.
+  MW_TRY(body());
+  if (auto committed = transaction->commit(); !committed) return Error{impl_->label + ": " + committed.error().message};
+  return {};
+}
+
 Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) const {
   return impl_->run([&]() -> Result<std::vector<TakeRecord>> {
     sqlite3* db = impl_->db;
@@ -260,8 +269,12 @@ Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) co
     auto statement =
         Statement::prepare(db, std::string(kTakeColumns) +
                                    "WHERE (?1 IS NULL OR d.genre = ?1 COLLATE NOCASE) "
+                                   // The performer named exactly, if there is one; else every performer whose
+                                   // name holds the text, for a name remembered in part ("subject 86").
                                    "AND (?2 IS NULL OR EXISTS (SELECT 1 FROM take_performer tp JOIN performer p "
-                                   "ON p.id = tp.performer_id WHERE tp.take_id = t.id AND p.name = ?2)) "
+                                   "ON p.id = tp.performer_id WHERE tp.take_id = t.id AND CASE WHEN EXISTS "
+                                   "(SELECT 1 FROM performer WHERE name = ?2) THEN p.name = ?2 "
+                                   "ELSE instr(lower(p.name), lower(?2)) > 0 END)) "
                                    "AND (?3 IS NULL OR d.title = ?3) ORDER BY t.id");
     if (!statement) return statement.error();
     bind_optional(*statement, 1, filter.genre);
