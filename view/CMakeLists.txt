@@ -6,21 +6,12 @@ find_package(Threads REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 set(MW_VIEW_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web)
-set(MW_VIEW_WEB_FILES
-  index.html
-  app.js
-  staff.js
-  library.js
-  style.css
-  vendor/three/LICENSE
-  vendor/three/VERSION
-  vendor/three/build/three.module.js
-  vendor/three/build/three.core.js
-  vendor/three/examples/jsm/controls/OrbitControls.js
-  vendor/three/examples/jsm/loaders/GLTFLoader.js
-  vendor/three/examples/jsm/utils/BufferGeometryUtils.js
-  vendor/three/examples/jsm/utils/SkeletonUtils.js
-)
+# Every file under view/web/ is embedded, as its path there ("index.html", "panels/compose.js",
+# "vendor/three/build/three.module.js"): a new file is served once CMake runs again, which CONFIGURE_DEPENDS makes
+# every build check. Hidden files and editor backups (".name", "name~") are left out.
+file(GLOB_RECURSE MW_VIEW_WEB_FILES CONFIGURE_DEPENDS RELATIVE ${MW_VIEW_WEB_DIR} ${MW_VIEW_WEB_DIR}/*)
+list(FILTER MW_VIEW_WEB_FILES EXCLUDE REGEX "(^|/)[.]|~$")
+list(SORT MW_VIEW_WEB_FILES)
 list(TRANSFORM MW_VIEW_WEB_FILES PREPEND ${MW_VIEW_WEB_DIR}/ OUTPUT_VARIABLE mw_view_web_paths)
 set(mw_view_embedded ${CMAKE_CURRENT_BINARY_DIR}/embedded_files.cpp)
 add_custom_command(
