@@ -145,7 +145,9 @@ TEST(FindTransitions, AShortTakeAt10000FpsIsAClearError) {
   const ParsedMotion source = load_sample("bvh/cmu05/005_02.bvh");  // 60 fps
   SourceClip a{"a", source.skeleton, cut_or_die(source.motion, 0, 10), std::nullopt};
   a.motion.frame_rate = 10000.0;
-  const SourceClip b{"b", source.skeleton, cut_or_die(source.motion, 100, 300), std::nullopt};  // 3.3 s
+  SourceClip b{"b", source.skeleton, cut_or_die(source.motion, 100, 300), std::nullopt};
+  // B at A's rate too, so that the join reaches the search (a 60 fps B is refused before: resampling it up 167x).
+  b.motion.frame_rate = 10000.0;
   auto composed = compose_clips(a, b, JoinSettings{});
   ASSERT_FALSE(composed.ok());
   EXPECT_EQ(composed.error().message,

@@ -192,7 +192,7 @@ TEST_F(ServerGuardTest, ThePageCarriesTheTokenAndEveryReplyItsHeaders) {
     EXPECT_EQ(reply.header("referrer-policy"), "no-referrer");
     EXPECT_EQ(reply.header("access-control-allow-origin"), "");
   }
-  EXPECT_EQ(http_get(server->port(), "/app.js").header("cache-control"), "no-store");
+  EXPECT_EQ(http_get(server->port(), "/main.js").header("cache-control"), "no-store");
   EXPECT_EQ(http_get(server->port(), "/vendor/three/build/three.module.js").header("cache-control"), "max-age=86400");
 }
 
