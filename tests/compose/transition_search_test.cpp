@@ -145,14 +145,12 @@ TEST(FindTransitions, AShortTakeAt10000FpsIsAClearError) {
   const ParsedMotion source = load_sample("bvh/cmu05/005_02.bvh");  // 60 fps
   SourceClip a{"a", source.skeleton, cut_or_die(source.motion, 0, 10), std::nullopt};
   a.motion.frame_rate = 10000.0;
-  SourceClip b{"b", source.skeleton, cut_or_die(source.motion, 100, 300), std::nullopt};
-  // B at A's rate too, so that the join reaches the search (a 60 fps B is refused before: resampling it up 167x).
-  b.motion.frame_rate = 10000.0;
+  const SourceClip b{"b", source.skeleton, cut_or_die(source.motion, 100, 300), std::nullopt};
+  // Refused before any resampling or search: B would be resampled up 167 times to A's rate. (Before the 4x rule
+  // the search ran and, with its grid of 667 frames finding no pair in A's 10, said so; before that it crashed.)
   auto composed = compose_clips(a, b, JoinSettings{});
   ASSERT_FALSE(composed.ok());
-  EXPECT_EQ(composed.error().message,
-            "b: A's transition search range has 10 frame(s), too few for the coarse search's grid step of 667 "
-            "frames: it needs at least 334 (or a step of 1, which scans every pair)");
+  EXPECT_NE(composed.error().message.find("166.7 times its own rate"), std::string::npos) << composed.error().message;
   auto best = find_best_join(a, b, JoinSettings{});
   ASSERT_FALSE(best.ok());
 }
