@@ -25,6 +25,11 @@ Reply error_reply(int status, const std::string& message) {
       nlohmann::ordered_json{{"error", message}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)};
 }
 
+size_t motion_bytes(const Motion& motion) {
+  return sizeof(float) *
+         (motion.local_rotations.size() + motion.root_positions.size() + motion.joint_translations.size());
+}
+
 int http_status(ErrorKind kind, int otherwise) {
   switch (kind) {
     case ErrorKind::NotFound:
@@ -135,8 +140,8 @@ Result<LibraryApi::LoadedMotion> LibraryApi::load(OwnerKind kind, int64_t id) {
                       std::string(kind_name(kind)) + " " + std::to_string(id), owner};
 }
 
+// The caller has checked the cache's generation.
 Result<std::shared_ptr<const ComposedMotion>> LibraryApi::composed(OwnerKind kind, int64_t id) {
-  check_cache_generation();
   if (kind == OwnerKind::Composition) return composition_motion(id);
   if (auto kept = composed_.find("result/" + std::to_string(id))) return kept;
   return Error{"no result " + std::to_string(id) + " (the viewer keeps the last " + std::to_string(kResultsKept) +
@@ -162,6 +167,7 @@ Reply LibraryApi::composed_info(OwnerKind kind, std::string_view id_text) {
                        "'" + std::string(id_text) + "' is not a " + kind_name(kind) + " id (a positive whole number)");
   }
   std::lock_guard lock(mutex_);
+  check_cache_generation();
   auto composed_motion = composed(kind, *id);
   if (!composed_motion) return library_error(composed_motion.error(), library_);
   return json_reply((*composed_motion)->info(kind_name(kind), *id));
@@ -313,6 +319,7 @@ Reply LibraryApi::score(OwnerKind kind, std::string_view id_text, std::string_vi
   if (format != "json" && format != "svg") return error_reply(400, "score format must be json or svg");
   std::lock_guard lock(mutex_);
   if (kind == OwnerKind::Composition || kind == OwnerKind::Result) {
+    check_cache_generation();
     auto composed_motion = composed(kind, *id);
     if (!composed_motion) return library_error(composed_motion.error(), library_);
     if (!(*composed_motion)->score) {
@@ -346,6 +353,14 @@ void LibraryApi::check_cache_generation() {
   cache_generation_ = now;
 }
 
+std::optional<Reply> LibraryApi::refresh_cache(OwnerKind kind, int64_t id) {
+  check_cache_generation();
+  if (kind != OwnerKind::Composition) return std::nullopt;
+  // A composition's replay, made again if its row changed (which drops what the cache made of the old one).
+  if (auto current = composed(kind, id); !current) return library_error(current.error(), library_);
+  return std::nullopt;
+}
+
 std::pair<size_t, size_t> LibraryApi::cache_bytes() {
   std::lock_guard lock(mutex_);
   return {standard_motions_.used_bytes(), replies_.used_bytes()};
@@ -354,11 +369,6 @@ std::pair<size_t, size_t> LibraryApi::cache_bytes() {
 namespace {
 
 std::string cache_key(OwnerKind kind, int64_t id) { return std::string(kind_name(kind)) + "/" + std::to_string(id); }
-
-size_t motion_bytes(const Motion& motion) {
-  return sizeof(float) *
-         (motion.local_rotations.size() + motion.root_positions.size() + motion.joint_translations.size());
-}
 
 }  // namespace
 
@@ -404,11 +414,7 @@ Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::stri
   std::lock_guard lock(mutex_);
   auto known = library_.get_body(body);
   if (!known) return library_error(known.error(), library_);
-  check_cache_generation();
-  if (kind == OwnerKind::Composition) {
-    // Its replay, made again if the row changed (which drops what the cache made of the old one).
-    if (auto current = composed(kind, *id); !current) return library_error(current.error(), library_);
-  }
+  if (auto stale = refresh_cache(kind, *id)) return std::move(*stale);
   const std::string key = cache_key(kind, *id) + "/glb/" + known->name + "/" + known->sha256;
   auto kept = replies_.find(key);
   if (!kept) {
@@ -434,10 +440,7 @@ Reply LibraryApi::motion_frames(OwnerKind kind, std::string_view id_text, std::m
                        "'" + std::string(id_text) + "' is not a " + kind_name(kind) + " id (a positive whole number)");
   }
   std::lock_guard lock(mutex_);
-  check_cache_generation();
-  if (kind == OwnerKind::Composition) {
-    if (auto current = composed(kind, *id); !current) return library_error(current.error(), library_);
-  }
+  if (auto stale = refresh_cache(kind, *id)) return std::move(*stale);
   const std::string key = cache_key(kind, *id) + "/frames";
   auto kept = replies_.find(key);
   if (!kept) {

@@ -48,6 +48,8 @@ Reply json_reply(const nlohmann::ordered_json& document, int status = 200);
 // and Referenced); `otherwise` for a plain failure: 500 where the server failed, 400 where the request's own
 // input did (a composition that cannot be made of the clips it names).
 int http_status(ErrorKind kind, int otherwise);
+// The bytes of a motion's tracks, as the caches count them.
+size_t motion_bytes(const Motion& motion);
 
 // A motion's owner: a take, a clip (its take's frame range), a stored composition, or a result of POST /api/compose
 // (kept in memory until the server stops).
@@ -153,6 +155,8 @@ class LibraryApi {
   };
   // Empties the cache when the library's generation is not the one it was filled at.
   void check_cache_generation();
+  // check_cache_generation, and for a composition its replay made current; the error reply if it is not there.
+  std::optional<Reply> refresh_cache(OwnerKind kind, int64_t id);
   // The owner's motion on the standard skeleton; `retarget_failed` tells a rig that cannot be retargeted from an
   // owner that is not there.
   Result<std::shared_ptr<const CachedMotion>> standard_motion(OwnerKind kind, int64_t id, bool& retarget_failed);

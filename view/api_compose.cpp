@@ -63,9 +63,7 @@ Result<std::string> text_field(const nlohmann::ordered_json& request, const char
 
 size_t ComposedMotion::bytes() const {
   // The motion's tracks, and a rough allowance for the score, marks and names.
-  return sizeof(float) *
-             (motion.local_rotations.size() + motion.root_positions.size() + motion.joint_translations.size()) +
-         (score ? score->symbols.size() * 128 : 0) + 4096;
+  return motion_bytes(motion) + (score ? score->symbols.size() * 128 : 0) + 4096;
 }
 
 nlohmann::ordered_json ComposedMotion::info(const std::string& kind, int64_t id) const {

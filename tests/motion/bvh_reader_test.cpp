@@ -104,7 +104,7 @@ TEST(BvhReader, Cmu05TakesAre60FpsWithCmusFrameCountsAndStandUpright) {
   }
 }
 
-// A standing height a little under 1.4 m (131_03's, printed as 1.40 m) is no evidence of a wrong unit: no doubt,
+// A standing height a little under 1.4 m (131_03's is 1.373 m) is no evidence of a wrong unit: no doubt,
 // as for every take of data/; a unit that is wrong by a factor of 10 is.
 TEST(BvhReader, OnlyEvidenceOfAWrongUnitIsDoubted) {
   for (const char* file : {"bvh/cmu131/131_03.bvh", "bvh/cmu05/005_02.bvh", "bvh/wspr/walk.bvh"}) {
