@@ -12,5 +12,5 @@ add_library(mw_body STATIC
 )
 mw_install_module(mw_body body)
 target_include_directories(mw_body PRIVATE ${TINYGLTF_INCLUDE_DIR})
-target_link_libraries(mw_body PUBLIC mw_motion PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(mw_body PRIVATE MW_BODIES_DIR="${PROJECT_SOURCE_DIR}/data/bodies")
+target_link_libraries(mw_body PUBLIC mw_motion)
+

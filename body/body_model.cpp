@@ -1,9 +1,5 @@
 #include "body/body_model.h"
 
-#include <cstdlib>
-#include <fstream>
-#include <nlohmann/json.hpp>
-
 #include "body/impl/gltf_io.h"
 #include "body/standard_skeleton.h"
 
@@ -68,24 +64,6 @@ Result<BodyCheck> check_body_glb(std::string_view glb, std::string_view file_nam
     }
   }
   return check;
-}
-
-std::vector<ShippedBody> shipped_bodies() {
-  std::vector<ShippedBody> out;
-  std::ifstream file(shipped_bodies_dir() / "bodies.json");
-  if (!file) return out;
-  const auto manifest = nlohmann::json::parse(file, nullptr, false);
-  if (!manifest.is_object() || !manifest.contains("bodies") || !manifest["bodies"].is_array()) return out;
-  for (const auto& body : manifest["bodies"]) {
-    out.push_back(
-        {body.value("name", ""), body.value("file", ""), body.value("licence", ""), body.value("credit", "")});
-  }
-  return out;
-}
-
-std::filesystem::path shipped_bodies_dir() {
-  if (const char* dir = std::getenv("MOTIONWAVE_BODIES_DIR"); dir != nullptr && *dir != '\0') return dir;
-  return MW_BODIES_DIR;
 }
 
 }  // namespace mw

@@ -7,8 +7,10 @@
 
 #include "db/impl/bodies_seed.h"
 #include "db/impl/library_impl.h"
+#include "db/impl/library_internal.h"
 #include "db/impl/sqlite_util.h"
 #include "db/sha256.h"
+#include "db/shipped_bodies.h"
 
 #ifndef MW_BODIES_DIR
 #define MW_BODIES_DIR ""
@@ -60,6 +62,10 @@ Status insert_body(sqlite3* db, const BodySpec& body, bool shipped) {
   return insert->run();
 }
 
+std::string no_body_named(std::string_view name) {
+  return "no body named \"" + std::string(name) + "\" (motionwave body list shows them)";
+}
+
 // The skin joint names of a GLB, from its JSON chunk (the shipped files are known good; no full parse needed).
 std::vector<std::string> glb_skin_joint_names(std::string_view glb) {
   std::vector<std::string> names;
@@ -81,29 +87,47 @@ std::vector<std::string> glb_skin_joint_names(std::string_view glb) {
   return names;
 }
 
-std::filesystem::path bodies_dir() {
+}  // namespace
+
+std::filesystem::path shipped_bodies_dir() {
   if (const char* dir = std::getenv("MOTIONWAVE_BODIES_DIR"); dir != nullptr && *dir != '\0') return dir;
   return MW_BODIES_DIR;
 }
 
-}  // namespace
+Result<std::vector<ShippedBody>> read_shipped_bodies(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / "bodies.json";
+  std::ifstream file(path);
+  if (!file) return std::vector<ShippedBody>{};  // no shipped bodies on this machine: a library starts without
+  const auto manifest = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/false);
+  const Error bad{
+      path.string() + ": expected an object with a \"bodies\" array of objects, each with a name and a file",
+      ErrorKind::Invalid};
+  if (!manifest.is_object() || !manifest.contains("bodies") || !manifest["bodies"].is_array()) return bad;
+  std::vector<ShippedBody> bodies;
+  for (const auto& entry : manifest["bodies"]) {
+    if (!entry.is_object()) return bad;
+    const auto text = [&](const char* key) {
+      const auto found = entry.find(key);
+      return found != entry.end() && found->is_string() ? found->get<std::string>() : std::string();
+    };
+    ShippedBody body{text("name"), text("file"), text("licence"), text("credit")};
+    if (body.name.empty() || body.file.empty()) return bad;
+    bodies.push_back(std::move(body));
+  }
+  return bodies;
+}
 
 namespace impl {
 
 Status insert_shipped_bodies(sqlite3* db) {
-  const std::filesystem::path dir = bodies_dir();
-  std::ifstream manifest_file(dir / "bodies.json");
-  if (!manifest_file) return {};  // no shipped bodies on this machine: the table starts empty
-  const auto manifest = nlohmann::json::parse(manifest_file, nullptr, false);
-  if (!manifest.is_object() || !manifest.contains("bodies") || !manifest["bodies"].is_array()) {
-    return Error{(dir / "bodies.json").string() + ": expected an object with a \"bodies\" array"};
-  }
-  for (const auto& entry : manifest["bodies"]) {
+  const std::filesystem::path dir = shipped_bodies_dir();
+  MW_ASSIGN_OR_RETURN(const std::vector<ShippedBody> shipped, read_shipped_bodies(dir));
+  for (const ShippedBody& entry : shipped) {
     BodySpec body;
-    body.name = entry.value("name", "");
-    body.licence = entry.value("licence", "");
-    body.credit = entry.value("credit", "");
-    const std::filesystem::path file = dir / entry.value("file", "");
+    body.name = entry.name;
+    body.licence = entry.licence;
+    body.credit = entry.credit;
+    const std::filesystem::path file = dir / entry.file;
     std::ifstream in(file, std::ios::binary);
     if (!in) return Error{file.string() + ": cannot read the shipped body"};
     std::ostringstream bytes;
@@ -148,44 +172,23 @@ Result<int64_t> Library::add_body(const BodySpec& body) {
 
 Result<std::vector<BodyRecord>> Library::list_bodies() const {
   return impl_->run([&]() -> Result<std::vector<BodyRecord>> {
-    auto select = Statement::prepare(impl_->db, "SELECT " + std::string(kBodyColumns) + " FROM body ORDER BY name");
-    if (!select) return select.error();
-    std::vector<BodyRecord> bodies;
-    while (true) {
-      auto row = select->step();
-      if (!row) return row.error();
-      if (!*row) break;
-      bodies.push_back(body_from_row(*select));
-    }
-    return bodies;
+    MW_ASSIGN_OR_RETURN(Statement select, Statement::prepare(impl_->db, "SELECT " + std::string(kBodyColumns) +
+                                                                            " FROM body ORDER BY name"));
+    return impl::collect<BodyRecord>(select, body_from_row);
   });
 }
 
 Result<BodyRecord> Library::get_body(std::string_view name) const {
   return impl_->run([&]() -> Result<BodyRecord> {
-    auto select = Statement::prepare(impl_->db, "SELECT " + std::string(kBodyColumns) + " FROM body WHERE name = ?1");
-    if (!select) return select.error();
-    select->bind(1, name);
-    auto row = select->step();
-    if (!row) return row.error();
-    if (!*row)
-      return Error{"no body named \"" + std::string(name) + "\" (motionwave body list shows them)",
-                   ErrorKind::NotFound};
-    return body_from_row(*select);
+    return impl::get_row<BodyRecord>(impl_->db, "SELECT " + std::string(kBodyColumns) + " FROM body WHERE name = ?1",
+                                     name, no_body_named(name), body_from_row);
   });
 }
 
 Result<std::string> Library::body_glb(std::string_view name) const {
   return impl_->run([&]() -> Result<std::string> {
-    auto select = Statement::prepare(impl_->db, "SELECT glb FROM body WHERE name = ?1");
-    if (!select) return select.error();
-    select->bind(1, name);
-    auto row = select->step();
-    if (!row) return row.error();
-    if (!*row)
-      return Error{"no body named \"" + std::string(name) + "\" (motionwave body list shows them)",
-                   ErrorKind::NotFound};
-    return std::string(select->blob(0));
+    return impl::get_row<std::string>(impl_->db, "SELECT glb FROM body WHERE name = ?1", name, no_body_named(name),
+                                      [](const Statement& row) { return std::string(row.blob(0)); });
   });
 }
 

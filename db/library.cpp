@@ -315,13 +315,8 @@ Result<std::vector<ClipRecord>> Library::list_clips(const ClipFilter& filter) co
 }
 
 Result<TakeRecord> impl::get_take_record(sqlite3* db, int64_t take_id) {
-  auto statement = Statement::prepare(db, std::string(kTakeColumns) + "WHERE t.id = ?1");
-  if (!statement) return statement.error();
-  statement->bind(1, take_id);
-  auto row = statement->step();
-  if (!row) return row.error();
-  if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
-  return take_from_row(db, *statement);
+  return get_row<TakeRecord>(db, std::string(kTakeColumns) + "WHERE t.id = ?1", take_id, no_take_with_id(take_id),
+                             [&](const Statement& row) { return take_from_row(db, row); });
 }
 
 Result<TakeRecord> Library::get_take(int64_t take_id) const {
@@ -338,78 +333,64 @@ Result<DanceRecord> Library::get_dance(int64_t dance_id) const {
     sqlite3* db = impl_->db;
     auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
-    auto statement = Statement::prepare(db, std::string(kDanceColumns) + "WHERE d.id = ?1");
-    if (!statement) return statement.error();
-    statement->bind(1, dance_id);
-    auto row = statement->step();
-    if (!row) return row.error();
-    if (!*row) return Error{"no dance with id " + std::to_string(dance_id), ErrorKind::NotFound};
-    return dance_from_row(db, *statement);
+    return get_row<DanceRecord>(db, std::string(kDanceColumns) + "WHERE d.id = ?1", dance_id,
+                                "no dance with id " + std::to_string(dance_id),
+                                [&](const Statement& row) { return dance_from_row(db, row); });
   });
 }
 
 Result<ClipRecord> Library::get_clip(int64_t clip_id) const {
   return impl_->run([&]() -> Result<ClipRecord> {
-    auto statement = Statement::prepare(impl_->db, std::string(kClipColumns) + "WHERE id = ?1");
-    if (!statement) return statement.error();
-    statement->bind(1, clip_id);
-    auto row = statement->step();
-    if (!row) return row.error();
-    if (!*row) return Error{"no clip with id " + std::to_string(clip_id), ErrorKind::NotFound};
-    return clip_from_row(impl_->db, *statement);
+    return get_row<ClipRecord>(impl_->db, std::string(kClipColumns) + "WHERE id = ?1", clip_id,
+                               "no clip with id " + std::to_string(clip_id),
+                               [&](const Statement& row) { return clip_from_row(impl_->db, row); });
   });
 }
 
 Result<ParsedMotion> Library::load_motion(int64_t take_id) const {
   return impl_->run([&]() -> Result<ParsedMotion> {
-    sqlite3* db = impl_->db;
     const std::string where = "take " + std::to_string(take_id) + ": ";
-    auto statement = Statement::prepare(
-        db,
+    const auto decode = [&](const Statement& row) -> Result<ParsedMotion> {
+      if (row.is_null(4) || row.is_null(5)) return Error{where + "the skeleton or motion is missing"};
+      ParsedMotion parsed;
+      parsed.unit_source = row.text(3);
+      auto skeleton = decode_skeleton(row.text(4));
+      if (!skeleton) return Error{where + skeleton.error().message};
+      auto motion = decode_motion(row.blob(5));
+      if (!motion) return Error{where + motion.error().message};
+      if (motion->frame_count != row.int64(0) || motion->joint_count != row.int64(1) ||
+          skeleton->joint_count() != motion->joint_count || motion->frame_rate != row.real(2)) {
+        return Error{where + "the motion's " + std::to_string(motion->frame_count) + " frames x " +
+                     std::to_string(motion->joint_count) + " joints do not match the record"};
+      }
+      parsed.skeleton = std::move(*skeleton);
+      parsed.motion = std::move(*motion);
+      return parsed;
+    };
+    return get_row<ParsedMotion>(
+        impl_->db,
         "SELECT t.frame_count, t.joint_count, t.frame_rate, t.unit_source, s.json, m.data FROM take t "
-        "LEFT JOIN skeleton s ON s.take_id = t.id LEFT JOIN motion m ON m.take_id = t.id WHERE t.id = ?1");
-    if (!statement) return statement.error();
-    statement->bind(1, take_id);
-    auto row = statement->step();
-    if (!row) return row.error();
-    if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
-    if (statement->is_null(4) || statement->is_null(5)) return Error{where + "the skeleton or motion is missing"};
-    ParsedMotion parsed;
-    parsed.unit_source = statement->text(3);
-    auto skeleton = decode_skeleton(statement->text(4));
-    if (!skeleton) return Error{where + skeleton.error().message};
-    auto motion = decode_motion(statement->blob(5));
-    if (!motion) return Error{where + motion.error().message};
-    if (motion->frame_count != statement->int64(0) || motion->joint_count != statement->int64(1) ||
-        skeleton->joint_count() != motion->joint_count || motion->frame_rate != statement->real(2)) {
-      return Error{where + "the motion's " + std::to_string(motion->frame_count) + " frames x " +
-                   std::to_string(motion->joint_count) + " joints do not match the record"};
-    }
-    parsed.skeleton = std::move(*skeleton);
-    parsed.motion = std::move(*motion);
-    return parsed;
+        "LEFT JOIN skeleton s ON s.take_id = t.id LEFT JOIN motion m ON m.take_id = t.id WHERE t.id = ?1",
+        take_id, no_take_with_id(take_id), decode);
   });
 }
 
 Result<std::string> Library::original_bytes(int64_t take_id) const {
   return impl_->run([&]() -> Result<std::string> {
-    auto statement = Statement::prepare(
+    const std::string where = "take " + std::to_string(take_id) + ": ";
+    const auto verified = [&](const Statement& row) -> Result<std::string> {
+      if (row.is_null(1)) return Error{where + "the original bytes are missing"};
+      std::string bytes(row.blob(1));
+      // Never hand out damaged bytes as the original.
+      MW_ASSIGN_OR_RETURN(const std::string hash, sha256_hex(bytes));
+      if (hash != row.text(0)) return Error{where + "the original bytes do not match their SHA-256; run check"};
+      return bytes;
+    };
+    return get_row<std::string>(
         impl_->db,
         "SELECT t.sha256, o.bytes FROM take t LEFT JOIN original o ON o.take_id = t.id AND o.position = 0 "
-        "WHERE t.id = ?1");
-    if (!statement) return statement.error();
-    statement->bind(1, take_id);
-    auto row = statement->step();
-    if (!row) return row.error();
-    if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
-    const std::string where = "take " + std::to_string(take_id) + ": ";
-    if (statement->is_null(1)) return Error{where + "the original bytes are missing"};
-    std::string bytes(statement->blob(1));
-    // Never hand out damaged bytes as the original.
-    auto hash = sha256_hex(bytes);
-    if (!hash) return hash.error();
-    if (*hash != statement->text(0)) return Error{where + "the original bytes do not match their SHA-256; run check"};
-    return bytes;
+        "WHERE t.id = ?1",
+        take_id, no_take_with_id(take_id), verified);
   });
 }
 

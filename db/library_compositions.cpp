@@ -19,6 +19,16 @@ Result<std::string> motion_content_sha256(const Skeleton& skeleton, const Motion
   return sha256_hex(encode_skeleton(skeleton) + "\n" + blob);
 }
 
+namespace {
+
+constexpr std::string_view kCompositionColumns = "SELECT id, name, recipe, created_at FROM composition ";
+
+CompositionRecord composition_from_row(const Statement& row) {
+  return CompositionRecord{row.int64(0), row.text(1), row.text(2), row.text(3)};
+}
+
+}  // namespace
+
 namespace impl {
 
 std::string composition_label(int64_t id, std::string_view name) {
@@ -48,12 +58,8 @@ std::vector<std::string> recipe_refs(std::string_view recipe_json) {
 }
 
 Result<CompositionRecord> read_composition_record(sqlite3* db, int64_t composition_id) {
-  MW_ASSIGN_OR_RETURN(Statement statement,
-                      Statement::prepare(db, "SELECT id, name, recipe, created_at FROM composition WHERE id = ?1"));
-  statement.bind(1, composition_id);
-  MW_ASSIGN_OR_RETURN(const bool row, statement.step());
-  if (!row) return Error{"no composition with id " + std::to_string(composition_id), ErrorKind::NotFound};
-  return CompositionRecord{statement.int64(0), statement.text(1), statement.text(2), statement.text(3)};
+  return get_row<CompositionRecord>(db, std::string(kCompositionColumns) + "WHERE id = ?1", composition_id,
+                                    "no composition with id " + std::to_string(composition_id), composition_from_row);
 }
 
 Status write_composition_sources(sqlite3* db, int64_t composition_id, const std::vector<CompositionSource>& sources) {
@@ -166,6 +172,18 @@ Result<std::vector<CompositionUse>> Library::find_compositions_using(const Score
       clips.push_back(statement->int64(0));
     }
     return compositions_naming(db, clips, item.id);
+  });
+}
+
+Result<CompositionRecord> Library::get_composition(int64_t composition_id) const {
+  return impl_->run([&] { return read_composition_record(impl_->db, composition_id); });
+}
+
+Result<std::vector<CompositionRecord>> Library::list_compositions() const {
+  return impl_->run([&]() -> Result<std::vector<CompositionRecord>> {
+    MW_ASSIGN_OR_RETURN(Statement statement,
+                        Statement::prepare(impl_->db, std::string(kCompositionColumns) + "ORDER BY id"));
+    return collect<CompositionRecord>(statement, composition_from_row);
   });
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <system_error>
 
@@ -218,193 +219,215 @@ Result<std::optional<int64_t>> Library::find_take_by_sha256(std::string_view sha
   return impl_->run([&] { return take_with_files_key(impl_->db, sha256); });
 }
 
+namespace {
+
+// An original file to store, with its digest.
+struct StoredOriginal {
+  std::string name;
+  std::string_view bytes;
+  std::string sha256;
+};
+
+// Everything an import writes, checked and computed before the transaction, so that inside it only rows are
+// written. Views point into the caller's bytes.
+struct PreparedTake {
+  TakeMetadata meta;
+  std::vector<StoredOriginal> originals;  // the source file first, then its companions
+  std::string files_key;                  // the dedup key over every original's digest
+  std::string motion_blob;
+  std::string skeleton_json;
+  double height_m = 0;
+};
+
+// The checks that need no encoding: metadata, the parsed motion, the originals' names and digests, the files key.
+Result<PreparedTake> prepare_files(const TakeMetadata& metadata, const std::string& name,
+                                   std::string_view original_bytes, const ParsedMotion& parsed,
+                                   const ImportOptions& options) {
+  PreparedTake take;
+  MW_ASSIGN_OR_RETURN(take.meta, normalise(metadata));
+  MW_TRY(check_parsed(parsed));
+  MW_ASSIGN_OR_RETURN(std::string sha256, sha256_hex(original_bytes));
+  take.originals.push_back({name, original_bytes, std::move(sha256)});
+  for (size_t i = 0; i < options.companion_files.size(); ++i) {
+    const CompanionFile& file = options.companion_files[i];
+    const std::string field_name = "companion file " + std::to_string(i);
+    StoredOriginal companion{trim(file.name), file.bytes, ""};
+    if (companion.name.empty()) return Error{field_name + ": the name is empty"};
+    MW_TRY(check_text(field_name, companion.name));
+    MW_ASSIGN_OR_RETURN(companion.sha256, sha256_hex(file.bytes));
+    take.originals.push_back(std::move(companion));
+  }
+  std::vector<std::string> file_hashes;
+  for (const StoredOriginal& original : take.originals) file_hashes.push_back(original.sha256);
+  MW_ASSIGN_OR_RETURN(take.files_key, take_files_key(file_hashes));
+  return take;
+}
+
+// The costly part, done only for files the library does not hold: the motion and skeleton encodings and the
+// standing height.
+Status prepare_encodings(const ParsedMotion& parsed, PreparedTake& take) {
+  MW_ASSIGN_OR_RETURN(take.motion_blob, encode_motion(parsed.motion));
+  take.skeleton_json = encode_skeleton(parsed.skeleton);
+  MW_TRY(decode_skeleton(take.skeleton_json));
+  // The standing height over the motion, not the rest pose: rigs such as iClone's do not rest standing.
+  take.height_m = estimate_standing_height(parsed.skeleton, parsed.motion);
+  if (!std::isfinite(take.height_m)) return Error{"skeleton: standing height is not finite"};
+  MW_TRY(check_text("unit source", parsed.unit_source));
+  MW_TRY(check_text("source format", parsed.skeleton.source_format));
+  return {};
+}
+
+// The take row with its dance, performers and tags; returns the take's id. `dance_changed` tells whether the
+// dance's text changed.
+Result<int64_t> write_take_row(sqlite3* db, const PreparedTake& take, const ParsedMotion& parsed,
+                               std::optional<int64_t> dance_id, const std::vector<int64_t>& performer_ids) {
+  const TakeMetadata& meta = take.meta;
+  const StoredOriginal& source = take.originals.front();
+  MW_ASSIGN_OR_RETURN(
+      Statement insert,
+      Statement::prepare(
+          db,
+          "INSERT INTO take (dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count, "
+          "joint_count, height_m, source_name, source_format, original_size, sha256, unit_scale, unit_source, "
+          "files_sha256) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)"));
+  if (dance_id) {
+    insert.bind(1, *dance_id);
+  } else {
+    insert.bind_null(1);
+  }
+  insert.bind(2, meta.date).bind(3, meta.place).bind(4, meta.capture_system).bind(5, meta.licence);
+  insert.bind(6, meta.notes).bind(7, parsed.motion.frame_rate).bind(8, parsed.motion.frame_count);
+  insert.bind(9, parsed.skeleton.joint_count()).bind(10, take.height_m).bind(11, source.name);
+  insert.bind(12, parsed.skeleton.source_format).bind(13, static_cast<int64_t>(source.bytes.size()));
+  insert.bind(14, source.sha256).bind(15, parsed.skeleton.unit_scale).bind(16, parsed.unit_source);
+  insert.bind(17, take.files_key);
+  MW_TRY(insert.run());
+  const int64_t take_id = sqlite3_last_insert_rowid(db);
+  MW_ASSIGN_OR_RETURN(
+      Statement link,
+      Statement::prepare(db, "INSERT INTO take_performer (take_id, performer_id, position) VALUES (?1, ?2, ?3)"));
+  for (size_t i = 0; i < performer_ids.size(); ++i) {
+    link.reset();
+    link.bind(1, take_id).bind(2, performer_ids[i]).bind(3, static_cast<int64_t>(i));
+    MW_TRY(link.run());
+  }
+  MW_ASSIGN_OR_RETURN(Statement tag, Statement::prepare(db, "INSERT INTO take_tag (take_id, tag) VALUES (?1, ?2)"));
+  for (const std::string& value : meta.tags) {
+    tag.reset();
+    tag.bind(1, take_id).bind(2, value);
+    MW_TRY(tag.run());
+  }
+  return take_id;
+}
+
+Status write_originals(sqlite3* db, int64_t take_id, const std::vector<StoredOriginal>& originals) {
+  MW_ASSIGN_OR_RETURN(
+      Statement insert,
+      Statement::prepare(
+          db, "INSERT INTO original (take_id, position, name, size, sha256, bytes) VALUES (?1, ?2, ?3, ?4, ?5, ?6)"));
+  for (size_t i = 0; i < originals.size(); ++i) {
+    const StoredOriginal& original = originals[i];
+    insert.reset();
+    insert.bind(1, take_id).bind(2, static_cast<int64_t>(i)).bind(3, original.name);
+    insert.bind(4, static_cast<int64_t>(original.bytes.size())).bind(5, original.sha256);
+    insert.bind_blob_static(6, original.bytes);
+    MW_TRY(insert.run());
+  }
+  return {};
+}
+
+Status write_skeleton(sqlite3* db, int64_t take_id, const Skeleton& skeleton, const std::string& json) {
+  MW_ASSIGN_OR_RETURN(
+      Statement insert,
+      Statement::prepare(
+          db, "INSERT INTO skeleton (take_id, encoding_version, joint_count, json) VALUES (?1, ?2, ?3, ?4)"));
+  insert.bind(1, take_id).bind(2, kSkeletonEncodingVersion).bind(3, skeleton.joint_count()).bind(4, json);
+  return insert.run();
+}
+
+Status write_motion(sqlite3* db, int64_t take_id, const Motion& motion, std::string_view blob) {
+  MW_ASSIGN_OR_RETURN(Statement insert, Statement::prepare(db,
+                                                           "INSERT INTO motion (take_id, format_version, "
+                                                           "frame_count, joint_count, data) "
+                                                           "VALUES (?1, ?2, ?3, ?4, ?5)"));
+  insert.bind(1, take_id).bind(2, static_cast<int64_t>(kMotionBlobVersion));
+  insert.bind(3, motion.frame_count).bind(4, motion.joint_count).bind_blob_static(5, blob);
+  return insert.run();
+}
+
+// Writes the prepared take inside the caller's write transaction, stage by stage; `stage` may cancel before each.
+// Returns the take's id.
+Result<int64_t> write_take(sqlite3* db, const PreparedTake& take, const ParsedMotion& parsed,
+                           const std::function<Status(std::string_view)>& stage, std::vector<std::string>& warnings) {
+  MW_TRY(stage("dance"));
+  std::optional<int64_t> dance_id;
+  bool dance_changed = false;
+  if (!take.meta.dance.title.empty()) {
+    MW_ASSIGN_OR_RETURN(dance_id, find_or_create_dance(db, take.meta.dance, warnings, dance_changed));
+  }
+  MW_TRY(stage("performers"));
+  std::vector<int64_t> performer_ids;
+  for (const std::string& performer : take.meta.performers) {
+    MW_ASSIGN_OR_RETURN(const int64_t id, find_or_create_performer(db, performer));
+    performer_ids.push_back(id);
+  }
+  MW_TRY(stage("take"));
+  MW_ASSIGN_OR_RETURN(const int64_t take_id, write_take_row(db, take, parsed, dance_id, performer_ids));
+  MW_TRY(stage("original"));
+  MW_TRY(write_originals(db, take_id, take.originals));
+  MW_TRY(stage("skeleton"));
+  MW_TRY(write_skeleton(db, take_id, parsed.skeleton, take.skeleton_json));
+  MW_TRY(stage("motion"));
+  MW_TRY(write_motion(db, take_id, parsed.motion, take.motion_blob));
+  MW_TRY(stage("index"));
+  MW_TRY(dance_id && dance_changed ? index_dance(db, *dance_id) : index_take(db, take_id));
+  MW_TRY(bump_generation(db));
+  MW_TRY(stage("commit"));
+  return take_id;
+}
+
+}  // namespace
+
 Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::string_view source_name,
                                           std::string_view original_bytes, const ParsedMotion& parsed,
                                           const ImportOptions& options) {
   return impl_->run([&]() -> Result<ImportResult> {
-    const std::string name = trim(source_name);
-    const auto fail = [&](const Error& error) { return Error{"importing " + name + ": " + error.message}; };
     MW_TRY(impl_->require_writable());
+    const std::string name = trim(source_name);
     if (name.empty()) return Error{"importing: the source name is empty"};
-    if (auto status = check_text("source name", name); !status) return fail(status.error());
+    const std::string context = "importing " + name + ": ";
+    const auto with_name = [&](const Error& error) { return with_context(context, error); };
+    if (auto status = check_text("source name", name); !status) return with_name(status.error());
 
     // Everything that can be checked or computed without the file comes first: the transaction then only writes.
-    auto meta = normalise(metadata);
-    if (!meta) return fail(meta.error());
-    if (auto status = check_parsed(parsed); !status) return fail(status.error());
-    auto sha256 = sha256_hex(original_bytes);
-    if (!sha256) return fail(sha256.error());
-    struct Companion {
-      std::string name;
-      std::string_view bytes;
-      std::string sha256;
-    };
-    std::vector<Companion> companions;
-    for (size_t i = 0; i < options.companion_files.size(); ++i) {
-      const CompanionFile& file = options.companion_files[i];
-      const std::string field_name = "companion file " + std::to_string(i);
-      Companion companion{trim(file.name), file.bytes, ""};
-      if (companion.name.empty()) return fail(Error{field_name + ": the name is empty"});
-      if (auto status = check_text(field_name, companion.name); !status) return fail(status.error());
-      auto hash = sha256_hex(file.bytes);
-      if (!hash) return fail(hash.error());
-      companion.sha256 = std::move(*hash);
-      companions.push_back(std::move(companion));
-    }
+    auto take = prepare_files(metadata, name, original_bytes, parsed, options);
+    if (!take) return with_name(take.error());
     ImportResult result;
-    result.sha256 = *sha256;
-    std::vector<std::string> file_hashes{*sha256};
-    for (const Companion& companion : companions) file_hashes.push_back(companion.sha256);
-    auto files_key = take_files_key(file_hashes);
-    if (!files_key) return fail(files_key.error());
+    result.sha256 = take->originals.front().sha256;
     // Known files are skipped before the costly encoding and without taking the write lock.
-    auto known = take_with_files_key(impl_->db, *files_key);
-    if (!known) return fail(known.error());
-    if (*known) {
-      result.outcome = ImportOutcome::Skipped;
-      result.take_id = **known;
-      return result;
-    }
-    auto motion_blob = encode_motion(parsed.motion);
-    if (!motion_blob) return fail(motion_blob.error());
-    const std::string skeleton_json = encode_skeleton(parsed.skeleton);
-    if (auto check = decode_skeleton(skeleton_json); !check) return fail(check.error());
-    // The standing height over the motion, not the rest pose: rigs such as iClone's do not rest standing.
-    const double height_m = estimate_standing_height(parsed.skeleton, parsed.motion);
-    if (!std::isfinite(height_m)) return fail(Error{"skeleton: standing height is not finite"});
-    if (auto status = check_text("unit source", parsed.unit_source); !status) return fail(status.error());
-    if (auto status = check_text("source format", parsed.skeleton.source_format); !status) {
-      return fail(status.error());
-    }
+    auto known = take_with_files_key(impl_->db, take->files_key);
+    if (!known) return with_name(known.error());
+    if (*known) return ImportResult{ImportOutcome::Skipped, **known, result.sha256, {}};
+    if (auto status = prepare_encodings(parsed, *take); !status) return with_name(status.error());
 
     sqlite3* db = impl_->db;
-    const auto stage = [&](std::string_view what) -> Status {
+    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
+    if (!transaction) return with_name(transaction.error());
+    // Again inside the transaction: another process may have imported the same file meanwhile.
+    auto existing = take_with_files_key(db, take->files_key);
+    if (!existing) return with_name(existing.error());
+    if (*existing) return ImportResult{ImportOutcome::Skipped, **existing, result.sha256, {}};  // nothing written
+
+    const std::function<Status(std::string_view)> stage = [&](std::string_view what) -> Status {
       if (options.keep_going && !options.keep_going(what)) {
-        return Error{"importing " + name + ": cancelled at stage \"" + std::string(what) + "\""};
+        return Error{"cancelled at stage \"" + std::string(what) + "\""};
       }
       return {};
     };
-
-    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
-    if (!transaction) return fail(transaction.error());
-    // Again inside the transaction: another process may have imported the same file meanwhile.
-    auto existing = take_with_files_key(db, *files_key);
-    if (!existing) return fail(existing.error());
-    if (*existing) {
-      result.outcome = ImportOutcome::Skipped;
-      result.take_id = **existing;
-      return result;  // the transaction rolls back: nothing was written
-    }
-
-    MW_TRY(stage("dance"));
-    std::optional<int64_t> dance_id;
-    bool dance_changed = false;
-    if (!meta->dance.title.empty()) {
-      auto id = find_or_create_dance(db, meta->dance, result.warnings, dance_changed);
-      if (!id) return fail(id.error());
-      dance_id = *id;
-    }
-
-    MW_TRY(stage("performers"));
-    std::vector<int64_t> performer_ids;
-    for (const std::string& performer : meta->performers) {
-      auto id = find_or_create_performer(db, performer);
-      if (!id) return fail(id.error());
-      performer_ids.push_back(*id);
-    }
-
-    MW_TRY(stage("take"));
-    {
-      auto insert = Statement::prepare(
-          db,
-          "INSERT INTO take (dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count, "
-          "joint_count, height_m, source_name, source_format, original_size, sha256, unit_scale, unit_source, "
-          "files_sha256) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
-      if (!insert) return fail(insert.error());
-      if (dance_id) {
-        insert->bind(1, *dance_id);
-      } else {
-        insert->bind_null(1);
-      }
-      insert->bind(2, meta->date).bind(3, meta->place).bind(4, meta->capture_system).bind(5, meta->licence);
-      insert->bind(6, meta->notes).bind(7, parsed.motion.frame_rate).bind(8, parsed.motion.frame_count);
-      insert->bind(9, parsed.skeleton.joint_count()).bind(10, height_m).bind(11, name);
-      insert->bind(12, parsed.skeleton.source_format).bind(13, static_cast<int64_t>(original_bytes.size()));
-      insert->bind(14, *sha256).bind(15, parsed.skeleton.unit_scale).bind(16, parsed.unit_source);
-      insert->bind(17, *files_key);
-      if (auto status = insert->run(); !status) return fail(status.error());
-      result.take_id = sqlite3_last_insert_rowid(db);
-      auto link =
-          Statement::prepare(db, "INSERT INTO take_performer (take_id, performer_id, position) VALUES (?1, ?2, ?3)");
-      if (!link) return fail(link.error());
-      for (size_t i = 0; i < performer_ids.size(); ++i) {
-        link->reset();
-        link->bind(1, result.take_id).bind(2, performer_ids[i]).bind(3, static_cast<int64_t>(i));
-        if (auto status = link->run(); !status) return fail(status.error());
-      }
-      auto tag = Statement::prepare(db, "INSERT INTO take_tag (take_id, tag) VALUES (?1, ?2)");
-      if (!tag) return fail(tag.error());
-      for (const std::string& value : meta->tags) {
-        tag->reset();
-        tag->bind(1, result.take_id).bind(2, value);
-        if (auto status = tag->run(); !status) return fail(status.error());
-      }
-    }
-
-    MW_TRY(stage("original"));
-    {
-      auto insert = Statement::prepare(
-          db, "INSERT INTO original (take_id, position, name, size, sha256, bytes) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-      if (!insert) return fail(insert.error());
-      const auto store = [&](int64_t position, const std::string& file_name, std::string_view bytes,
-                             const std::string& hash) -> Status {
-        insert->reset();
-        insert->bind(1, result.take_id).bind(2, position).bind(3, file_name);
-        insert->bind(4, static_cast<int64_t>(bytes.size())).bind(5, hash).bind_blob_static(6, bytes);
-        return insert->run();
-      };
-      if (auto status = store(0, name, original_bytes, *sha256); !status) return fail(status.error());
-      for (size_t i = 0; i < companions.size(); ++i) {
-        const Companion& companion = companions[i];
-        if (auto status = store(static_cast<int64_t>(i) + 1, companion.name, companion.bytes, companion.sha256);
-            !status) {
-          return fail(status.error());
-        }
-      }
-    }
-
-    MW_TRY(stage("skeleton"));
-    {
-      auto insert = Statement::prepare(
-          db, "INSERT INTO skeleton (take_id, encoding_version, joint_count, json) VALUES (?1, ?2, ?3, ?4)");
-      if (!insert) return fail(insert.error());
-      insert->bind(1, result.take_id).bind(2, kSkeletonEncodingVersion).bind(3, parsed.skeleton.joint_count());
-      insert->bind(4, skeleton_json);
-      if (auto status = insert->run(); !status) return fail(status.error());
-    }
-
-    MW_TRY(stage("motion"));
-    {
-      auto insert = Statement::prepare(db,
-                                       "INSERT INTO motion (take_id, format_version, frame_count, joint_count, data) "
-                                       "VALUES (?1, ?2, ?3, ?4, ?5)");
-      if (!insert) return fail(insert.error());
-      insert->bind(1, result.take_id).bind(2, static_cast<int64_t>(kMotionBlobVersion));
-      insert->bind(3, parsed.motion.frame_count).bind(4, parsed.motion.joint_count);
-      insert->bind_blob_static(5, *motion_blob);
-      if (auto status = insert->run(); !status) return fail(status.error());
-    }
-
-    MW_TRY(stage("index"));
-    if (dance_id && dance_changed) {
-      if (auto status = index_dance(db, *dance_id); !status) return fail(status.error());
-    } else {
-      if (auto status = index_take(db, result.take_id); !status) return fail(status.error());
-    }
-    if (auto status = bump_generation(db); !status) return fail(status.error());
-
-    MW_TRY(stage("commit"));
-    if (auto status = transaction->commit(); !status) return fail(status.error());
+    auto take_id = write_take(db, *take, parsed, stage, result.warnings);
+    if (!take_id) return with_name(take_id.error());
+    result.take_id = *take_id;
+    if (auto status = transaction->commit(); !status) return with_name(status.error());
     return result;
   });
 }

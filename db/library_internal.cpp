@@ -21,6 +21,7 @@
 #include "laban/native_json.h"
 #include "motion/text_scan.h"
 #include "motion/units.h"
+#include "motion/utf8.h"
 
 namespace mw {
 
@@ -28,45 +29,8 @@ using namespace impl;  // the helpers shared by the files of Library (db/impl/li
 
 namespace impl {
 
-bool is_valid_utf8(std::string_view text) {
-  size_t i = 0;
-  while (i < text.size()) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    int length = 0;
-    uint32_t code = 0;
-    if (c < 0x80) {
-      ++i;
-      continue;
-    } else if ((c & 0xE0) == 0xC0) {
-      length = 2;
-      code = c & 0x1F;
-    } else if ((c & 0xF0) == 0xE0) {
-      length = 3;
-      code = c & 0x0F;
-    } else if ((c & 0xF8) == 0xF0) {
-      length = 4;
-      code = c & 0x07;
-    } else {
-      return false;
-    }
-    if (i + length > text.size()) return false;
-    for (int k = 1; k < length; ++k) {
-      const auto next = static_cast<unsigned char>(text[i + k]);
-      if ((next & 0xC0) != 0x80) return false;
-      code = (code << 6) | (next & 0x3F);
-    }
-    // Overlong forms, surrogates and values beyond Unicode are not UTF-8.
-    if ((length == 2 && code < 0x80) || (length == 3 && code < 0x800) || (length == 4 && code < 0x10000) ||
-        code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
-      return false;
-    }
-    i += length;
-  }
-  return true;
-}
-
 Status check_text(std::string_view field, std::string_view value) {
-  if (!is_valid_utf8(value)) return Error{std::string(field) + ": not valid UTF-8"};
+  if (first_invalid_utf8(value)) return Error{std::string(field) + ": not valid UTF-8"};
   if (value.find('\0') != std::string_view::npos) return Error{std::string(field) + ": contains a NUL character"};
   return {};
 }
@@ -118,14 +82,11 @@ Result<std::vector<std::string>> take_performers(sqlite3* db, int64_t take_id) {
 }
 
 Result<int> take_frame_count(sqlite3* db, int64_t take_id) {
-  auto statement = Statement::prepare(db, "SELECT frame_count FROM take WHERE id = ?1");
-  if (!statement) return statement.error();
-  statement->bind(1, take_id);
-  auto row = statement->step();
-  if (!row) return row.error();
-  if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
-  return static_cast<int>(statement->int64(0));
+  return get_row<int>(db, "SELECT frame_count FROM take WHERE id = ?1", take_id, no_take_with_id(take_id),
+                      [](const Statement& row) { return static_cast<int>(row.int64(0)); });
 }
+
+std::string no_take_with_id(int64_t take_id) { return "no take with id " + std::to_string(take_id); }
 
 }  // namespace impl
 

@@ -38,15 +38,10 @@ const char* owner_column(const ScoreOwner& owner) {
 
 // The owner's take, and that the owner exists.
 Result<int64_t> owner_take(sqlite3* db, const ScoreOwner& owner) {
-  auto statement =
-      Statement::prepare(db, owner.kind == ScoreOwner::Kind::Take ? "SELECT id FROM take WHERE id = ?1"
-                                                                  : "SELECT take_id FROM clip WHERE id = ?1");
-  if (!statement) return statement.error();
-  statement->bind(1, owner.id);
-  auto row = statement->step();
-  if (!row) return row.error();
-  if (!*row) return Error{"no " + owner_label(owner), ErrorKind::NotFound};
-  return statement->int64(0);
+  return get_row<int64_t>(db,
+                          owner.kind == ScoreOwner::Kind::Take ? "SELECT id FROM take WHERE id = ?1"
+                                                               : "SELECT take_id FROM clip WHERE id = ?1",
+                          owner.id, "no " + owner_label(owner), [](const Statement& row) { return row.int64(0); });
 }
 
 Result<Score> decode_score(const std::string& document, int64_t score_id) {
@@ -173,43 +168,6 @@ Result<int64_t> Library::save_composition(std::string_view name, std::string_vie
     MW_TRY(write_composition_sources(db, id, sources));
     MW_TRY(transaction->commit());
     return id;
-  });
-}
-
-namespace {
-
-constexpr std::string_view kCompositionColumns = "SELECT id, name, recipe, created_at FROM composition ";
-
-CompositionRecord composition_from_row(const Statement& s) {
-  return CompositionRecord{s.int64(0), s.text(1), s.text(2), s.text(3)};
-}
-
-}  // namespace
-
-Result<CompositionRecord> Library::get_composition(int64_t composition_id) const {
-  return impl_->run([&]() -> Result<CompositionRecord> {
-    auto statement = Statement::prepare(impl_->db, std::string(kCompositionColumns) + "WHERE id = ?1");
-    if (!statement) return statement.error();
-    statement->bind(1, composition_id);
-    auto row = statement->step();
-    if (!row) return row.error();
-    if (!*row) return Error{"no composition with id " + std::to_string(composition_id), ErrorKind::NotFound};
-    return composition_from_row(*statement);
-  });
-}
-
-Result<std::vector<CompositionRecord>> Library::list_compositions() const {
-  return impl_->run([&]() -> Result<std::vector<CompositionRecord>> {
-    auto statement = Statement::prepare(impl_->db, std::string(kCompositionColumns) + "ORDER BY id");
-    if (!statement) return statement.error();
-    std::vector<CompositionRecord> list;
-    for (;;) {
-      auto row = statement->step();
-      if (!row) return row.error();
-      if (!*row) break;
-      list.push_back(composition_from_row(*statement));
-    }
-    return list;
   });
 }
 

@@ -39,15 +39,14 @@ constexpr const char* kTakeFtsColumns[] = {
 
 // The dance_fts row a dance should have: title, genre, choreographer, tradition, notes, tags.
 Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id) {
-  auto statement =
-      Statement::prepare(db, "SELECT title, genre, choreographer, tradition, notes FROM dance WHERE id = ?1");
-  if (!statement) return statement.error();
-  statement->bind(1, dance_id);
-  auto row = statement->step();
-  if (!row) return row.error();
-  if (!*row) return Error{"no dance with id " + std::to_string(dance_id), ErrorKind::NotFound};
-  std::vector<std::string> values;
-  for (int i = 0; i < 5; ++i) values.push_back(statement->text(i));
+  MW_ASSIGN_OR_RETURN(std::vector<std::string> values,
+                      get_row<std::vector<std::string>>(
+                          db, "SELECT title, genre, choreographer, tradition, notes FROM dance WHERE id = ?1", dance_id,
+                          "no dance with id " + std::to_string(dance_id), [](const Statement& row) {
+                            std::vector<std::string> texts;
+                            for (int i = 0; i < 5; ++i) texts.push_back(row.text(i));
+                            return texts;
+                          }));
   auto tags = dance_tags(db, dance_id);
   if (!tags) return tags.error();
   values.push_back(join_text(*tags, ", "));
@@ -57,23 +56,30 @@ Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id)
 // The take_fts row a take should have: its dance's text (empty without a dance), then performers, place,
 // capture system, source name, licence, notes and the take's own tags.
 Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id) {
-  auto statement = Statement::prepare(
-      db, "SELECT dance_id, place, capture_system, source_name, licence, notes FROM take WHERE id = ?1");
-  if (!statement) return statement.error();
-  statement->bind(1, take_id);
-  auto row = statement->step();
-  if (!row) return row.error();
-  if (!*row) return Error{"no take with id " + std::to_string(take_id), ErrorKind::NotFound};
+  struct TakeText {
+    std::optional<int64_t> dance_id;
+    std::vector<std::string> fields;  // place, capture system, source name, licence, notes
+  };
+  MW_ASSIGN_OR_RETURN(
+      const TakeText take,
+      get_row<TakeText>(db,
+                        "SELECT dance_id, place, capture_system, source_name, licence, notes FROM take WHERE id = ?1",
+                        take_id, no_take_with_id(take_id), [](const Statement& row) {
+                          TakeText text;
+                          if (!row.is_null(0)) text.dance_id = row.int64(0);
+                          for (int i = 1; i < 6; ++i) text.fields.push_back(row.text(i));
+                          return text;
+                        }));
   std::vector<std::string> values(std::size(kDanceFtsColumns));
-  if (!statement->is_null(0)) {
-    auto dance = dance_fts_values(db, statement->int64(0));
+  if (take.dance_id) {
+    auto dance = dance_fts_values(db, *take.dance_id);
     if (!dance) return dance.error();
     values = std::move(*dance);
   }
   auto performers = take_performers(db, take_id);
   if (!performers) return performers.error();
   values.push_back(join_text(*performers, ", "));
-  for (int i = 1; i < 6; ++i) values.push_back(statement->text(i));
+  values.insert(values.end(), take.fields.begin(), take.fields.end());
   auto tags = string_column(db, "SELECT tag FROM take_tag WHERE take_id = ?1 ORDER BY id", take_id);
   if (!tags) return tags.error();
   values.push_back(join_text(*tags, ", "));

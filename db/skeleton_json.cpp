@@ -68,6 +68,75 @@ Error joint_error(size_t index, const std::string& name, std::string_view what) 
   return Error{std::move(message)};
 }
 
+// The document's encoding and version.
+Status check_encoding(const json& document) {
+  if (!document.is_object()) return Error{"skeleton JSON: not an object"};
+  const auto encoding = document.find("encoding");
+  if (encoding == document.end() || !encoding->is_string() || *encoding != "motionwave-skeleton") {
+    return Error{"skeleton JSON: \"encoding\" is not \"motionwave-skeleton\""};
+  }
+  const auto version = document.find("version");
+  if (version == document.end() || !version->is_number_integer()) {
+    return Error{"skeleton JSON: \"version\" is missing"};
+  }
+  if (version->get<int64_t>() != kSkeletonEncodingVersion) {
+    return Error{"skeleton JSON: version " + std::to_string(version->get<int64_t>()) +
+                 " is not supported (this build reads version " + std::to_string(kSkeletonEncodingVersion) + ")"};
+  }
+  return {};
+}
+
+// One entry of "joints"; `index` is its position (the root is 0, parents come first).
+Result<Joint> decode_joint(const json& entry, size_t index) {
+  if (!entry.is_object()) return joint_error(index, "", "not an object");
+  Joint joint;
+  const auto name = entry.find("name");
+  if (name == entry.end() || !name->is_string() || name->get_ref<const std::string&>().empty()) {
+    return joint_error(index, "", "\"name\" is not a non-empty string");
+  }
+  joint.name = name->get<std::string>();
+
+  const auto parent = entry.find("parent");
+  if (parent == entry.end() || !parent->is_number_integer()) return joint_error(index, joint.name, "no parent");
+  const int64_t parent_index = parent->get<int64_t>();
+  if (index == 0 ? parent_index != -1 : (parent_index < 0 || parent_index >= static_cast<int64_t>(index))) {
+    return joint_error(
+        index, joint.name,
+        index == 0 ? "the root's parent must be -1" : "parent " + std::to_string(parent_index) + " is not before it");
+  }
+  joint.parent = static_cast<int>(parent_index);
+
+  const auto offset = entry.find("offset");
+  const auto offset_value = offset == entry.end() ? std::nullopt : vector_from(*offset);
+  if (!offset_value) return joint_error(index, joint.name, "\"offset\" is not three finite numbers");
+  joint.offset = *offset_value;
+
+  const auto channels = entry.find("channels");
+  if (channels == entry.end() || !channels->is_array() || channels->size() > 6) {
+    return joint_error(index, joint.name, "\"channels\" is not an array of at most 6 names");
+  }
+  for (const json& channel : *channels) {
+    const auto value =
+        channel.is_string() ? value_of(kChannelNames, channel.get_ref<const std::string&>()) : std::nullopt;
+    if (!value) return joint_error(index, joint.name, "unknown channel " + channel.dump());
+    joint.channels.push_back(*value);
+  }
+
+  const auto order = entry.find("rotation_order");
+  const auto order_value = (order != entry.end() && order->is_string())
+                               ? value_of(kOrderNames, order->get_ref<const std::string&>())
+                               : std::nullopt;
+  if (!order_value) return joint_error(index, joint.name, "\"rotation_order\" is not one of XYZ ... ZYX");
+  joint.rotation_order = *order_value;
+
+  if (const auto end_site = entry.find("end_site"); end_site != entry.end()) {
+    const auto end_value = vector_from(*end_site);
+    if (!end_value) return joint_error(index, joint.name, "\"end_site\" is not three finite numbers");
+    joint.end_site = *end_value;
+  }
+  return joint;
+}
+
 }  // namespace
 
 std::string encode_skeleton(const Skeleton& skeleton) {
@@ -95,19 +164,7 @@ std::string encode_skeleton(const Skeleton& skeleton) {
 Result<Skeleton> decode_skeleton(std::string_view text) {
   const json document = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (document.is_discarded()) return Error{"skeleton JSON: not valid JSON"};
-  if (!document.is_object()) return Error{"skeleton JSON: not an object"};
-  const auto encoding = document.find("encoding");
-  if (encoding == document.end() || !encoding->is_string() || *encoding != "motionwave-skeleton") {
-    return Error{"skeleton JSON: \"encoding\" is not \"motionwave-skeleton\""};
-  }
-  const auto version = document.find("version");
-  if (version == document.end() || !version->is_number_integer()) {
-    return Error{"skeleton JSON: \"version\" is missing"};
-  }
-  if (version->get<int64_t>() != kSkeletonEncodingVersion) {
-    return Error{"skeleton JSON: version " + std::to_string(version->get<int64_t>()) +
-                 " is not supported (this build reads version " + std::to_string(kSkeletonEncodingVersion) + ")"};
-  }
+  MW_TRY(check_encoding(document));
 
   Skeleton skeleton;
   const auto source_format = document.find("source_format");
@@ -128,53 +185,7 @@ Result<Skeleton> decode_skeleton(std::string_view text) {
   }
   skeleton.joints.reserve(joints->size());
   for (size_t index = 0; index < joints->size(); ++index) {
-    const json& entry = (*joints)[index];
-    if (!entry.is_object()) return joint_error(index, "", "not an object");
-    Joint joint;
-    const auto name = entry.find("name");
-    if (name == entry.end() || !name->is_string() || name->get_ref<const std::string&>().empty()) {
-      return joint_error(index, "", "\"name\" is not a non-empty string");
-    }
-    joint.name = name->get<std::string>();
-
-    const auto parent = entry.find("parent");
-    if (parent == entry.end() || !parent->is_number_integer()) return joint_error(index, joint.name, "no parent");
-    const int64_t parent_index = parent->get<int64_t>();
-    if (index == 0 ? parent_index != -1 : (parent_index < 0 || parent_index >= static_cast<int64_t>(index))) {
-      return joint_error(
-          index, joint.name,
-          index == 0 ? "the root's parent must be -1" : "parent " + std::to_string(parent_index) + " is not before it");
-    }
-    joint.parent = static_cast<int>(parent_index);
-
-    const auto offset = entry.find("offset");
-    const auto offset_value = offset == entry.end() ? std::nullopt : vector_from(*offset);
-    if (!offset_value) return joint_error(index, joint.name, "\"offset\" is not three finite numbers");
-    joint.offset = *offset_value;
-
-    const auto channels = entry.find("channels");
-    if (channels == entry.end() || !channels->is_array() || channels->size() > 6) {
-      return joint_error(index, joint.name, "\"channels\" is not an array of at most 6 names");
-    }
-    for (const json& channel : *channels) {
-      const auto value =
-          channel.is_string() ? value_of(kChannelNames, channel.get_ref<const std::string&>()) : std::nullopt;
-      if (!value) return joint_error(index, joint.name, "unknown channel " + channel.dump());
-      joint.channels.push_back(*value);
-    }
-
-    const auto order = entry.find("rotation_order");
-    const auto order_value = (order != entry.end() && order->is_string())
-                                 ? value_of(kOrderNames, order->get_ref<const std::string&>())
-                                 : std::nullopt;
-    if (!order_value) return joint_error(index, joint.name, "\"rotation_order\" is not one of XYZ ... ZYX");
-    joint.rotation_order = *order_value;
-
-    if (const auto end_site = entry.find("end_site"); end_site != entry.end()) {
-      const auto end_value = vector_from(*end_site);
-      if (!end_value) return joint_error(index, joint.name, "\"end_site\" is not three finite numbers");
-      joint.end_site = *end_value;
-    }
+    MW_ASSIGN_OR_RETURN(Joint joint, decode_joint((*joints)[index], index));
     skeleton.joints.push_back(std::move(joint));
   }
   return skeleton;

@@ -28,7 +28,7 @@ add_subdirectory(install)
 if(MW_BUILD_DB)
   add_subdirectory(db)
 endif()
-if(MW_BUILD_BODY)
+if(MW_BUILD_BODY AND MW_BUILD_DB)  # the body tests read the shipped bodies through db/shipped_bodies.h
   add_subdirectory(body)
 endif()
 # These run the command, or use the workflow library.

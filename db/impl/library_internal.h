@@ -28,8 +28,22 @@ Result<std::vector<std::string>> dance_tags(sqlite3* db, int64_t dance_id);
 Result<std::vector<std::string>> take_performers(sqlite3* db, int64_t take_id);
 Result<int> take_frame_count(sqlite3* db, int64_t take_id);  // and that the take exists
 
+// "no take with id 7": the NotFound message of every lookup of a take by id.
+std::string no_take_with_id(int64_t take_id);
+
 // library.cpp: the take's record, inside the caller's transaction.
 Result<TakeRecord> get_take_record(sqlite3* db, int64_t take_id);
+
+// The one row `sql` selects with `key` bound to ?1, converted by `convert` (returning T or Result<T>); an error of
+// kind NotFound saying `missing` when there is none. Every lookup by id or name goes through here.
+template <class T, class Key, class Convert>
+Result<T> get_row(sqlite3* db, std::string_view sql, const Key& key, std::string missing, Convert&& convert) {
+  MW_ASSIGN_OR_RETURN(Statement statement, Statement::prepare(db, sql));
+  statement.bind(1, key);
+  MW_ASSIGN_OR_RETURN(const bool row, statement.step());
+  if (!row) return Error{std::move(missing), ErrorKind::NotFound};
+  return convert(statement);
+}
 
 // Steps `statement` to the end, converting every row with `convert`.
 template <class T, class Convert>

@@ -11,6 +11,7 @@
 #include "body/body_model.h"
 #include "body/glb_export.h"
 #include "body/retarget.h"
+#include "db/shipped_bodies.h"
 #include "motion/motion_file.h"
 #include "motion/motion_ops.h"
 
@@ -45,6 +46,12 @@ int main(int argc, char** argv) {
   }
   const fs::path out_dir = argv[1];
   fs::create_directories(out_dir);
+  const auto shipped = mw::read_shipped_bodies(fs::path(MW_DATA_DIR) / "bodies");
+  if (!shipped.ok() || shipped->empty()) {
+    std::cerr << (shipped.ok() ? "no shipped bodies in data/bodies" : shipped.error().message) << "\n";
+    return 1;
+  }
+  const std::vector<mw::ShippedBody>& bodies = *shipped;
   int failures = 0;
   for (const fs::path& take : takes()) {
     auto parsed = mw::read_motion_file(take);
@@ -61,8 +68,8 @@ int main(int argc, char** argv) {
       continue;
     }
     std::cout << take.filename().string() << ": " << retargeted->report.summary() << "\n";
-    for (const mw::ShippedBody& body : mw::shipped_bodies()) {
-      auto bytes = mw::read_file_bytes(mw::shipped_bodies_dir() / body.file);
+    for (const mw::ShippedBody& body : bodies) {
+      auto bytes = mw::read_file_bytes(fs::path(MW_DATA_DIR) / "bodies" / body.file);
       if (!bytes.ok()) {
         std::cerr << bytes.error().message << "\n";
         return 1;

@@ -14,6 +14,7 @@
 #include "body/glb_export.h"
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
+#include "db/shipped_bodies.h"
 #include "motion/joint_roles.h"
 #include "motion/kinematics.h"
 #include "motion/motion_file.h"
@@ -80,6 +81,12 @@ int main(int argc, char** argv) {
   }
   const fs::path out_dir = argv[1];
   fs::create_directories(out_dir);
+  const auto shipped = mw::read_shipped_bodies(fs::path(MW_DATA_DIR) / "bodies");
+  if (!shipped.ok() || shipped->empty()) {
+    std::cerr << (shipped.ok() ? "no shipped bodies in data/bodies" : shipped.error().message) << "\n";
+    return 1;
+  }
+  const std::vector<mw::ShippedBody>& bodies = *shipped;
   for (const fs::path& take : takes()) {
     auto parsed = mw::read_motion_file(take);
     if (!parsed.ok()) {
@@ -97,8 +104,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     nlohmann::json expected = reference(*parsed, *cut, retargeted->motion);
-    for (const mw::ShippedBody& body : mw::shipped_bodies()) {
-      auto bytes = mw::read_file_bytes(mw::shipped_bodies_dir() / body.file);
+    for (const mw::ShippedBody& body : bodies) {
+      auto bytes = mw::read_file_bytes(fs::path(MW_DATA_DIR) / "bodies" / body.file);
       if (!bytes.ok()) {
         std::cerr << bytes.error().message << "\n";
         return 1;

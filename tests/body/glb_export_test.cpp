@@ -11,6 +11,7 @@
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
 #include "common/test_data.h"
+#include "db/shipped_bodies.h"
 #include "motion/kinematics.h"
 #include "motion/motion_file.h"
 
@@ -22,6 +23,15 @@ using Vec3 = Eigen::Vector3f;
 using Quat = Eigen::Quaternionf;
 
 std::string body_bytes(const std::string& file) { return mw::testing::read_data_file("bodies/" + file); }
+
+// The four bodies data/bodies/bodies.json lists.
+std::vector<ShippedBody> shipped_bodies() {
+  auto bodies = read_shipped_bodies(std::filesystem::path(MW_DATA_DIR) / "bodies");
+  EXPECT_TRUE(bodies.ok()) << bodies.error().message;
+  if (!bodies) return {};
+  EXPECT_EQ(bodies->size(), 4u);
+  return std::move(*bodies);
+}
 
 Motion retargeted_take(const std::string& relative) {
   auto parsed = read_motion_file(mw::testing::data_path(relative));

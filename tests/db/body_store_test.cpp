@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <fstream>
+
 #include "db/impl/migrations.h"
 #include "db/library.h"
 #include "db/sha256.h"
+#include "db/shipped_bodies.h"
 #include "db_test_support.h"
 
 namespace mw {
@@ -38,6 +41,33 @@ void expect_shipped_bodies(const Library& library) {
   EXPECT_EQ(*glb, file);
   EXPECT_EQ((*bodies)[3].sha256, *sha256_hex(file));
   EXPECT_EQ((*bodies)[3].size, static_cast<int64_t>(file.size()));
+}
+
+// The manifest, read in one place for db/ and the body tests: the real one, an absent one, damaged ones.
+TEST(ShippedBodies, TheManifestListsTheFourBodiesAndDamageIsRefusedNamingTheFile) {
+  auto shipped = read_shipped_bodies(kBodies);
+  ASSERT_TRUE(shipped.ok()) << shipped.error().message;
+  ASSERT_EQ(shipped->size(), 4u);
+  EXPECT_EQ((*shipped)[3].name, "stick");
+  EXPECT_EQ((*shipped)[3].file, "stickfigure_cmu31_tpose.glb");
+  EXPECT_EQ((*shipped)[2].licence, "CC BY 3.0");
+  EXPECT_TRUE(std::filesystem::exists(kBodies / (*shipped)[3].file));
+
+  const auto dir = temp_library_path().parent_path() / "manifests";
+  std::filesystem::create_directories(dir);
+  auto absent = read_shipped_bodies(dir / "none");
+  ASSERT_TRUE(absent.ok()) << absent.error().message;
+  EXPECT_TRUE(absent->empty());
+  for (const char* damaged :
+       {"not json", "[]", "{\"bodies\": {}}", "{\"bodies\": [3]}", "{\"bodies\": [{\"name\": \"a\"}]}",
+        "{\"bodies\": [{\"name\": 1, \"file\": \"a.glb\"}]}"}) {
+    std::ofstream(dir / "bodies.json") << damaged;
+    auto read = read_shipped_bodies(dir);
+    ASSERT_FALSE(read.ok()) << damaged;
+    EXPECT_EQ(read.error().kind, ErrorKind::Invalid) << damaged;
+    EXPECT_EQ(read.error().message.rfind((dir / "bodies.json").string() + ": expected an object", 0), 0u)
+        << read.error().message;
+  }
 }
 
 TEST(BodyStore, ANewLibraryHasTheShippedBodies) {
