@@ -1,6 +1,7 @@
 #include "laban/impl/json_util.h"
 
 #include "motion/text_scan.h"
+#include "motion/utf8.h"
 
 namespace mw::impl {
 
@@ -48,9 +49,7 @@ std::string describe_json(const nlohmann::ordered_json& value, size_t max_chars)
   std::string out;
   describe_into(value, kDescribedLevels, max_chars, out);
   if (out.size() > max_chars) {
-    size_t cut = max_chars > 3 ? max_chars - 3 : 0;
-    while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80) --cut;  // not inside a character
-    out.resize(cut);
+    out.resize(utf8_character_start(out, max_chars > 3 ? max_chars - 3 : 0));
     out += "...";
   }
   return out;

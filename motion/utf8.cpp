@@ -1,5 +1,6 @@
 #include "motion/utf8.h"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace mw {
@@ -40,6 +41,12 @@ std::optional<size_t> first_invalid_utf8(std::string_view text) {
     i += length;
   }
   return std::nullopt;
+}
+
+size_t utf8_character_start(std::string_view text, size_t cut) {
+  cut = std::min(cut, text.size());
+  while (cut > 0 && cut < text.size() && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+  return cut;
 }
 
 std::string latin1_to_utf8(std::string_view text) {

@@ -12,6 +12,9 @@ namespace mw {
 // sequence, an overlong form, a surrogate or a value past U+10FFFF), or nullopt when all of `text` is UTF-8.
 std::optional<size_t> first_invalid_utf8(std::string_view text);
 
+// The largest cut <= `cut` that does not fall inside a UTF-8 character of `text` (for shortening text to quote).
+size_t utf8_character_start(std::string_view text, size_t cut);
+
 // Latin-1 (ISO 8859-1) bytes as UTF-8: every byte is the code point of its value.
 std::string latin1_to_utf8(std::string_view text);
 
