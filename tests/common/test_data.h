@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "motion/motion_file.h"
@@ -29,6 +30,21 @@ inline std::string read_data_file(const std::string& relative) {
   auto bytes = read_file_bytes(data_path(relative));
   EXPECT_TRUE(bytes.ok()) << (bytes.ok() ? "" : bytes.error().message);
   return bytes.ok() ? *bytes : std::string();
+}
+
+// ../shared/data: data that may be read but not copied into the project (bvh/bandai-dataset1: non-commercial).
+inline std::filesystem::path shared_data_path(const std::string& relative) {
+  return std::filesystem::path(MW_DATA_DIR).parent_path().parent_path() / "shared/data" / relative;
+}
+
+// A take from ../shared/data, or nullopt when it is absent (the test then skips); a read failure fails the test.
+inline std::optional<ParsedMotion> read_shared_take(const std::string& relative) {
+  const std::filesystem::path path = shared_data_path(relative);
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  auto parsed = read_motion_file(path);
+  EXPECT_TRUE(parsed.ok()) << (parsed.ok() ? "" : parsed.error().message);
+  if (!parsed) return std::nullopt;
+  return std::move(*parsed);
 }
 
 }  // namespace mw::testing

@@ -11,6 +11,5 @@ mw_add_gtest(laban_tests
     splice_test.cpp
     query_test.cpp
     score_limits_test.cpp
-    joint_roles_test.cpp
     supports_test.cpp
   LIBS mw_laban)

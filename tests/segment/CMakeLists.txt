@@ -1,4 +1,4 @@
-# Segmentation: features, the three methods, the length constraints, boundary evaluation, the real takes, the command.
+# Segmentation: features, the three methods, the length constraints, boundary evaluation, the real takes (the command: tests/cli).
 mw_add_gtest(segment_tests
   SOURCES
     features_test.cpp
@@ -9,15 +9,7 @@ mw_add_gtest(segment_tests
     evaluate_test.cpp
     trial_labels_test.cpp
     real_takes_test.cpp
-    segment_cli_test.cpp
   LIBS mw_segment mw_db mw_motion nlohmann_json::nlohmann_json)
-target_compile_definitions(segment_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:motionwave>")
-add_dependencies(segment_tests motionwave)
-
-foreach(command segment evaluate)
-  add_test(NAME cli.help_${command}_has_examples COMMAND motionwave help ${command})
-  set_tests_properties(cli.help_${command}_has_examples PROPERTIES PASS_REGULAR_EXPRESSION "Examples:\n  motionwave")
-endforeach()
 
 # The spliced set from the shared takes (skipped where ../shared/data is absent).
 if(TARGET mw_spliced_sessions)

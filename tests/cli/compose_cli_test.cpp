@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_support.h"
-#include "compose_test_support.h"
+#include "compose/compose_test_support.h"
 #include "motion/bvh.h"
 
 namespace mw {
