@@ -1,6 +1,8 @@
 # One fuzz target per reader (fuzz/README.md). With MW_BUILD_FUZZ (clang) each links libFuzzer; otherwise each
 # links replay_main.cpp and CTest runs it once over the malformed corpus and the real files of data/.
-set(MW_FUZZ_TARGETS bvh asf_amc lbn labanotationsuite_json native_json kinect_csv manifest)
+# Every NAME_fuzz.cpp here is a target; its seeds are fuzz/corpus/NAME unless fuzz_seeds_NAME below says more.
+file(GLOB MW_FUZZ_SOURCES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+list(TRANSFORM MW_FUZZ_SOURCES REPLACE "_fuzz\\.cpp$" "" OUTPUT_VARIABLE MW_FUZZ_TARGETS)
 
 set(fuzz_seeds_bvh ${PROJECT_SOURCE_DIR}/tests/corpus/bvh ${PROJECT_SOURCE_DIR}/data/bvh
     ${PROJECT_SOURCE_DIR}/fuzz/corpus/bvh)
@@ -14,6 +16,9 @@ set(fuzz_seeds_kinect_csv ${PROJECT_SOURCE_DIR}/data/laban/labanotationsuite/kin
 set(fuzz_seeds_manifest ${PROJECT_SOURCE_DIR}/fuzz/corpus/manifest)
 
 foreach(target ${MW_FUZZ_TARGETS})
+  if(NOT DEFINED fuzz_seeds_${target})
+    set(fuzz_seeds_${target} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target})
+  endif()
   set(sources ${target}_fuzz.cpp)
   if(target STREQUAL "manifest")
     list(APPEND sources ${PROJECT_SOURCE_DIR}/workflow/manifest.cpp)

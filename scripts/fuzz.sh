@@ -28,7 +28,12 @@ while [[ $# -gt 0 ]]; do
     *) targets+=("$1"); shift ;;
   esac
 done
-[[ ${#targets[@]} -gt 0 ]] || targets=(bvh asf_amc lbn labanotationsuite_json native_json kinect_csv manifest)
+if [[ ${#targets[@]} -eq 0 ]]; then  # every fuzz/NAME_fuzz.cpp, as fuzz/CMakeLists.txt finds them
+  for source in "$root"/fuzz/*_fuzz.cpp; do
+    name=$(basename "$source")
+    targets+=("${name%_fuzz.cpp}")
+  done
+fi
 [[ "$build" = /* ]] || build="$root/$build"
 
 seeds() {
@@ -39,8 +44,9 @@ seeds() {
     labanotationsuite_json) echo "$root/data/laban/labanotationsuite/library $root/data/laban/morte_style" ;;
     native_json) echo "$root/fuzz/corpus/native_json" ;;
     kinect_csv) echo "$root/fuzz/corpus/kinect_csv" ;;
-    manifest) echo "$root/fuzz/corpus/manifest" ;;
-    *) echo "fuzz.sh: unknown target $1" >&2; return 1 ;;
+    *)
+      [[ -f "$root/fuzz/$1_fuzz.cpp" ]] || { echo "fuzz.sh: unknown target $1" >&2; return 1; }
+      echo "$root/fuzz/corpus/$1" ;;
   esac
 }
 
