@@ -122,6 +122,14 @@ class LibraryApi {
   // composition only when "save" names it. view/api_compose.cpp.
   Reply compose(const std::string& body);
 
+  // Runs `use(Library&)` under the lock every route of this class takes: how a view/api_NAME.cpp of its own (a new
+  // panel's routes, view/impl/route.h) reads the library.
+  template <class Use>
+  decltype(auto) with_library(Use&& use) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return use(library_);
+  }
+
  private:
   explicit LibraryApi(Library library);
   struct LoadedMotion;

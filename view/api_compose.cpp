@@ -5,9 +5,13 @@
 
 #include "compose/recipe.h"
 #include "view/api.h"
+#include "view/impl/route.h"
 #include "workflow/clip_source.h"
 #include "workflow/composition.h"
 #include "workflow/json_records.h"
+
+// Last: httplib.h brings <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>
 
 namespace mw::view {
 namespace {
@@ -159,6 +163,12 @@ Reply LibraryApi::compose(const std::string& body) {
   // A composition saved under an id the server has seen before (one since deleted) is made anew.
   if (saved) drop_composed("composition/" + std::to_string(*saved));
   return json_reply(document);
+}
+
+// POST /api/compose.
+std::vector<Route> compose_routes() {
+  return {{"POST", "/api/compose", "/api/compose",
+           [](const RouteContext& c, const httplib::Request& req) { return c.api.compose(req.body); }}};
 }
 
 }  // namespace mw::view

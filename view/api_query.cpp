@@ -5,9 +5,13 @@
 #include "index/pose_index_store.h"
 #include "laban/query.h"
 #include "view/api.h"
+#include "view/impl/route.h"
 #include "workflow/json_records.h"
 #include "workflow/laban_search.h"
 #include "workflow/pose_library_view.h"
+
+// Last: httplib.h brings <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>
 
 namespace mw::view {
 namespace {
@@ -24,6 +28,27 @@ std::optional<double> parse_number(std::string_view text) {
 }
 
 }  // namespace
+
+// GET /api/query/pose and /api/query/laban.
+std::vector<Route> query_routes() {
+  return {
+      {"GET", "/api/query/pose", "/api/query/pose?take=1&frame=10",
+       [](const RouteContext& c, const httplib::Request& req) {
+         const bool clip = req.has_param("clip");
+         const auto id = parameter(req, clip ? "clip" : "take");
+         const auto frame = parameter(req, "frame");
+         if (!id || !frame) return error_reply(400, "pose query needs ?take=ID (or clip=ID) and frame=N");
+         return c.api.pose_query(clip ? OwnerKind::Clip : OwnerKind::Take, *id, *frame,
+                                 parameter(req, "k").value_or(""));
+       }},
+      {"GET", "/api/query/laban", "/api/query/laban?q=support",
+       [](const RouteContext& c, const httplib::Request& req) {
+         const auto text = parameter(req, "q");
+         if (!text || text->empty()) return error_reply(400, "Laban query needs ?q=QUERY");
+         return c.api.laban_query(*text, parameter(req, "within").value_or(""));
+       }},
+  };
+}
 
 Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::string_view frame_text,
                              std::string_view k_text) {

@@ -4,6 +4,7 @@
 #include "motion/utf8.h"
 #include "view/api.h"
 #include "view/connection_guard.h"
+#include "view/impl/route.h"
 #include "view/request_guard.h"
 #include "view/routes.h"
 #include "view/static_files.h"
@@ -12,7 +13,22 @@
 #include <httplib.h>
 
 namespace mw::view {
+
+std::optional<std::string> parameter(const httplib::Request& request, const char* name) {
+  if (!request.has_param(name)) return std::nullopt;
+  return request.get_param_value(name);
+}
+
+OwnerKind owner_of(const std::string& plural) {
+  if (plural == "clips") return OwnerKind::Clip;
+  if (plural == "compositions") return OwnerKind::Composition;
+  if (plural == "results") return OwnerKind::Result;
+  return OwnerKind::Take;
+}
+
 namespace {
+
+std::vector<Route> core_routes();
 
 void send(httplib::Response& response, Reply reply) {
   response.status = reply.status;
@@ -37,48 +53,11 @@ void send(httplib::Response& response, Reply reply) {
                                 });
 }
 
-OwnerKind owner_of(const std::string& plural) {
-  if (plural == "clips") return OwnerKind::Clip;
-  if (plural == "compositions") return OwnerKind::Composition;
-  if (plural == "results") return OwnerKind::Result;
-  return OwnerKind::Take;
-}
-
-std::optional<std::string> parameter(const httplib::Request& request, const char* name) {
-  if (!request.has_param(name)) return std::nullopt;
-  return request.get_param_value(name);
-}
-
-// What a route's handler is given besides the request: the library's API, the request guard (the page carries
-// its token), and the response, for a route that sets headers of its own.
-struct RouteContext {
-  LibraryApi& api;
-  const RequestGuard& guard;
-  httplib::Response& response;
-};
-
-using Handler = Reply (*)(const RouteContext&, const httplib::Request&);
-
-struct Route {
-  const char* method;
-  const char* pattern;
-  const char* example;
-  Handler handler;
-};
-
 Reply motion_frames(const RouteContext& c, const httplib::Request& req) {
   std::map<std::string, std::string> headers;
   Reply reply = c.api.motion_frames(owner_of(req.matches[1].str()), req.matches[2].str(), headers);
   for (const auto& [name, value] : headers) c.response.set_header(name.c_str(), value);
   return reply;
-}
-
-Reply pose_query(const RouteContext& c, const httplib::Request& req) {
-  const bool clip = req.has_param("clip");
-  const auto id = parameter(req, clip ? "clip" : "take");
-  const auto frame = parameter(req, "frame");
-  if (!id || !frame) return error_reply(400, "pose query needs ?take=ID (or clip=ID) and frame=N");
-  return c.api.pose_query(clip ? OwnerKind::Clip : OwnerKind::Take, *id, *frame, parameter(req, "k").value_or(""));
 }
 
 // The page and its files, and a 404 for an /api/ path no route above took.
@@ -89,10 +68,21 @@ Reply page_file(const RouteContext& c, const httplib::Request& req) {
   return static_file(req.path, c.guard.token);
 }
 
-// The router, in the order routes are matched.
-
+// The router, in the order routes are matched: the core routes, those of view/api_*.cpp, then the page's files.
 const std::vector<Route>& routes() {
-  static const std::vector<Route> table = {
+  static const std::vector<Route> table = [] {
+    std::vector<Route> all = core_routes();
+    const std::vector<Route> modules = module_routes();
+    all.insert(all.end(), modules.begin(), modules.end());
+    all.push_back({"GET", R"(/.*)", "/index.html", page_file});
+    return all;
+  }();
+  return table;
+}
+
+// The library's items, their scores and motions, and the bodies; composed motions' information.
+std::vector<Route> core_routes() {
+  return {
       {"GET", "/api/library", "/api/library",
        [](const RouteContext& c, const httplib::Request&) { return c.api.library_summary(); }},
       {"GET", "/api/takes", "/api/takes", [](const RouteContext& c, const httplib::Request&) { return c.api.takes(); }},
@@ -128,22 +118,11 @@ const std::vector<Route>& routes() {
                                  parameter(req, "body").value_or(""));
        }},
       {"GET", R"(/api/(takes|clips|compositions|results)/([^/]+)/frames)", "/api/takes/1/frames", motion_frames},
-      {"GET", "/api/query/pose", "/api/query/pose?take=1&frame=10", pose_query},
-      {"GET", "/api/query/laban", "/api/query/laban?q=support",
-       [](const RouteContext& c, const httplib::Request& req) {
-         const auto text = parameter(req, "q");
-         if (!text || text->empty()) return error_reply(400, "Laban query needs ?q=QUERY");
-         return c.api.laban_query(*text, parameter(req, "within").value_or(""));
-       }},
       {"GET", R"(/api/(compositions|results)/([^/]+))", "/api/compositions/1",
        [](const RouteContext& c, const httplib::Request& req) {
          return c.api.composed_info(owner_of(req.matches[1].str()), req.matches[2].str());
        }},
-      {"POST", "/api/compose", "/api/compose",
-       [](const RouteContext& c, const httplib::Request& req) { return c.api.compose(req.body); }},
-      {"GET", R"(/.*)", "/index.html", page_file},
   };
-  return table;
 }
 
 // What every route does first: the request has been read (the connection's deadline stops), and a library file
