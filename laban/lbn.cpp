@@ -312,47 +312,60 @@ static Result<std::vector<Item>> parse_items(std::string_view text, std::string_
   return items;
 }
 
-Result<Score> read_lbn(std::string_view text, std::string_view file_name, const LbnOptions& options,
-                       std::vector<std::string>* warnings) {
-  // LED wrote its texts in the machine's 8-bit code page: a file that is not UTF-8 is read as Latin-1 (and said
-  // so), so that its texts are valid wherever they go (JSON refuses anything else).
-  std::string converted;
-  if (const auto bad = first_invalid_utf8(text)) {
-    const TextPosition at = text_position(text, *bad);
-    if (warnings) {
-      warnings->push_back(std::string(file_name) + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
-                          ": not UTF-8; the file is read as Latin-1");
-    }
-    converted = latin1_to_utf8(text);
-    text = converted;
-  }
-  auto parsed = parse_items(text, file_name);
-  if (!parsed) return parsed.error();
-  const std::vector<Item>& items = *parsed;
-  const std::vector<Staff> staves = find_staves(items);
-  if (staves.empty()) return parse_error(file_name, 0, 0, "no staff: expected three Stav lines");
-  // The staff whose centre is nearest (the first of equals); staves are sorted by centre, so a binary search.
-  auto staff_of = [&](const Item& item) {
-    const double x = item.centre_x();
-    auto first_at_or_after = [&](double centre) {
-      return static_cast<size_t>(
-          std::lower_bound(staves.begin(), staves.end(), centre,
-                           [](const Staff& staff, double value) { return staff.centre < value; }) -
-          staves.begin());
-    };
-    const size_t above = first_at_or_after(x);
-    if (above == 0) return 0;
-    const size_t below = first_at_or_after(staves[above - 1].centre);  // the first of its equals
-    if (above == staves.size()) return static_cast<int>(below);
-    return static_cast<int>(std::abs(x - staves[above].centre) < std::abs(x - staves[below].centre) ? above : below);
-  };
+namespace {
 
-  // Time: y runs up the page from the lowest bar line; a count is four steps, measured from the symbols.
+// LED wrote its texts in the machine's 8-bit code page: a file that is not UTF-8 is read as Latin-1 (and said so),
+// so that its texts are valid wherever they go (JSON refuses anything else). Returns the text to read: `text`
+// itself, or its conversion kept in `converted`.
+std::string_view as_utf8(std::string_view text, std::string_view file_name, std::vector<std::string>* warnings,
+                         std::string& converted) {
+  const auto bad = first_invalid_utf8(text);
+  if (!bad) return text;
+  const TextPosition at = text_position(text, *bad);
+  if (warnings) {
+    warnings->push_back(std::string(file_name) + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                        ": not UTF-8; the file is read as Latin-1");
+  }
+  converted = latin1_to_utf8(text);
+  return converted;
+}
+
+// The staff whose centre is nearest x (the first of equals); staves are sorted by centre, so a binary search.
+int nearest_staff(const std::vector<Staff>& staves, double x) {
+  auto first_at_or_after = [&](double centre) {
+    return static_cast<size_t>(std::lower_bound(staves.begin(), staves.end(), centre,
+                                                [](const Staff& staff, double value) { return staff.centre < value; }) -
+                               staves.begin());
+  };
+  const size_t above = first_at_or_after(x);
+  if (above == 0) return 0;
+  const size_t below = first_at_or_after(staves[above - 1].centre);  // the first of its equals
+  if (above == staves.size()) return static_cast<int>(below);
+  return static_cast<int>(std::abs(x - staves[above].centre) < std::abs(x - staves[below].centre) ? above : below);
+}
+
+// The heights of the bar lines, lowest first.
+std::vector<int> bar_lines(const std::vector<Item>& items) {
   std::vector<int> bars;
   for (const Item& item : items) {
     if (item.menu == "Bars") bars.push_back(item.y);
   }
   std::sort(bars.begin(), bars.end());
+  return bars;
+}
+
+// Time: y runs up the page from the lowest bar line; a count is four steps, measured from the symbols.
+struct TimeScale {
+  double origin = 0, px_per_count = 0, seconds_per_count = 0;
+
+  double time_of(int y) const { return std::max(0.0, (y - origin) / px_per_count * seconds_per_count); }
+  // A symbol lasts one step at least.
+  double duration_of(const Item& item) const { return std::max(1, item.step) / 4.0 * seconds_per_count; }
+  // A mark or an unsupported symbol may last no time.
+  double span_of(const Item& item) const { return std::max(0, item.step) / 4.0 * seconds_per_count; }
+};
+
+TimeScale time_scale(const std::vector<Item>& items, const std::vector<int>& bars, const LbnOptions& options) {
   std::vector<double> per_step;
   for (const Item& item : items) {
     if (item.menu == "Dirn" && item.step > 0) per_step.push_back((item.height + 1.0) / item.step);
@@ -362,153 +375,235 @@ Result<Score> read_lbn(std::string_view text, std::string_view file_name, const 
     std::nth_element(per_step.begin(), per_step.begin() + per_step.size() / 2, per_step.end());
     px_per_step = per_step[per_step.size() / 2];
   }
-  const double px_per_count = 4 * px_per_step;
-  const double origin = bars.empty() ? 0.0 : bars.front();
-  const double seconds_per_count = 60.0 / options.tempo_bpm;
+  TimeScale scale;
+  scale.px_per_count = 4 * px_per_step;
+  scale.origin = bars.empty() ? 0.0 : bars.front();
+  scale.seconds_per_count = 60.0 / options.tempo_bpm;
+  return scale;
+}
 
-  Score score;
-  score.tempo_bpm = options.tempo_bpm;
-  score.source = "imported from " + std::string(file_name);
-  if (staves.size() > 1) {
-    for (size_t i = 0; i < staves.size(); ++i) score.dancers.push_back("dancer " + std::to_string(i + 1));
-  }
-  if (bars.size() >= 2) {
-    std::vector<int> spacing;
-    for (size_t i = 1; i < bars.size(); ++i) spacing.push_back(bars[i] - bars[i - 1]);
-    std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
-    score.beats_per_bar = std::max(1, static_cast<int>(std::lround(spacing[spacing.size() / 2] / px_per_count)));
-  }
-  auto time_of = [&](int y) { return std::max(0.0, (y - origin) / px_per_count * seconds_per_count); };
-  auto duration_of = [&](const Item& item) { return std::max(1, item.step) / 4.0 * seconds_per_count; };
+// The meter from the median spacing of the bar lines (two at least).
+int beats_per_bar(const std::vector<int>& bars, double px_per_count) {
+  std::vector<int> spacing;
+  for (size_t i = 1; i < bars.size(); ++i) spacing.push_back(bars[i] - bars[i - 1]);
+  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+  return std::max(1, static_cast<int>(std::lround(spacing[spacing.size() / 2] / px_per_count)));
+}
 
-  std::map<std::string, int> unsupported_counts;
-  auto keep_unsupported = [&](const Item& item, const std::string& why) {
-    UnsupportedSymbol u;
-    u.kind = item.menu;
-    u.source = std::string(file_name) + ":" + std::to_string(item.line);
-    u.start_s = time_of(item.y);
-    u.duration_s = std::max(0, item.step) / 4.0 * seconds_per_count;
-    u.text = item.text + (why.empty() ? "" : " (" + why + ")");
-    score.unsupported.push_back(u);
-    ++unsupported_counts[item.menu + (why.empty() ? "" : " (" + why + ")") + " at line " + std::to_string(item.line)];
-  };
-  auto add_mark = [&](const Item& item, const std::string& kind, std::string words) {
-    const int dancer = staff_of(item);
-    const std::vector<BodyPart> parts = columns_at(staves[dancer], item.centre_x());
-    score.marks.push_back(Mark{kind, item.item, parts.empty() ? std::nullopt : std::optional<BodyPart>(parts.front()),
-                               time_of(item.y), std::max(0, item.step) / 4.0 * seconds_per_count, dancer,
-                               std::move(words)});
-  };
-
-  // Pins inside a turn sign give its amount: the first pin of the file inside it. Pins are looked up by the height
-  // of their centre, and a turn sign drawn again at the same place finds the same pin without a search.
-  std::vector<size_t> pins;  // items that are amount pins, by the height of their centre
-  for (size_t j = 0; j < items.size(); ++j) {
-    if (items[j].menu == "Pins" && pin_eighths(items[j].item, TurnDirection::Right)) pins.push_back(j);
+// Pins inside a turn sign give its amount: the first pin of the file inside it. Pins are looked up by the height
+// of their centre, and a turn sign drawn again at the same place finds the same pin without a search.
+class AmountPins {
+ public:
+  explicit AmountPins(const std::vector<Item>& items) : items_(items) {
+    for (size_t j = 0; j < items.size(); ++j) {
+      if (items[j].menu == "Pins" && pin_eighths(items[j].item, TurnDirection::Right)) pins_.push_back(j);
+    }
+    std::stable_sort(pins_.begin(), pins_.end(), [this](size_t a, size_t b) { return height(a) < height(b); });
   }
-  auto pin_height = [&](size_t j) { return items[j].y + items[j].height / 2.0; };
-  std::stable_sort(pins.begin(), pins.end(), [&](size_t a, size_t b) { return pin_height(a) < pin_height(b); });
-  std::map<std::array<int, 4>, std::optional<size_t>> pin_in_sign;
-  auto first_pin_inside = [&](const Item& sign) {
-    const auto [found, inserted] = pin_in_sign.try_emplace({sign.x, sign.y, sign.width, sign.height});
+
+  // The index of the first amount pin of the file inside the sign.
+  std::optional<size_t> first_inside(const Item& sign) {
+    const auto [found, inserted] = in_sign_.try_emplace({sign.x, sign.y, sign.width, sign.height});
     if (!inserted) return found->second;
-    const auto from = std::lower_bound(pins.begin(), pins.end(), double(sign.y),
-                                       [&](size_t j, double value) { return pin_height(j) < value; });
-    for (auto it = from; it != pins.end() && pin_height(*it) <= sign.y + sign.height; ++it) {
-      if (sign.contains(items[*it]) && (!found->second || *it < *found->second)) found->second = *it;
+    const auto from = std::lower_bound(pins_.begin(), pins_.end(), double(sign.y),
+                                       [this](size_t j, double value) { return height(j) < value; });
+    for (auto it = from; it != pins_.end() && height(*it) <= sign.y + sign.height; ++it) {
+      if (sign.contains(items_[*it]) && (!found->second || *it < *found->second)) found->second = *it;
     }
     return found->second;
-  };
-  std::vector<bool> consumed(items.size(), false);
-  for (size_t i = 0; i < items.size(); ++i) {
-    const Item& item = items[i];
-    if (item.menu == "Stav" || item.menu == "Bars") continue;
-    if (item.menu == "Rotn") {
-      if (item.item != 1 && item.item != 2) {
-        keep_unsupported(item, "unknown turn item " + std::to_string(item.item));
-        continue;
-      }
-      const int dancer = staff_of(item);
-      const Staff& staff = staves[dancer];
-      Turn turn;
-      turn.direction = item.item == 1 ? TurnDirection::Left : TurnDirection::Right;
-      turn.angle_rad = std::numbers::pi / 2;
-      turn.start_s = time_of(item.y);
-      turn.duration_s = duration_of(item);
-      turn.dancer = dancer;
-      turn.support = item.x < staff.centre && item.x + item.width > staff.centre ? TurnSupport::Both
-                     : item.centre_x() < staff.centre                            ? TurnSupport::Left
-                                                                                 : TurnSupport::Right;
-      bool amount = false;
-      if (const std::optional<size_t> pin = first_pin_inside(item)) {
-        turn.angle_rad = *pin_eighths(items[*pin].item, turn.direction) * std::numbers::pi / 4;
-        consumed[*pin] = amount = true;
-      }
-      if (!amount && warnings != nullptr) {
-        warnings->push_back(std::string(file_name) + ":" + std::to_string(item.line) +
-                            ": turn sign with no amount pin inside it, read as a quarter turn");
-      }
-      score.turns.push_back(turn);
-      continue;
+  }
+
+ private:
+  double height(size_t j) const { return items_[j].y + items_[j].height / 2.0; }
+
+  const std::vector<Item>& items_;
+  std::vector<size_t> pins_;  // items that are amount pins, by the height of their centre
+  std::map<std::array<int, 4>, std::optional<size_t>> in_sign_;
+};
+
+// One read of an LED score: its items, staves and time scale, and the score they fill.
+class LbnReader {
+ public:
+  LbnReader(const std::vector<Item>& items, const std::vector<Staff>& staves, std::string_view file_name,
+            const LbnOptions& options, std::vector<std::string>* warnings)
+      : items_(items),
+        staves_(staves),
+        file_name_(file_name),
+        warnings_(warnings),
+        pins_(items),
+        consumed_(items.size(), false) {
+    const std::vector<int> bars = bar_lines(items);
+    time_ = time_scale(items, bars, options);
+    score_.tempo_bpm = options.tempo_bpm;
+    score_.source = "imported from " + std::string(file_name);
+    if (staves.size() > 1) {
+      for (size_t i = 0; i < staves.size(); ++i) score_.dancers.push_back("dancer " + std::to_string(i + 1));
     }
-    if (item.menu == "Dirn") {
-      const std::optional<Direction> direction = lbn_direction(item.item);
-      const std::optional<Level> level = lbn_level(item.shading);
-      if (!direction || !level) {
-        keep_unsupported(item, !direction ? "unknown direction item " + std::to_string(item.item)
-                                          : std::string("unknown shading ") + item.shading);
-        continue;
-      }
-      const int dancer = staff_of(item);
-      const std::vector<BodyPart> parts = columns_at(staves[dancer], item.centre_x());
-      if (parts.empty()) {
-        keep_unsupported(item, "no column at this x");
-        continue;
-      }
-      for (BodyPart part : parts) {
-        score.symbols.push_back(Symbol{part, *direction, *level, time_of(item.y), duration_of(item), dancer});
+    if (bars.size() >= 2) score_.beats_per_bar = beats_per_bar(bars, time_.px_per_count);
+  }
+
+  // The first pass: turn signs, with the pins inside them that give their amount, and direction symbols.
+  void read_turns_and_directions() {
+    for (const Item& item : items_) {
+      if (item.menu == "Rotn") {
+        read_turn(item);
+      } else if (item.menu == "Dirn") {
+        read_direction(item);
       }
     }
   }
-  for (size_t i = 0; i < items.size(); ++i) {
-    const Item& item = items[i];
-    if (consumed[i] || item.menu == "Stav" || item.menu == "Bars" || item.menu == "Rotn" || item.menu == "Dirn") {
-      continue;
-    }
-    if (item.menu == "Keys") {
-      const bool number = !item.words.empty() && std::all_of(item.words.begin(), item.words.end(), [](char c) {
-        return std::isdigit(static_cast<unsigned char>(c));
-      });
-      // Bar numbers beside the staff are drawn from the bars; other words are the title (the first), or texts.
-      if (item.item == 1 && number && item.x < staves.front().left) continue;
-      if (item.item == 1 && !item.words.empty() && !number && score.title.empty()) {
-        score.title = item.words;
+
+  // The second pass: keys and texts, and the items held as marks (pins no turn sign took among them).
+  void read_marks() {
+    for (size_t i = 0; i < items_.size(); ++i) {
+      const Item& item = items_[i];
+      if (consumed_[i] || item.menu == "Stav" || item.menu == "Bars" || item.menu == "Rotn" || item.menu == "Dirn") {
         continue;
       }
-      add_mark(item, item.item == 1 ? "text" : "key", item.words.empty() ? std::string(1, item.shading) : item.words);
-      continue;
-    }
-    const std::optional<std::string_view> kind = mark_kind(item.menu);
-    if (!kind) {
-      keep_unsupported(item, "unknown item kind");
-      continue;
-    }
-    add_mark(item, std::string(*kind), std::string(1, item.shading));
-  }
-  if (warnings != nullptr) {
-    for (const auto& [kind, count] : unsupported_counts) {
-      warnings->push_back(std::string(file_name) + ": unsupported " + kind + " kept, not notated");
+      if (item.menu == "Keys") {
+        read_key(item);
+        continue;
+      }
+      const std::optional<std::string_view> kind = mark_kind(item.menu);
+      if (!kind) {
+        keep_unsupported(item, "unknown item kind");
+        continue;
+      }
+      add_mark(item, std::string(*kind), std::string(1, item.shading));
     }
   }
-  const int resolved = resolve_overlaps(score.symbols);
-  if (resolved > 0 && warnings != nullptr) {
-    warnings->push_back(std::string(file_name) + ": " + std::to_string(resolved) +
-                        " direction symbol(s) overlapped another in their column: the later one starts where the "
-                        "earlier ends, or cuts it short");
+
+  void report_unsupported() {
+    if (warnings_ == nullptr) return;
+    for (const auto& [kind, count] : unsupported_counts_) {
+      warnings_->push_back(std::string(file_name_) + ": unsupported " + kind + " kept, not notated");
+    }
   }
-  score.normalize();
-  if (Status valid = validate_score(score); !valid) return parse_error(file_name, 0, 0, valid.error().message);
-  return score;
+
+  void resolve_overlapping_symbols() {
+    const int resolved = resolve_overlaps(score_.symbols);
+    if (resolved > 0 && warnings_ != nullptr) {
+      warnings_->push_back(std::string(file_name_) + ": " + std::to_string(resolved) +
+                           " direction symbol(s) overlapped another in their column: the later one starts where the "
+                           "earlier ends, or cuts it short");
+    }
+  }
+
+  Result<Score> checked_score() {
+    score_.normalize();
+    if (Status valid = validate_score(score_); !valid) return parse_error(file_name_, 0, 0, valid.error().message);
+    return std::move(score_);
+  }
+
+ private:
+  int staff_of(const Item& item) const { return nearest_staff(staves_, item.centre_x()); }
+
+  void read_turn(const Item& item) {
+    if (item.item != 1 && item.item != 2) {
+      keep_unsupported(item, "unknown turn item " + std::to_string(item.item));
+      return;
+    }
+    const int dancer = staff_of(item);
+    const Staff& staff = staves_[dancer];
+    Turn turn;
+    turn.direction = item.item == 1 ? TurnDirection::Left : TurnDirection::Right;
+    turn.angle_rad = std::numbers::pi / 2;
+    turn.start_s = time_.time_of(item.y);
+    turn.duration_s = time_.duration_of(item);
+    turn.dancer = dancer;
+    turn.support = item.x < staff.centre && item.x + item.width > staff.centre ? TurnSupport::Both
+                   : item.centre_x() < staff.centre                            ? TurnSupport::Left
+                                                                               : TurnSupport::Right;
+    bool amount = false;
+    if (const std::optional<size_t> pin = pins_.first_inside(item)) {
+      turn.angle_rad = *pin_eighths(items_[*pin].item, turn.direction) * std::numbers::pi / 4;
+      consumed_[*pin] = amount = true;
+    }
+    if (!amount && warnings_ != nullptr) {
+      warnings_->push_back(std::string(file_name_) + ":" + std::to_string(item.line) +
+                           ": turn sign with no amount pin inside it, read as a quarter turn");
+    }
+    score_.turns.push_back(turn);
+  }
+
+  void read_direction(const Item& item) {
+    const std::optional<Direction> direction = lbn_direction(item.item);
+    const std::optional<Level> level = lbn_level(item.shading);
+    if (!direction || !level) {
+      keep_unsupported(item, !direction ? "unknown direction item " + std::to_string(item.item)
+                                        : std::string("unknown shading ") + item.shading);
+      return;
+    }
+    const int dancer = staff_of(item);
+    const std::vector<BodyPart> parts = columns_at(staves_[dancer], item.centre_x());
+    if (parts.empty()) {
+      keep_unsupported(item, "no column at this x");
+      return;
+    }
+    for (BodyPart part : parts) {
+      score_.symbols.push_back(
+          Symbol{part, *direction, *level, time_.time_of(item.y), time_.duration_of(item), dancer});
+    }
+  }
+
+  void read_key(const Item& item) {
+    const bool number = !item.words.empty() && std::all_of(item.words.begin(), item.words.end(), [](char c) {
+      return std::isdigit(static_cast<unsigned char>(c));
+    });
+    // Bar numbers beside the staff are drawn from the bars; other words are the title (the first), or texts.
+    if (item.item == 1 && number && item.x < staves_.front().left) return;
+    if (item.item == 1 && !item.words.empty() && !number && score_.title.empty()) {
+      score_.title = item.words;
+      return;
+    }
+    add_mark(item, item.item == 1 ? "text" : "key", item.words.empty() ? std::string(1, item.shading) : item.words);
+  }
+
+  void keep_unsupported(const Item& item, const std::string& why) {
+    UnsupportedSymbol u;
+    u.kind = item.menu;
+    u.source = std::string(file_name_) + ":" + std::to_string(item.line);
+    u.start_s = time_.time_of(item.y);
+    u.duration_s = time_.span_of(item);
+    u.text = item.text + (why.empty() ? "" : " (" + why + ")");
+    score_.unsupported.push_back(u);
+    ++unsupported_counts_[item.menu + (why.empty() ? "" : " (" + why + ")") + " at line " + std::to_string(item.line)];
+  }
+
+  void add_mark(const Item& item, const std::string& kind, std::string words) {
+    const int dancer = staff_of(item);
+    const std::vector<BodyPart> parts = columns_at(staves_[dancer], item.centre_x());
+    score_.marks.push_back(Mark{kind, item.item, parts.empty() ? std::nullopt : std::optional<BodyPart>(parts.front()),
+                                time_.time_of(item.y), time_.span_of(item), dancer, std::move(words)});
+  }
+
+  const std::vector<Item>& items_;
+  const std::vector<Staff>& staves_;
+  std::string_view file_name_;
+  std::vector<std::string>* warnings_;
+  AmountPins pins_;
+  std::vector<bool> consumed_;  // pins taken by a turn sign
+  TimeScale time_;
+  Score score_;
+  std::map<std::string, int> unsupported_counts_;
+};
+
+}  // namespace
+
+Result<Score> read_lbn(std::string_view text, std::string_view file_name, const LbnOptions& options,
+                       std::vector<std::string>* warnings) {
+  std::string converted;
+  text = as_utf8(text, file_name, warnings, converted);
+  auto parsed = parse_items(text, file_name);
+  if (!parsed) return parsed.error();
+  const std::vector<Staff> staves = find_staves(*parsed);
+  if (staves.empty()) return parse_error(file_name, 0, 0, "no staff: expected three Stav lines");
+  LbnReader reader(*parsed, staves, file_name, options, warnings);
+  reader.read_turns_and_directions();
+  reader.read_marks();
+  reader.report_unsupported();
+  reader.resolve_overlapping_symbols();
+  return reader.checked_score();
 }
 
 }  // namespace mw
