@@ -287,29 +287,25 @@ bool looks_like_labanotationsuite_json(std::string_view text) {
   return text.find("\"Position") != std::string_view::npos && text.find("\"start time\"") != std::string_view::npos;
 }
 
-Result<Score> read_labanotationsuite_json(std::string_view text, std::string_view file_name,
-                                          std::vector<std::string>* warnings) {
-  Result<ordered_json> parsed = impl::parse_json(text, file_name);
-  if (!parsed) return parsed.error();
-  const ordered_json& root = *parsed;
-  if (!root.is_object()) return parse_error(file_name, 0, 0, "expected an object {\"<title>\": {keyframes}}");
+namespace {
 
-  // The score is the first object-valued member; MoRTE adds arrays beside it ("energy_hands").
-  const ordered_json* keyframes_json = nullptr;
-  Score score;
+// The score is the first object-valued member, its key the title; MoRTE adds arrays beside it ("energy_hands").
+const ordered_json* find_score_object(const ordered_json& root, std::string& title) {
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (it->is_object()) {
-      keyframes_json = &*it;
-      score.title = it.key();
-      break;
+      title = it.key();
+      return &*it;
     }
   }
-  if (keyframes_json == nullptr) return parse_error(file_name, 0, 0, "no score object found");
-  score.source = "imported from " + std::string(file_name);
+  return nullptr;
+}
 
+// The keyframes in file order.
+Result<std::vector<Keyframe>> read_keyframes(const ordered_json& keyframes_json, std::string_view file_name,
+                                             std::vector<std::string>* warnings) {
   std::vector<Keyframe> keyframes;
   try {
-    for (auto it = keyframes_json->begin(); it != keyframes_json->end(); ++it) {
+    for (auto it = keyframes_json.begin(); it != keyframes_json.end(); ++it) {
       Result<Keyframe> keyframe = read_keyframe(it.key(), *it, file_name, warnings);
       if (!keyframe) return keyframe.error();
       keyframes.push_back(std::move(*keyframe));
@@ -317,15 +313,22 @@ Result<Score> read_labanotationsuite_json(std::string_view text, std::string_vie
   } catch (const nlohmann::json::exception& e) {
     return parse_error(file_name, 0, 0, e.what());
   }
-  if (keyframes.empty()) return score;
-  repair_times(keyframes, file_name, warnings);
+  return keyframes;
+}
 
-  auto start_s = [&](size_t k) { return *keyframes[k].time_ms / 1000.0; };
-  auto end_s = [&](size_t k) {
+// Keyframe k lasts until keyframe k + 1 starts; the last one kLabanotationSuiteLastKeyframe_s.
+struct KeyframeTimes {
+  const std::vector<Keyframe>& keyframes;
+
+  double start_s(size_t k) const { return *keyframes[k].time_ms / 1000.0; }
+  double end_s(size_t k) const {
     return k + 1 < keyframes.size() ? start_s(k + 1) : start_s(k) + kLabanotationSuiteLastKeyframe_s;
-  };
+  }
+};
 
-  // Direction columns: runs of equal signs merge into one symbol; a keyframe without the column ends the run.
+// Direction columns: runs of equal signs merge into one symbol; a keyframe without the column ends the run.
+void add_direction_columns(const std::vector<Keyframe>& keyframes, Score& score) {
+  const KeyframeTimes times{keyframes};
   for (const NamedColumn& column : kColumns) {
     std::optional<Symbol> open;
     for (size_t k = 0; k < keyframes.size(); ++k) {
@@ -337,54 +340,59 @@ Result<Score> read_labanotationsuite_json(std::string_view text, std::string_vie
       }
       const Sign sign = found->second;
       if (open && open->direction == sign.direction && open->level == sign.level) {
-        open->duration_s = end_s(k) - open->start_s;
+        open->duration_s = times.end_s(k) - open->start_s;
         continue;
       }
       if (open) score.symbols.push_back(*open);
-      open = Symbol{column.part, sign.direction, sign.level, start_s(k), end_s(k) - start_s(k)};
+      open = Symbol{column.part, sign.direction, sign.level, times.start_s(k), times.end_s(k) - times.start_s(k)};
     }
     if (open) score.symbols.push_back(*open);
   }
+}
 
-  // Support columns (MoRTE): the same runs; "in the air" leaves the column empty.
-  for (const bool left : {true, false}) {
-    const BodyPart part = left ? P::SupportLeft : P::SupportRight;
-    std::optional<Symbol> open;
-    std::optional<UnsupportedSymbol> open_unknown;
-    auto close = [&]() {
-      if (open) score.symbols.push_back(*open);
-      if (open_unknown) score.unsupported.push_back(*open_unknown);
-      open.reset();
-      open_unknown.reset();
-    };
-    for (size_t k = 0; k < keyframes.size(); ++k) {
-      const SupportValue& value = left ? keyframes[k].support_left : keyframes[k].support_right;
-      if (value.kind == SupportValue::Sign_) {
-        if (open_unknown) close();
-        if (open && open->direction == value.sign.direction && open->level == value.sign.level) {
-          open->duration_s = end_s(k) - open->start_s;
-          continue;
-        }
-        close();
-        open = Symbol{part, value.sign.direction, value.sign.level, start_s(k), end_s(k) - start_s(k)};
-      } else if (value.kind == SupportValue::Unknown) {
-        if (open) close();
-        if (open_unknown && open_unknown->text == value.text) {
-          open_unknown->duration_s = end_s(k) - open_unknown->start_s;
-          continue;
-        }
-        close();
-        open_unknown = UnsupportedSymbol{std::string("support ") + (left ? "left" : "right"),
-                                         std::string(file_name) + ": " + keyframes[k].name, start_s(k),
-                                         end_s(k) - start_s(k), value.text};
-      } else {
-        close();
+// A support column (MoRTE): the same runs; "in the air" leaves the column empty, unknown supports are kept as
+// unsupported runs.
+void add_support_column(const std::vector<Keyframe>& keyframes, bool left, std::string_view file_name, Score& score) {
+  const KeyframeTimes times{keyframes};
+  const BodyPart part = left ? P::SupportLeft : P::SupportRight;
+  std::optional<Symbol> open;
+  std::optional<UnsupportedSymbol> open_unknown;
+  auto close = [&]() {
+    if (open) score.symbols.push_back(*open);
+    if (open_unknown) score.unsupported.push_back(*open_unknown);
+    open.reset();
+    open_unknown.reset();
+  };
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    const SupportValue& value = left ? keyframes[k].support_left : keyframes[k].support_right;
+    if (value.kind == SupportValue::Sign_) {
+      if (open_unknown) close();
+      if (open && open->direction == value.sign.direction && open->level == value.sign.level) {
+        open->duration_s = times.end_s(k) - open->start_s;
+        continue;
       }
+      close();
+      open = Symbol{part, value.sign.direction, value.sign.level, times.start_s(k), times.end_s(k) - times.start_s(k)};
+    } else if (value.kind == SupportValue::Unknown) {
+      if (open) close();
+      if (open_unknown && open_unknown->text == value.text) {
+        open_unknown->duration_s = times.end_s(k) - open_unknown->start_s;
+        continue;
+      }
+      close();
+      open_unknown = UnsupportedSymbol{std::string("support ") + (left ? "left" : "right"),
+                                       std::string(file_name) + ": " + keyframes[k].name, times.start_s(k),
+                                       times.end_s(k) - times.start_s(k), value.text};
+    } else {
+      close();
     }
-    close();
   }
+  close();
+}
 
-  // Columns the model lacks ("left foot"): kept as unsupported runs.
+// Columns the model lacks ("left foot"): kept as unsupported runs.
+void add_unsupported_columns(const std::vector<Keyframe>& keyframes, std::string_view file_name, Score& score) {
+  const KeyframeTimes times{keyframes};
   std::map<std::string, UnsupportedSymbol> open_unsupported;
   for (size_t k = 0; k < keyframes.size(); ++k) {
     for (auto it = open_unsupported.begin(); it != open_unsupported.end();) {
@@ -393,35 +401,67 @@ Result<Score> read_labanotationsuite_json(std::string_view text, std::string_vie
         score.unsupported.push_back(it->second);
         it = open_unsupported.erase(it);
       } else {
-        it->second.duration_s = end_s(k) - it->second.start_s;
+        it->second.duration_s = times.end_s(k) - it->second.start_s;
         ++it;
       }
     }
     for (const auto& [key, value] : keyframes[k].unsupported) {
       if (open_unsupported.count(key) == 0) {
-        open_unsupported[key] = UnsupportedSymbol{key, std::string(file_name) + ": " + keyframes[k].name, start_s(k),
-                                                  end_s(k) - start_s(k), value};
+        open_unsupported[key] = UnsupportedSymbol{key, std::string(file_name) + ": " + keyframes[k].name,
+                                                  times.start_s(k), times.end_s(k) - times.start_s(k), value};
       }
     }
   }
   for (auto& [key, value] : open_unsupported) score.unsupported.push_back(value);
+}
 
-  // Facing: each change between two keyframes is a turn over the time between them.
+// Facing: each change between two keyframes is a turn over the time between them.
+void add_facing_turns(const std::vector<Keyframe>& keyframes, Score& score) {
+  const KeyframeTimes times{keyframes};
   for (size_t k = 1; k < keyframes.size(); ++k) {
     const double change_deg = keyframes[k].facing_right_deg - keyframes[k - 1].facing_right_deg;
     if (change_deg == 0.0) continue;
     Turn turn;
     turn.direction = change_deg > 0 ? TurnDirection::Right : TurnDirection::Left;
     turn.angle_rad = std::abs(change_deg) * std::numbers::pi / 180.0;
-    turn.start_s = start_s(k - 1);
-    turn.duration_s = start_s(k) - start_s(k - 1);
+    turn.start_s = times.start_s(k - 1);
+    turn.duration_s = times.start_s(k) - times.start_s(k - 1);
     score.turns.push_back(turn);
   }
-  // A facing other than zero in the first keyframe is where the score starts, not a turn: reported only.
-  if (keyframes[0].facing_right_deg != 0.0 && warnings != nullptr) {
-    warnings->push_back(std::string(file_name) + ": " + keyframes[0].name + ": starting facing of " +
-                        std::to_string(keyframes[0].facing_right_deg) + " degrees is not a turn and is not kept");
+}
+
+// A facing other than zero in the first keyframe is where the score starts, not a turn: reported only.
+void report_starting_facing(const Keyframe& first, std::string_view file_name, std::vector<std::string>* warnings) {
+  if (first.facing_right_deg != 0.0 && warnings != nullptr) {
+    warnings->push_back(std::string(file_name) + ": " + first.name + ": starting facing of " +
+                        std::to_string(first.facing_right_deg) + " degrees is not a turn and is not kept");
   }
+}
+
+}  // namespace
+
+Result<Score> read_labanotationsuite_json(std::string_view text, std::string_view file_name,
+                                          std::vector<std::string>* warnings) {
+  Result<ordered_json> parsed = impl::parse_json(text, file_name);
+  if (!parsed) return parsed.error();
+  const ordered_json& root = *parsed;
+  if (!root.is_object()) return parse_error(file_name, 0, 0, "expected an object {\"<title>\": {keyframes}}");
+
+  Score score;
+  const ordered_json* keyframes_json = find_score_object(root, score.title);
+  if (keyframes_json == nullptr) return parse_error(file_name, 0, 0, "no score object found");
+  score.source = "imported from " + std::string(file_name);
+  Result<std::vector<Keyframe>> read = read_keyframes(*keyframes_json, file_name, warnings);
+  if (!read) return read.error();
+  std::vector<Keyframe>& keyframes = *read;
+  if (keyframes.empty()) return score;
+  repair_times(keyframes, file_name, warnings);
+
+  add_direction_columns(keyframes, score);
+  for (const bool left : {true, false}) add_support_column(keyframes, left, file_name, score);
+  add_unsupported_columns(keyframes, file_name, score);
+  add_facing_turns(keyframes, score);
+  report_starting_facing(keyframes[0], file_name, warnings);
 
   score.normalize();
   if (Status valid = validate_score(score); !valid) return parse_error(file_name, 0, 0, valid.error().message);
