@@ -174,11 +174,16 @@ void add_leg_columns(const Positions& positions, const JointRoleMap& roles, int 
   }
 }
 
-}  // namespace
+constexpr JointRole kArmRoles[] = {R::LeftShoulder, R::RightShoulder, R::LeftElbow,
+                                   R::RightElbow,   R::LeftWrist,     R::RightWrist};
+constexpr JointRole kLegRoles[] = {R::LeftHip, R::RightHip, R::LeftKnee, R::RightKnee, R::LeftAnkle, R::RightAnkle};
 
-Result<Score> generate_score(std::span<const float> positions_data, int frame_count, int joint_count, double frame_rate,
-                             const JointRoleMap& roles, const GenerateOptions& options,
-                             std::vector<std::string>* warnings) {
+// The point on the spine the chest frame is built with: Spine, else Root (-1 when there is neither).
+int spine_joint(const JointRoleMap& roles) { return roles.has(R::Spine) ? roles[R::Spine] : roles[R::Root]; }
+
+// The shape of the input, and the joints the arms and the chest need.
+Status check_input(std::span<const float> positions_data, int frame_count, int joint_count, double frame_rate,
+                   const JointRoleMap& roles) {
   if (frame_count < 2) return Error{"generate: need at least 2 frames, got " + std::to_string(frame_count)};
   if (!(frame_rate > 0)) return Error{"generate: frame rate must be > 0"};
   if (positions_data.size() != static_cast<size_t>(frame_count) * joint_count * 3) {
@@ -189,113 +194,182 @@ Result<Score> generate_score(std::span<const float> positions_data, int frame_co
     if (joint >= joint_count)
       return Error{"generate: role map names joint " + std::to_string(joint) + " of " + std::to_string(joint_count)};
   }
-  static constexpr JointRole kArmRoles[] = {R::LeftShoulder, R::RightShoulder, R::LeftElbow,
-                                            R::RightElbow,   R::LeftWrist,     R::RightWrist};
   if (const auto missing = roles.missing(kArmRoles); !missing.empty()) {
     return Error{"generate: the skeleton has no joint for " + role_list(missing)};
   }
-  const int spine = roles.has(R::Spine) ? roles[R::Spine] : roles[R::Root];
-  if (spine < 0) return Error{"generate: the skeleton has no joint for spine or root"};
+  if (spine_joint(roles) < 0) return Error{"generate: the skeleton has no joint for spine or root"};
+  return {};
+}
+
+// The columns left out for want of joints, reported.
+void warn_missing_columns(const JointRoleMap& roles, bool missing_legs, bool head, std::vector<std::string>* warnings) {
   auto warn = [&](const std::string& text) {
     if (warnings != nullptr) warnings->push_back(text);
   };
-
-  const Positions positions(positions_data, joint_count);
-  const int frames = frame_count;
-  auto at = [&](int f, JointRole role) { return positions.at(f, roles[role]); };
-
-  static constexpr JointRole kLegRoles[] = {R::LeftHip,   R::RightHip,  R::LeftKnee,
-                                            R::RightKnee, R::LeftAnkle, R::RightAnkle};
-  const bool legs = options.whole_body && roles.missing(kLegRoles).empty();
-  if (options.whole_body && !legs) {
+  if (missing_legs) {
     warn("generate: no leg, support, body or turn columns: the skeleton has no joint for " +
          role_list(roles.missing(kLegRoles)));
   }
-  const bool head = roles.has(R::Neck) && roles.has(R::Head);
   if (!head) warn("generate: no head column: the skeleton has no joint for neck or head");
+}
 
-  // Frames, per frame; a degenerate frame keeps the previous one (the pelvis: the body's heading from the hips).
-  std::vector<BodyFrame> chest(frames), pelvis(frames);
+// The chest frame of each frame; a degenerate frame keeps the previous one.
+std::vector<BodyFrame> chest_frames(const Positions& positions, const JointRoleMap& roles, int frames) {
+  const int spine = spine_joint(roles);
+  std::vector<BodyFrame> chest(frames);
   for (int f = 0; f < frames; ++f) {
-    if (auto frame = chest_frame(at(f, R::LeftShoulder), at(f, R::RightShoulder), positions.at(f, spine))) {
+    if (auto frame = chest_frame(positions.at(f, roles[R::LeftShoulder]), positions.at(f, roles[R::RightShoulder]),
+                                 positions.at(f, spine))) {
       chest[f] = *frame;
     } else if (f > 0) {
       chest[f] = chest[f - 1];
     }
   }
+  return chest;
+}
+
+// The columns being notated with their sign per frame, and the rest frames of each limb the key poses come from.
+class ColumnSigns {
+ public:
+  ColumnSigns(const Positions& positions, const JointRoleMap& roles, int frames, double frame_rate,
+              const GenerateOptions& options)
+      : positions_(positions),
+        roles_(roles),
+        frames_(frames),
+        frame_rate_(frame_rate),
+        options_(options),
+        signs_(kBodyPartCount, std::vector<Sign>(frames)),
+        active_(kBodyPartCount, false) {}
+
+  // Upper arms and forearms (and the head when it has its joints) in the chest frame, and their rests.
+  void add_arms_and_head(const std::vector<BodyFrame>& chest, bool head) {
+    add_segment(P::ArmUpperLeft, chest, R::LeftShoulder, R::LeftElbow);
+    add_segment(P::ArmUpperRight, chest, R::RightShoulder, R::RightElbow);
+    add_segment(P::ArmLowerLeft, chest, R::LeftElbow, R::LeftWrist);
+    add_segment(P::ArmLowerRight, chest, R::RightElbow, R::RightWrist);
+    if (head) add_segment(P::Head, chest, R::Neck, R::Head);
+
+    add_limb(roles_[R::LeftWrist], roles_[R::LeftShoulder]);
+    add_limb(roles_[R::RightWrist], roles_[R::RightShoulder]);
+    if (head) add_limb(roles_[R::Head], roles_[R::Neck]);
+  }
+
+  // The body column, the leg gestures and their rests; returns the supports (steps, holds, contacts).
+  Supports add_torso_and_legs(const std::vector<BodyFrame>& pelvis) {
+    add_torso(pelvis);
+    if (roles_.has(R::Neck)) add_limb(roles_[R::Neck], roles_.has(R::Root) ? roles_[R::Root] : roles_[R::LeftHip]);
+
+    Supports supports;
+    add_leg_columns(positions_, roles_, frames_, frame_rate_, pelvis, options_, signs_, active_, supports);
+    for (JointRole ankle : {R::LeftAnkle, R::RightAnkle}) {
+      add_limb(roles_[ankle], roles_[ankle == R::LeftAnkle ? R::LeftHip : R::RightHip]);
+    }
+    return supports;
+  }
+
+  // Signs held too briefly are absorbed; with passing directions, each remaining change may be a key pose.
+  void debounce_columns() {
+    const int min_hold = std::max(1, static_cast<int>(std::lround(options_.key_poses.min_sign_hold_s * frame_rate_)));
+    for (BodyPart part : all_body_parts()) {
+      if (!active_[static_cast<int>(part)]) continue;
+      signs_[static_cast<int>(part)] = debounce(signs_[static_cast<int>(part)], min_hold);
+      if (options_.key_poses.passing_directions) rests_.push_back(sign_changes(signs_[static_cast<int>(part)]));
+    }
+  }
+
+  // The key poses, frame 0 the first.
+  std::vector<int> key_poses() const {
+    std::vector<int> keys;
+    if (options_.key_pose_mode == KeyPoseMode::EveryNFrames) {
+      keys = every_n_frames(frames_, options_.every_n_frames);
+    } else {
+      const int window = static_cast<int>(std::lround(options_.key_poses.merge_window_s * frame_rate_));
+      keys = merge_rest_frames(rests_, window);
+    }
+    if (keys.empty() || keys.front() != 0) keys.insert(keys.begin(), 0);
+    return keys;
+  }
+
+  // The symbols of every column notated, column by column.
+  void assemble(const std::vector<int>& keys, std::vector<Symbol>& out) const {
+    for (BodyPart part : all_body_parts()) {
+      if (active_[static_cast<int>(part)])
+        assemble_column(part, signs_[static_cast<int>(part)], keys, frame_rate_, out);
+    }
+  }
+
+ private:
+  Eigen::Vector3f at(int f, JointRole role) const { return positions_.at(f, roles_[role]); }
+
+  void add_segment(BodyPart part, const std::vector<BodyFrame>& frame, JointRole from, JointRole to) {
+    active_[static_cast<int>(part)] = true;
+    for (int f = 0; f < frames_; ++f) signs_[static_cast<int>(part)][f] = quantize(frame[f], at(f, to) - at(f, from));
+  }
+
+  void add_limb(int end, int anchor) {
+    const double sigma_s = options_.key_poses.smoothing_sigma_s;
+    const float rise = static_cast<float>(options_.key_poses.min_rise_m_s);
+    rests_.push_back(rest_frames(
+        smoothed_speed(relative_trajectory(positions_, frames_, end, anchor), frames_, frame_rate_, sigma_s), rise));
+  }
+
+  // Torso: root (or the hips' midpoint) to neck (or the shoulders' midpoint), in the pelvis frame.
+  void add_torso(const std::vector<BodyFrame>& pelvis) {
+    active_[static_cast<int>(P::BodyLeft)] = active_[static_cast<int>(P::BodyRight)] = true;
+    for (int f = 0; f < frames_; ++f) {
+      const Eigen::Vector3f base =
+          roles_.has(R::Root) ? at(f, R::Root) : 0.5f * (at(f, R::LeftHip) + at(f, R::RightHip));
+      const Eigen::Vector3f top =
+          roles_.has(R::Neck) ? at(f, R::Neck) : 0.5f * (at(f, R::LeftShoulder) + at(f, R::RightShoulder));
+      const Sign torso = quantize(pelvis[f], top - base);
+      signs_[static_cast<int>(P::BodyLeft)][f] = signs_[static_cast<int>(P::BodyRight)][f] = torso;
+    }
+  }
+
+  const Positions& positions_;
+  const JointRoleMap& roles_;
+  const int frames_;
+  const double frame_rate_;
+  const GenerateOptions& options_;
+  std::vector<std::vector<Sign>> signs_;
+  std::vector<bool> active_;
+  std::vector<std::vector<int>> rests_;
+};
+
+}  // namespace
+
+Result<Score> generate_score(std::span<const float> positions_data, int frame_count, int joint_count, double frame_rate,
+                             const JointRoleMap& roles, const GenerateOptions& options,
+                             std::vector<std::string>* warnings) {
+  if (Status valid = check_input(positions_data, frame_count, joint_count, frame_rate, roles); !valid) {
+    return valid.error();
+  }
+  const bool legs = options.whole_body && roles.missing(kLegRoles).empty();
+  const bool head = roles.has(R::Neck) && roles.has(R::Head);
+  warn_missing_columns(roles, options.whole_body && !legs, head, warnings);
+
+  // Frames, per frame (the pelvis: the body's heading from the hips).
+  const Positions positions(positions_data, joint_count);
+  const int frames = frame_count;
+  const std::vector<BodyFrame> chest = chest_frames(positions, roles, frames);
+  std::vector<BodyFrame> pelvis(frames);
   std::vector<BodyHeading> pelvis_headings;
   if (legs) {
     pelvis_headings = body_headings(positions_data, joint_count, roles, HeadingLine::Hips);
     for (int f = 0; f < frames; ++f) pelvis[f] = pelvis_frame(pelvis_headings[f]);
   }
 
-  std::vector<std::vector<Sign>> signs(kBodyPartCount, std::vector<Sign>(frames));
-  std::vector<bool> active(kBodyPartCount, false);
-  auto segment = [&](BodyPart part, const std::vector<BodyFrame>& frame, JointRole from, JointRole to) {
-    active[static_cast<int>(part)] = true;
-    for (int f = 0; f < frames; ++f) signs[static_cast<int>(part)][f] = quantize(frame[f], at(f, to) - at(f, from));
-  };
-  segment(P::ArmUpperLeft, chest, R::LeftShoulder, R::LeftElbow);
-  segment(P::ArmUpperRight, chest, R::RightShoulder, R::RightElbow);
-  segment(P::ArmLowerLeft, chest, R::LeftElbow, R::LeftWrist);
-  segment(P::ArmLowerRight, chest, R::RightElbow, R::RightWrist);
-  if (head) segment(P::Head, chest, R::Neck, R::Head);
-
-  std::vector<std::vector<int>> rests;
-  const double sigma_s = options.key_poses.smoothing_sigma_s;
-  const float rise = static_cast<float>(options.key_poses.min_rise_m_s);
-  auto add_limb = [&](int end, int anchor) {
-    rests.push_back(rest_frames(
-        smoothed_speed(relative_trajectory(positions, frames, end, anchor), frames, frame_rate, sigma_s), rise));
-  };
-  add_limb(roles[R::LeftWrist], roles[R::LeftShoulder]);
-  add_limb(roles[R::RightWrist], roles[R::RightShoulder]);
-  if (head) add_limb(roles[R::Head], roles[R::Neck]);
-
+  ColumnSigns columns(positions, roles, frames, frame_rate, options);
+  columns.add_arms_and_head(chest, head);
   Supports score_supports;
-  if (legs) {
-    // Torso: root (or the hips' midpoint) to neck (or the shoulders' midpoint), in the pelvis frame.
-    active[static_cast<int>(P::BodyLeft)] = active[static_cast<int>(P::BodyRight)] = true;
-    for (int f = 0; f < frames; ++f) {
-      const Eigen::Vector3f base =
-          roles.has(R::Root) ? at(f, R::Root) : 0.5f * (at(f, R::LeftHip) + at(f, R::RightHip));
-      const Eigen::Vector3f top =
-          roles.has(R::Neck) ? at(f, R::Neck) : 0.5f * (at(f, R::LeftShoulder) + at(f, R::RightShoulder));
-      const Sign torso = quantize(pelvis[f], top - base);
-      signs[static_cast<int>(P::BodyLeft)][f] = signs[static_cast<int>(P::BodyRight)][f] = torso;
-    }
-    if (roles.has(R::Neck)) add_limb(roles[R::Neck], roles.has(R::Root) ? roles[R::Root] : roles[R::LeftHip]);
-
-    add_leg_columns(positions, roles, frames, frame_rate, pelvis, options, signs, active, score_supports);
-    for (JointRole ankle : {R::LeftAnkle, R::RightAnkle}) {
-      add_limb(roles[ankle], roles[ankle == R::LeftAnkle ? R::LeftHip : R::RightHip]);
-    }
-  }
-
-  const int min_hold = std::max(1, static_cast<int>(std::lround(options.key_poses.min_sign_hold_s * frame_rate)));
-  for (BodyPart part : all_body_parts()) {
-    if (!active[static_cast<int>(part)]) continue;
-    signs[static_cast<int>(part)] = debounce(signs[static_cast<int>(part)], min_hold);
-    if (options.key_poses.passing_directions) rests.push_back(sign_changes(signs[static_cast<int>(part)]));
-  }
-
-  std::vector<int> keys;
-  if (options.key_pose_mode == KeyPoseMode::EveryNFrames) {
-    keys = every_n_frames(frames, options.every_n_frames);
-  } else {
-    const int window = static_cast<int>(std::lround(options.key_poses.merge_window_s * frame_rate));
-    keys = merge_rest_frames(rests, window);
-  }
-  if (keys.empty() || keys.front() != 0) keys.insert(keys.begin(), 0);
+  if (legs) score_supports = columns.add_torso_and_legs(pelvis);
+  columns.debounce_columns();
+  const std::vector<int> keys = columns.key_poses();
 
   Score score;
   score.title = options.title;
   score.source = options.source;
-  for (BodyPart part : all_body_parts()) {
-    if (active[static_cast<int>(part)])
-      assemble_column(part, signs[static_cast<int>(part)], keys, frame_rate, score.symbols);
-  }
-
+  columns.assemble(keys, score.symbols);
   score.symbols.insert(score.symbols.end(), score_supports.steps.begin(), score_supports.steps.end());
   score.holds = score_supports.holds;
   // Turns from the pelvis heading about +Y (counter-clockwise seen from above is positive), unwrapped.
