@@ -296,9 +296,9 @@ void draw_labels(std::ostringstream& svg, const Score& score, const Layout& layo
   }
 }
 
-}  // namespace
-
-std::string render_svg(const Score& score, const RenderOptions& options, RenderSummary* summary) {
+// The page's geometry for the range asked for. A range shorter than a column is one column as tall as its whole
+// bars.
+Layout page_layout(const Score& score, const RenderOptions& options) {
   Layout layout;
   layout.from = std::max(0.0, options.from_s);
   layout.to = options.to_s >= 0 ? options.to_s : score.duration_s();
@@ -306,7 +306,6 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
   layout.pps = options.pixels_per_second;
   layout.cw = options.column_width_px;
   layout.dancers = score.dancer_count();
-  // A range shorter than a column is one column as tall as its whole bars.
   const double bar = score.bar_duration_s();
   layout.column_s = std::min(std::max(1, options.bars_per_column) * bar,
                              std::max(1.0, std::ceil((layout.to - layout.from) / bar - 1e-9)) * bar);
@@ -316,10 +315,13 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
   layout.group_width = layout.dancers * layout.staff_width + 24;
   layout.top = (options.title ? 36 : 12) + (layout.dancers > 1 ? 16 : 0);
   layout.column_height = layout.column_s * layout.pps;
+  return layout;
+}
+
+// The document's start: its size, the hatching pattern, the white page and the title with the range.
+void write_header(std::ostringstream& svg, const Score& score, const RenderOptions& options, const Layout& layout) {
   const double width = 24 + layout.columns * layout.group_width;
   const double height = layout.top + layout.column_height + (options.column_labels ? 70 : 12);
-
-  std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width) << "\" height=\"" << fmt(height)
       << "\" viewBox=\"0 0 " << fmt(width) << " " << fmt(height) << "\" font-family=\"sans-serif\">\n"
@@ -334,14 +336,21 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
         << escape(score.title.empty() ? "score" : score.title) << "<tspan font-size=\"10\" fill=\"#555\">" << range
         << "</tspan></text>\n";
   }
+}
+
+// Each dancer's staff in every time column, with its column labels.
+void draw_staves(std::ostringstream& svg, const Score& score, const Layout& layout, bool column_labels) {
   for (int c = 0; c < layout.columns; ++c) {
     for (int d = 0; d < layout.dancers; ++d) {
       draw_staff(svg, score, layout, c, d);
-      if (options.column_labels) draw_labels(svg, score, layout, c, d);
+      if (column_labels) draw_labels(svg, score, layout, c, d);
     }
   }
-  RenderSummary counted;
-  counted.columns = layout.columns;
+}
+
+// The direction symbols; returns how many were drawn (in one piece or more).
+int draw_symbols(std::ostringstream& svg, const Score& score, const Layout& layout) {
+  int count = 0;
   svg << "<g class=\"symbols\" stroke=\"black\" stroke-width=\"1\">\n";
   for (const Symbol& symbol : score.symbols) {
     bool drawn = false;
@@ -349,19 +358,32 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
       draw_symbol(svg, symbol, layout, c, b, e);
       drawn = true;
     });
-    counted.symbols += drawn;
+    count += drawn;
   }
-  svg << "</g>\n<g class=\"holds\" stroke=\"black\" stroke-width=\"1.2\" fill=\"white\">\n";
+  svg << "</g>\n";
+  return count;
+}
+
+// The hold signs: a small circle at the start of each hold. Returns how many were drawn.
+int draw_holds(std::ostringstream& svg, const Score& score, const Layout& layout) {
+  int count = 0;
+  svg << "<g class=\"holds\" stroke=\"black\" stroke-width=\"1.2\" fill=\"white\">\n";
   for (const Hold& hold : score.holds) {
-    // The hold sign: a small circle at the start of the hold.
     for_each_piece(layout, hold.start_s, hold.start_s + 1e-6, [&](int c, double b, double) {
       svg << "<circle class=\"hold\" data-part=\"" << body_part_name(hold.part) << "\" data-start-s=\"" << hold.start_s
           << "\" cx=\"" << fmt(layout.part_x(c, hold.dancer, index_of(hold.part)) + layout.cw / 2) << "\" cy=\""
           << fmt(layout.y_of(c, b) - 5) << "\" r=\"3.5\"/>\n";
-      ++counted.holds;
+      ++count;
     });
   }
-  svg << "</g>\n<g class=\"turns\" stroke=\"black\" stroke-width=\"1\">\n";
+  svg << "</g>\n";
+  return count;
+}
+
+// The turn signs, each where it covers no step or hold; returns how many were drawn (in one piece or more).
+int draw_turns(std::ostringstream& svg, const Score& score, const Layout& layout) {
+  int count = 0;
+  svg << "<g class=\"turns\" stroke=\"black\" stroke-width=\"1\">\n";
   for (const Turn& turn : score.turns) {
     const auto [begin, end] = turn_span(score, turn, 10.0 / layout.pps);
     bool drawn = false;
@@ -369,9 +391,17 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
       draw_turn(svg, turn, layout, c, b, e);
       drawn = true;
     });
-    counted.turns += drawn;
+    count += drawn;
   }
-  svg << "</g>\n<g class=\"marks\" font-size=\"7\" text-anchor=\"middle\">\n";
+  svg << "</g>\n";
+  return count;
+}
+
+// The marks, labelled in their column (beside the staff when they have none); returns how many were drawn.
+int draw_marks(std::ostringstream& svg, const Score& score, const Layout& layout) {
+  const int parts = static_cast<int>(staff_order().size());
+  int count = 0;
+  svg << "<g class=\"marks\" font-size=\"7\" text-anchor=\"middle\">\n";
   for (const Mark& mark : score.marks) {
     for_each_piece(layout, mark.start_s, mark.start_s + 1e-6, [&](int c, double b, double) {
       const double x = mark.part ? layout.part_x(c, mark.dancer, index_of(*mark.part)) + layout.cw / 2
@@ -379,10 +409,27 @@ std::string render_svg(const Score& score, const RenderOptions& options, RenderS
       svg << "<g class=\"mark\" data-kind=\"" << escape(mark.kind) << "\" data-code=\"" << mark.code << "\">"
           << "<text x=\"" << fmt(x) << "\" y=\"" << fmt(layout.y_of(c, b) - 2) << "\">"
           << escape(mark.kind == "text" || mark.kind == "key" ? mark.text : mark.kind) << "</text></g>\n";
-      ++counted.marks;
+      ++count;
     });
   }
-  svg << "</g>\n</svg>\n";
+  svg << "</g>\n";
+  return count;
+}
+
+}  // namespace
+
+std::string render_svg(const Score& score, const RenderOptions& options, RenderSummary* summary) {
+  const Layout layout = page_layout(score, options);
+  std::ostringstream svg;
+  write_header(svg, score, options, layout);
+  draw_staves(svg, score, layout, options.column_labels);
+  RenderSummary counted;
+  counted.columns = layout.columns;
+  counted.symbols = draw_symbols(svg, score, layout);
+  counted.holds = draw_holds(svg, score, layout);
+  counted.turns = draw_turns(svg, score, layout);
+  counted.marks = draw_marks(svg, score, layout);
+  svg << "</svg>\n";
   if (summary != nullptr) *summary = counted;
   return svg.str();
 }
