@@ -72,6 +72,126 @@ Direction step_direction(const SupportInput& input, const SupportOptions& option
   return quantize(SphericalAngles{std::numbers::pi_v<float> / 2, std::atan2(body.y(), body.x())}).direction;
 }
 
+// Standing height: the centre's median height with both feet down (else with any foot down).
+float standing_height(const SupportInput& input, const std::array<std::vector<bool>, 2>& contact) {
+  std::vector<float> both, any;
+  for (int f = 0; f < input.frames; ++f) {
+    if (contact[0][f] && contact[1][f]) both.push_back(input.centre[f].y());
+    if (contact[0][f] || contact[1][f]) any.push_back(input.centre[f].y());
+  }
+  return percentile(!both.empty() ? both : any, 0.5);
+}
+
+// The runs with neither foot down.
+std::vector<Run> flights_of(const std::array<std::vector<bool>, 2>& contact, int frames) {
+  std::vector<bool> airborne(frames);
+  for (int f = 0; f < frames; ++f) airborne[f] = !contact[0][f] && !contact[1][f];
+  return runs_of(airborne);
+}
+
+// Lift-offs of each foot (the frame after it leaves the floor), in order.
+std::vector<int> lift_offs_of(const std::array<std::vector<bool>, 2>& contact, int frames) {
+  std::vector<int> lift_offs;
+  for (int k = 0; k < 2; ++k) {
+    for (const Run& run : runs_of(contact[k])) {
+      if (run.end < frames) lift_offs.push_back(run.end);
+    }
+  }
+  std::sort(lift_offs.begin(), lift_offs.end());
+  return lift_offs;
+}
+
+// What the steps of both feet are found from.
+struct StepContext {
+  const SupportInput& input;
+  const SupportOptions& options;
+  int max_step = 1;  // frames
+  float standing_y = 0;
+  std::vector<int> lift_offs;
+  std::vector<Run> flights;
+};
+
+// The frames of a step, [begin, end), and the frame its travel is measured from.
+struct StepFrames {
+  int begin = 0, end = 0, travel_from = 0;
+};
+
+// The step at the touchdown that starts contact run r. It begins when the foot left the floor (its swing is part
+// of the step), not before the body's last landing and not more than max_step before the touchdown; it ends when
+// the foot lifts, at the next lift-off of either foot, or max_step after the touchdown.
+StepFrames step_frames(const StepContext& context, const std::vector<Run>& contacts, size_t r) {
+  const int touchdown = contacts[r].begin;
+  int begin = r > 0 ? contacts[r - 1].end : 0;
+  int travel_from = begin;
+  for (const Run& flight : context.flights) {
+    if (flight.end <= touchdown && flight.end > begin) {
+      begin = flight.end;
+      travel_from = flight.begin;  // a landing travels from the take-off
+    }
+  }
+  begin = std::max(begin, touchdown - context.max_step);
+  travel_from = std::min(travel_from, begin);
+  int end = std::min(contacts[r].end, touchdown + context.max_step);
+  const auto next = std::upper_bound(context.lift_offs.begin(), context.lift_offs.end(), touchdown);
+  if (next != context.lift_offs.end()) end = std::min(end, *next);
+  return {begin, end, travel_from};
+}
+
+// The steps of foot k (0 left, 1 right), one at each touchdown; the frames they take are marked in `stepping`.
+void add_steps(const StepContext& context, int k, const std::vector<bool>& contact, std::vector<Symbol>& steps,
+               std::vector<bool>& stepping) {
+  const SupportInput& input = context.input;
+  const double rate = input.frame_rate;
+  const BodyPart part = k == 0 ? BodyPart::SupportLeft : BodyPart::SupportRight;
+  const std::vector<Run> contacts = runs_of(contact);
+  for (size_t r = 0; r < contacts.size(); ++r) {
+    const int touchdown = contacts[r].begin;
+    const auto [begin, end, travel_from] = step_frames(context, contacts, r);
+    if (end <= begin) continue;
+    Symbol step;
+    step.part = part;
+    step.direction = step_direction(input, context.options, travel_from, end, touchdown);
+    step.level = step_level(input, context.options, context.standing_y, begin, end);
+    step.start_s = begin / rate;
+    step.duration_s = (end - begin) / rate;
+    steps.push_back(step);
+    for (int f = begin; f < end; ++f) stepping[f] = true;
+  }
+}
+
+// Steps of one foot may not overlap (a swing that began while the previous step still ran): cut the earlier.
+void cut_overlapping_steps(std::vector<Symbol>& steps) {
+  std::sort(steps.begin(), steps.end(), [](const Symbol& a, const Symbol& b) {
+    return a.part != b.part ? a.part < b.part : a.start_s < b.start_s;
+  });
+  for (size_t i = 1; i < steps.size(); ++i) {
+    Symbol& before = steps[i - 1];
+    if (before.part == steps[i].part && before.end_s() > steps[i].start_s) {
+      before.duration_s = steps[i].start_s - before.start_s;
+    }
+  }
+  std::erase_if(steps, [](const Symbol& s) { return s.duration_s <= 1e-9; });
+}
+
+// Holds: a foot stays down while no step is being made.
+std::vector<Hold> notate_holds(const SupportInput& input, const SupportOptions& options,
+                               const std::array<std::vector<bool>, 2>& contact, const std::vector<bool>& stepping) {
+  const int frames = input.frames;
+  const double rate = input.frame_rate;
+  const int min_hold = std::max(1, static_cast<int>(std::lround(options.min_hold_s * rate)));
+  std::vector<Hold> holds;
+  for (int k = 0; k < 2; ++k) {
+    std::vector<bool> holding(frames);
+    for (int f = 0; f < frames; ++f) holding[f] = contact[k][f] && !stepping[f];
+    for (const Run& run : runs_of(holding)) {
+      if (run.end - run.begin < min_hold) continue;
+      holds.push_back(Hold{k == 0 ? BodyPart::SupportLeft : BodyPart::SupportRight, run.begin / rate,
+                           (run.end - run.begin) / rate});
+    }
+  }
+  return holds;
+}
+
 }  // namespace
 
 double nearest_eighth_rad(double angle_rad) {
@@ -103,85 +223,19 @@ std::array<std::vector<bool>, 2> foot_contacts(const SupportInput& input, const 
 Supports notate_supports(const SupportInput& input, const SupportOptions& options) {
   Supports out;
   out.contact = foot_contacts(input, options);
-  const int frames = input.frames;
-  const double rate = input.frame_rate;
-  const int max_step = std::max(1, static_cast<int>(std::lround(options.max_step_s * rate)));
+  const StepContext context{
+      .input = input,
+      .options = options,
+      .max_step = std::max(1, static_cast<int>(std::lround(options.max_step_s * input.frame_rate))),
+      .standing_y = standing_height(input, out.contact),
+      .lift_offs = lift_offs_of(out.contact, input.frames),
+      .flights = flights_of(out.contact, input.frames),
+  };
 
-  // Standing height: the centre's median height with both feet down (else with any foot down).
-  std::vector<float> both, any;
-  std::vector<bool> airborne(frames);
-  for (int f = 0; f < frames; ++f) {
-    if (out.contact[0][f] && out.contact[1][f]) both.push_back(input.centre[f].y());
-    if (out.contact[0][f] || out.contact[1][f]) any.push_back(input.centre[f].y());
-    airborne[f] = !out.contact[0][f] && !out.contact[1][f];
-  }
-  const float standing_y = percentile(!both.empty() ? both : any, 0.5);
-
-  // Lift-offs of each foot and of the whole body (the frame after the last foot leaves).
-  std::vector<int> lift_offs;
-  for (int k = 0; k < 2; ++k) {
-    for (const Run& run : runs_of(out.contact[k])) {
-      if (run.end < frames) lift_offs.push_back(run.end);
-    }
-  }
-  std::sort(lift_offs.begin(), lift_offs.end());
-  const std::vector<Run> flights = runs_of(airborne);
-
-  std::vector<bool> stepping(frames, false);
-  for (int k = 0; k < 2; ++k) {
-    const BodyPart part = k == 0 ? BodyPart::SupportLeft : BodyPart::SupportRight;
-    const std::vector<Run> contacts = runs_of(out.contact[k]);
-    for (size_t r = 0; r < contacts.size(); ++r) {
-      const int touchdown = contacts[r].begin;
-      // The step begins when the foot left the floor (its swing is part of the step), not before the body's last
-      // landing and not more than max_step before the touchdown.
-      int begin = r > 0 ? contacts[r - 1].end : 0;
-      int travel_from = begin;
-      for (const Run& flight : flights) {
-        if (flight.end <= touchdown && flight.end > begin) {
-          begin = flight.end;
-          travel_from = flight.begin;  // a landing travels from the take-off
-        }
-      }
-      begin = std::max(begin, touchdown - max_step);
-      travel_from = std::min(travel_from, begin);
-      int end = std::min(contacts[r].end, touchdown + max_step);
-      const auto next = std::upper_bound(lift_offs.begin(), lift_offs.end(), touchdown);
-      if (next != lift_offs.end()) end = std::min(end, *next);
-      if (end <= begin) continue;
-      Symbol step;
-      step.part = part;
-      step.direction = step_direction(input, options, travel_from, end, touchdown);
-      step.level = step_level(input, options, standing_y, begin, end);
-      step.start_s = begin / rate;
-      step.duration_s = (end - begin) / rate;
-      out.steps.push_back(step);
-      for (int f = begin; f < end; ++f) stepping[f] = true;
-    }
-  }
-  // Steps of one foot may not overlap (a swing that began while the previous step still ran): cut the earlier.
-  std::sort(out.steps.begin(), out.steps.end(), [](const Symbol& a, const Symbol& b) {
-    return a.part != b.part ? a.part < b.part : a.start_s < b.start_s;
-  });
-  for (size_t i = 1; i < out.steps.size(); ++i) {
-    Symbol& before = out.steps[i - 1];
-    if (before.part == out.steps[i].part && before.end_s() > out.steps[i].start_s) {
-      before.duration_s = out.steps[i].start_s - before.start_s;
-    }
-  }
-  std::erase_if(out.steps, [](const Symbol& s) { return s.duration_s <= 1e-9; });
-
-  // Holds: a foot stays down while no step is being made.
-  const int min_hold = std::max(1, static_cast<int>(std::lround(options.min_hold_s * rate)));
-  for (int k = 0; k < 2; ++k) {
-    std::vector<bool> holding(frames);
-    for (int f = 0; f < frames; ++f) holding[f] = out.contact[k][f] && !stepping[f];
-    for (const Run& run : runs_of(holding)) {
-      if (run.end - run.begin < min_hold) continue;
-      out.holds.push_back(Hold{k == 0 ? BodyPart::SupportLeft : BodyPart::SupportRight, run.begin / rate,
-                               (run.end - run.begin) / rate});
-    }
-  }
+  std::vector<bool> stepping(input.frames, false);
+  for (int k = 0; k < 2; ++k) add_steps(context, k, out.contact[k], out.steps, stepping);
+  cut_overlapping_steps(out.steps);
+  out.holds = notate_holds(input, options, out.contact, stepping);
   return out;
 }
 
