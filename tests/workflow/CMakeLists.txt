@@ -10,5 +10,6 @@ mw_add_gtest(workflow_tests
     laban_search_test.cpp
     next_candidates_test.cpp
     staff_png_test.cpp
+    catalogue_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
