@@ -11,5 +11,6 @@ mw_add_gtest(workflow_tests
     next_candidates_test.cpp
     staff_png_test.cpp
     catalogue_test.cpp
+    item_export_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
