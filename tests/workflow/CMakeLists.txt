@@ -12,5 +12,6 @@ mw_add_gtest(workflow_tests
     staff_png_test.cpp
     catalogue_test.cpp
     item_export_test.cpp
+    json_records_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
