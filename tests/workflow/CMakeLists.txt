@@ -13,5 +13,6 @@ mw_add_gtest(workflow_tests
     catalogue_test.cpp
     item_export_test.cpp
     json_records_test.cpp
+    library_item_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
