@@ -14,5 +14,6 @@ mw_add_gtest(workflow_tests
     item_export_test.cpp
     json_records_test.cpp
     library_item_test.cpp
+    motion_encoding_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
