@@ -15,5 +15,6 @@ mw_add_gtest(workflow_tests
     json_records_test.cpp
     library_item_test.cpp
     motion_encoding_test.cpp
+    next_clips_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
