@@ -17,5 +17,6 @@ mw_add_gtest(workflow_tests
     motion_encoding_test.cpp
     next_clips_test.cpp
     pose_library_view_test.cpp
+    pose_query_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
