@@ -18,5 +18,6 @@ mw_add_gtest(workflow_tests
     next_clips_test.cpp
     pose_library_view_test.cpp
     pose_query_test.cpp
+    segment_evaluation_test.cpp
     ../db/db_test_support.cpp
   LIBS mw_workflow SQLite::SQLite3)
