@@ -1,5 +1,7 @@
-# The workflows under the command: import, segmentation (atomic with its scores), clip sources and scores,
-# composition and its replay, motion encoding; and the manifest reader.
+# The workflows under the command, one test file per workflow source: import, segmentation (atomic with its scores)
+# and its evaluation, library items, clip sources and scores, composition and its replay, next clips, motion
+# encoding and export, the catalogue listings and JSON records, the pose index's view and queries; and the manifest
+# reader. Suites that import share one library (suite_library.h).
 mw_add_gtest(workflow_tests
   SOURCES
     manifest_test.cpp
