@@ -220,17 +220,7 @@ class AsfParser {
 
   Status on_bonedata(const Line& line) {
     const Token& key = line.tokens[0];
-    if (!in_bone_) {
-      if (!iequals(key.text, "begin")) {
-        return fail(line, key, "unexpected " + in_quotes(key.text) + " in :bonedata; expected 'begin'");
-      }
-      in_bone_ = true;
-      in_limits_ = false;
-      bone_line_ = line.number;
-      bone_ = AsfBone{};
-      bone_.line = line.number;
-      return no_more(line, 1);
-    }
+    if (!in_bone_) return begin_bone(line);
     if (iequals(key.text, "end")) return end_bone(line);
     if (iequals(key.text, "id")) {
       in_limits_ = false;
@@ -238,12 +228,7 @@ class AsfParser {
     }
     if (iequals(key.text, "name")) {
       in_limits_ = false;
-      if (line.tokens.size() < 2) return fail(line.number, line.end_column(), "expected a bone name after 'name'");
-      bone_.name = std::string(line.tokens[1].text);
-      if (iequals(bone_.name, "root")) {
-        return fail(line, line.tokens[1], "a bone named 'root'; expected another name (root is the :root section)");
-      }
-      return no_more(line, 2);
+      return on_bone_name(line);
     }
     if (iequals(key.text, "direction")) {
       in_limits_ = false;
@@ -260,33 +245,11 @@ class AsfParser {
     }
     if (iequals(key.text, "axis")) {
       in_limits_ = false;
-      if (Status s = vector3(line, bone_.axis); !s) return s;
-      if (line.tokens.size() < 5) {
-        return fail(line.number, line.end_column(), "expected an axis order such as XYZ after the three angles");
-      }
-      const Result<EulerOrder> order = parse_euler_order(line.tokens[4].text);
-      if (!order) {
-        return fail(line, line.tokens[4],
-                    "unknown axis order " + in_quotes(line.tokens[4].text) + "; expected e.g. XYZ");
-      }
-      bone_.axis_order = *order;
-      return no_more(line, 5);
+      return on_bone_axis(line);
     }
     if (iequals(key.text, "dof")) {
       in_limits_ = false;
-      bone_.dofs.clear();
-      for (size_t k = 1; k < line.tokens.size(); ++k) {
-        const std::optional<Dof> dof = parse_dof(line.tokens[k].text);
-        if (!dof) {
-          return fail(line, line.tokens[k],
-                      "unknown dof " + in_quotes(line.tokens[k].text) + "; expected rx, ry, rz, tx, ty, tz or l");
-        }
-        if (std::find(bone_.dofs.begin(), bone_.dofs.end(), *dof) != bone_.dofs.end()) {
-          return fail(line, line.tokens[k], "dof " + in_quotes(line.tokens[k].text) + " given twice");
-        }
-        bone_.dofs.push_back(*dof);
-      }
-      return {};
+      return on_bone_dofs(line);
     }
     if (iequals(key.text, "limits")) {
       in_limits_ = true;  // one (min max) pair per dof, the later pairs on lines of their own
@@ -301,6 +264,59 @@ class AsfParser {
     return fail(line, key,
                 "unknown keyword " + in_quotes(key.text) +
                     " in a bone; expected id, name, direction, length, axis, dof, limits, bodymass, cofmass or end");
+  }
+
+  // The 'begin' that opens a bone block of :bonedata.
+  Status begin_bone(const Line& line) {
+    const Token& key = line.tokens[0];
+    if (!iequals(key.text, "begin")) {
+      return fail(line, key, "unexpected " + in_quotes(key.text) + " in :bonedata; expected 'begin'");
+    }
+    in_bone_ = true;
+    in_limits_ = false;
+    bone_line_ = line.number;
+    bone_ = AsfBone{};
+    bone_.line = line.number;
+    return no_more(line, 1);
+  }
+
+  Status on_bone_name(const Line& line) {
+    if (line.tokens.size() < 2) return fail(line.number, line.end_column(), "expected a bone name after 'name'");
+    bone_.name = std::string(line.tokens[1].text);
+    if (iequals(bone_.name, "root")) {
+      return fail(line, line.tokens[1], "a bone named 'root'; expected another name (root is the :root section)");
+    }
+    return no_more(line, 2);
+  }
+
+  // axis: three angles, then their order.
+  Status on_bone_axis(const Line& line) {
+    if (Status s = vector3(line, bone_.axis); !s) return s;
+    if (line.tokens.size() < 5) {
+      return fail(line.number, line.end_column(), "expected an axis order such as XYZ after the three angles");
+    }
+    const Result<EulerOrder> order = parse_euler_order(line.tokens[4].text);
+    if (!order) {
+      return fail(line, line.tokens[4], "unknown axis order " + in_quotes(line.tokens[4].text) + "; expected e.g. XYZ");
+    }
+    bone_.axis_order = *order;
+    return no_more(line, 5);
+  }
+
+  Status on_bone_dofs(const Line& line) {
+    bone_.dofs.clear();
+    for (size_t k = 1; k < line.tokens.size(); ++k) {
+      const std::optional<Dof> dof = parse_dof(line.tokens[k].text);
+      if (!dof) {
+        return fail(line, line.tokens[k],
+                    "unknown dof " + in_quotes(line.tokens[k].text) + "; expected rx, ry, rz, tx, ty, tz or l");
+      }
+      if (std::find(bone_.dofs.begin(), bone_.dofs.end(), *dof) != bone_.dofs.end()) {
+        return fail(line, line.tokens[k], "dof " + in_quotes(line.tokens[k].text) + " given twice");
+      }
+      bone_.dofs.push_back(*dof);
+    }
+    return {};
   }
 
   // Limits are not used, but a limits line must hold numbers (or inf) so that a misspelt keyword is not hidden.

@@ -148,6 +148,11 @@ class Parser {
   Status parse_channels(Joint& joint);
   Status parse_motion_header();
   Status parse_frames();
+  std::vector<int> translated_joints() const;
+  Status check_frame_count_fits(int channels);
+  Status read_frame_values(const char*& p, int f, int channels, double* values);
+  void store_frame(int f, const double* values);
+  Status check_no_more_frames(const char* p);
   Status check_binary() const;
 
   std::string_view text_;
@@ -349,13 +354,31 @@ Status Parser::parse_motion_header() {
 Status Parser::parse_frames() {
   const int joints = skeleton_.joint_count();
   const int channels = skeleton_.channel_count();
+  const std::vector<int> translated = translated_joints();
+  motion_.frame_rate = frame_rate_ > 0.0 ? frame_rate_ : 1.0 / frame_time_s_;
+  if (auto status = check_frame_count_fits(channels); !status) return status;
+  motion_.allocate(frame_count_, joints, translated);
+  std::vector<double> values(static_cast<size_t>(channels));
+  const char* p = text_.data() + pos_;
+  for (int f = 0; f < frame_count_; ++f) {
+    if (auto status = read_frame_values(p, f, channels, values.data()); !status) return status;
+    store_frame(f, values.data());
+  }
+  return check_no_more_frames(p);
+}
+
+// The joints after the root with position channels: the motion's translation tracks, in joint order.
+std::vector<int> Parser::translated_joints() const {
   std::vector<int> translated;
-  for (int j = 1; j < joints; ++j) {
+  for (int j = 1; j < skeleton_.joint_count(); ++j) {
     if (plans_[j].position_count > 0) translated.push_back(j);
   }
-  motion_.frame_rate = frame_rate_ > 0.0 ? frame_rate_ : 1.0 / frame_time_s_;
-  // 'Frames:' is a claim: a frame line holds at least one character and one separator per channel, so what the
-  // rest of the file can hold bounds the allocation (a 260 KB file claiming 10 million frames is refused here).
+  return translated;
+}
+
+// 'Frames:' is a claim: a frame line holds at least one character and one separator per channel, so what the
+// rest of the file can hold bounds the allocation (a 260 KB file claiming 10 million frames is refused here).
+Status Parser::check_frame_count_fits(int channels) {
   const size_t bytes_left = text_.size() - std::min(pos_, text_.size());
   const size_t min_frame_bytes = 2 * static_cast<size_t>(std::max(channels, 1));
   if (static_cast<size_t>(frame_count_) > bytes_left / min_frame_bytes + 1) {
@@ -363,82 +386,92 @@ Status Parser::parse_frames() {
                       " bytes left in the file (a frame of " + std::to_string(channels) + " channels takes at least " +
                       std::to_string(min_frame_bytes) + ")");
   }
-  motion_.allocate(frame_count_, joints, translated);
-  std::vector<double> values(static_cast<size_t>(channels));
+  return {};
+}
+
+// Frame f's line, from `p` on: one number per channel into `values`; `p` is left at the line's end.
+Status Parser::read_frame_values(const char*& p, int f, int channels, double* values) {
   const char* const begin = text_.data();
   const char* const end = begin + text_.size();
-  const char* p = begin + pos_;
-  for (int f = 0; f < frame_count_; ++f) {
-    // Move to the start of this frame's line: past the previous line end and any blank lines.
-    while (p < end && (*p == '\n' || is_blank(*p))) ++p;
-    if (p >= end) {
-      pos_ = text_.size();
-      return error_here("unexpected end of file: 'Frames:' says " + std::to_string(frame_count_) + " frames, found " +
-                        std::to_string(f));
-    }
-    for (int c = 0; c < channels; ++c) {
-      while (p < end && (*p == ' ' || *p == '\t')) ++p;
-      if (p >= end || *p == '\n' || *p == '\r') {
-        pos_ = static_cast<size_t>(p - begin);
-        return error_here("frame " + std::to_string(f) + " has " + std::to_string(c) + " values, expected " +
-                          std::to_string(channels) + " (one per channel)");
-      }
-      if (const char* after = parse_plain_decimal(p, end, values[c])) {
-        p = after;
-        continue;  // a plain decimal has at most a few digits before its point: it fits a float
-      }
-      const char* first = (*p == '+') ? p + 1 : p;
-      const auto parsed = fast_float::from_chars(first, end, values[c]);
-      if (parsed.ec != std::errc() || (parsed.ptr < end && !is_space(*parsed.ptr)) || !std::isfinite(values[c])) {
-        pos_ = static_cast<size_t>(p - begin);
-        return error_here("expected a finite number for channel " + std::to_string(c + 1) + " of frame " +
-                          std::to_string(f) + ", found '" + std::string(peek_token().substr(0, 40)) + "'");
-      }
-      // Finite as a double is not enough: the motion keeps floats (1e39 would be inf, a rotation of 1e300 NaN).
-      if (!fits_float(values[c])) {
-        pos_ = static_cast<size_t>(p - begin);
-        return error_here("channel " + std::to_string(c + 1) + " of frame " + std::to_string(f) + ": " +
-                          outside_float_range(values[c]));
-      }
-      p = parsed.ptr;
-    }
-    while (p < end && is_blank(*p)) ++p;
-    if (p < end && *p != '\n') {
-      pos_ = static_cast<size_t>(p - begin);
-      return error_here("frame " + std::to_string(f) + " has more than " + std::to_string(channels) +
-                        " values (one per channel)");
-    }
-    // Convert the line into the motion's tracks.
-    const double* v = values.data();
-    float* rotations = &motion_.local_rotations[static_cast<size_t>(f) * joints * 4];
-    int slot = 0;
-    for (int j = 0; j < joints; ++j) {
-      const ChannelPlan& plan = plans_[j];
-      if (plan.position_count > 0) {
-        Eigen::Vector3f position = j == 0 ? Eigen::Vector3f::Zero() : skeleton_.joints[j].offset;
-        for (int k = 0; k < plan.position_count; ++k) {
-          position[plan.position_axis[k]] = static_cast<float>(v[plan.position_channel[k]]);
-        }
-        if (j == 0) {
-          motion_.root_position(f) = position;
-        } else {
-          motion_.joint_translation(f, slot++) = position;
-        }
-      } else if (j == 0) {
-        motion_.root_position(f) = skeleton_.joints[0].offset;
-      }
-      // Half-angle sines and cosines in float: enough for 1e-6 m over a body, and a third of double's cost.
-      float* q = rotations + 4 * j;  // x, y, z, w, as Eigen stores a quaternion
-      q[0] = q[1] = q[2] = 0.0f;
-      q[3] = 1.0f;
-      for (int k = 0; k < plan.rotation_count; ++k) {
-        const float half = static_cast<float>(v[plan.rotation_channel[k]] * (0.5 * kDegToRad));
-        multiply_by_axis_rotation(q, plan.rotation_axis[k], std::cos(half), std::sin(half));
-      }
-      v += plan.channel_count;
-    }
+  // Move to the start of this frame's line: past the previous line end and any blank lines.
+  while (p < end && (*p == '\n' || is_blank(*p))) ++p;
+  if (p >= end) {
+    pos_ = text_.size();
+    return error_here("unexpected end of file: 'Frames:' says " + std::to_string(frame_count_) + " frames, found " +
+                      std::to_string(f));
   }
-  // Anything but blank lines after the last frame is a frame too many.
+  for (int c = 0; c < channels; ++c) {
+    while (p < end && (*p == ' ' || *p == '\t')) ++p;
+    if (p >= end || *p == '\n' || *p == '\r') {
+      pos_ = static_cast<size_t>(p - begin);
+      return error_here("frame " + std::to_string(f) + " has " + std::to_string(c) + " values, expected " +
+                        std::to_string(channels) + " (one per channel)");
+    }
+    if (const char* after = parse_plain_decimal(p, end, values[c])) {
+      p = after;
+      continue;  // a plain decimal has at most a few digits before its point: it fits a float
+    }
+    const char* first = (*p == '+') ? p + 1 : p;
+    const auto parsed = fast_float::from_chars(first, end, values[c]);
+    if (parsed.ec != std::errc() || (parsed.ptr < end && !is_space(*parsed.ptr)) || !std::isfinite(values[c])) {
+      pos_ = static_cast<size_t>(p - begin);
+      return error_here("expected a finite number for channel " + std::to_string(c + 1) + " of frame " +
+                        std::to_string(f) + ", found '" + std::string(peek_token().substr(0, 40)) + "'");
+    }
+    // Finite as a double is not enough: the motion keeps floats (1e39 would be inf, a rotation of 1e300 NaN).
+    if (!fits_float(values[c])) {
+      pos_ = static_cast<size_t>(p - begin);
+      return error_here("channel " + std::to_string(c + 1) + " of frame " + std::to_string(f) + ": " +
+                        outside_float_range(values[c]));
+    }
+    p = parsed.ptr;
+  }
+  while (p < end && is_blank(*p)) ++p;
+  if (p < end && *p != '\n') {
+    pos_ = static_cast<size_t>(p - begin);
+    return error_here("frame " + std::to_string(f) + " has more than " + std::to_string(channels) +
+                      " values (one per channel)");
+  }
+  return {};
+}
+
+// Converts frame f's line into the motion's tracks.
+void Parser::store_frame(int f, const double* values) {
+  const int joints = skeleton_.joint_count();
+  const double* v = values;
+  float* rotations = &motion_.local_rotations[static_cast<size_t>(f) * joints * 4];
+  int slot = 0;
+  for (int j = 0; j < joints; ++j) {
+    const ChannelPlan& plan = plans_[j];
+    if (plan.position_count > 0) {
+      Eigen::Vector3f position = j == 0 ? Eigen::Vector3f::Zero() : skeleton_.joints[j].offset;
+      for (int k = 0; k < plan.position_count; ++k) {
+        position[plan.position_axis[k]] = static_cast<float>(v[plan.position_channel[k]]);
+      }
+      if (j == 0) {
+        motion_.root_position(f) = position;
+      } else {
+        motion_.joint_translation(f, slot++) = position;
+      }
+    } else if (j == 0) {
+      motion_.root_position(f) = skeleton_.joints[0].offset;
+    }
+    // Half-angle sines and cosines in float: enough for 1e-6 m over a body, and a third of double's cost.
+    float* q = rotations + 4 * j;  // x, y, z, w, as Eigen stores a quaternion
+    q[0] = q[1] = q[2] = 0.0f;
+    q[3] = 1.0f;
+    for (int k = 0; k < plan.rotation_count; ++k) {
+      const float half = static_cast<float>(v[plan.rotation_channel[k]] * (0.5 * kDegToRad));
+      multiply_by_axis_rotation(q, plan.rotation_axis[k], std::cos(half), std::sin(half));
+    }
+    v += plan.channel_count;
+  }
+}
+
+// Anything but blank lines after the last frame is a frame too many.
+Status Parser::check_no_more_frames(const char* p) {
+  const char* const begin = text_.data();
+  const char* const end = begin + text_.size();
   while (p < end && is_space(*p)) ++p;
   if (p < end) {
     pos_ = static_cast<size_t>(p - begin);
