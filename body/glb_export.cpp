@@ -187,28 +187,37 @@ Result<GlbBody> GlbBody::parse(std::string_view body_glb, std::string_view body_
 
 size_t GlbBody::body_buffer_bytes() const { return prepared_->buffer.size(); }
 
-Result<std::string> export_glb(const GlbBody& body, const Motion& motion, const GlbExportOptions& options) {
-  if (auto error = motion_error(motion)) return *error;
-  const GlbBody::Prepared& p = body.prepared();
-  const Skeleton& standard = standard_skeleton();
-  const NodeRest& rest = p.rest;
+namespace {
+
+// Where the animation's samples go in the binary chunk: after the body's buffer and zeros to a 4-byte boundary,
+// the frame times, the Hips translations [frames x 3], then each standard joint's rotations [frames x 4]
+// (x, y, z, w).
+struct BinLayout {
+  size_t times_at;
+  size_t root_at;
+  size_t rotations_at;
+  size_t bin_bytes;
+  int frames;
+
+  BinLayout(size_t body_bytes, int frame_count, int joints)
+      : times_at(round_up4(body_bytes)),
+        root_at(times_at + sizeof(float) * size_t(frame_count)),
+        rotations_at(root_at + 3 * sizeof(float) * size_t(frame_count)),
+        bin_bytes(rotations_at + 4 * sizeof(float) * size_t(frame_count) * size_t(joints)),
+        frames(frame_count) {}
+  size_t rotation_at(int j) const { return rotations_at + 4 * sizeof(float) * size_t(frames) * size_t(j); }
+};
+
+// The JSON chunk, as tinygltf writes it for the model with its animation, padded with spaces to 4 bytes.
+std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, const GlbExportOptions& options,
+                           const BinLayout& layout) {
   const int frames = motion.frame_count;
-  const int joints = standard.joint_count();
-
-  // The binary chunk: the body's buffer, zeros to a 4-byte boundary, the frame times, the Hips translations
-  // [frames x 3], then each standard joint's rotations [frames x 4] (x, y, z, w).
-  const size_t times_at = round_up4(p.buffer.size());
-  const size_t root_at = times_at + sizeof(float) * size_t(frames);
-  const size_t rotations_at = root_at + 3 * sizeof(float) * size_t(frames);
-  const size_t bin_bytes = rotations_at + 4 * sizeof(float) * size_t(frames) * size_t(joints);
-  auto rotation_at = [&](int j) { return rotations_at + 4 * sizeof(float) * size_t(frames) * size_t(j); };
-
-  // The JSON chunk, as tinygltf writes it for the model with its animation.
+  const int joints = standard_skeleton().joint_count();
   tinygltf::Model model = p.model;
   tinygltf::Animation animation;
   animation.name = options.animation_name;
   const float last_time = static_cast<float>((frames - 1) / motion.frame_rate);
-  const int input = add_accessor(model, times_at, frames, TINYGLTF_TYPE_SCALAR, 1, {0.0}, {double(last_time)});
+  const int input = add_accessor(model, layout.times_at, frames, TINYGLTF_TYPE_SCALAR, 1, {0.0}, {double(last_time)});
   auto add_channel = [&](int node, const char* path, int output) {
     tinygltf::AnimationSampler sampler;
     sampler.input = input;
@@ -221,9 +230,9 @@ Result<std::string> export_glb(const GlbBody& body, const Motion& motion, const 
     channel.target_path = path;
     animation.channels.push_back(channel);
   };
-  add_channel(p.hips_node, "translation", add_accessor(model, root_at, frames, TINYGLTF_TYPE_VEC3, 3));
+  add_channel(p.hips_node, "translation", add_accessor(model, layout.root_at, frames, TINYGLTF_TYPE_VEC3, 3));
   for (int j = 0; j < joints; ++j) {
-    add_channel(p.node_of[j], "rotation", add_accessor(model, rotation_at(j), frames, TINYGLTF_TYPE_VEC4, 4));
+    add_channel(p.node_of[j], "rotation", add_accessor(model, layout.rotation_at(j), frames, TINYGLTF_TYPE_VEC4, 4));
   }
   model.animations = {animation};
   model.asset.generator = "MotionWave (tinygltf)";
@@ -232,55 +241,80 @@ Result<std::string> export_glb(const GlbBody& body, const Motion& motion, const 
   uint32_t json_length = 0;
   std::memcpy(&json_length, json_only.data() + 12, 4);
   nlohmann::json document = nlohmann::json::parse(json_only.substr(20, json_length));
-  document["buffers"][0]["byteLength"] = bin_bytes;
+  document["buffers"][0]["byteLength"] = layout.bin_bytes;
   std::string json = document.dump();
   json.resize(round_up4(json.size()), ' ');
+  return json;
+}
 
-  // The GLB: header, JSON chunk, BIN chunk (little-endian lengths, as glTF 2.0 defines them).
+// The GLB: header, JSON chunk, BIN chunk (little-endian lengths, as glTF 2.0 defines them), the BIN chunk holding
+// the body's buffer and zeros for the samples.
+std::string glb_container(const std::string& json, const std::vector<unsigned char>& body_buffer,
+                          const BinLayout& layout) {
   const size_t bin_chunk_at = 12 + 8 + json.size();
-  std::string out(bin_chunk_at + 8 + bin_bytes, '\0');
+  std::string out(bin_chunk_at + 8 + layout.bin_bytes, '\0');
   std::memcpy(out.data(), "glTF", 4);
   put_u32(out, 4, 2);
   put_u32(out, 8, static_cast<uint32_t>(out.size()));
   put_u32(out, 12, static_cast<uint32_t>(json.size()));
   put_u32(out, 16, 0x4E4F534Au);  // "JSON"
   std::memcpy(out.data() + 20, json.data(), json.size());
-  put_u32(out, bin_chunk_at, static_cast<uint32_t>(bin_bytes));
+  put_u32(out, bin_chunk_at, static_cast<uint32_t>(layout.bin_bytes));
   put_u32(out, bin_chunk_at + 4, 0x004E4942u);  // "BIN\0"
   char* bin = out.data() + bin_chunk_at + 8;
-  if (!p.buffer.empty()) std::memcpy(bin, p.buffer.data(), p.buffer.size());
+  if (!body_buffer.empty()) std::memcpy(bin, body_buffer.data(), body_buffer.size());
+  return out;
+}
 
+// Frame f's samples into the binary chunk `bin`: its time, each standard joint's rotation as the body's local one
+// and the Hips translation. std_world and body_world are work space, per standard joint and per body node.
+void write_frame(char* bin, const BinLayout& layout, const GlbBody::Prepared& p, const Motion& motion, int f,
+                 std::vector<Quat>& std_world, std::vector<Quat>& body_world) {
+  const Skeleton& standard = standard_skeleton();
+  const NodeRest& rest = p.rest;
+  const int joints = standard.joint_count();
+  const float time = static_cast<float>(f / motion.frame_rate);
+  std::memcpy(bin + layout.times_at + sizeof(float) * size_t(f), &time, sizeof(float));
+  for (int j = 0; j < joints; ++j) {
+    const int parent = standard.joints[j].parent;
+    const Quat local(motion.local_rotation(f, j));
+    std_world[j] = parent < 0 ? local : std_world[parent] * local;
+  }
+  for (int n : rest.order) {
+    const int parent = rest.parents[n];
+    const Quat parent_world = parent < 0 ? Quat::Identity() : body_world[parent];
+    const int j = p.standard_of[n];
+    if (j < 0) {
+      body_world[n] = parent_world * rest.local_rotations[n];
+      continue;
+    }
+    body_world[n] = (std_world[j] * p.body_correction[j] * rest.world_rotations[n]).normalized();
+    const Quat local = (parent_world.conjugate() * body_world[n]).normalized();
+    const float xyzw[4] = {local.x(), local.y(), local.z(), local.w()};
+    std::memcpy(bin + layout.rotation_at(j) + 4 * sizeof(float) * size_t(f), xyzw, sizeof(xyzw));
+  }
+  const Vec3 world = Vec3(motion.root_position(f)) * p.root_scale;
+  const Vec3 local =
+      p.hips_parent < 0
+          ? world
+          : Vec3(rest.world_rotations[p.hips_parent].conjugate() * (world - rest.world_positions[p.hips_parent]));
+  const float xyz[3] = {local[0], local[1], local[2]};
+  std::memcpy(bin + layout.root_at + 3 * sizeof(float) * size_t(f), xyz, sizeof(xyz));
+}
+
+}  // namespace
+
+Result<std::string> export_glb(const GlbBody& body, const Motion& motion, const GlbExportOptions& options) {
+  if (auto error = motion_error(motion)) return *error;
+  const GlbBody::Prepared& p = body.prepared();
+  const Skeleton& standard = standard_skeleton();
+  const BinLayout layout(p.buffer.size(), motion.frame_count, standard.joint_count());
+  const std::string json = animation_json(p, motion, options, layout);
+  std::string out = glb_container(json, p.buffer, layout);
+  char* bin = out.data() + (out.size() - layout.bin_bytes);  // the BIN chunk's bytes end the GLB
   std::vector<Quat> std_world(standard.joints.size());
   std::vector<Quat> body_world(p.model.nodes.size());
-  for (int f = 0; f < frames; ++f) {
-    const float time = static_cast<float>(f / motion.frame_rate);
-    std::memcpy(bin + times_at + sizeof(float) * size_t(f), &time, sizeof(float));
-    for (int j = 0; j < joints; ++j) {
-      const int parent = standard.joints[j].parent;
-      const Quat local(motion.local_rotation(f, j));
-      std_world[j] = parent < 0 ? local : std_world[parent] * local;
-    }
-    for (int n : rest.order) {
-      const int parent = rest.parents[n];
-      const Quat parent_world = parent < 0 ? Quat::Identity() : body_world[parent];
-      const int j = p.standard_of[n];
-      if (j < 0) {
-        body_world[n] = parent_world * rest.local_rotations[n];
-        continue;
-      }
-      body_world[n] = (std_world[j] * p.body_correction[j] * rest.world_rotations[n]).normalized();
-      const Quat local = (parent_world.conjugate() * body_world[n]).normalized();
-      const float xyzw[4] = {local.x(), local.y(), local.z(), local.w()};
-      std::memcpy(bin + rotation_at(j) + 4 * sizeof(float) * size_t(f), xyzw, sizeof(xyzw));
-    }
-    const Vec3 world = Vec3(motion.root_position(f)) * p.root_scale;
-    const Vec3 local =
-        p.hips_parent < 0
-            ? world
-            : Vec3(rest.world_rotations[p.hips_parent].conjugate() * (world - rest.world_positions[p.hips_parent]));
-    const float xyz[3] = {local[0], local[1], local[2]};
-    std::memcpy(bin + root_at + 3 * sizeof(float) * size_t(f), xyz, sizeof(xyz));
-  }
+  for (int f = 0; f < motion.frame_count; ++f) write_frame(bin, layout, p, motion, f, std_world, body_world);
   return out;
 }
 
