@@ -224,6 +224,86 @@ Result<Score> score_or_generated(const SourceClip& clip, const Motion& motion, s
   return generated;
 }
 
+// The join frames the settings' mode chooses, and for a search the pairs it evaluated, into the report.
+Status choose_join(JoinReport& report, const ClipInput& a, const ClipInput& b, const WindowSampling& sampling,
+                   const JoinSettings& settings) {
+  switch (settings.join) {
+    case JoinMode::End:
+      report.join = {a.motion.frame_count - 1, 0};
+      break;
+    case JoinMode::Fixed:
+      report.join = settings.fixed_join;
+      break;
+    case JoinMode::Best: {
+      auto best = search_best_join(a, b, sampling, settings);
+      if (!best) return best.error();
+      report.pairs_evaluated = best->pairs_evaluated;
+      report.join = best->join;
+      break;
+    }
+  }
+  return {};
+}
+
+// A and B joined at `join` with the settings' interpolation of h frames; refused, before it is made, when it
+// would be longer than a composition may be.
+Result<ComposedMotion> compose_join(const Skeleton& skeleton, const Motion& a_motion, const Motion& b_motion,
+                                    JoinFrames join, const JoinSettings& settings, int h) {
+  auto layout = plan_transition(a_motion.frame_count, b_motion.frame_count, join, settings.policy, h);
+  if (!layout) return layout.error();
+  if (Status fits = check_composed_length(*layout); !fits) return fits.error();
+  InterpolationOptions interpolation;
+  interpolation.policy = settings.policy;
+  interpolation.transition_frames = h;
+  interpolation.root_motion = settings.root_motion;
+  interpolation.blend = settings.blend;
+  interpolation.body_root = find_body_root(skeleton);
+  return compose_motions(a_motion, b_motion, join, interpolation);
+}
+
+// The window alignment at the report's end poses: closed form, then Ceres.
+Status align_windows(JoinReport& report, const ClipInput& a, const ClipInput& b, const WindowSampling& sampling,
+                     const JoinSettings& settings) {
+  const double frame_rate = a.motion.frame_rate;
+  const int margin = window_margin(sampling), a_pose = report.layout.a_pose_frame, b_pose = report.layout.b_pose_frame;
+  auto a_part = positions_part(a.skeleton, a.motion, a_pose, a_pose + 1, margin);
+  auto b_part = positions_part(b.skeleton, b.motion, b_pose, b_pose + 1, margin);
+  if (!a_part || !b_part) return (a_part ? b_part : a_part).error();
+  const WindowPoints points =
+      sample_window_points(a_part->positions, a_part->frames, a_pose - a_part->first, b_part->positions, b_part->frames,
+                           b_pose - b_part->first, a.motion.joint_count, frame_rate, sampling);
+  const WindowMatch closed_form = fit_rigid_2d(points.a_positions, points.b_positions, points.weights);
+  report.window_distance_m2 = closed_form.distance_m2;
+  auto refined = refine_alignment(points, closed_form.alignment, settings.refinement);
+  if (!refined) return refined.error();
+  report.window_alignment = *refined;
+  return {};
+}
+
+// The composition's score after the join, when it has one: A's so far, the transition's generated (h >= 2), B's
+// given or generated. Without B's, the composition has none from here on.
+void splice_composed_score(Composition& composition, const SourceClip& b, const Motion& b_motion,
+                           const Motion& composed, const TransitionLayout& layout, int h, double frame_rate) {
+  if (!composition.score) return;
+  auto b_score = score_or_generated(b, b_motion, composition.warnings);
+  Score transition_score;
+  if (h >= 2) {
+    auto generated = generate_motion_score(composition.skeleton, composed, layout.transition_begin_frame,
+                                           layout.transition_end_frame, "transition to " + b.name);
+    if (generated) {
+      transition_score = std::move(*generated);
+    } else {
+      composition.warnings.push_back("transition to " + b.name + ": no score: " + generated.error().message);
+    }
+  }
+  if (b_score) {
+    composition.score = splice_scores(*composition.score, transition_score, *b_score, layout, frame_rate);
+  } else {
+    composition.warnings.push_back(b.name + ": no score: " + b_score.error().message);
+    composition.score.reset();
+  }
+}
+
 // Joins `b` to the composition so far.
 Status join_into(Composition& composition, const SourceClip& b, const JoinSettings& settings) {
   if (Status same = check_same_skeleton(composition.skeleton, b.skeleton); !same) {
@@ -239,36 +319,17 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
   }
   const Motion& b_motion = *resampled;
   const int h = resolve_transition_frames(settings, frame_rate);
+  const ClipInput a_clip{composition.skeleton, a_motion};
+  const ClipInput b_clip{b.skeleton, b_motion};
 
   const WindowSampling sampling = sampling_for(composition.skeleton, a_motion, settings);
 
   JoinReport report;
   report.b_name = b.name;
-  switch (settings.join) {
-    case JoinMode::End:
-      report.join = {a_motion.frame_count - 1, 0};
-      break;
-    case JoinMode::Fixed:
-      report.join = settings.fixed_join;
-      break;
-    case JoinMode::Best: {
-      auto best = search_best_join({composition.skeleton, a_motion}, {b.skeleton, b_motion}, sampling, settings);
-      if (!best) return Error{b.name + ": " + best.error().message};
-      report.pairs_evaluated = best->pairs_evaluated;
-      report.join = best->join;
-      break;
-    }
+  if (Status chosen = choose_join(report, a_clip, b_clip, sampling, settings); !chosen) {
+    return Error{b.name + ": " + chosen.error().message};
   }
-  auto layout = plan_transition(a_motion.frame_count, b_motion.frame_count, report.join, settings.policy, h);
-  if (!layout) return Error{b.name + ": " + layout.error().message};
-  if (Status fits = check_composed_length(*layout); !fits) return Error{b.name + ": " + fits.error().message};
-  InterpolationOptions interpolation;
-  interpolation.policy = settings.policy;
-  interpolation.transition_frames = h;
-  interpolation.root_motion = settings.root_motion;
-  interpolation.blend = settings.blend;
-  interpolation.body_root = find_body_root(composition.skeleton);
-  auto composed = compose_motions(a_motion, b_motion, report.join, interpolation);
+  auto composed = compose_join(composition.skeleton, a_motion, b_motion, report.join, settings, h);
   if (!composed) return Error{b.name + ": " + composed.error().message};
   report.layout = composed->layout;
   report.b_alignment = composed->b_alignment;
@@ -276,42 +337,10 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
   report.feet_policy = settings.feet;
   if (settings.feet == FeetPolicy::Keep)
     report.feet = plant_feet(composition.skeleton, composed->motion, report.layout);
-
-  // The window alignment at the end poses: closed form, then Ceres.
-  const int margin = window_margin(sampling), a_pose = report.layout.a_pose_frame, b_pose = report.layout.b_pose_frame;
-  auto a_part = positions_part(composition.skeleton, a_motion, a_pose, a_pose + 1, margin);
-  auto b_part = positions_part(b.skeleton, b_motion, b_pose, b_pose + 1, margin);
-  if (!a_part || !b_part) return Error{b.name + ": " + (a_part ? b_part : a_part).error().message};
-  const WindowPoints points =
-      sample_window_points(a_part->positions, a_part->frames, a_pose - a_part->first, b_part->positions, b_part->frames,
-                           b_pose - b_part->first, a_motion.joint_count, frame_rate, sampling);
-  const WindowMatch closed_form = fit_rigid_2d(points.a_positions, points.b_positions, points.weights);
-  report.window_distance_m2 = closed_form.distance_m2;
-  auto refined = refine_alignment(points, closed_form.alignment, settings.refinement);
-  if (!refined) return Error{b.name + ": " + refined.error().message};
-  report.window_alignment = *refined;
-
-  // Scores: A's so far, the transition's generated, B's given or generated.
-  if (composition.score) {
-    auto b_score = score_or_generated(b, b_motion, composition.warnings);
-    Score transition_score;
-    if (h >= 2) {
-      auto generated =
-          generate_motion_score(composition.skeleton, composed->motion, report.layout.transition_begin_frame,
-                                report.layout.transition_end_frame, "transition to " + b.name);
-      if (generated) {
-        transition_score = std::move(*generated);
-      } else {
-        composition.warnings.push_back("transition to " + b.name + ": no score: " + generated.error().message);
-      }
-    }
-    if (b_score) {
-      composition.score = splice_scores(*composition.score, transition_score, *b_score, report.layout, frame_rate);
-    } else {
-      composition.warnings.push_back(b.name + ": no score: " + b_score.error().message);
-      composition.score.reset();
-    }
+  if (Status aligned = align_windows(report, a_clip, b_clip, sampling, settings); !aligned) {
+    return Error{b.name + ": " + aligned.error().message};
   }
+  splice_composed_score(composition, b, b_motion, composed->motion, report.layout, h, frame_rate);
   composition.motion = std::move(composed->motion);
   composition.joins.push_back(std::move(report));
   return {};

@@ -239,29 +239,25 @@ bool solve_two_bone_ik(const Skeleton& skeleton, Motion& motion, int frame, cons
   return solve_leg(skeleton, motion, frame, pose_at(skeleton, motion, frame), leg, target, foot, reach);
 }
 
-FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const TransitionLayout& layout,
-                           const FootPlantOptions& options) {
-  FootPlantReport report;
-  const int begin = layout.transition_begin_frame, end = layout.transition_end_frame, frames = motion.frame_count;
-  if (begin < 1 || end >= frames || motion.frame_rate <= 0) return report;
-  const std::vector<float> positions = global_positions(skeleton, motion);
-  const ContactDetector contact(positions, motion.joint_count, motion.frame_rate, options);
-  const int release = std::max(1, int(std::lround(options.release_s * motion.frame_rate)));
+namespace {
 
-  std::vector<Plant> plants = plan_plants(skeleton, motion, positions, contact, begin, end, release, options);
-  report.feet_kept = int(plants.size());
-  if (plants.empty()) return report;
+// The last frame at which any plant holds its foot (at least `begin`).
+int last_planted_frame(const std::vector<Plant>& plants, int begin, int frames) {
   int last_frame = begin;
   for (const Plant& plant : plants) {
     for (int f = begin; f < frames; ++f) {
       if (plant.weight[f] > 0) last_frame = std::max(last_frame, f);
     }
   }
+  return last_frame;
+}
 
-  // Pass 1: how far the body root must come down for each kept leg to reach, then a smooth envelope over it. A foot
-  // the leg could reach only with the root lower than max_root_drop_m is released from that frame on (the body
-  // has walked on: the foot steps instead of dragging the body down).
-  const BodyRoot root = find_body_root(skeleton);
+// Pass 1: how far the body root must come down at each frame for each kept leg to reach. A foot the leg could reach
+// only with the root lower than max_root_drop_m is released from that frame on (the body has walked on: the foot
+// steps instead of dragging the body down), fading out over twice `release` frames.
+std::vector<double> root_drops(const Skeleton& skeleton, const Motion& motion, std::vector<Plant>& plants, int begin,
+                               int last_frame, int release, const FootPlantOptions& options) {
+  const int frames = motion.frame_count;
   std::vector<double> drop(frames, 0.0);
   for (int f = begin; f <= last_frame; ++f) {
     const Pose pose = pose_at(skeleton, motion, f);
@@ -287,9 +283,16 @@ FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const Trans
       drop[f] = std::max(drop[f], std::min(need, options.max_root_drop_m));
     }
   }
-  // The envelope's half-width: at least 0.2 s, and wide enough that lowering the whole body by the largest drop
-  // accelerates it by at most max_root_acceleration_m_s2 (a cos² bump of height d and half-width w peaks at
-  // π² d / (2 w²)): every joint moves with the root, so a fast drop is a velocity jump of the whole body.
+  return drop;
+}
+
+// Lowers the body root by a smooth envelope over the drops. The envelope's half-width: at least 0.2 s, and wide
+// enough that lowering the whole body by the largest drop accelerates it by at most max_root_acceleration_m_s2 (a
+// cos² bump of height d and half-width w peaks at π² d / (2 w²)): every joint moves with the root, so a fast drop is
+// a velocity jump of the whole body. The report gets the deepest lowering.
+void lower_root(const BodyRoot& root, Motion& motion, const std::vector<double>& drop, int begin, int last_frame,
+                const FootPlantOptions& options, FootPlantReport& report) {
+  const int frames = motion.frame_count;
   const double largest_drop = *std::max_element(drop.begin(), drop.end());
   const double width_s =
       std::max(0.2, std::numbers::pi * std::sqrt(largest_drop / (2.0 * options.max_root_acceleration_m_s2)));
@@ -307,8 +310,11 @@ FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const Trans
     set_body_root_transform(root, motion, f, transform);
     report.root_drop_m = std::max(report.root_drop_m, envelope);
   }
+}
 
-  // Pass 2: the legs.
+// Pass 2: each kept leg reaches for its plant by its weight, the foot and toe turning to the plant's rotations.
+void solve_planted_legs(const Skeleton& skeleton, Motion& motion, const std::vector<Plant>& plants, int begin,
+                        int last_frame, const FootPlantOptions& options, FootPlantReport& report) {
   for (int f = begin; f <= last_frame; ++f) {
     for (const Plant& plant : plants) {
       const double w = plant.weight[f];
@@ -325,6 +331,29 @@ FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const Trans
       ++report.frames_solved;
     }
   }
+}
+
+}  // namespace
+
+FootPlantReport plant_feet(const Skeleton& skeleton, Motion& motion, const TransitionLayout& layout,
+                           const FootPlantOptions& options) {
+  FootPlantReport report;
+  const int begin = layout.transition_begin_frame, end = layout.transition_end_frame, frames = motion.frame_count;
+  if (begin < 1 || end >= frames || motion.frame_rate <= 0) return report;
+  const std::vector<float> positions = global_positions(skeleton, motion);
+  const ContactDetector contact(positions, motion.joint_count, motion.frame_rate, options);
+  const int release = std::max(1, int(std::lround(options.release_s * motion.frame_rate)));
+
+  std::vector<Plant> plants = plan_plants(skeleton, motion, positions, contact, begin, end, release, options);
+  report.feet_kept = int(plants.size());
+  if (plants.empty()) return report;
+  const int last_frame = last_planted_frame(plants, begin, frames);
+
+  // The body root comes down as far as the kept legs need, smoothly, then the legs reach for their plants.
+  const BodyRoot root = find_body_root(skeleton);
+  const std::vector<double> drop = root_drops(skeleton, motion, plants, begin, last_frame, release, options);
+  lower_root(root, motion, drop, begin, last_frame, options, report);
+  solve_planted_legs(skeleton, motion, plants, begin, last_frame, options, report);
   return report;
 }
 
