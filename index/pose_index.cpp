@@ -217,6 +217,79 @@ Result<std::vector<PoseNeighbour>> PoseIndex::nearest_rows(std::span<const float
   return neighbours;
 }
 
+namespace {
+
+// Results of the same take within this many frames of a better one are the same moment.
+int suppression_frames(const PoseQueryOptions& options, const PoseTakeRows& take) {
+  return static_cast<int>(std::ceil(options.suppression_window_s * take.frame_rate));
+}
+
+const PoseTakeRows& take_of_row(const PoseFeatureMatrix& features, int row) {
+  const auto found = std::upper_bound(features.takes.begin(), features.takes.end(), row,
+                                      [](int r, const PoseTakeRows& take) { return r < take.first_row; });
+  return *(found - 1);
+}
+
+// FLANN finds each moment but not always its best frame, nor every moment just outside a better one's window: every
+// frame within a window of a candidate is measured exactly too. The rows so measured, nearest first.
+std::vector<PoseNeighbour> measure_around(const PoseFeatureMatrix& features,
+                                          const Eigen::Map<const Eigen::RowVectorXf>& q,
+                                          const std::vector<PoseNeighbour>& candidates,
+                                          const PoseQueryOptions& options) {
+  const int columns = features.feature_count;
+  std::vector<std::pair<int, int>> spans;  // rows [first, last] to measure
+  for (const PoseNeighbour& candidate : candidates) {
+    const PoseTakeRows& take = take_of_row(features, candidate.row);
+    if (options.exclude_take_id && take.take_id == *options.exclude_take_id) continue;
+    const int reach = std::max(1, suppression_frames(options, take));
+    spans.push_back({std::max(take.first_row, candidate.row - reach),
+                     std::min(take.first_row + take.frame_count - 1, candidate.row + reach)});
+  }
+  std::sort(spans.begin(), spans.end());
+  std::vector<PoseNeighbour> measured;
+  int measured_to = -1;
+  for (const auto& [first, last] : spans) {
+    for (int r = std::max(first, measured_to + 1); r <= last; ++r) {
+      measured.push_back({r, (Eigen::Map<const Eigen::RowVectorXf>(features.row(r), columns) - q).norm()});
+    }
+    measured_to = std::max(measured_to, last);
+  }
+  sort_neighbours(measured);
+  return measured;
+}
+
+// Up to k matches from the candidates (nearest first), one per moment: a candidate of the same take as a match
+// already kept is its moment when within the window of it (or, grouped, of the same take or clip). Unless the whole
+// index was scanned, a candidate farther than `covered` ends the list: a nearer moment may lie beyond the pool.
+std::vector<PoseMatch> distinct_moments(const PoseIndex& index, const std::vector<PoseNeighbour>& candidates,
+                                        const PoseQueryOptions& options, bool scan_all, float covered) {
+  std::vector<PoseMatch> matches;
+  for (const PoseNeighbour& candidate : candidates) {
+    const PoseTakeRows& take = take_of_row(index.features(), candidate.row);
+    if (options.exclude_take_id && take.take_id == *options.exclude_take_id) continue;
+    const int frame = candidate.row - take.first_row;
+    const int window = suppression_frames(options, take);
+    const std::optional<int64_t> clip =
+        options.grouping == PoseGrouping::Clip ? index.clip_at(take.take_id, frame) : std::nullopt;
+    bool same_moment = false;
+    for (const PoseMatch& kept : matches) {
+      if (kept.take_id != take.take_id) continue;
+      same_moment = options.grouping == PoseGrouping::Take ||
+                    (options.grouping == PoseGrouping::Clip && clip && kept.clip_id == clip) ||
+                    std::abs(kept.frame - frame) < window;
+      if (same_moment) break;
+    }
+    if (same_moment) continue;
+    if (!scan_all && candidate.distance > covered) break;
+    matches.push_back({take.take_id, options.grouping == PoseGrouping::Clip ? clip : index.clip_at(take.take_id, frame),
+                       frame, frame / take.frame_rate, candidate.distance, candidate.row});
+    if (static_cast<int>(matches.size()) == options.k) break;
+  }
+  return matches;
+}
+
+}  // namespace
+
 Result<std::vector<PoseMatch>> PoseIndex::query(std::span<const float> query, const PoseQueryOptions& options) const {
   const Impl& d = *impl_;
   if (options.k <= 0) return Error{"k must be at least 1"};
@@ -229,14 +302,6 @@ Result<std::vector<PoseMatch>> PoseIndex::query(std::span<const float> query, co
   std::vector<PoseMatch> matches;
   if (rows == 0) return matches;
   const Eigen::Map<const Eigen::RowVectorXf> q(query.data(), columns);
-  auto window_frames = [&](const PoseTakeRows& take) {
-    return static_cast<int>(std::ceil(options.suppression_window_s * take.frame_rate));
-  };
-  auto take_of_row = [&](int row) -> const PoseTakeRows& {
-    const auto found = std::upper_bound(d.features.takes.begin(), d.features.takes.end(), row,
-                                        [](int r, const PoseTakeRows& take) { return r < take.first_row; });
-    return *(found - 1);
-  };
 
   // Candidates come in pools of growing size until k distinct moments are found or every row has been seen: the
   // nearest rows are mostly the query's own moment (neighbouring frames), so a pool must be much larger than k.
@@ -250,51 +315,10 @@ Result<std::vector<PoseMatch>> PoseIndex::query(std::span<const float> query, co
     // Rows nearer than the pool's farthest are (nearly) all in it; beyond that FLANN has not looked, so a moment
     // found there by the widening below may hide a nearer one: it waits for a larger pool.
     const float covered = candidates.empty() ? 0.0f : candidates.back().distance;
-    if (!scan_all) {
-      // FLANN finds each moment but not always its best frame, nor every moment just outside a better one's
-      // window: every frame within a window of a candidate is measured exactly too. (An exact pool is a prefix of
-      // the rows sorted by distance, which suppression over it needs; it is used as it is.)
-      std::vector<std::pair<int, int>> spans;  // rows [first, last] to measure
-      for (const PoseNeighbour& candidate : candidates) {
-        const PoseTakeRows& take = take_of_row(candidate.row);
-        if (options.exclude_take_id && take.take_id == *options.exclude_take_id) continue;
-        const int reach = std::max(1, window_frames(take));
-        spans.push_back({std::max(take.first_row, candidate.row - reach),
-                         std::min(take.first_row + take.frame_count - 1, candidate.row + reach)});
-      }
-      std::sort(spans.begin(), spans.end());
-      candidates.clear();
-      int measured_to = -1;
-      for (const auto& [first, last] : spans) {
-        for (int r = std::max(first, measured_to + 1); r <= last; ++r) {
-          candidates.push_back({r, (Eigen::Map<const Eigen::RowVectorXf>(d.features.row(r), columns) - q).norm()});
-        }
-        measured_to = std::max(measured_to, last);
-      }
-      sort_neighbours(candidates);
-    }
-    matches.clear();
-    for (const PoseNeighbour& candidate : candidates) {
-      const PoseTakeRows& take = take_of_row(candidate.row);
-      if (options.exclude_take_id && take.take_id == *options.exclude_take_id) continue;
-      const int frame = candidate.row - take.first_row;
-      const int window = window_frames(take);
-      const std::optional<int64_t> clip =
-          options.grouping == PoseGrouping::Clip ? clip_at(take.take_id, frame) : std::nullopt;
-      bool same_moment = false;
-      for (const PoseMatch& kept : matches) {
-        if (kept.take_id != take.take_id) continue;
-        same_moment = options.grouping == PoseGrouping::Take ||
-                      (options.grouping == PoseGrouping::Clip && clip && kept.clip_id == clip) ||
-                      std::abs(kept.frame - frame) < window;
-        if (same_moment) break;
-      }
-      if (same_moment) continue;
-      if (!scan_all && candidate.distance > covered) break;
-      matches.push_back({take.take_id, options.grouping == PoseGrouping::Clip ? clip : clip_at(take.take_id, frame),
-                         frame, frame / take.frame_rate, candidate.distance, candidate.row});
-      if (static_cast<int>(matches.size()) == options.k) break;
-    }
+    // (An exact pool is a prefix of the rows sorted by distance, which suppression over it needs; it is used as it
+    // is.)
+    if (!scan_all) candidates = measure_around(d.features, q, candidates, options);
+    matches = distinct_moments(*this, candidates, options, scan_all, covered);
     if (static_cast<int>(matches.size()) == options.k || pool >= rows) break;
     pool = std::min(rows, pool * 4);
   }
