@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     else
       return fail("unknown option " + flag);
   }
-  auto take = mw::read_motion_file(take_path);
+  auto take = mw::read_skeleton_motion(take_path);
   if (!take) return fail(take.error().message);
   auto body = mw::read_file_bytes(body_path);
   if (!body) return fail(body.error().message);

@@ -38,7 +38,7 @@ using mw::ParsedMotion;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 ParsedMotion load(const std::string& relative) {
-  auto parsed = mw::read_motion_file(std::string(MW_SOURCE_DIR) + "/data/" + relative);
+  auto parsed = mw::read_skeleton_motion(std::string(MW_SOURCE_DIR) + "/data/" + relative);
   if (!parsed) {
     std::fprintf(stderr, "compose_bench: %s\n", parsed.error().message.c_str());
     std::exit(1);

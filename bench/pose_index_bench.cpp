@@ -75,7 +75,7 @@ std::vector<SourceTake> load_takes(const std::vector<std::filesystem::path>& roo
   for (const auto& path : files) {
     auto bytes = read_file_bytes(path);
     if (!bytes || !seen.insert(content_hash(*bytes)).second) continue;
-    auto parsed = read_motion_file(path);
+    auto parsed = read_skeleton_motion(path);
     if (!parsed) {
       std::printf("  left out %s: %s\n", path.filename().c_str(), parsed.error().message.c_str());
       continue;

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
       return arg == "--help" ? 0 : 2;
     }
   }
-  auto parsed = mw::read_motion_file(take_path);
+  auto parsed = mw::read_skeleton_motion(take_path);
   if (!parsed) {
     std::fprintf(stderr, "segment_bench: %s\n", parsed.error().message.c_str());
     return 1;

@@ -53,7 +53,7 @@ Result<std::vector<LabelledTake>> read_labelled_takes(const std::filesystem::pat
   std::vector<LabelledTake> takes;
   for (const auto& path : files) {
     MW_ASSIGN_OR_RETURN(std::string label, read_content_label(std::filesystem::path(path).replace_extension(".json")));
-    MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_motion_file(path));
+    MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_skeleton_motion(path));
     takes.push_back({path.filename().string(), std::move(label), std::move(parsed)});
   }
   return takes;

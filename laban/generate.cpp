@@ -402,7 +402,7 @@ Result<Score> generate_score(const PositionCapture& capture, const GenerateOptio
 Result<Score> generate_file_score(const std::filesystem::path& path, const GenerateOptions& options,
                                   std::vector<std::string>* warnings) {
   // Any kind of motion file: a skeleton's motion, or joint positions (a Kinect CSV).
-  MW_ASSIGN_OR_RETURN(const MotionFile file, read_motion_source(path));
+  MW_ASSIGN_OR_RETURN(const MotionFile file, read_motion_file(path));
   if (file.positions) return generate_score(*file.positions, options, warnings);
   return generate_score(file.motion->skeleton, file.motion->motion, options, warnings);
 }

@@ -106,8 +106,8 @@ std::string motion_format_list(bool skeleton_only) {
   return out;
 }
 
-Result<MotionFile> read_motion_source(const std::filesystem::path& path, std::string bytes, const ReadOptions& options,
-                                      const std::optional<std::filesystem::path>& companion) {
+Result<MotionFile> read_motion_file(const std::filesystem::path& path, std::string bytes, const ReadOptions& options,
+                                    const std::optional<std::filesystem::path>& companion) {
   const MotionFormat* format = find_motion_format(path);
   if (!format) {
     const std::string ext = lower_extension(path);
@@ -120,16 +120,16 @@ Result<MotionFile> read_motion_source(const std::filesystem::path& path, std::st
   return out;
 }
 
-Result<MotionFile> read_motion_source(const std::filesystem::path& path, const ReadOptions& options,
-                                      const std::optional<std::filesystem::path>& companion) {
-  if (!find_motion_format(path)) return read_motion_source(path, std::string(), options, companion);
+Result<MotionFile> read_motion_file(const std::filesystem::path& path, const ReadOptions& options,
+                                    const std::optional<std::filesystem::path>& companion) {
+  if (!find_motion_format(path)) return read_motion_file(path, std::string(), options, companion);
   MW_ASSIGN_OR_RETURN(std::string bytes, read_file_bytes(path));
-  return read_motion_source(path, std::move(bytes), options, companion);
+  return read_motion_file(path, std::move(bytes), options, companion);
 }
 
-Result<ParsedMotion> read_motion_file(const std::filesystem::path& path, const ReadOptions& options,
-                                      const std::optional<std::filesystem::path>& asf_path) {
-  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_source(path, options, asf_path));
+Result<ParsedMotion> read_skeleton_motion(const std::filesystem::path& path, const ReadOptions& options,
+                                          const std::optional<std::filesystem::path>& asf_path) {
+  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_file(path, options, asf_path));
   if (!file.motion) {
     return Error{path.string() + ": a " + std::string(file.kind) +
                      " file holds joint positions only, no skeleton; a skeleton comes from " + motion_format_list(true),

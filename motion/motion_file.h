@@ -54,19 +54,19 @@ Result<std::string> read_file_bytes(const std::filesystem::path& path, uint64_t 
 
 // Reads a motion file of any kind in the table, from `bytes` (already read, as import does to hash them first)
 // or from disk. A path of no kind in the table is refused (Invalid), naming its extension and the kinds read.
-Result<MotionFile> read_motion_source(const std::filesystem::path& path, std::string bytes,
-                                      const ReadOptions& options = {},
-                                      const std::optional<std::filesystem::path>& companion = std::nullopt);
-Result<MotionFile> read_motion_source(const std::filesystem::path& path, const ReadOptions& options = {},
-                                      const std::optional<std::filesystem::path>& companion = std::nullopt);
+Result<MotionFile> read_motion_file(const std::filesystem::path& path, std::string bytes,
+                                    const ReadOptions& options = {},
+                                    const std::optional<std::filesystem::path>& companion = std::nullopt);
+Result<MotionFile> read_motion_file(const std::filesystem::path& path, const ReadOptions& options = {},
+                                    const std::optional<std::filesystem::path>& companion = std::nullopt);
 
 // A skeleton and its motion from a file of a kind that has one (.bvh, or .amc with an ASF: `asf_path`, else the
 // only .asf beside it, else the .asf whose name prefixes the AMC's, as CMU names them: 86.asf for 86_01.amc). A
 // kind without a skeleton (a Kinect CSV's joint positions) is refused, saying so.
-Result<ParsedMotion> read_motion_file(const std::filesystem::path& path, const ReadOptions& options = {},
-                                      const std::optional<std::filesystem::path>& asf_path = std::nullopt);
+Result<ParsedMotion> read_skeleton_motion(const std::filesystem::path& path, const ReadOptions& options = {},
+                                          const std::optional<std::filesystem::path>& asf_path = std::nullopt);
 
-// Finds the ASF for an AMC file, as read_motion_file does.
+// Finds the ASF for an AMC file, as read_skeleton_motion does.
 Result<std::filesystem::path> find_asf_for(const std::filesystem::path& amc_path);
 
 }  // namespace mw

@@ -3,6 +3,7 @@
 #include <map>
 
 #include "compose/recipe.h"
+#include "motion/text_scan.h"
 
 namespace mw::workflow {
 namespace {
@@ -40,7 +41,9 @@ Result<std::vector<DanceRecord>> list_dances_matching(const Library& library, co
                                                       const std::string& title) {
   MW_ASSIGN_OR_RETURN(std::vector<DanceRecord> dances, library.list_dances());
   std::erase_if(dances, [&](const DanceRecord& dance) {
-    return (!genre.empty() && dance.info.genre != genre) || (!title.empty() && dance.info.title != title);
+    // As the take filter (db, COLLATE NOCASE) compares the same options: ASCII case aside.
+    return (!genre.empty() && !iequals(dance.info.genre, genre)) ||
+           (!title.empty() && !iequals(dance.info.title, title));
   });
   return dances;
 }

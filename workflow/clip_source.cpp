@@ -60,7 +60,7 @@ Result<LibraryItem> find_referenced_item(const Library& library, const ClipRef& 
 
 Result<SourceClip> load_clip_source(const ClipRef& ref, const LibraryAccess& library_access) {
   if (ref.kind == ClipRef::Kind::File) {
-    MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_motion_file(ref.file));
+    MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_skeleton_motion(ref.file));
     return SourceClip{ref.file.filename().string(), std::move(parsed.skeleton), std::move(parsed.motion), std::nullopt};
   }
   const Library* library = library_access ? library_access() : nullptr;

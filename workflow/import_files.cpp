@@ -86,7 +86,7 @@ Result<MotionFile> read_item(const ImportItem& item, std::string bytes, const Im
   std::optional<std::filesystem::path> companion;
   if (const std::string a = field(item, "asf"); !a.empty()) companion = a;
   if (options.asf) companion = options.asf;
-  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_source(item.path, std::move(bytes), read, companion));
+  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_file(item.path, std::move(bytes), read, companion));
   if (!file.motion) {
     return Error{item.path.string() + ": a " + std::string(file.kind) +
                      " file holds joint positions only, no skeleton, so it is not imported as a take; import " +

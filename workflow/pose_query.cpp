@@ -9,13 +9,14 @@ namespace mw::workflow {
 namespace {
 
 // The reason a take of the library is not in the index, or that it does not exist.
-std::string absent_take_message(const PoseIndex& index, int64_t take_id) {
+// A take the index skipped (it is in the library, the index says why), or one the library does not hold.
+Error absent_take_error(const PoseIndex& index, int64_t take_id) {
   for (const PoseSkippedTake& take : index.info().source.skipped_takes) {
     if (take.take_id == take_id) {
-      return "take " + std::to_string(take_id) + " (" + take.name + ") is not in the pose index: " + take.reason;
+      return Error{"take " + std::to_string(take_id) + " (" + take.name + ") is not in the pose index: " + take.reason};
     }
   }
-  return "no take " + std::to_string(take_id) + " in the library";
+  return Error{"no take " + std::to_string(take_id) + " in the library", ErrorKind::NotFound};
 }
 
 }  // namespace
@@ -26,7 +27,7 @@ Result<QueryFeatures> load_query_features(const PoseIndex& index, const QuerySub
   const size_t columns = static_cast<size_t>(out.feature_count);
   if (subject.take_id) {
     const PoseTakeRows* take = index.features().find_take(*subject.take_id);
-    if (!take) return Error{absent_take_message(index, *subject.take_id)};
+    if (!take) return absent_take_error(index, *subject.take_id);
     const float* first = index.features().row(take->first_row);
     out.features.assign(first, first + static_cast<size_t>(take->frame_count) * columns);
     out.frame_count = take->frame_count;
@@ -34,7 +35,7 @@ Result<QueryFeatures> load_query_features(const PoseIndex& index, const QuerySub
     out.name = "take " + std::to_string(*subject.take_id);
     return out;
   }
-  MW_ASSIGN_OR_RETURN(const ParsedMotion parsed, read_motion_file(subject.file));
+  MW_ASSIGN_OR_RETURN(const ParsedMotion parsed, read_skeleton_motion(subject.file));
   auto raw = pose_features_compute(parsed.skeleton, parsed.motion, index.info().features);
   if (!raw) return Error{subject.file.string() + ": cannot compute pose features: " + raw.error().message};
   MW_ASSIGN_OR_RETURN(out.features, index.normalise(*raw));

@@ -52,6 +52,9 @@ Result<SegmentationReport> evaluate_segmentation(const Library& library, const s
   if (take_id) {
     auto take = library.get_take(*take_id);
     if (!take) return take.error();
+    if (trials.empty()) {
+      return Error{"no trials to evaluate take " + std::to_string(*take_id) + " against", ErrorKind::Invalid};
+    }
     const BoundaryLabels* chosen = trials.size() == 1 ? &trials.front() : nullptr;
     for (const BoundaryLabels& labels : trials) {
       if (labels.trial == stem_of(take->source_name)) chosen = &labels;

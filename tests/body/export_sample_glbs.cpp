@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   const std::vector<mw::ShippedBody>& bodies = *shipped;
   int failures = 0;
   for (const fs::path& take : takes()) {
-    auto parsed = mw::read_motion_file(take);
+    auto parsed = mw::read_skeleton_motion(take);
     if (!parsed.ok()) {
       std::cerr << parsed.error().message << "\n";
       ++failures;

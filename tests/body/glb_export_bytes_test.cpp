@@ -202,7 +202,7 @@ std::string reference_export_glb(std::string_view body_glb, const Motion& motion
 // ---- The comparison. ----
 
 Motion retargeted(const std::string& relative) {
-  auto parsed = read_motion_file(testing::data_path(relative));
+  auto parsed = read_skeleton_motion(testing::data_path(relative));
   EXPECT_TRUE(parsed.ok()) << relative;
   auto result = retarget_to_standard(parsed->skeleton, parsed->motion);
   EXPECT_TRUE(result.ok()) << relative;

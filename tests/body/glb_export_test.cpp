@@ -34,7 +34,7 @@ std::vector<ShippedBody> shipped_bodies() {
 }
 
 Motion retargeted_take(const std::string& relative) {
-  auto parsed = read_motion_file(mw::testing::data_path(relative));
+  auto parsed = read_skeleton_motion(mw::testing::data_path(relative));
   EXPECT_TRUE(parsed.ok());
   auto result = retarget_to_standard(parsed->skeleton, parsed->motion);
   EXPECT_TRUE(result.ok());

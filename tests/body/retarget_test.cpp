@@ -91,7 +91,7 @@ Eigen::Vector3f facing(const Eigen::Vector3f& left_hip, const Eigen::Vector3f& r
 }
 
 void check_rig(const std::string& label, const fs::path& path, const std::string& convention) {
-  auto parsed = read_motion_file(path);
+  auto parsed = read_skeleton_motion(path);
   ASSERT_TRUE(parsed.ok()) << parsed.error().message;
   auto result = retarget_to_standard(parsed->skeleton, parsed->motion, {}, path.filename().string());
   ASSERT_TRUE(result.ok()) << result.error().message;
@@ -169,7 +169,7 @@ TEST(Retarget, BiovisionStyleDialect) {
 }
 
 TEST(Retarget, ReportsMappedAndGuessedRoles) {
-  auto parsed = read_motion_file(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
+  auto parsed = read_skeleton_motion(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
   ASSERT_TRUE(parsed.ok());
   auto result = retarget_to_standard(parsed->skeleton, parsed->motion);
   ASSERT_TRUE(result.ok());
@@ -180,7 +180,7 @@ TEST(Retarget, ReportsMappedAndGuessedRoles) {
 
 // A rig without arms: refused with the missing roles named, or retargeted with the arms at rest when asked.
 TEST(Retarget, MissingArmsAreNamedOrHeldAtRest) {
-  auto parsed = read_motion_file(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
+  auto parsed = read_skeleton_motion(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
   ASSERT_TRUE(parsed.ok());
   Skeleton armless = parsed->skeleton;
   for (Joint& joint : armless.joints) {

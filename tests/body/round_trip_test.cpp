@@ -87,7 +87,7 @@ Errors compare(const Skeleton& skeleton, const Motion& a, const Motion& b) {
 
 void round_trip(const std::string& label, const fs::path& path) {
   if (!fs::exists(path)) GTEST_SKIP() << "data not present: " << path;
-  auto parsed = read_motion_file(path);
+  auto parsed = read_skeleton_motion(path);
   ASSERT_TRUE(parsed.ok()) << parsed.error().message;
   // The first 2,000 frames of each take (all of the shorter ones).
   auto take = extract_frames(parsed->motion, 0, std::min(parsed->motion.frame_count, 2000));
@@ -126,7 +126,7 @@ TEST(RoundTrip, AvWalk) { round_trip("AV walk", shared_data("bvh/dialects/AV_8Wa
 
 // A motion that is not on the standard skeleton is refused with one line naming the rig.
 TEST(RoundTrip, RefusesAMotionOffTheStandardSkeleton) {
-  auto parsed = read_motion_file(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
+  auto parsed = read_skeleton_motion(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
   ASSERT_TRUE(parsed.ok());
   auto back = retarget_from_standard(parsed->motion, parsed->skeleton, "131_03.bvh");
   ASSERT_FALSE(back.ok());

@@ -159,7 +159,7 @@ TEST_F(CatalogueCli, ExportClipWritesItsFramesInEveryMotionFormat) {
   const int frames = clip["end_frame"].get<int>() - clip["begin_frame"].get<int>();
   const json bvh = run_json({"export", "clip", id, "--out", "clip.bvh"});
   EXPECT_EQ(bvh["frames"], frames);
-  auto read = read_motion_file(dir_ / "clip.bvh");
+  auto read = read_skeleton_motion(dir_ / "clip.bvh");
   ASSERT_TRUE(read.ok()) << read.error().message;
   EXPECT_EQ(read->motion.frame_count, frames);
   // --range counts from the clip's first frame.

@@ -131,7 +131,7 @@ TEST_F(Cli, ExportOriginalGivesTheBytesBackAndBvhTheMotion) {
   const std::filesystem::path bvh = dir_ / "86_01.bvh";
   const RunResult exported = run({"export", "take", id, "--out", bvh.string(), "--range", "100:220"});
   ASSERT_EQ(exported.status, 0) << exported.err;
-  auto parsed = read_motion_file(bvh);
+  auto parsed = read_skeleton_motion(bvh);
   ASSERT_TRUE(parsed.ok()) << parsed.error().message;
   EXPECT_EQ(parsed->motion.frame_count, 120);
   EXPECT_DOUBLE_EQ(parsed->motion.frame_rate, 120.0);

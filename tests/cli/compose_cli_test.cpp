@@ -79,7 +79,7 @@ TEST_F(ComposeCli, WritesTheMotionAndTheScore) {
   const RunResult result = run({"compose", a_, b_, "--out", "dance.bvh", "--score-out", "dance.json", "--report"});
   ASSERT_EQ(result.status, 0) << result.err;
   EXPECT_NE(result.out.find("root spin"), std::string::npos) << result.out;
-  auto motion = read_motion_file(dir_ / "dance.bvh");
+  auto motion = read_skeleton_motion(dir_ / "dance.bvh");
   ASSERT_TRUE(motion.ok()) << motion.error().message;
   EXPECT_GT(motion->motion.frame_count, 500);
   std::ifstream score(dir_ / "dance.json");

@@ -149,7 +149,7 @@ TEST_F(ThreeJsBvh, EveryExportedBvhStandsWhereWePutIt) {
 TEST_F(ThreeJsBvh, AnExportedTakeKeepsTheSourcesRootPath) {
   ASSERT_EQ(run({"import", data_path("bvh/cmu05/005_02.bvh").string()}).status, 0);
   ASSERT_EQ(run({"export", "take", "1", "--out", (dir_ / "take1.bvh").string()}).status, 0);
-  auto source = read_motion_file(data_path("bvh/cmu05/005_02.bvh"));
+  auto source = read_skeleton_motion(data_path("bvh/cmu05/005_02.bvh"));
   auto exported = read_ours(dir_ / "take1.bvh");
   ASSERT_TRUE(source.ok());
   ASSERT_TRUE(exported.has_value());

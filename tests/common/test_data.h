@@ -41,7 +41,7 @@ inline std::filesystem::path shared_data_path(const std::string& relative) {
 inline std::optional<ParsedMotion> read_shared_take(const std::string& relative) {
   const std::filesystem::path path = shared_data_path(relative);
   if (!std::filesystem::exists(path)) return std::nullopt;
-  auto parsed = read_motion_file(path);
+  auto parsed = read_skeleton_motion(path);
   EXPECT_TRUE(parsed.ok()) << (parsed.ok() ? "" : parsed.error().message);
   if (!parsed) return std::nullopt;
   return std::move(*parsed);

@@ -31,7 +31,7 @@ Frame pose(const Skeleton& skeleton, const Motion& motion, int frame) {
 class TwoBoneIk : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto parsed = read_motion_file(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
+    auto parsed = read_skeleton_motion(mw::testing::data_path("bvh/cmu131/131_03.bvh"));
     ASSERT_TRUE(parsed.ok()) << parsed.error().message;
     skeleton_ = parsed->skeleton;
     motion_ = parsed->motion;

@@ -73,7 +73,7 @@ inline Result<std::optional<SourceClip>> load_clip(const std::filesystem::path& 
                                          ? data_dir / spec.path
                                          : bandai_folder(data_dir) / ("dataset-1_" + std::string(spec.path) + ".bvh");
   if (set == PairSet::Bandai && !std::filesystem::exists(path)) return std::optional<SourceClip>();
-  MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_motion_file(path));
+  MW_ASSIGN_OR_RETURN(ParsedMotion parsed, read_skeleton_motion(path));
   std::string name = set == PairSet::Data ? std::string(spec.path) : "bandai/" + std::string(spec.path);
   if (spec.begin != 0 || spec.end >= 0) {
     const int end = spec.end >= 0 ? spec.end : parsed.motion.frame_count;

@@ -93,7 +93,7 @@ TEST(Library, ReopensWhatItWrote) {
 
 TEST(Library, ImportsARealFileAndReadsItBack) {
   const std::string bytes = test::read_bytes(walk_path());
-  auto parsed = read_motion_file(walk_path());
+  auto parsed = read_skeleton_motion(walk_path());
   ASSERT_TRUE(parsed) << parsed.error().message;
   Library library = create_library(temp_library_path());
   auto imported = library.import_take(test::sample_metadata(), "walk.bvh", bytes, *parsed);
@@ -162,7 +162,7 @@ TEST(Library, ImportsAsfAmcAndBvhFromSeveralSources) {
   Library library = create_library(temp_library_path());
   const std::filesystem::path data(MW_DATA_DIR);
   for (const auto& relative : {"amc/hdm05/HDM_bk_walk.amc", "bvh/cmu131/131_03.bvh", "bvh/wspr/walk.bvh"}) {
-    auto parsed = read_motion_file(data / relative);
+    auto parsed = read_skeleton_motion(data / relative);
     ASSERT_TRUE(parsed) << parsed.error().message;
     // An AMC motion keeps its ASF skeleton file beside it.
     ImportOptions options;

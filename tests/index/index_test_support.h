@@ -22,7 +22,7 @@
 namespace mw::testing {
 
 inline ParsedMotion read_data_motion(const std::string& relative) {
-  auto parsed = read_motion_file(data_path(relative));
+  auto parsed = read_skeleton_motion(data_path(relative));
   EXPECT_TRUE(parsed.ok()) << (parsed.ok() ? "" : parsed.error().message);
   return parsed.ok() ? std::move(*parsed) : ParsedMotion{};
 }

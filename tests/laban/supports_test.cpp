@@ -25,7 +25,7 @@ fs::path shared_data(const std::string& relative) {
 }
 
 Result<Score> generate_file(const fs::path& path) {
-  auto parsed = read_motion_file(path);
+  auto parsed = read_skeleton_motion(path);
   if (!parsed) return parsed.error();
   const std::vector<float> positions = global_positions(parsed->skeleton, parsed->motion);
   return generate_score(positions, parsed->motion.frame_count, parsed->motion.joint_count, parsed->motion.frame_rate,
@@ -141,7 +141,7 @@ TEST(Supports, PirouettesOfCmu05HaveTheirAmountAndFoot) {
                                   {"005_02.bvh", TurnDirection::Left, TurnSupport::Both, 5.0, 6.0}};
   for (const Pirouette& expected : pirouettes) {
     const fs::path path = fs::path(MW_DATA_DIR) / "bvh/cmu05" / expected.file;
-    auto parsed = read_motion_file(path);
+    auto parsed = read_skeleton_motion(path);
     ASSERT_TRUE(parsed.ok());
     const Result<Score> score = generate_file(path);
     ASSERT_TRUE(score.ok()) << score.error().message;

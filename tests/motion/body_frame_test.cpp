@@ -97,7 +97,7 @@ struct RealTake {
 };
 
 RealTake read_take(const std::string& relative) {
-  auto parsed = read_motion_file(data_path(relative));
+  auto parsed = read_skeleton_motion(data_path(relative));
   EXPECT_TRUE(parsed.ok()) << (parsed.ok() ? "" : parsed.error().message);
   RealTake take;
   if (!parsed.ok()) return take;

@@ -57,7 +57,7 @@ TEST(BodyRoot, IsTheHipsWithTheStaticRootFoldedIn) {
   // Bandai's bones run along x: the hips' frame is not the world's, yet the heading follows the walk.
   EXPECT_LT(heading_error_rad(*take), 0.35);
   // The same definition on a rig whose joint 0 is the hips.
-  auto walk_file = read_motion_file(data_path("bvh/wspr/walk.bvh"));
+  auto walk_file = read_skeleton_motion(data_path("bvh/wspr/walk.bvh"));
   ASSERT_TRUE(walk_file.ok()) << walk_file.error().message;
   const ParsedMotion& walk = *walk_file;
   EXPECT_EQ(find_body_root(walk.skeleton).chain, std::vector<int>{0});

@@ -18,7 +18,7 @@ class BrokenBvh : public ::testing::TestWithParam<BrokenCase> {};
 
 TEST_P(BrokenBvh, GivesOneClearErrorAndNoResult) {
   const BrokenCase& c = GetParam();
-  auto parsed = read_motion_file(corpus(c.file));
+  auto parsed = read_skeleton_motion(corpus(c.file));
   ASSERT_FALSE(parsed.ok()) << c.file << " was accepted";
   const std::string& message = parsed.error().message;
   EXPECT_NE(message.find(std::string(c.file) + ":" + c.location), std::string::npos) << message;
@@ -43,7 +43,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& param_info) { return std::filesystem::path(param_info.param.file).stem().string(); });
 
 TEST(BrokenBvh, MissingFileIsAnError) {
-  auto parsed = read_motion_file(corpus("no_such_file.bvh"));
+  auto parsed = read_skeleton_motion(corpus("no_such_file.bvh"));
   ASSERT_FALSE(parsed.ok());
   EXPECT_NE(parsed.error().message.find("cannot open"), std::string::npos);
 }

@@ -74,7 +74,7 @@ TEST(BvhReader, Cmu05TakesAre60FpsWithCmusFrameCountsAndStandUpright) {
   const std::string listing = read_data_file("bvh/cmu05/descriptions.csv");
   for (const std::string take : {"02", "06", "11"}) {
     const std::string file = "bvh/cmu05/005_" + take + ".bvh";
-    auto parsed = read_motion_file(data_path(file));
+    auto parsed = read_skeleton_motion(data_path(file));
     ASSERT_TRUE(parsed.ok()) << parsed.error().message;
     EXPECT_DOUBLE_EQ(parsed->motion.frame_rate, 60.0) << file;
     EXPECT_DOUBLE_EQ(parsed->skeleton.unit_scale, 0.01) << file;
@@ -108,7 +108,7 @@ TEST(BvhReader, Cmu05TakesAre60FpsWithCmusFrameCountsAndStandUpright) {
 // as for every take of data/; a unit that is wrong by a factor of 10 is.
 TEST(BvhReader, OnlyEvidenceOfAWrongUnitIsDoubted) {
   for (const char* file : {"bvh/cmu131/131_03.bvh", "bvh/cmu05/005_02.bvh", "bvh/wspr/walk.bvh"}) {
-    auto parsed = read_motion_file(data_path(file));
+    auto parsed = read_skeleton_motion(data_path(file));
     ASSERT_TRUE(parsed.ok()) << file;
     EXPECT_FALSE(parsed->unit_in_doubt) << file << ": " << parsed->unit_source;
   }
@@ -119,12 +119,12 @@ TEST(BvhReader, OnlyEvidenceOfAWrongUnitIsDoubted) {
 }
 
 TEST(BvhReader, CmuUnitsAreInferredForTheWalk) {
-  auto parsed = read_motion_file(data_path("bvh/wspr/walk.bvh"));
+  auto parsed = read_skeleton_motion(data_path("bvh/wspr/walk.bvh"));
   ASSERT_TRUE(parsed.ok());
   EXPECT_NEAR(parsed->skeleton.unit_scale, 0.0254 / 0.45, 1e-9);
   EXPECT_DOUBLE_EQ(parsed->motion.frame_rate, 120.0);
   EXPECT_FALSE(parsed->unit_in_doubt);
-  auto forced = read_motion_file(data_path("bvh/wspr/walk.bvh"), ReadOptions{LengthUnit::Inch});
+  auto forced = read_skeleton_motion(data_path("bvh/wspr/walk.bvh"), ReadOptions{LengthUnit::Inch});
   ASSERT_TRUE(forced.ok());
   EXPECT_DOUBLE_EQ(forced->skeleton.unit_scale, 0.0254);
   EXPECT_NEAR(forced->motion.root_position(0).y() / parsed->motion.root_position(0).y(), 0.45, 1e-5);
@@ -190,12 +190,12 @@ TEST(BvhReader, AcceptsTheDialects) {
 
 TEST(BvhReader, RootPositionsRelativeToTheOffsetAreMadeAbsolute) {
   // The iClone export of CMU's data: OFFSET holds the hip height, channels small displacements from it.
-  auto parsed = read_motion_file(data_path("bvh/cmu05/005_02.bvh"));
+  auto parsed = read_skeleton_motion(data_path("bvh/cmu05/005_02.bvh"));
   ASSERT_TRUE(parsed.ok());
   EXPECT_GT(parsed->motion.root_position(0).y(), 0.9f);
   EXPECT_LT(parsed->motion.root_position(0).y(), 1.2f);
   // An absolute file keeps its channel values.
-  auto walk = read_motion_file(data_path("bvh/wspr/walk.bvh"));
+  auto walk = read_skeleton_motion(data_path("bvh/wspr/walk.bvh"));
   ASSERT_TRUE(walk.ok());
   EXPECT_NEAR(walk->motion.root_position(0).y(), 16.7048f * 0.0254f / 0.45f, 1e-5f);
 }

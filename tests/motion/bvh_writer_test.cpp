@@ -31,7 +31,7 @@ double max_position_difference(const ParsedMotion& a, const ParsedMotion& b) {
 class BvhRoundTrip : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BvhRoundTrip, ReadWriteReadKeepsGlobalPositionsWithin1e4Metres) {
-  auto first = read_motion_file(testing::data_path(GetParam()));
+  auto first = read_skeleton_motion(testing::data_path(GetParam()));
   ASSERT_TRUE(first.ok()) << first.error().message;
   const std::string written = write_bvh(first->skeleton, first->motion);
   auto second = read_bvh(written, "written.bvh");

@@ -21,7 +21,7 @@ TEST(MotionFile, OneTableOfKinds) {
 }
 
 TEST(MotionFile, ReturnsEveryFileItReadAsRead) {
-  auto bvh = read_motion_source(data_path("bvh/wspr/walk.bvh"));
+  auto bvh = read_motion_file(data_path("bvh/wspr/walk.bvh"));
   ASSERT_TRUE(bvh.ok()) << bvh.error().message;
   EXPECT_EQ(bvh->kind, "BVH");
   ASSERT_TRUE(bvh->motion);
@@ -29,7 +29,7 @@ TEST(MotionFile, ReturnsEveryFileItReadAsRead) {
   EXPECT_EQ(bvh->files[0].name, "walk.bvh");
   EXPECT_TRUE(bvh->files[0].bytes == *read_file_bytes(data_path("bvh/wspr/walk.bvh")));
 
-  auto amc = read_motion_source(data_path("amc/cmu86/86_01.amc"));
+  auto amc = read_motion_file(data_path("amc/cmu86/86_01.amc"));
   ASSERT_TRUE(amc.ok()) << amc.error().message;
   EXPECT_EQ(amc->kind, "ASF/AMC");
   ASSERT_EQ(amc->files.size(), 2u);
@@ -37,7 +37,7 @@ TEST(MotionFile, ReturnsEveryFileItReadAsRead) {
   EXPECT_EQ(amc->files[1].name, "86.asf");
   EXPECT_TRUE(amc->files[1].bytes == *read_file_bytes(data_path("amc/cmu86/86.asf")));
   // The same motion as the skeleton reader's own answer.
-  auto parsed = read_motion_file(data_path("amc/cmu86/86_01.amc"));
+  auto parsed = read_skeleton_motion(data_path("amc/cmu86/86_01.amc"));
   ASSERT_TRUE(parsed.ok());
   EXPECT_EQ(parsed->motion.frame_count, amc->motion->motion.frame_count);
   EXPECT_EQ(parsed->motion.local_rotations, amc->motion->motion.local_rotations);
@@ -45,13 +45,13 @@ TEST(MotionFile, ReturnsEveryFileItReadAsRead) {
 
 TEST(MotionFile, JointPositionsAreNotASkeleton) {
   const std::filesystem::path csv = data_path("laban/labanotationsuite/kinect/Ges01_wavehand.csv");
-  auto capture = read_motion_source(csv);
+  auto capture = read_motion_file(csv);
   ASSERT_TRUE(capture.ok()) << capture.error().message;
   EXPECT_EQ(capture->kind, "Kinect CSV");
   EXPECT_FALSE(capture->motion);
   ASSERT_TRUE(capture->positions);
   EXPECT_EQ(capture->positions->joint_count(), 25);
-  auto skeleton = read_motion_file(csv);
+  auto skeleton = read_skeleton_motion(csv);
   ASSERT_FALSE(skeleton.ok());
   EXPECT_NE(skeleton.error().message.find("joint positions only, no skeleton"), std::string::npos)
       << skeleton.error().message;
@@ -59,7 +59,7 @@ TEST(MotionFile, JointPositionsAreNotASkeleton) {
 
 TEST(MotionFile, UnknownKindsAreNamed) {
   for (const char* name : {"session.tsv", "session.c3d", "session"}) {
-    auto read = read_motion_source(name, std::string("HIERARCHY\n"));
+    auto read = read_motion_file(name, std::string("HIERARCHY\n"));
     ASSERT_FALSE(read.ok()) << name;
     EXPECT_EQ(read.error().kind, ErrorKind::Invalid);
     const std::string& message = read.error().message;
@@ -67,7 +67,7 @@ TEST(MotionFile, UnknownKindsAreNamed) {
     EXPECT_NE(message.find("no kind of motion file MotionWave reads"), std::string::npos) << message;
     EXPECT_NE(message.find("BVH (.bvh), ASF/AMC (.amc) or Kinect CSV (.csv)"), std::string::npos) << message;
   }
-  EXPECT_NE(read_motion_source("session.tsv", std::string()).error().message.find("'.tsv'"), std::string::npos);
+  EXPECT_NE(read_motion_file("session.tsv", std::string()).error().message.find("'.tsv'"), std::string::npos);
 }
 
 }  // namespace

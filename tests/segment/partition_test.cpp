@@ -91,7 +91,7 @@ TEST(SegmentPartition, KeepsUnitsWithinTheLengths) {
 // PELT drops starts that cannot win again; the answer must be that of the search over every start. Checked on a
 // real take (CMU 86_01's signals) at several penalties and lengths.
 TEST(SegmentPartition, PruningKeepsTheFullSearchAnswer) {
-  auto parsed = read_motion_file(mw::testing::data_path("amc/cmu86/86_01.amc"));
+  auto parsed = read_skeleton_motion(mw::testing::data_path("amc/cmu86/86_01.amc"));
   ASSERT_TRUE(parsed.ok()) << parsed.error().message;
   auto signals = body_signals(parsed->skeleton, parsed->motion);
   ASSERT_TRUE(signals.ok());
@@ -137,7 +137,7 @@ TEST(SegmentPartition, PlacementFindsTheFrameAndPrefersTheEarliest) {
 // choose_boundaries (which would otherwise add forced cuts to mend a unit the placement made too long).
 TEST(SegmentPartition, PlacedCutsKeepTheMaximum) {
   for (const char* path : {"amc/cmu86/86_01.amc", "amc/hdm05/HDM_bd_03-03_01_120.amc"}) {
-    auto parsed = read_motion_file(mw::testing::data_path(path));
+    auto parsed = read_skeleton_motion(mw::testing::data_path(path));
     ASSERT_TRUE(parsed.ok()) << parsed.error().message;
     auto signals = body_signals(parsed->skeleton, parsed->motion);
     ASSERT_TRUE(signals.ok());

@@ -149,20 +149,19 @@ TEST_F(CatalogueTest, ListsDancesByTitleAndFiltersThemByGenreAndTitle) {
   EXPECT_TRUE(jazz->empty());
 }
 
-// A library bug, not mended here: list_dances_matching compares genre and title exactly, where the catalogue's own
-// filter (TakeFilter, which `list takes` and `list clips` use for the same --genre and --dance options) compares
-// them ASCII case-insensitively, and a dance is identified by its title case-insensitively (db/records.h). So
-// `list clips --genre BALLET` lists the ballet's clips and `list dances --genre BALLET` lists no dance. Disabled
-// until the library settles which rule holds.
-TEST_F(CatalogueTest, DISABLED_DancesMatchGenreAndTitleAsTheTakeFilterDoes) {
+// list_dances_matching compares genre and title as the catalogue's own filter (TakeFilter, which `list takes` and
+// `list clips` use for the same --genre and --dance options) does: ASCII case aside. It compared them exactly, so
+// `list clips --genre BALLET` listed the ballet's clips and `list dances --genre BALLET` no dance (found by this
+// suite).
+TEST_F(CatalogueTest, DancesMatchGenreAndTitleAsTheTakeFilterDoes) {
   EXPECT_EQ(listed({}, {.genre = "BALLET"}), (std::vector<int64_t>{swan_prep_, swan_turn_}));     // holds today
   EXPECT_EQ(listed({}, {.dance = "swan lake"}), (std::vector<int64_t>{swan_prep_, swan_turn_}));  // holds today
   auto by_genre = list_dances_matching(*library_, "BALLET", "");
   ASSERT_TRUE(by_genre.ok());
-  EXPECT_EQ(dance_titles(*by_genre), (std::vector<std::string>{"Swan Lake"}));  // fails: none
+  EXPECT_EQ(dance_titles(*by_genre), (std::vector<std::string>{"Swan Lake"}));
   auto by_title = list_dances_matching(*library_, "", "swan lake");
   ASSERT_TRUE(by_title.ok());
-  EXPECT_EQ(dance_titles(*by_title), (std::vector<std::string>{"Swan Lake"}));  // fails: none
+  EXPECT_EQ(dance_titles(*by_title), (std::vector<std::string>{"Swan Lake"}));
 }
 
 // The only test that writes compositions: an empty list first, then a readable recipe and one that is JSON but

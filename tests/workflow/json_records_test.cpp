@@ -31,7 +31,7 @@ class JsonRecordsTest : public ::testing::Test {
     if (!library_) return;
     const auto path = mw::testing::data_path("bvh/cmu05/005_02.bvh");
     const std::string bytes = mw::testing::read_data_file("bvh/cmu05/005_02.bvh");
-    auto parsed = read_motion_file(path);
+    auto parsed = read_skeleton_motion(path);
     EXPECT_TRUE(parsed.ok()) << (parsed.ok() ? "" : parsed.error().message);
     if (!parsed.ok()) return;
     TakeMetadata metadata = mw::test::sample_metadata();

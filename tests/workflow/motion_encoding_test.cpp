@@ -17,7 +17,7 @@ namespace {
 
 // Frames [0, frames) of a sample file.
 ParsedMotion sample(const std::string& relative, int frames) {
-  auto parsed = read_motion_file(mw::testing::data_path(relative));
+  auto parsed = read_skeleton_motion(mw::testing::data_path(relative));
   EXPECT_TRUE(parsed.ok()) << (parsed.ok() ? "" : parsed.error().message);
   if (!parsed.ok()) return {};
   parsed->motion = extract_frames(parsed->motion, 0, frames).value();

@@ -143,7 +143,7 @@ TEST_F(NextClipsTest, ACandidateTooShortForTheTransitionIsSkipped) {
 }
 
 TEST_F(NextClipsTest, AFileSharesNoFramesAndABadReferenceFails) {
-  auto file = read_motion_file(mw::testing::data_path("bvh/cmu05/005_06.bvh"));
+  auto file = read_skeleton_motion(mw::testing::data_path("bvh/cmu05/005_06.bvh"));
   ASSERT_TRUE(file.ok()) << file.error().message;
   SourceClip a;
   a.name = "005_06.bvh";

@@ -148,16 +148,15 @@ TEST_F(PoseQueryTest, WhatTheIndexDoesNotHoldIsRefusedSayingWhy) {
       << unfeatured.error().message;
 }
 
-// A library bug, not mended here: a take that is not in the library is an error of kind Failed, where
-// motion/result.h has NotFound for "what was asked for (a take ...) is not there" and the rest of the library (and
-// the viewer's 404) follows it: absent_take_message in workflow/pose_query.cpp makes a plain Error. Disabled until
-// the function sets the kind.
-TEST_F(PoseQueryTest, DISABLED_ATakeNotInTheLibraryIsNotFound) {
+// A take that is not in the library is NotFound, as motion/result.h has it for "what was asked for is not there"
+// (it was Failed, found by this suite; the viewer answers 404 for it).
+TEST_F(PoseQueryTest, ATakeNotInTheLibraryIsNotFound) {
   QuerySubject absent;
   absent.take_id = 999;
   auto missing = load_query_features(*index_, absent);
   ASSERT_FALSE(missing.ok());
-  EXPECT_EQ(missing.error().kind, ErrorKind::NotFound);  // fails: Failed
+  EXPECT_EQ(missing.error().kind, ErrorKind::NotFound);
+  EXPECT_EQ(missing.error().message, "no take 999 in the library");
 }
 
 TEST_F(PoseQueryTest, AFramesRowIsGivenOnlyForAFrameOfTheSubject) {

@@ -202,13 +202,14 @@ TEST_F(SegmentEvaluationTest, LabelsForAnotherLengthOrAnAmbiguousTrialFailNaming
   EXPECT_FALSE(negative.ok());
 }
 
-// A library bug, not mended here: evaluate_segmentation with a take id and an empty list of trials reads
-// trials.front() to name the file in its error (workflow/segment_evaluation.cpp, the `!chosen` branch), undefined
-// behaviour (a segmentation fault here) where an error is due. The command cannot reach it (read_trial_labels
-// refuses a file without a labelled segment), a caller of the library can. Disabled until the function is mended.
-TEST_F(SegmentEvaluationTest, DISABLED_OneTakeWithNoTrialsIsAnErrorNotACrash) {
+// One take and no trials is an error: it read trials.front() of the empty list to name the file (a segmentation
+// fault), found by this suite. The command cannot reach it (read_trial_labels refuses a file without a labelled
+// segment); a caller of the library could.
+TEST_F(SegmentEvaluationTest, OneTakeWithNoTrialsIsAnErrorNotACrash) {
   auto none = evaluate_segmentation(*library_, {}, energy(), 0.25, dance_);
-  EXPECT_FALSE(none.ok());
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.error().kind, ErrorKind::Invalid);
+  EXPECT_EQ(none.error().message, "no trials to evaluate take " + std::to_string(dance_) + " against");
 }
 
 }  // namespace

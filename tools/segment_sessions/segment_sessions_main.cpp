@@ -41,7 +41,7 @@ std::vector<sessions::LabelledTake> written_takes(const fs::path& dir) {
   if (!trials) fail(trials.error().message);
   std::vector<sessions::LabelledTake> takes;
   for (BoundaryLabels& labels : *trials) {
-    auto parsed = read_motion_file(dir / (labels.trial + ".bvh"));
+    auto parsed = read_skeleton_motion(dir / (labels.trial + ".bvh"));
     if (!parsed) fail(parsed.error().message);
     auto signals = body_signals(parsed->skeleton, parsed->motion);
     if (!signals) fail(labels.trial + ": " + signals.error().message);
@@ -66,7 +66,7 @@ std::vector<sessions::LabelledTake> spliced_takes(const fs::path& shared, const 
 
 std::vector<sessions::LabelledTake> cmu86_takes() {
   const fs::path data = fs::path(MW_SOURCE_DIR) / "data/amc/cmu86";
-  auto parsed = read_motion_file(data / "86_01.amc");
+  auto parsed = read_skeleton_motion(data / "86_01.amc");
   if (!parsed) fail(parsed.error().message);
   auto labels = read_boundary_labels(data / "86_01.segments.csv");
   if (!labels) fail(labels.error().message);

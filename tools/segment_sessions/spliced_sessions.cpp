@@ -80,7 +80,7 @@ struct Pool {
 Result<Pool> load_pool(const std::filesystem::path& shared, const SpliceSettings& settings) {
   std::vector<LoadedClip> pool;
   auto add = [&](const std::string& source, const char* content) -> Status {
-    auto parsed = read_motion_file(shared / source);
+    auto parsed = read_skeleton_motion(shared / source);
     if (!parsed) return parsed.error();
     if (parsed->motion.duration_s() < settings.min_part_s) return {};
     pool.push_back({source, content, std::move(parsed->skeleton), std::move(parsed->motion)});

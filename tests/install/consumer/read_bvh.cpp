@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: read_bvh FILE.bvh\n");
     return 2;
   }
-  mw::Result<mw::ParsedMotion> parsed = mw::read_motion_file(argv[1]);
+  mw::Result<mw::ParsedMotion> parsed = mw::read_skeleton_motion(argv[1]);
   if (!parsed) {
     std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
     return 1;
