@@ -325,6 +325,8 @@ namespace mw {
 
 Result<ParsedMotion> read_asf_amc(std::string_view asf_text, std::string_view asf_name, std::string_view amc_text,
                                   std::string_view amc_name, const ReadOptions& options) {
+  MW_TRY(check_line_endings(asf_text, asf_name));
+  MW_TRY(check_line_endings(amc_text, amc_name));
   Result<impl::Asf> asf = impl::parse_asf(asf_text, asf_name);
   if (!asf) return asf.error();
   // File lengths are inches times the `length` factor (Acclaim), unless the caller names the unit.

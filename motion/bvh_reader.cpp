@@ -530,6 +530,7 @@ RootReading choose_root_reading(const Skeleton& skeleton, const Motion& motion) 
 Result<ParsedMotion> Parser::run(const ReadOptions& options) {
   if (text_.empty()) return parse_error(file_, 0, 0, "empty file: expected a BVH file starting with HIERARCHY");
   if (auto status = check_binary(); !status) return status.error();
+  if (auto status = check_line_endings(text_, file_); !status) return status.error();
   // A UTF-8 byte order mark is harmless.
   if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;
   if (auto status = expect("HIERARCHY", "at the start of a BVH file"); !status) return status.error();

@@ -27,6 +27,7 @@ bool parse_field(std::string_view field, double& out) {
 }  // namespace
 
 Result<PositionCapture> read_kinect_csv(std::string_view text, std::string_view file_name) {
+  MW_TRY(check_line_endings(text, file_name));
   PositionCapture capture;
   for (std::string_view name : kinect_v2_joint_names()) capture.joint_names.emplace_back(name);
   double first_stamp = 0, last_stamp = 0;

@@ -108,6 +108,14 @@ Status check_json_depth(std::string_view text, std::string_view file_name, int m
                      "JSON nested deeper than " + std::to_string(max_depth) + " levels of arrays and objects");
 }
 
+Status check_line_endings(std::string_view text, std::string_view file_name) {
+  if (text.find('\r') == std::string_view::npos || text.find('\n') != std::string_view::npos) return {};
+  return Error{
+      parse_error(file_name, 1, 0, "the lines end in CR only (classic Mac OS line endings); convert them to LF or CRLF")
+          .message,
+      ErrorKind::Invalid};
+}
+
 bool LineCursor::next(std::string_view& line) {
   if (pos_ >= text_.size()) return false;
   size_t end = text_.find('\n', pos_);

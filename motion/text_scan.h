@@ -58,6 +58,10 @@ std::optional<size_t> json_too_deep_at(std::string_view text, int max_depth = kM
 // "file:line:column: JSON nested deeper than 64 levels ..." for such a text, else success.
 Status check_json_depth(std::string_view text, std::string_view file_name, int max_depth = kMaxJsonDepth);
 
+// "file:1: the lines end in CR only ..." for a text with a '\r' and no '\n' (classic Mac OS line endings), which
+// every reader would take for one line: a name read to the end of its line would be the rest of the file.
+Status check_line_endings(std::string_view text, std::string_view file_name);
+
 // The lines of a text one at a time, each without its '\n'. A '\r' before the '\n' stays on the line: readers that
 // accept CRLF strip it or take it for white space. A final '\n' starts no empty line.
 class LineCursor {

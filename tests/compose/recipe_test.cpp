@@ -160,6 +160,16 @@ TEST(JoinSettingsNames, OneFrameLimitForEveryReader) {
   auto read = read_join_settings(over, "");
   ASSERT_FALSE(read.ok());
   EXPECT_EQ(read.error().message, "frames: must be a whole number of frames 0-10000");
+  // Numbers past int are refused, not wrapped (4294967297 read with get<int>() was 1), and so are frame numbers.
+  for (const auto& [key, value] : {std::pair<std::string, nlohmann::ordered_json>{"frames", 4294967297LL},
+                                   {"frames", 18446744073709551615ULL},
+                                   {"a_frame", 4294967297LL},
+                                   {"b_frame", -1}}) {
+    auto wrapped = read_join_settings(nlohmann::ordered_json{{key, value}}, "");
+    ASSERT_FALSE(wrapped.ok()) << key << " " << value.dump();
+    EXPECT_EQ(wrapped.error().kind, ErrorKind::Invalid) << key;
+    EXPECT_EQ(wrapped.error().message.rfind(key + ": must be ", 0), 0u) << wrapped.error().message;
+  }
   const nlohmann::ordered_json request = {{"a", "clip:1"}, {"policy", "back"}, {"blend", "linear"}, {"frames", 12}};
   const std::string_view mine[] = {"a"};
   auto joined = read_join_settings(request, "", kRecipeVersion, mine);
