@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "index/impl/pose_index_impl.h"
 #include "index/pose_index.h"
@@ -71,11 +73,22 @@ json info_to_json(const PoseIndexInfo& info) {
       {"clips", clips}};
 }
 
+// A whole number that fits T: nlohmann's get<int>() would read 4294967297 as 1. Thrown as the header's damage.
+template <class T>
+T whole(const json& value, const char* what) {
+  const bool fits = value.is_number_unsigned()  ? value.get<uint64_t>() <= uint64_t(std::numeric_limits<T>::max())
+                    : value.is_number_integer() ? value.get<int64_t>() >= int64_t(std::numeric_limits<T>::min()) &&
+                                                      value.get<int64_t>() <= int64_t(std::numeric_limits<T>::max())
+                                                : false;
+  if (!fits) throw std::out_of_range(std::string(what) + ": " + value.dump() + " is not a whole number in range");
+  return static_cast<T>(value.get<int64_t>());
+}
+
 Result<PoseIndexInfo> info_from_json(const json& header) {
   try {
     if (header.at("format").get<std::string>() != "motionwave-pose-index") return Error{"not a pose index"};
     PoseIndexInfo info;
-    info.format_version = header.at("version").get<int>();
+    info.format_version = whole<int>(header.at("version"), "version");
     if (info.format_version != static_cast<int>(kFormatVersion)) {
       return Error{"pose index format version " + std::to_string(info.format_version) + ", this build reads " +
                    std::to_string(kFormatVersion)};
@@ -85,7 +98,7 @@ Result<PoseIndexInfo> info_from_json(const json& header) {
     info.built_at = header.at("built_at").get<std::string>();
     info.build_s = header.at("build_s").get<double>();
     const json& f = header.at("features");
-    info.feature_count = f.at("count").get<int>();
+    info.feature_count = whole<int>(f.at("count"), "count");
     info.features.velocities = f.at("velocities").get<bool>();
     info.features.velocity_window_s = f.at("velocity_window_s").get<double>();
     info.features.position_weight = f.at("weights").at("positions").get<float>();
@@ -95,28 +108,29 @@ Result<PoseIndexInfo> info_from_json(const json& header) {
     auto algorithm = parse_pose_index_algorithm(p.at("algorithm").get<std::string>());
     if (!algorithm) return algorithm.error();
     info.params.algorithm = *algorithm;
-    info.params.kdtree_trees = p.at("kdtree_trees").get<int>();
-    info.params.kmeans_branching = p.at("kmeans_branching").get<int>();
-    info.params.kmeans_iterations = p.at("kmeans_iterations").get<int>();
-    info.params.checks = p.at("checks").get<int>();
+    info.params.kdtree_trees = whole<int>(p.at("kdtree_trees"), "kdtree_trees");
+    info.params.kmeans_branching = whole<int>(p.at("kmeans_branching"), "kmeans_branching");
+    info.params.kmeans_iterations = whole<int>(p.at("kmeans_iterations"), "kmeans_iterations");
+    info.params.checks = whole<int>(p.at("checks"), "checks");
     info.params.autotuned_target_precision = p.at("autotuned_target_precision").get<float>();
     info.params.autotuned_sample_fraction = p.at("autotuned_sample_fraction").get<float>();
-    info.params.random_seed = p.at("random_seed").get<unsigned>();
+    info.params.random_seed = whole<unsigned>(p.at("random_seed"), "random_seed");
     info.tuned = p.at("tuned").get<std::string>();
     info.flann_memory_bytes = p.at("flann_memory_bytes").get<int64_t>();
-    info.row_count = header.at("rows").get<int>();
+    info.row_count = whole<int>(header.at("rows"), "rows");
     for (const json& take : header.at("takes")) {
       info.takes.push_back({take.at("id").get<int64_t>(), take.at("name").get<std::string>(),
-                            take.at("frame_rate").get<double>(), take.at("first_row").get<int>(),
-                            take.at("frames").get<int>()});
+                            take.at("frame_rate").get<double>(), whole<int>(take.at("first_row"), "first_row"),
+                            whole<int>(take.at("frames"), "frames")});
     }
     for (const json& take : header.at("skipped_takes")) {
       info.source.skipped_takes.push_back({take.at("id").get<int64_t>(), take.at("name").get<std::string>(),
-                                           take.at("frames").get<int>(), take.at("reason").get<std::string>()});
+                                           whole<int>(take.at("frames"), "frames"),
+                                           take.at("reason").get<std::string>()});
     }
     for (const json& clip : header.at("clips")) {
-      info.source.clips.push_back(
-          {clip.at(0).get<int64_t>(), clip.at(1).get<int64_t>(), clip.at(2).get<int>(), clip.at(3).get<int>()});
+      info.source.clips.push_back({clip.at(0).get<int64_t>(), clip.at(1).get<int64_t>(),
+                                   whole<int>(clip.at(2), "clip begin"), whole<int>(clip.at(3), "clip end")});
     }
     if (info.feature_count != pose_feature_count(info.features)) return Error{"feature count does not fit options"};
     int expected_row = 0;

@@ -2,7 +2,9 @@
 // files are refused with a message.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "index/index_test_support.h"
 #include "index/pose_index.h"
@@ -72,6 +74,40 @@ TEST(PoseIndex, DamagedOrForeignFilesAreRefusedWithAMessage) {
   EXPECT_NE(foreign.error().message.find("not a MotionWave pose index"), std::string::npos);
   EXPECT_FALSE(PoseIndex::load(dir / "absent.poseindex").ok());
   EXPECT_FALSE(pose_index_read_info(dir / "other.poseindex").ok());
+}
+
+// A header number past int is damage, not a number wrapped to fit: "checks": 4294967297 was read as 1 check.
+TEST(PoseIndex, AHeaderNumberPastIntIsDamageNotWrapped) {
+  const PoseIndex index = sample_index();
+  const auto dir = scratch_dir("wrapped");
+  const auto path = dir / "lib.db.poseindex";
+  ASSERT_TRUE(index.save(path).ok());
+  std::string bytes = read_file_bytes(path).value();
+  // The prefix: 8 bytes of magic, the format version and the byte-order marker (4 each), the header's length (8).
+  constexpr size_t kPrefix = 24;
+  uint64_t length = 0;
+  std::memcpy(&length, bytes.data() + 16, 8);
+  const auto rewrite = [&](const std::string& field, const nlohmann::json& value) {
+    nlohmann::json header = nlohmann::json::parse(bytes.substr(kPrefix, length));
+    header["index"][field] = value;
+    const std::string text = header.dump();
+    const uint64_t new_length = text.size();
+    std::string out = bytes.substr(0, kPrefix) + text + bytes.substr(kPrefix + length);
+    std::memcpy(out.data() + 16, &new_length, 8);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << out;
+  };
+  rewrite("checks", 32);
+  auto fine = pose_index_read_info(path);
+  ASSERT_TRUE(fine.ok()) << fine.error().message;
+  EXPECT_EQ(fine->params.checks, 32);
+  for (const nlohmann::json& value : {nlohmann::json(4294967297LL), nlohmann::json(-4294967296LL),
+                                      nlohmann::json(18446744073709551615ULL), nlohmann::json(2.5)}) {
+    rewrite("checks", value);
+    auto read = pose_index_read_info(path);
+    ASSERT_FALSE(read.ok()) << value.dump();
+    EXPECT_EQ(read.error().message,
+              path.string() + ": damaged header: checks: " + value.dump() + " is not a whole number in range");
+  }
 }
 
 }  // namespace
