@@ -12,5 +12,5 @@ add_library(mw_body STATIC
 )
 mw_install_module(mw_body body)
 target_include_directories(mw_body PRIVATE ${TINYGLTF_INCLUDE_DIR})
-target_link_libraries(mw_body PUBLIC mw_motion)
+target_link_libraries(mw_body PUBLIC mw_motion PRIVATE nlohmann_json::nlohmann_json)
 

@@ -110,10 +110,10 @@ Status check_json_depth(std::string_view text, std::string_view file_name, int m
 
 Status check_line_endings(std::string_view text, std::string_view file_name) {
   if (text.find('\r') == std::string_view::npos || text.find('\n') != std::string_view::npos) return {};
-  return Error{
-      parse_error(file_name, 1, 0, "the lines end in CR only (classic Mac OS line endings); convert them to LF or CRLF")
-          .message,
-      ErrorKind::Invalid};
+  Error error = parse_error(file_name, 1, 0,
+                            "the lines end in CR only (classic Mac OS line endings); convert them to LF or CRLF");
+  error.kind = ErrorKind::Invalid;
+  return error;
 }
 
 bool LineCursor::next(std::string_view& line) {
