@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "motion/bvh.h"
@@ -159,6 +160,7 @@ class Parser {
   std::string_view file_;
   size_t pos_;
   Skeleton skeleton_;
+  std::unordered_map<std::string, size_t> joint_name_at_;  // each joint's name and where it was given
   std::vector<ChannelPlan> plans_;
   int frame_count_ = 0;
   double frame_time_s_ = 0.0;
@@ -286,6 +288,12 @@ Status Parser::parse_joint(int parent, bool is_root, int depth) {
   joint.name = std::string(rest_of_line());
   if (joint.name.empty())
     return error_at(name_at, std::string("expected a joint name after ") + (is_root ? "ROOT" : "JOINT"));
+  // Joints are found by name (roles, retargeting, the AMC and GLB writers): a second joint of a name is refused.
+  if (const auto [first, added] = joint_name_at_.emplace(joint.name, name_at); !added) {
+    return error_at(name_at, "a second joint named '" + joint.name + "' (the first is on line " +
+                                 std::to_string(text_position(text_, first->second).line) +
+                                 "); expected unique joint names");
+  }
   if (auto status = expect("{", "after the joint name '" + joint.name + "'"); !status) return status;
   if (auto status = parse_offset(joint.offset); !status) return status;
   if (auto status = parse_channels(joint); !status) return status;

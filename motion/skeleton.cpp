@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <unordered_map>
 
 namespace mw {
 
@@ -28,6 +29,14 @@ std::optional<std::string> skeleton_limits_problem(const Skeleton& skeleton) {
     if (depth[j] > kMaxSkeletonDepth) {
       return "joints nested deeper than " + std::to_string(kMaxSkeletonDepth) + " levels (joint '" +
              skeleton.joints[j].name + "')";
+    }
+  }
+  // Joints are found by name: two of one name would make every lookup take the first.
+  std::unordered_map<std::string_view, size_t> seen;
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    if (const auto [first, added] = seen.emplace(skeleton.joints[j].name, j); !added) {
+      return "two joints named '" + skeleton.joints[j].name + "' (joints " + std::to_string(first->second) + " and " +
+             std::to_string(j) + "); expected unique joint names";
     }
   }
   return std::nullopt;

@@ -33,7 +33,8 @@ inline constexpr int kMaxJointCount = 1024;    // joints, the root included (end
 inline constexpr int kMaxSkeletonDepth = 256;  // joints from the root to the deepest leaf, the root at depth 0
 
 struct Skeleton;
-// Why the skeleton is over kMaxJointCount or kMaxSkeletonDepth ("joints nested 300 deep; at most 256"), or nullopt.
+// Why the skeleton is over kMaxJointCount or kMaxSkeletonDepth ("joints nested 300 deep; at most 256") or has two
+// joints of one name, or nullopt.
 std::optional<std::string> skeleton_limits_problem(const Skeleton& skeleton);
 
 struct Skeleton {
