@@ -74,7 +74,7 @@ int resolve_transition_frames(const JoinSettings& settings, double frame_rate) {
 }  // namespace
 
 Result<JoinSearchPlan> plan_join_search(int a_frame_count, int b_frame_count, double frame_rate,
-                                        const JoinSettings& settings) {
+                                        const JoinSettings& settings, const JoinNames& names) {
   JoinSearchPlan plan;
   const int h = plan.transition_frames = resolve_transition_frames(settings, frame_rate);
   if (!(settings.search_window_s > 0)) return Error{"the search window must be > 0 s"};
@@ -94,9 +94,17 @@ Result<JoinSearchPlan> plan_join_search(int a_frame_count, int b_frame_count, do
     case InterpolationPolicy::AddFrameMix:
       break;
   }
-  if (a_begin >= a_end || b_begin >= b_end) {
-    return Error{"the clips are too short for " + std::to_string(h) + " interpolation frames with the " +
-                 std::string(policy_name(settings.policy)) + " policy"};
+  // The clip that leaves no joining frame is named: A when the front policy takes its last h frames, B when the
+  // back policy takes B's first h.
+  const bool a_short = a_begin >= a_end;
+  if (a_short || b_begin >= b_end) {
+    const int frames = a_short ? a_frame_count : b_frame_count;
+    return Error{std::string(a_short ? names.a : names.b) + " is too short to join " +
+                     std::string(a_short ? names.b : names.a) + " with " + std::to_string(h) +
+                     " interpolation frames and the " + std::string(policy_name(settings.policy)) + " policy: it has " +
+                     std::to_string(frames) + (frames == 1 ? " frame" : " frames") +
+                     "; give fewer interpolation frames or another policy",
+                 ErrorKind::Invalid};
   }
   plan.range = {a_begin, a_end, b_begin, b_end};
   return plan;
@@ -304,8 +312,10 @@ void splice_composed_score(Composition& composition, const SourceClip& b, const 
   }
 }
 
-// Joins `b` to the composition so far.
-Status join_into(Composition& composition, const SourceClip& b, const JoinSettings& settings) {
+// Joins `b` to the composition so far, whose end is the clip named `a_name`. Errors of the join name both clips
+// ("take:1 then take:2: ...", A first), and the search's "too short" names the clip that is.
+Status join_into(Composition& composition, const std::string& a_name, const SourceClip& b,
+                 const JoinSettings& settings) {
   if (Status same = check_same_skeleton(composition.skeleton, b.skeleton); !same) {
     return Error{b.name + ": " + same.error().message};
   }
@@ -323,14 +333,20 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
   const ClipInput b_clip{b.skeleton, b_motion};
 
   const WindowSampling sampling = sampling_for(composition.skeleton, a_motion, settings);
+  const std::string both = a_name + " then " + b.name + ": ";
+  if (settings.join == JoinMode::Best) {
+    const JoinNames names{a_name, b.name};
+    if (auto plan = plan_join_search(a_motion.frame_count, b_motion.frame_count, frame_rate, settings, names); !plan)
+      return plan.error();
+  }
 
   JoinReport report;
   report.b_name = b.name;
   if (Status chosen = choose_join(report, a_clip, b_clip, sampling, settings); !chosen) {
-    return Error{b.name + ": " + chosen.error().message};
+    return with_context(both, chosen.error());
   }
   auto composed = compose_join(composition.skeleton, a_motion, b_motion, report.join, settings, h);
-  if (!composed) return Error{b.name + ": " + composed.error().message};
+  if (!composed) return with_context(both, composed.error());
   report.layout = composed->layout;
   report.b_alignment = composed->b_alignment;
   report.blend = settings.blend;
@@ -338,7 +354,7 @@ Status join_into(Composition& composition, const SourceClip& b, const JoinSettin
   if (settings.feet == FeetPolicy::Keep)
     report.feet = plant_feet(composition.skeleton, composed->motion, report.layout);
   if (Status aligned = align_windows(report, a_clip, b_clip, sampling, settings); !aligned) {
-    return Error{b.name + ": " + aligned.error().message};
+    return with_context(both, aligned.error());
   }
   splice_composed_score(composition, b, b_motion, composed->motion, report.layout, h, frame_rate);
   composition.motion = std::move(composed->motion);
@@ -367,7 +383,9 @@ Result<Composition> compose_sequence(std::span<const SourceClip> clips, std::spa
     composition.warnings.push_back(clips[0].name + ": no score: " + first_score.error().message);
   }
   for (size_t k = 1; k < clips.size(); ++k) {
-    if (Status joined = join_into(composition, clips[k], joins[k - 1]); !joined) return joined.error();
+    if (Status joined = join_into(composition, clips[k - 1].name, clips[k], joins[k - 1]); !joined) {
+      return joined.error();
+    }
   }
   return composition;
 }

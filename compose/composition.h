@@ -75,8 +75,14 @@ struct JoinSearchPlan {
   TransitionSearchRange range;
   int transition_frames = 0;
 };
+// The clips' names for the errors: the one too short for the policy's frames is named ("take:1 is too short to join
+// take:2 with 30 interpolation frames and the front policy: it has 20 frames; ...").
+struct JoinNames {
+  std::string_view a = "A";
+  std::string_view b = "B";
+};
 Result<JoinSearchPlan> plan_join_search(int a_frame_count, int b_frame_count, double frame_rate,
-                                        const JoinSettings& settings);
+                                        const JoinSettings& settings, const JoinNames& names = {});
 
 struct JoinReport {
   std::string b_name;

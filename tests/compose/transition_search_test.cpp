@@ -174,7 +174,46 @@ TEST(FindTransitions, ACompositionLongerThanTheLimitIsRefusedBeforeItIsMade) {
   auto too_long = compose_clips(b, b, long_transition);
   ASSERT_FALSE(too_long.ok());
   EXPECT_EQ(too_long.error().message,
-            "86_01.amc: the join would make 1009158 frames, more than the 1000000 a composition may have");
+            "86_01.amc then 86_01.amc: the join would make 1009158 frames, more than the 1000000 a composition may "
+            "have");
+}
+
+// The hardening issue: "take:2: the clips are too short" when A was the short one. The clip that leaves no joining
+// frame is named first, whichever side it is; errors of the join itself name both clips, A first.
+TEST(FindTransitions, TheClipTooShortForThePolicyIsTheOneNamed) {
+  const ParsedMotion source = load_sample("bvh/cmu05/005_02.bvh");  // 60 fps
+  const SourceClip long_clip{"take:2", source.skeleton, cut_or_die(source.motion, 100, 400), std::nullopt};
+  const SourceClip short_clip{"take:1", source.skeleton, cut_or_die(source.motion, 0, 20), std::nullopt};
+  JoinSettings front;
+  front.policy = InterpolationPolicy::FrontFrameMix;  // takes the last 30 frames of A
+  front.transition_frames = 30;
+  auto a_short = compose_clips(short_clip, long_clip, front);
+  ASSERT_FALSE(a_short.ok());
+  EXPECT_EQ(a_short.error().kind, ErrorKind::Invalid);
+  EXPECT_EQ(a_short.error().message,
+            "take:1 is too short to join take:2 with 30 interpolation frames and the front policy: it has 20 "
+            "frames; give fewer interpolation frames or another policy");
+  JoinSettings back = front;
+  back.policy = InterpolationPolicy::BackFrameMix;  // takes the first 30 frames of B
+  const SourceClip short_b{"take:3", source.skeleton, cut_or_die(source.motion, 500, 520), std::nullopt};
+  auto b_short = compose_clips(long_clip, short_b, back);
+  ASSERT_FALSE(b_short.ok());
+  EXPECT_EQ(b_short.error().message.rfind("take:3 is too short to join take:2 with 30 interpolation frames and the "
+                                          "back policy: it has 20 frames",
+                                          0),
+            0u)
+      << b_short.error().message;
+  // Each is fine on the other side of the policy.
+  EXPECT_TRUE(compose_clips(short_clip, long_clip, back).ok());
+  EXPECT_TRUE(compose_clips(long_clip, short_b, front).ok());
+  // A fixed join past A's end names both clips, A first.
+  JoinSettings fixed;
+  fixed.join = JoinMode::Fixed;
+  fixed.fixed_join = {25, 0};
+  auto past_end = compose_clips(short_clip, long_clip, fixed);
+  ASSERT_FALSE(past_end.ok());
+  EXPECT_EQ(past_end.error().message.rfind("take:1 then take:2: A's joining frame 25", 0), 0u)
+      << past_end.error().message;
 }
 
 }  // namespace
