@@ -11,11 +11,11 @@
 #include "cli/context.h"
 #include "cli/output_file.h"
 #include "laban/generate.h"
-#include "motion/kinect_csv.h"
 #include "laban/query.h"
 #include "laban/score_file.h"
 #include "laban/splice.h"
 #include "laban/svg_render.h"
+#include "motion/kinect_csv.h"
 #include "motion/text_scan.h"
 #include "workflow/library_item.h"
 #include "workflow/staff_png.h"
@@ -244,14 +244,30 @@ struct ExportScoreCommand {
   bool force = false;
 };
 
-Result<Score> stored_score(const Library& library, const workflow::LibraryItem& resolved, const Target& target) {
-  auto score = workflow::load_own_score(library, resolved);
+// The score that stands for the item, by the rule the viewer and compose follow (workflow::find_item_score): a
+// clip's own score, else its take's cut to the clip, which a note on standard error says.
+Result<Score> stored_score(const Context& context, const Library& library, const workflow::LibraryItem& resolved,
+                           const Target& target) {
+  auto score = workflow::find_item_score(library, resolved);
   if (!score) return score.error();
+  const std::string named = target.kind + " " + target.id;
   if (!score->has_value()) {
-    return Error{
-        target.kind + " " + target.id +
-        " has no score: import one with 'motionwave laban import' or make one with 'motionwave laban generate " +
-        target.kind + " " + target.id + " --save'"};
+    const std::string take = resolved.owner.kind == ScoreOwner::Kind::Clip
+                                 ? ", nor has its take " + std::to_string(resolved.take_id)
+                                 : std::string();
+    return Error{named + " has no score" + take + ": import one with 'motionwave laban import' or make one with " +
+                     "'motionwave laban generate " + named + " --save'",
+                 ErrorKind::NotFound};
+  }
+  if (resolved.owner.kind == ScoreOwner::Kind::Clip) {
+    auto own = library.load_score(resolved.owner);
+    if (own && !own->has_value()) {
+      char span[64];
+      std::snprintf(span, sizeof span, "%.2f to %.2f s", resolved.frames.begin_s(resolved.frame_rate),
+                    resolved.frames.end_s(resolved.frame_rate));
+      context.error("note: " + named + " has no score of its own; this is its take " +
+                    std::to_string(resolved.take_id) + "'s score cut to the clip (" + span + " of the take)");
+    }
   }
   return std::move(**score);
 }
@@ -273,7 +289,7 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
     context.error(resolved.error().message);
     return kExitFailure;
   }
-  auto score = stored_score(*library, *resolved, command.target);
+  auto score = stored_score(context, *library, *resolved, command.target);
   if (!score) {
     context.error(score.error().message);
     return kExitFailure;
@@ -364,7 +380,7 @@ int run_render(const Context& context, const RenderCommand& command) {
       context.error(resolved.error().message);
       return kExitFailure;
     }
-    score = stored_score(*library, *resolved, command.target);
+    score = stored_score(context, *library, *resolved, command.target);
   }
   if (!score) {
     context.error(score.error().message);
@@ -382,6 +398,14 @@ int run_render(const Context& context, const RenderCommand& command) {
   options.from_s = command.from_s;
   options.to_s = command.to_s;
   options.bars_per_column = command.bars_per_column;
+  // Too large a picture is refused before anything is drawn: rsvg-convert held 981 MB for 22 s on a 100,000-bar
+  // score before it failed.
+  if (const StaffSize size = staff_size(*score, options);
+      format == "png" && workflow::png_size_problem(size.width_px, size.height_px)) {
+    context.error("laban render: " + *workflow::png_size_problem(size.width_px, size.height_px) +
+                  ": render part of the score (--from, --to), more bars a column (--bars-per-column) or an SVG");
+    return kExitFailure;
+  }
   RenderSummary drawn;
   const std::string svg = render_svg(*score, options, &drawn);
   Result<std::string> bytes = format == "png" ? workflow::convert_svg_to_png(svg) : Result<std::string>(svg);

@@ -318,10 +318,14 @@ Layout page_layout(const Score& score, const RenderOptions& options) {
   return layout;
 }
 
+StaffSize page_size(const Layout& layout, const RenderOptions& options) {
+  return {24 + layout.columns * layout.group_width,
+          layout.top + layout.column_height + (options.column_labels ? 70 : 12)};
+}
+
 // The document's start: its size, the hatching pattern, the white page and the title with the range.
 void write_header(std::ostringstream& svg, const Score& score, const RenderOptions& options, const Layout& layout) {
-  const double width = 24 + layout.columns * layout.group_width;
-  const double height = layout.top + layout.column_height + (options.column_labels ? 70 : 12);
+  const auto [width, height] = page_size(layout, options);
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(width) << "\" height=\"" << fmt(height)
       << "\" viewBox=\"0 0 " << fmt(width) << " " << fmt(height) << "\" font-family=\"sans-serif\">\n"
@@ -417,6 +421,10 @@ int draw_marks(std::ostringstream& svg, const Score& score, const Layout& layout
 }
 
 }  // namespace
+
+StaffSize staff_size(const Score& score, const RenderOptions& options) {
+  return page_size(page_layout(score, options), options);
+}
 
 std::string render_svg(const Score& score, const RenderOptions& options, RenderSummary* summary) {
   const Layout layout = page_layout(score, options);

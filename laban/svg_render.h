@@ -35,4 +35,10 @@ struct RenderSummary {
 // attributes naming what they hold.
 std::string render_svg(const Score& score, const RenderOptions& options = {}, RenderSummary* summary = nullptr);
 
+// The size render_svg gives the page (its width and height attributes, in px), without drawing it.
+struct StaffSize {
+  double width_px = 0, height_px = 0;
+};
+StaffSize staff_size(const Score& score, const RenderOptions& options = {});
+
 }  // namespace mw

@@ -9,6 +9,7 @@
 
 #include "cli/cli_support.h"
 #include "common/test_data.h"
+#include "laban/native_json.h"
 #include "laban/score_file.h"
 
 namespace mw {
@@ -214,6 +215,77 @@ TEST_F(LabanCli, BadInputGetsOneClearMessage) {
   const RunResult bad_file = run({"laban", "import", broken.string(), "--take", "1"});
   EXPECT_EQ(bad_file.status, 1);
   EXPECT_NE(bad_file.err.find("broken.json"), std::string::npos) << bad_file.err;
+}
+
+// The hardening issue: the viewer drew a clip's staff cut from its take's score while `laban render clip ID` and
+// `laban export clip ID` said "clip ID has no score" for every clip made before its take's score. One rule for both
+// (workflow::find_item_score): the clip's own score, else its take's cut to the clip, which a note says.
+TEST_F(LabanCli, AClipMadeBeforeItsTakesScoreIsGivenTheTakesScoreCut) {
+  const RunResult segmented = run({"segment", "take", "1", "--json"});
+  ASSERT_EQ(segmented.status, 0) << segmented.err;
+  const json clips = json::parse(segmented.out)["clips"];
+  ASSERT_GE(clips.size(), 2u);
+  const std::string id = std::to_string(clips[1]["id"].get<int64_t>());
+  const RunResult none = run({"laban", "export", "clip", id, "--out", (dir_ / "none.json").string()});
+  EXPECT_EQ(none.status, 1);
+  EXPECT_NE(none.err.find("clip " + id + " has no score, nor has its take 1"), std::string::npos) << none.err;
+
+  ASSERT_EQ(run({"laban", "generate", "take", "1", "--save"}).status, 0);
+  const std::filesystem::path cut = dir_ / "cut.json";
+  const RunResult exported = run({"laban", "export", "clip", id, "--out", cut.string()});
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  EXPECT_NE(exported.err.find("note: clip " + id + " has no score of its own; this is its take 1's score cut"),
+            std::string::npos)
+      << exported.err;
+  const RunResult rendered = run({"laban", "render", "clip", id, "--out", (dir_ / "cut.svg").string()});
+  ASSERT_EQ(rendered.status, 0) << rendered.err;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "cut.svg"));
+
+  // The cut is the slice segmenting a scored take stores for the same clip.
+  const RunResult again = run({"segment", "take", "1", "--force", "--json"});
+  ASSERT_EQ(again.status, 0) << again.err;
+  const json new_clips = json::parse(again.out)["clips"];
+  ASSERT_EQ(new_clips.size(), clips.size());
+  ASSERT_EQ(new_clips[1]["begin_frame"], clips[1]["begin_frame"]);
+  const std::filesystem::path slice_file = dir_ / "slice.json";
+  const std::string new_id = std::to_string(new_clips[1]["id"].get<int64_t>());
+  const RunResult own = run({"laban", "export", "clip", new_id, "--out", slice_file.string()});
+  ASSERT_EQ(own.status, 0) << own.err;
+  EXPECT_EQ(own.err.find("note:"), std::string::npos) << own.err;
+  auto from_cut = read_score_file(cut);
+  auto from_slice = read_score_file(slice_file);
+  ASSERT_TRUE(from_cut.ok() && from_slice.ok());
+  ASSERT_FALSE(from_cut->symbols.empty());
+  ASSERT_EQ(from_cut->symbols.size(), from_slice->symbols.size());
+  for (size_t k = 0; k < from_cut->symbols.size(); ++k) {
+    EXPECT_NEAR(from_cut->symbols[k].start_s, from_slice->symbols[k].start_s, 1e-6) << k;
+    EXPECT_EQ(from_cut->symbols[k].part, from_slice->symbols[k].part) << k;
+  }
+}
+
+// A 100,000-bar score to PNG held 981 MB for 22 s and then failed with rsvg-convert's three lines: now the
+// picture's size is checked from the layout first, and a part of the same score still renders.
+TEST_F(LabanCli, AScoreTooLongForOnePngIsRefusedBeforeItIsDrawn) {
+  auto score = read_score_file(data_path("laban/lbn/mw_duet_turns.lbn"));
+  ASSERT_TRUE(score.ok()) << score.error().message;
+  ASSERT_FALSE(score->symbols.empty());
+  // 40,000 bars more (a score lasts at most 24 hours; these bars are 1 s): 5,000 columns of 8 bars side by side.
+  score->symbols.back().start_s += 40000 * score->bar_duration_s();
+  const std::filesystem::path long_score = dir_ / "long.json";
+  std::ofstream(long_score) << write_native_json(*score);
+  const std::filesystem::path png = dir_ / "long.png";
+  const RunResult refused = run({"laban", "render", "--file", long_score.string(), "--out", png.string()});
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_NE(refused.err.find("laban render: the staff would be a "), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("a PNG is at most 32767 px a side"), std::string::npos) << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(png));
+  const RunResult part =
+      run({"laban", "render", "--file", long_score.string(), "--out", png.string(), "--from", "0", "--to", "20"});
+  EXPECT_EQ(part.status, 0) << part.err;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  // As SVG the whole of it is written.
+  EXPECT_EQ(run({"laban", "render", "--file", long_score.string(), "--out", (dir_ / "long.svg").string()}).status, 0);
 }
 
 }  // namespace
