@@ -11,10 +11,15 @@
 
 // GCC 12 at -O2 reports Eigen 3.4's tridiagonalisation as reading an uninitialised temporary (a false positive
 // inside Eigen's headers, at the lines the pragma covers).
+// clang has no such warning (and -Werror refuses an unknown one), so the pragma is GCC's only.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <Eigen/Eigenvalues>
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 #include <algorithm>
 #include <cmath>
 #include <limits>
