@@ -44,6 +44,8 @@ seeds() {
     labanotationsuite_json) echo "$root/data/laban/labanotationsuite/library $root/data/laban/morte_style" ;;
     native_json) echo "$root/fuzz/corpus/native_json" ;;
     kinect_csv) echo "$root/fuzz/corpus/kinect_csv" ;;
+    glb) echo "$root/data/bodies" ;;
+    labels) echo "$root/fuzz/corpus/labels $root/data/segment" ;;
     *)
       [[ -f "$root/fuzz/$1_fuzz.cpp" ]] || { echo "fuzz.sh: unknown target $1" >&2; return 1; }
       echo "$root/fuzz/corpus/$1" ;;
