@@ -187,8 +187,17 @@ Result<BodyRecord> Library::get_body(std::string_view name) const {
 
 Result<std::string> Library::body_glb(std::string_view name) const {
   return impl_->run([&]() -> Result<std::string> {
-    return impl::get_row<std::string>(impl_->db, "SELECT glb FROM body WHERE name = ?1", name, no_body_named(name),
-                                      [](const Statement& row) { return std::string(row.blob(0)); });
+    // Never hand out damaged bytes as the body.
+    const auto verified = [&](const Statement& row) -> Result<std::string> {
+      std::string glb(row.blob(0));
+      MW_ASSIGN_OR_RETURN(const std::string hash, sha256_hex(glb));
+      if (hash != row.text(1)) {
+        return Error{"body " + row.text(2) + ": the GLB bytes do not match their SHA-256; run check"};
+      }
+      return glb;
+    };
+    return impl::get_row<std::string>(impl_->db, "SELECT glb, sha256, name FROM body WHERE name = ?1", name,
+                                      no_body_named(name), verified);
   });
 }
 

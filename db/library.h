@@ -139,13 +139,15 @@ class Library {
   Result<int64_t> add_body(const BodySpec& body);
   Result<std::vector<BodyRecord>> list_bodies() const;  // by name
   Result<BodyRecord> get_body(std::string_view name) const;
+  // The GLB, verified against its recorded SHA-256 (damaged bytes are an error, never handed out).
   Result<std::string> body_glb(std::string_view name) const;
 
-  // Verifies the whole file: SQLite's integrity and foreign-key checks, every original's SHA-256 and each take's
-  // dedup key, every skeleton and motion decoding with sizes matching its take, every clip inside its take, the
-  // search index in step with the records, every score, and every composition's references: a pinned source whose
-  // take is gone or whose frames no longer hash to the pin (changed), an unpinned step naming a clip or take that
-  // is gone (dangling). An empty list means the library is sound; an error means the check itself could not run.
+  // Verifies the whole file: SQLite's integrity and foreign-key checks, every text value UTF-8, every original's
+  // SHA-256 and each take's dedup key, every skeleton and motion decoding with sizes matching its take, every clip
+  // inside its take, the search index in step with the records, every score, every body's GLB against its SHA-256,
+  // and every composition's pinned scores and references: a pinned source whose take is gone or whose frames no
+  // longer hash to the pin (changed), an unpinned step naming a clip or take that is gone (dangling). An empty
+  // list means the library is sound; an error means the check itself could not run.
   Result<std::vector<CheckProblem>> check() const;
 
   // Every table's rows as text, in a deterministic order (blobs longer than 32 bytes as size and SHA-256). Two

@@ -1,5 +1,7 @@
-// Library::check: the whole file verified, one function per concern (SQLite's own checks, each take's files,
-// skeleton, motion and search row, clips, dances' search rows, scores, compositions' references).
+// Library::check: the whole file verified, one function per concern (SQLite's own checks, the text of every
+// table, each take's files, skeleton, motion and search row, clips, dances' search rows, scores, body models,
+// compositions' references and pinned scores).
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <optional>
@@ -13,6 +15,7 @@
 #include "db/skeleton_json.h"
 #include "laban/native_json.h"
 #include "motion/motion_ops.h"
+#include "motion/utf8.h"
 
 namespace mw {
 
@@ -56,6 +59,83 @@ Status check_sqlite(sqlite3* db, bool read_only, Problems& problems) {
     const std::string sql = std::string("INSERT INTO ") + table + "(" + table + ") VALUES ('integrity-check')";
     if (auto status = exec(db, sql); !status) problems.add(0, std::string(table) + ": " + status.error().message);
   }
+  return {};
+}
+
+// A table's columns that may hold text (TEXT or ANY), the columns that name a row (its primary key, else the rowid),
+// and whether it has a take_id column (so that a problem names its take).
+struct TextColumns {
+  std::vector<std::string> text;
+  std::vector<std::string> key;
+  bool has_take_id = false;
+};
+
+std::string quoted_identifier(std::string_view name) {
+  std::string quoted = "\"";
+  for (char c : name) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+Result<TextColumns> text_columns(sqlite3* db, const std::string& table) {
+  TextColumns columns;
+  std::vector<std::pair<int64_t, std::string>> key;
+  MW_ASSIGN_OR_RETURN(Statement info,
+                      Statement::prepare(db, "SELECT name, upper(type), pk FROM pragma_table_info(?1)"));
+  info.bind(1, table);
+  MW_TRY(for_each_row(info, [&](const Statement& s) {
+    const std::string name = s.text(0);
+    if (s.text(1) == "TEXT" || s.text(1) == "ANY") columns.text.push_back(name);
+    if (s.int64(2) > 0) key.emplace_back(s.int64(2), name);
+    if (name == "take_id") columns.has_take_id = true;
+  }));
+  std::sort(key.begin(), key.end());
+  for (const auto& [position, name] : key) columns.key.push_back(name);
+  if (columns.key.empty()) columns.key.push_back("rowid");
+  return columns;
+}
+
+// Every text value of `table` that is not UTF-8, named by table, row and column ("take 3: place is not UTF-8 at
+// byte 4"); the values themselves are not quoted.
+Status check_table_text(sqlite3* db, const std::string& table, Problems& problems) {
+  MW_ASSIGN_OR_RETURN(const TextColumns columns, text_columns(db, table));
+  if (columns.text.empty()) return {};
+  std::string select = "SELECT ";
+  std::string order;
+  for (const std::string& key : columns.key) {
+    select += quoted_identifier(key) + ", ";
+    order += (order.empty() ? "" : ", ") + quoted_identifier(key);
+  }
+  select += table == "take" ? "id" : columns.has_take_id ? "take_id" : "0";
+  for (const std::string& column : columns.text) select += ", " + quoted_identifier(column);
+  select += " FROM " + quoted_identifier(table) + " ORDER BY " + order;
+  const size_t keys = columns.key.size();
+  return for_each_row(db, select, [&](const Statement& s) {
+    for (size_t i = 0; i < columns.text.size(); ++i) {
+      const int column = static_cast<int>(keys + 1 + i);
+      if (s.column_type(column) != SQLITE_TEXT) continue;
+      const std::optional<size_t> bad = first_invalid_utf8(s.text(column));
+      if (!bad) continue;
+      std::string row;
+      if (keys == 1 && (columns.key[0] == "id" || columns.key[0] == "rowid")) {
+        row = s.text(0);
+      } else {
+        for (size_t k = 0; k < keys; ++k) row += (k ? ", " : "(") + columns.key[k] + " " + s.text(static_cast<int>(k));
+        row += ")";
+      }
+      problems.add(s.int64(static_cast<int>(keys)), table + " " + row + ": " + columns.text[i] +
+                                                        " is not valid UTF-8 (byte " + std::to_string(*bad) + ")");
+    }
+  });
+}
+
+// The text of every table (the search index's own tables aside: they repeat the records' text, which is checked).
+Status check_text_encoding(sqlite3* db, Problems& problems) {
+  std::vector<std::string> tables;
+  MW_TRY(for_each_row(db,
+                      "SELECT name FROM pragma_table_list WHERE schema = 'main' AND type = 'table' AND name NOT "
+                      "LIKE 'sqlite%' ORDER BY name",
+                      [&](const Statement& s) { tables.push_back(s.text(0)); }));
+  for (const std::string& table : tables) MW_TRY(check_table_text(db, table, problems));
   return {};
 }
 
@@ -272,8 +352,37 @@ Status check_scores(sqlite3* db, Problems& problems) {
                       });
 }
 
-// Stored compositions' references: a pinned step whose take is gone, whose frames are outside it or no longer
-// hash to the pin (changed); an unpinned step naming a clip or take that is gone (dangling).
+// Every body model's GLB against the size and SHA-256 recorded when it was stored.
+Status check_bodies(sqlite3* db, Problems& problems) {
+  Status hashing;
+  MW_TRY(for_each_row(db, "SELECT name, size, sha256, glb FROM body ORDER BY id", [&](const Statement& s) {
+    auto hash = sha256_hex(s.blob(3));
+    if (!hash) {
+      hashing = hash.error();
+      return;
+    }
+    const std::string where = "body " + s.text(0) + ": the GLB ";
+    if (*hash != s.text(2)) problems.add(0, where + "bytes hash to " + *hash + ", the record says " + s.text(2));
+    if (static_cast<int64_t>(s.blob(3).size()) != s.int64(1)) {
+      problems.add(0, where + "is " + std::to_string(s.blob(3).size()) + " bytes, the record says " + s.text(1));
+    }
+  }));
+  return hashing;
+}
+
+// A pinned step's score (what replaying the composition reads) decodes and validates.
+void check_pinned_score(const CompositionSource& source, const std::string& where, Problems& problems) {
+  if (!source.score_json) return;
+  auto score = read_native_json(*source.score_json, "the pinned score");
+  if (!score) {
+    problems.add(source.take_id, where + score.error().message);
+  } else if (auto valid = validate_score(*score); !valid) {
+    problems.add(source.take_id, where + "the pinned score: " + valid.error().message);
+  }
+}
+
+// Stored compositions' references: a pinned step whose score does not decode, whose take is gone, whose frames are
+// outside it or no longer hash to the pin (changed); an unpinned step naming a clip or take that is gone (dangling).
 Status check_composition_references(const Library& library, sqlite3* db, Problems& problems) {
   struct Stored {
     int64_t id;
@@ -294,6 +403,7 @@ Status check_composition_references(const Library& library, sqlite3* db, Problem
     for (const CompositionSource& source : sources) {
       const std::string where =
           composition.label + ", step " + std::to_string(source.position + 1) + " (" + source.ref + "): ";
+      check_pinned_score(source, where, problems);
       MW_ASSIGN_OR_RETURN(const bool has_take, exists("take", source.take_id));
       if (!has_take) {
         problems.add(0, where + "take " + std::to_string(source.take_id) + " it read is gone");
@@ -335,10 +445,12 @@ Result<std::vector<CheckProblem>> Library::check() const {
     auto transaction = Transaction::begin(db, impl_->read_only ? Transaction::Kind::Read : Transaction::Kind::Write);
     if (!transaction) return transaction.error();
     MW_TRY(check_sqlite(db, impl_->read_only, problems));
+    MW_TRY(check_text_encoding(db, problems));
     MW_TRY(check_takes(db, problems));
     MW_TRY(check_clips(db, problems));
     MW_TRY(check_search_rows(db, problems));
     MW_TRY(check_scores(db, problems));
+    MW_TRY(check_bodies(db, problems));
     MW_TRY(check_composition_references(*this, db, problems));
     return problems.list;
   });

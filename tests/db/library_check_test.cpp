@@ -1,12 +1,17 @@
 // check(): a sound library has no problems; damage made with raw SQL is found and named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 
 #include "db/library.h"
 #include "db/motion_blob.h"
 #include "db_test_support.h"
+#include "laban/native_json.h"
+#include "motion/bvh.h"
+#include "motion/motion_ops.h"
+#include "motion/utf8.h"
 
 namespace mw {
 namespace {
@@ -143,6 +148,145 @@ TEST_F(CheckTest, FindsForeignKeyViolations) {
   test::raw_exec(path_, "INSERT INTO take_performer (take_id, performer_id, position) VALUES (2, 77, 0)");
   const auto found = problems();
   EXPECT_TRUE(mentions(found, 0, "foreign key")) << describe(found);
+}
+
+// The damage the hardening issue found check missing, on a library of a real take (data/bvh/wspr/walk.bvh, with
+// every metadata field), the shipped bodies, a clip and a composition whose first step pins a score. Each change is
+// made by raw SQL through a second connection, as a damaged page or another program would leave it.
+class CheckDamageTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = test::temp_library_path();
+    Library library = test::create_library(path_);
+    const std::string walk = test::read_bytes(std::filesystem::path(MW_DATA_DIR) / "bvh/wspr/walk.bvh");
+    auto parsed = read_bvh(walk, "walk.bvh");
+    ASSERT_TRUE(parsed) << parsed.error().message;
+    TakeMetadata metadata = test::sample_metadata();
+    metadata.tags = {"rehearsal"};
+    auto imported = library.import_take(metadata, "walk.bvh", walk, *parsed);
+    ASSERT_TRUE(imported) << imported.error().message;
+    take_ = imported->take_id;
+    auto clip = library.add_clip(take_, {.begin_frame = 0, .end_frame = 60, .label = "start"});
+    ASSERT_TRUE(clip) << clip.error().message;
+    const ParsedMotion stored = library.load_motion(take_).value();
+    std::vector<CompositionSource> sources;
+    for (int k = 0; k < 2; ++k) {
+      CompositionSource source;
+      source.position = k;
+      source.ref = k == 0 ? "clip:" + std::to_string(*clip) : "take:" + std::to_string(take_) + ":60-120";
+      source.take_id = take_;
+      if (k == 0) source.clip_id = *clip;
+      source.begin_frame = 60 * k;
+      source.end_frame = 60 * k + 60;
+      const Motion cut = extract_frames(stored.motion, source.begin_frame, source.end_frame).value();
+      source.motion_sha256 = motion_content_sha256(stored.skeleton, cut).value();
+      if (k == 0) {
+        Score score;
+        score.title = "start";
+        score.symbols.push_back({BodyPart::ArmUpperRight, Direction::Forward, Level::High, 0.0, 0.5});
+        source.score_json = write_native_json(score);
+      }
+      sources.push_back(source);
+    }
+    const std::string recipe = R"({"format":"motionwave-recipe","version":2,"clips":[{"ref":")" + sources[0].ref +
+                               R"("},{"ref":")" + sources[1].ref + R"("}]})";
+    auto saved = library.save_composition("phrase", recipe, sources);
+    ASSERT_TRUE(saved) << saved.error().message;
+    ASSERT_TRUE(library.check().value().empty()) << describe(library.check().value());
+  }
+
+  std::vector<CheckProblem> problems() {
+    auto library = Library::open(path_, OpenMode::MustExist);
+    EXPECT_TRUE(library) << library.error().message;
+    if (!library) return {};
+    auto found = library->check();
+    EXPECT_TRUE(found) << found.error().message;
+    return found ? *found : std::vector<CheckProblem>{};
+  }
+
+  static bool has(const std::vector<CheckProblem>& problems, int64_t take_id, std::string_view what) {
+    return std::any_of(problems.begin(), problems.end(),
+                       [&](const CheckProblem& problem) { return problem.take_id == take_id && problem.what == what; });
+  }
+
+  std::filesystem::path path_;
+  int64_t take_ = 0;
+};
+
+// Bytes flipped in the shipped female body: check names the body and both hashes, and the damaged bytes are never
+// handed out (body export wrote them before, hashing to something else than the record).
+TEST_F(CheckDamageTest, FindsAFlippedByteInABodyGlb) {
+  std::string recorded;
+  {
+    Library library = Library::open(path_, OpenMode::MustExist).value();
+    recorded = library.get_body("female").value().sha256;
+  }
+  test::raw_exec(path_,
+                 "UPDATE body SET glb = CAST(substr(glb, 1, 1000) || CASE WHEN substr(glb, 1001, 1) = x'00' THEN "
+                 "x'01' ELSE x'00' END || substr(glb, 1002) AS BLOB) WHERE name = 'female'");
+  const auto found = problems();
+  ASSERT_EQ(found.size(), 1u) << describe(found);
+  EXPECT_EQ(found[0].take_id, 0);
+  EXPECT_TRUE(found[0].what.starts_with("body female: the GLB bytes hash to ")) << describe(found);
+  EXPECT_TRUE(found[0].what.ends_with(", the record says " + recorded)) << describe(found);
+  EXPECT_EQ(found[0].what.find('\n'), std::string::npos);
+  Library library = Library::open(path_, OpenMode::MustExist).value();
+  auto glb = library.body_glb("female");
+  ASSERT_FALSE(glb);
+  EXPECT_EQ(glb.error().message, path_.string() + ": body female: the GLB bytes do not match their SHA-256; run check");
+  EXPECT_TRUE(library.body_glb("mascot"));
+}
+
+TEST_F(CheckDamageTest, FindsATruncatedBodyGlb) {
+  test::raw_exec(path_, "UPDATE body SET glb = substr(glb, 1, 4096) WHERE name = 'stick'");
+  const auto found = problems();
+  ASSERT_EQ(found.size(), 2u) << describe(found);
+  EXPECT_TRUE(found[0].what.starts_with("body stick: the GLB bytes hash to ")) << describe(found);
+  EXPECT_TRUE(found[1].what.starts_with("body stick: the GLB is 4096 bytes, the record says ")) << describe(found);
+}
+
+// Text damaged into invalid UTF-8 in the catalogue's tables: each value is named by table, row and column (and by
+// its take where the row has one), without quoting the bad bytes; the rows still read.
+TEST_F(CheckDamageTest, FindsTextThatIsNotUtf8) {
+  test::raw_exec(path_,
+                 "UPDATE take SET place = CAST(x'4f73616bff61' AS TEXT) WHERE id = 1;"
+                 "UPDATE dance SET genre = CAST(x'c3' AS TEXT) WHERE id = 1;"
+                 "UPDATE performer SET name = CAST(x'4e696a696e736b79eda080' AS TEXT) WHERE id = 2;"
+                 "UPDATE clip SET label = CAST(x'737461727480' AS TEXT) WHERE id = 1;"
+                 "UPDATE take_tag SET tag = CAST(x'c0af' AS TEXT) WHERE take_id = 1;"
+                 "UPDATE composition_source SET ref = CAST(x'636c69703af4908080' AS TEXT) WHERE position = 0");
+  const auto found = problems();
+  EXPECT_TRUE(has(found, take_, "take 1: place is not valid UTF-8 (byte 4)")) << describe(found);
+  EXPECT_TRUE(has(found, 0, "dance 1: genre is not valid UTF-8 (byte 0)")) << describe(found);
+  EXPECT_TRUE(has(found, 0, "performer 2: name is not valid UTF-8 (byte 8)")) << describe(found);
+  EXPECT_TRUE(has(found, take_, "clip 1: label is not valid UTF-8 (byte 5)")) << describe(found);
+  EXPECT_TRUE(has(found, take_, "take_tag 1: tag is not valid UTF-8 (byte 0)")) << describe(found);
+  EXPECT_TRUE(has(found, take_, "composition_source (composition_id 1, position 0): ref is not valid UTF-8 (byte 5)"))
+      << describe(found);
+  for (const CheckProblem& problem : found) EXPECT_FALSE(first_invalid_utf8(problem.what)) << problem.what;
+  Library library = Library::open(path_, OpenMode::MustExist).value();
+  EXPECT_EQ(library.list_takes().value().size(), 1u);
+}
+
+// The composition's pinned score damaged (an unknown level; still valid JSON, as the table requires): check names
+// the composition and the step, as replaying it (export composition) would fail on it.
+TEST_F(CheckDamageTest, FindsAPinnedScoreThatDoesNotDecode) {
+  test::raw_exec(path_,
+                 "UPDATE composition_source SET score = replace(score, '\"high\"', '\"hi\"') WHERE position = 0");
+  const auto found = problems();
+  ASSERT_EQ(found.size(), 1u) << describe(found);
+  EXPECT_EQ(found[0].take_id, take_);
+  EXPECT_TRUE(found[0].what.starts_with("composition 1 (phrase), step 1 (clip:1): the pinned score"))
+      << describe(found);
+  EXPECT_NE(found[0].what.find("hi"), std::string::npos) << describe(found);
+}
+
+TEST_F(CheckDamageTest, FindsAPinnedScoreThatIsNotAScore) {
+  test::raw_exec(path_, "UPDATE composition_source SET score = '[1, 2]' WHERE position = 0");
+  const auto found = problems();
+  ASSERT_EQ(found.size(), 1u) << describe(found);
+  EXPECT_TRUE(found[0].what.starts_with("composition 1 (phrase), step 1 (clip:1): the pinned score"))
+      << describe(found);
 }
 
 }  // namespace
