@@ -145,7 +145,10 @@ int list_compositions(const Context& context) {
 
 // A record as text: one "key: value" line a field, an array of objects as one indented line a row.
 void print_document(const Context& context, const nlohmann::ordered_json& document) {
-  const auto text = [](const nlohmann::ordered_json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); };
+  const auto text = [](const nlohmann::ordered_json& v) {
+    return v.is_string() ? v.get<std::string>()
+                         : v.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+  };
   for (const auto& [key, value] : document.items()) {
     if (value.is_array() && !value.empty() && value.front().is_object()) {
       *context.out << key << ":\n";

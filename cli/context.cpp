@@ -27,7 +27,11 @@ std::optional<Library> Context::open_library(OpenMode mode) const {
 
 void Context::error(const std::string& message) const { *err << "motionwave: " << message << '\n'; }
 
-void Context::print_json(const nlohmann::ordered_json& document) const { *out << document.dump(2) << '\n'; }
+// Text from the library or a file is UTF-8 when sound; a damaged value (which check names) is written with U+FFFD
+// for each bad byte rather than making dump() throw.
+void Context::print_json(const nlohmann::ordered_json& document) const {
+  *out << document.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << '\n';
+}
 
 bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -186,6 +187,34 @@ TEST_F(Cli, CheckFindsACorruptedMotionBlob) {
     EXPECT_EQ(line.find("take 1", 1), std::string::npos) << line;
   }
   EXPECT_EQ(problem_lines, broken["problems"].size()) << text.out;
+}
+
+// A take's text damaged into invalid UTF-8 behind the library's back (issue 29): check names the row and column,
+// and `--json list takes`, which died with "internal error: [json.exception.type_error.316] invalid UTF-8 byte",
+// writes the bad byte as U+FFFD and exits 0.
+TEST_F(Cli, TextDamagedIntoInvalidUtf8IsNamedByCheckAndStillListed) {
+  ASSERT_EQ(run_json({"import", data_path("bvh/wspr/walk.bvh").string(), "--place", "Osaka"})["imported"].size(), 1u);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(library_.c_str(), &db), SQLITE_OK);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(db, "UPDATE take SET place = CAST(x'4f73616bff61' AS TEXT) WHERE id = 1", nullptr,
+                              nullptr, &message);
+  EXPECT_EQ(rc, SQLITE_OK) << (message ? message : "");
+  sqlite3_free(message);
+  sqlite3_close(db);
+  const RunResult listed = run({"--json", "list", "takes"});
+  EXPECT_EQ(listed.status, 0) << listed.err;
+  EXPECT_EQ(listed.err, "");
+  const json takes = json::parse(listed.out, nullptr, false);
+  ASSERT_TRUE(takes.is_array()) << listed.out;
+  ASSERT_EQ(takes.size(), 1u);
+  EXPECT_EQ(takes[0]["place"],
+            "Osak\xEF\xBF\xBD"
+            "a");
+  const json checked = run_json({"check"}, 1);
+  const json expected = {{"take", 1}, {"problem", "take 1: place is not valid UTF-8 (byte 4)"}};
+  EXPECT_NE(std::find(checked["problems"].begin(), checked["problems"].end(), expected), checked["problems"].end())
+      << checked.dump();
 }
 
 TEST_F(Cli, ImportsAManifestWithPerRowFields) {
