@@ -155,6 +155,100 @@ Result<ClipRecord> clip_from_row(sqlite3* db, const Statement& s) {
   return clip;
 }
 
+// ---- opening ------------------------------------------------------------------------------------------------
+
+// Whether the open file holds nothing: no schema, no version, no application id (what a failed create leaves).
+bool holds_nothing(sqlite3* db) {
+  for (const char* sql : {"PRAGMA application_id", "PRAGMA user_version", "SELECT count(*) FROM sqlite_schema"}) {
+    auto value = query_int(db, sql);
+    if (!value || *value != 0) return false;
+  }
+  return true;
+}
+
+// Removes the file and the -wal, -shm and -journal SQLite may have left beside it; false if any remains.
+bool remove_library_files(const std::filesystem::path& path) {
+  bool removed = true;
+  for (const char* suffix : {"-wal", "-shm", "-journal", ""}) {
+    std::error_code error;
+    std::filesystem::remove(path.string() + suffix, error);
+    if (error) removed = false;
+  }
+  return removed;
+}
+
+// Opens the connection: a missing file is created only by CreateIfMissing (`created` says it was).
+Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3*& db, bool& read_only, bool& created) {
+  std::error_code error;
+  const bool exists = std::filesystem::exists(path, error);
+  // A symbolic link loop, a folder we may not enter: say so, rather than "no such file".
+  if (error && error != std::errc::no_such_file_or_directory) return Error{"cannot reach it: " + error.message()};
+  if (!exists && mode != OpenMode::CreateIfMissing) return Error{"no such library file"};
+  if (exists && std::filesystem::is_directory(path, error)) return Error{"is a directory, not a library file"};
+  if (!exists && !path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), error)) {
+    return Error{"cannot create the library: the directory " + path.parent_path().string() + " does not exist"};
+  }
+  const ReadOnlyAccess access = exists ? read_only_access(path) : ReadOnlyAccess{};
+  // An archive on read-only media or a file the user cannot write is opened read-only: reading commands work
+  // and every write is refused by require_writable with one line.
+  if (access.file_read_only || access.folder_read_only) read_only = true;
+  int flags = SQLITE_OPEN_EXRESCODE;
+  flags |= read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (mode == OpenMode::CreateIfMissing && !read_only) flags |= SQLITE_OPEN_CREATE;
+  std::string name = path.string();
+  if (read_only && access.folder_read_only && !access.has_wal) {
+    // WAL mode needs a -shm beside the file; in a folder nobody can write, a cleanly closed library (no -wal)
+    // is opened immutable, which needs none.
+    name = immutable_uri(path);
+    flags |= SQLITE_OPEN_URI;
+  }
+  const int opened = sqlite3_open_v2(name.c_str(), &db, flags, nullptr);
+  created = !exists && opened == SQLITE_OK;
+  if (opened != SQLITE_OK) return impl::sqlite_error(db, "cannot open");
+  sqlite3_busy_timeout(db, 5000);
+  return exec(db, "PRAGMA foreign_keys = ON");
+}
+
+// Opens the file, identifies it before changing anything in it, and (unless read-only) switches it to WAL and
+// runs the migrations it lacks.
+Status open_library_file(const std::filesystem::path& path, OpenMode mode, sqlite3*& db, bool& read_only,
+                         bool& created) {
+  MW_TRY(open_connection(path, mode, db, read_only, created));
+  auto application_id = query_int(db, "PRAGMA application_id");
+  if (!application_id) return Error{"not a SQLite database (" + application_id.error().message + ")"};
+  auto version = query_int(db, "PRAGMA user_version");
+  if (!version) return version.error();
+  auto objects = query_int(db, "SELECT count(*) FROM sqlite_schema");
+  if (!objects) return objects.error();
+  const bool empty = *application_id == 0 && *version == 0 && *objects == 0;
+  if (!empty && *application_id != impl::kApplicationId) {
+    return Error{"not a MotionWave library (another SQLite database)"};
+  }
+  if (empty && mode != OpenMode::CreateIfMissing) {
+    return Error{"not a MotionWave library (an empty database); create it first"};
+  }
+  if (*version > kLibrarySchemaVersion) {
+    return Error{"the library's schema version " + std::to_string(*version) +
+                 " is newer than this MotionWave supports (" + std::to_string(kLibrarySchemaVersion) +
+                 "); open it with a newer motionwave"};
+  }
+  if (read_only) {
+    if (*version < kLibrarySchemaVersion) {
+      return Error{"schema version " + std::to_string(*version) + " needs migrating to " +
+                   std::to_string(kLibrarySchemaVersion) + "; open it once for writing"};
+    }
+    return {};
+  }
+  {
+    auto journal = Statement::prepare(db, "PRAGMA journal_mode = WAL");
+    if (!journal) return journal.error();
+    auto row = journal->step();
+    if (!row) return Error{"cannot switch to WAL: " + row.error().message};
+    if (!*row || journal->text(0) != "wal") return Error{"cannot switch to WAL journal mode"};
+  }  // the statement is finalised before the migrations begin their transactions
+  return impl::run_migrations(db, impl::migrations());
+}
+
 }  // namespace
 
 // ---- Library -----------------------------------------------------------------------------------------------
@@ -175,76 +269,25 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
   impl->path = path;
   impl->label = path.string();
   impl->read_only = mode == OpenMode::ReadOnly;
-  const Impl& view = *impl;
-  auto opened = view.run([&]() -> Status {
-    std::error_code error;
-    const bool exists = std::filesystem::exists(path, error);
-    // A symbolic link loop, a folder we may not enter: say so, rather than "no such file".
-    if (error && error != std::errc::no_such_file_or_directory) return Error{"cannot reach it: " + error.message()};
-    if (!exists && mode != OpenMode::CreateIfMissing) return Error{"no such library file"};
-    if (exists && std::filesystem::is_directory(path, error)) return Error{"is a directory, not a library file"};
-    if (!exists && !path.parent_path().empty() && !std::filesystem::is_directory(path.parent_path(), error)) {
-      return Error{"cannot create the library: the directory " + path.parent_path().string() + " does not exist"};
-    }
-    const ReadOnlyAccess access = exists ? read_only_access(path) : ReadOnlyAccess{};
-    // An archive on read-only media or a file the user cannot write is opened read-only: reading commands work
-    // and every write is refused by require_writable with one line.
-    if (access.file_read_only || access.folder_read_only) impl->read_only = true;
-    int flags = SQLITE_OPEN_EXRESCODE;
-    flags |= impl->read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
-    if (mode == OpenMode::CreateIfMissing && !impl->read_only) flags |= SQLITE_OPEN_CREATE;
-    std::string name = impl->label;
-    if (impl->read_only && access.folder_read_only && !access.has_wal) {
-      // WAL mode needs a -shm beside the file; in a folder nobody can write, a cleanly closed library (no -wal)
-      // is opened immutable, which needs none.
-      name = immutable_uri(path);
-      flags |= SQLITE_OPEN_URI;
-    }
-    if (sqlite3_open_v2(name.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
-      return impl::sqlite_error(impl->db, "cannot open");
-    }
-    sqlite3* db = impl->db;
-    sqlite3_busy_timeout(db, 5000);
-    MW_TRY(exec(db, "PRAGMA foreign_keys = ON"));
-
-    // Identify the file before changing anything in it.
-    auto application_id = query_int(db, "PRAGMA application_id");
-    if (!application_id) return Error{"not a SQLite database (" + application_id.error().message + ")"};
-    auto version = query_int(db, "PRAGMA user_version");
-    if (!version) return version.error();
-    auto objects = query_int(db, "SELECT count(*) FROM sqlite_schema");
-    if (!objects) return objects.error();
-    const bool empty = *application_id == 0 && *version == 0 && *objects == 0;
-    if (!empty && *application_id != impl::kApplicationId) {
-      return Error{"not a MotionWave library (another SQLite database)"};
-    }
-    if (empty && mode != OpenMode::CreateIfMissing) {
-      return Error{"not a MotionWave library (an empty database); create it first"};
-    }
-    if (*version > kLibrarySchemaVersion) {
-      return Error{"the library's schema version " + std::to_string(*version) +
-                   " is newer than this MotionWave supports (" + std::to_string(kLibrarySchemaVersion) +
-                   "); open it with a newer motionwave"};
-    }
-    if (impl->read_only) {
-      if (*version < kLibrarySchemaVersion) {
-        return Error{"schema version " + std::to_string(*version) + " needs migrating to " +
-                     std::to_string(kLibrarySchemaVersion) + "; open it once for writing"};
-      }
-    } else {
-      {
-        auto journal = Statement::prepare(db, "PRAGMA journal_mode = WAL");
-        if (!journal) return journal.error();
-        auto row = journal->step();
-        if (!row) return Error{"cannot switch to WAL: " + row.error().message};
-        if (!*row || journal->text(0) != "wal") return Error{"cannot switch to WAL journal mode"};
-      }  // the statement is finalised before the migrations begin their transactions
-      MW_TRY(impl::run_migrations(db, impl::migrations()));
-    }
-    impl->schema_version = kLibrarySchemaVersion;
-    return {};
+  Impl& state = *impl;
+  auto opened = state.run([&]() -> Status {
+    bool created = false;
+    Status status = open_library_file(path, mode, state.db, state.read_only, created);
+    if (status || !created) return status;
+    // Nothing half made is left of a file this open created: it is removed when it holds nothing (a fresh file's
+    // migrations are one transaction, so a failure leaves it empty; another process may have filled it meanwhile).
+    const bool empty = holds_nothing(state.db);
+    sqlite3_close_v2(state.db);
+    state.db = nullptr;
+    std::string kept = "; the empty file is left";
+    if (empty && remove_library_files(path)) kept = "; nothing was kept";
+    const bool full = status.error().message.starts_with(kDiskFullPrefix);
+    return Error{
+        "cannot create the library: " + status.error().message + kept + (full ? "; free some space and try again" : ""),
+        status.error().kind};
   });
   if (!opened) return opened.error();
+  impl->schema_version = kLibrarySchemaVersion;
   return Library(std::move(impl));
 }
 

@@ -33,8 +33,8 @@ enum class OpenMode {
 class Library {
  public:
   // Opens or creates the file, switches it to WAL, turns foreign keys on and runs the missing migrations (each in
-  // its own transaction). Refuses a file that is not a MotionWave library, or whose schema is newer than this
-  // build, without changing it.
+  // its own transaction; all in one for a new file, which is removed again when they fail). Refuses a file that is
+  // not a MotionWave library, or whose schema is newer than this build, without changing it.
   static Result<Library> open(const std::filesystem::path& path, OpenMode mode);
 
   Library(Library&&) noexcept;

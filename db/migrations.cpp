@@ -427,11 +427,45 @@ Status run_migrations(sqlite3* db, std::span<const Migration> list) {
   return status;
 }
 
+namespace {
+
+// Whether SQLite ran out of room: SQLITE_FULL, from a full disk (ENOSPC) or the file's page limit.
+bool out_of_room(sqlite3* db, const Error& error) {
+  return (sqlite3_extended_errcode(db) & 0xff) == SQLITE_FULL ||
+         error.message.find(sqlite3_errstr(SQLITE_FULL)) != std::string::npos;
+}
+
+// The error of a migration batch that failed, its transaction not yet rolled back: a full disk is named first; an
+// existing file says the version it keeps (a fresh one keeps nothing: Library::open says so).
+Error migration_failed(sqlite3* db, Error error, int64_t kept_version) {
+  const bool full = out_of_room(db, error);
+  if (full) error.message = std::string(kDiskFullPrefix) + error.message;
+  if (kept_version > 0) {
+    error.message += "; the library stays at schema version " + std::to_string(kept_version);
+    if (full) error.message += "; free some space and open it again";
+  }
+  return error;
+}
+
+// Runs migrations `from` + 1 ... `to` of `list` inside the caller's transaction, and sets user_version to `to`.
+Status apply_migrations(sqlite3* db, std::span<const Migration> list, int64_t from, int64_t to) {
+  for (int64_t version = from + 1; version <= to; ++version) {
+    const Migration& migration = list[static_cast<size_t>(version - 1)];
+    if (auto status = migration.apply(db); !status) {
+      return Error{"migrating to schema version " + std::to_string(migration.version) + " (" +
+                       std::string(migration.summary) + "): " + status.error().message,
+                   status.error().kind};
+    }
+  }
+  return exec(db, "PRAGMA user_version = " + std::to_string(to));
+}
+
+}  // namespace
+
 Status run_migrations_in_order(sqlite3* db, std::span<const Migration> list) {
+  for (size_t i = 0; i < list.size(); ++i) assert(list[i].version == static_cast<int>(i) + 1);
   const int latest = list.empty() ? 0 : list.back().version;
-  for (size_t i = 0; i < list.size(); ++i) {
-    assert(list[i].version == static_cast<int>(i) + 1);
-    const Migration& migration = list[i];
+  for (;;) {
     // Read the version inside the write transaction: another process may have migrated meanwhile.
     auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
@@ -442,20 +476,16 @@ Status run_migrations_in_order(sqlite3* db, std::span<const Migration> list) {
                    " is newer than this MotionWave supports (" + std::to_string(latest) +
                    "); open it with a newer motionwave"};
     }
-    if (*version >= migration.version) continue;  // the transaction rolls back: it changed nothing
-    if (*version != migration.version - 1) {
-      return Error{"schema version " + std::to_string(*version) + " has no migration path"};
+    if (*version == latest) return {};  // the transaction rolls back: it changed nothing
+    if (*version < 0) return Error{"schema version " + std::to_string(*version) + " has no migration path"};
+    // A fresh file gets every migration in this one transaction, so that a failure (a full disk) leaves it empty,
+    // never a library at an intermediate version; an existing file gets one migration a transaction.
+    const int64_t target = *version == 0 ? latest : *version + 1;
+    if (auto status = apply_migrations(db, list, *version, target); !status) {
+      return migration_failed(db, status.error(), *version);
     }
-    if (auto status = migration.apply(db); !status) {
-      return Error{"migrating to schema version " + std::to_string(migration.version) + " (" +
-                   std::string(migration.summary) + "): " + status.error().message};
-    }
-    if (auto status = exec(db, "PRAGMA user_version = " + std::to_string(migration.version)); !status) {
-      return status;
-    }
-    if (auto status = transaction->commit(); !status) return status;
+    if (auto status = transaction->commit(); !status) return migration_failed(db, status.error(), *version);
   }
-  return {};
 }
 
 }  // namespace mw::impl

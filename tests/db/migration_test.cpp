@@ -1,5 +1,6 @@
-// Schema versions: new files migrate from 0, the version-1 fixture opens and reads back, newer files are refused,
-// and each migration is its own transaction.
+// Schema versions: new files migrate from 0 in one transaction, the version-1 fixture opens and reads back, newer
+// files are refused, each migration of an existing file is its own transaction, and a full disk leaves no
+// half-made library.
 #include "db/impl/migrations.h"
 
 #include <gtest/gtest.h>
@@ -233,10 +234,16 @@ class RawDatabase {
   sqlite3* db_ = nullptr;
 };
 
+// A file that has a version gets each further migration in its own transaction.
 TEST(Migration, EachMigrationIsOneTransaction) {
   const auto path = temp_library_path();
   const impl::Migration real = impl::migrations()[0];
   const impl::Migration list[] = {real, {2, "era", &add_era_column}, {3, "broken", &half_then_fail}};
+  {
+    RawDatabase db(path);
+    ASSERT_TRUE(impl::run_migrations(db.get(), std::span(list, 1)));
+  }
+  ASSERT_EQ(raw_user_version(path), 1);
   {
     RawDatabase db(path);
     const Status status = impl::run_migrations(db.get(), list);
@@ -262,6 +269,99 @@ TEST(Migration, EachMigrationIsOneTransaction) {
     ASSERT_FALSE(status);
     EXPECT_NE(status.error().message.find("newer"), std::string::npos);
   }
+}
+
+// A fresh file gets every migration in one transaction: a failure in any leaves it empty, never a library at an
+// intermediate version (which init on a filling disk left before).
+TEST(Migration, AFreshFileIsMigratedInOneTransaction) {
+  const auto path = temp_library_path();
+  const impl::Migration list[] = {impl::migrations()[0], {2, "era", &add_era_column}, {3, "broken", &half_then_fail}};
+  {
+    RawDatabase db(path);
+    const Status status = impl::run_migrations(db.get(), list);
+    ASSERT_FALSE(status);
+    EXPECT_NE(status.error().message.find("migrating to schema version 3 (broken): something went wrong"),
+              std::string::npos)
+        << status.error().message;
+  }
+  EXPECT_EQ(raw_user_version(path), 0);
+  EXPECT_NE(test::raw_sql_error(path, "SELECT count(*) FROM take"), "");
+  {
+    RawDatabase db(path);
+    ASSERT_TRUE(impl::run_migrations(db.get(), std::span(list, 2)));
+  }
+  EXPECT_EQ(raw_user_version(path), 2);
+  EXPECT_EQ(test::raw_sql_error(path, "SELECT era FROM dance"), "");
+}
+
+// A full disk as SQLite meets it, without mounting anything: while this lives, every connection the process opens
+// may grow its file to `pages` pages only, so that a write past them fails with SQLITE_FULL ("database or disk is
+// full"), the code ENOSPC gives. Library::open's own connection gets the limit too (an auto extension).
+class DiskFullAfter {
+ public:
+  explicit DiskFullAfter(int pages) {
+    pages_ = pages;
+    EXPECT_EQ(sqlite3_auto_extension(reinterpret_cast<void (*)()>(&limit)), SQLITE_OK);
+  }
+  ~DiskFullAfter() { sqlite3_cancel_auto_extension(reinterpret_cast<void (*)()>(&limit)); }
+  DiskFullAfter(const DiskFullAfter&) = delete;
+  DiskFullAfter& operator=(const DiskFullAfter&) = delete;
+
+ private:
+  static int limit(sqlite3* db, char**, const sqlite3_api_routines*) {
+    const std::string sql = "PRAGMA max_page_count = " + std::to_string(pages_);
+    return sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr);
+  }
+  static inline int pages_ = 0;
+};
+
+bool any_file_of(const std::filesystem::path& path) {
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+    if (std::filesystem::exists(path.string() + suffix)) return true;
+  }
+  return false;
+}
+
+// init on a filling disk: the shipped bodies (4.6 MB, schema version 3) do not fit in 400 KB. Nothing is left
+// behind (the file this open created is removed), the message says the disk is full and what to do, and with
+// room again the same call makes the whole library.
+TEST(Migration, CreatingOnAFullDiskLeavesNoHalfMadeLibrary) {
+  const auto path = temp_library_path();
+  {
+    const DiskFullAfter full(100);
+    auto library = Library::open(path, OpenMode::CreateIfMissing);
+    ASSERT_FALSE(library);
+    const std::string& message = library.error().message;
+    EXPECT_TRUE(message.starts_with(path.string() + ": cannot create the library: the disk is full")) << message;
+    EXPECT_NE(message.find("schema version 3 (body models, with the shipped ones)"), std::string::npos) << message;
+    EXPECT_NE(message.find("database or disk is full"), std::string::npos) << message;
+    EXPECT_TRUE(message.ends_with("nothing was kept; free some space and try again")) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+  EXPECT_FALSE(any_file_of(path));
+  Library library = test::create_library(path);
+  EXPECT_EQ(raw_user_version(path), kLibrarySchemaVersion);
+  EXPECT_EQ(library.list_bodies().value().size(), 4u);
+  EXPECT_TRUE(library.check().value().empty());
+}
+
+// An existing file whose migration meets a full disk stays at the last version that completed, and says so.
+TEST(Migration, MigratingOnAFullDiskKeepsTheLastVersionAndSaysSo) {
+  const auto path = copy_of_fixture();  // version 1, 1 KiB pages
+  {
+    const DiskFullAfter full(400);
+    auto library = Library::open(path, OpenMode::MustExist);
+    ASSERT_FALSE(library);
+    const std::string& message = library.error().message;
+    EXPECT_TRUE(message.starts_with(path.string() + ": the disk is full: migrating to schema version 3")) << message;
+    EXPECT_TRUE(message.ends_with("the library stays at schema version 2; free some space and open it again"))
+        << message;
+  }
+  EXPECT_EQ(raw_user_version(path), 2);
+  Library library = Library::open(path, OpenMode::MustExist).value();
+  EXPECT_EQ(raw_user_version(path), kLibrarySchemaVersion);
+  EXPECT_EQ(library.list_takes().value().size(), 3u);
+  EXPECT_TRUE(library.check().value().empty());
 }
 
 TEST(Migration, AnOlderFileIsMigratedOnOpen) {
