@@ -177,7 +177,10 @@ bool remove_library_files(const std::filesystem::path& path) {
   return removed;
 }
 
-// Opens the connection: a missing file is created only by CreateIfMissing (`created` says it was).
+// Opens the connection: a missing file is created only by CreateIfMissing (`created` says it was). A read-only
+// open of a file and folder the user may write is a read-write connection kept read-only by query_only, so that
+// its close, as the last connection, checkpoints and removes the -wal and -shm (a SQLITE_OPEN_READONLY one cannot,
+// and left them after every reading command).
 Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3*& db, bool& read_only, bool& created) {
   std::error_code error;
   const bool exists = std::filesystem::exists(path, error);
@@ -191,9 +194,10 @@ Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3
   const ReadOnlyAccess access = exists ? read_only_access(path) : ReadOnlyAccess{};
   // An archive on read-only media or a file the user cannot write is opened read-only: reading commands work
   // and every write is refused by require_writable with one line.
-  if (access.file_read_only || access.folder_read_only) read_only = true;
+  const bool forced_read_only = access.file_read_only || access.folder_read_only;
+  if (forced_read_only) read_only = true;
   int flags = SQLITE_OPEN_EXRESCODE;
-  flags |= read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  flags |= forced_read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (mode == OpenMode::CreateIfMissing && !read_only) flags |= SQLITE_OPEN_CREATE;
   std::string name = path.string();
   if (read_only && access.folder_read_only && !access.has_wal) {
@@ -206,6 +210,7 @@ Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3
   created = !exists && opened == SQLITE_OK;
   if (opened != SQLITE_OK) return impl::sqlite_error(db, "cannot open");
   sqlite3_busy_timeout(db, 5000);
+  if (read_only && !forced_read_only) MW_TRY(exec(db, "PRAGMA query_only = ON"));
   return exec(db, "PRAGMA foreign_keys = ON");
 }
 

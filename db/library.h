@@ -34,7 +34,8 @@ class Library {
  public:
   // Opens or creates the file, switches it to WAL, turns foreign keys on and runs the missing migrations (each in
   // its own transaction; all in one for a new file, which is removed again when they fail). Refuses a file that is
-  // not a MotionWave library, or whose schema is newer than this build, without changing it.
+  // not a MotionWave library, or whose schema is newer than this build, without changing it. ReadOnly on a file
+  // the user may write is a read-write connection with query_only, so that its close leaves no -wal or -shm.
   static Result<Library> open(const std::filesystem::path& path, OpenMode mode);
 
   Library(Library&&) noexcept;

@@ -58,6 +58,30 @@ TEST_F(IndexCli, BuildAndStatusDescribeTheIndex) {
   EXPECT_NE(text.out.find("state: current"), std::string::npos) << text.out;
 }
 
+// A cleanly finished command leaves no -wal or -shm beside the library (issue 29): index build, index status and the
+// other reading commands opened it with a read-only connection, which cannot checkpoint and remove them on close.
+TEST_F(IndexCli, ReadingCommandsLeaveNoWalOrShmBehind) {
+  const auto leftovers = [&] {
+    std::string found;
+    for (const char* suffix : {"-wal", "-shm", "-journal"}) {
+      if (std::filesystem::exists(library_ + suffix))
+        found += std::string(found.empty() ? "" : " ") + "lib.db" + suffix;
+    }
+    return found;
+  };
+  ASSERT_EQ(leftovers(), "");  // init and import leave none
+  const std::vector<std::vector<std::string>> commands = {{"index", "build"},
+                                                          {"index", "status"},
+                                                          {"query", "pose", "--take", "2", "--frame", "120"},
+                                                          {"body", "list"},
+                                                          {"--json", "index", "build", "--algorithm", "linear"}};
+  for (const std::vector<std::string>& command : commands) {
+    const RunResult result = run(command);
+    EXPECT_EQ(result.status, 0) << command[0] << " " << command[1] << ": " << result.err;
+    EXPECT_EQ(leftovers(), "") << "after " << command[0] << " " << command[1];
+  }
+}
+
 TEST_F(IndexCli, QueryPoseAnswersInTheIssuesShape) {
   const json matches = run_json({"query", "pose", "--take", "2", "--frame", "120", "-k", "5"});
   ASSERT_TRUE(matches.is_array());

@@ -290,6 +290,30 @@ TEST(Library, ReadOnlyReadsButNeverWrites) {
   EXPECT_EQ(library->dump().value(), before);
 }
 
+// A read-only open, closed, leaves no -wal or -shm beside a file the user may write (a SQLITE_OPEN_READONLY
+// connection cannot checkpoint, and left both after every reading command), and still writes nothing.
+TEST(Library, ReadOnlyLeavesNoWalOrShmWhenClosed) {
+  const auto path = temp_library_path();
+  {
+    Library library = create_library(path);
+    ASSERT_TRUE(library.import_take(test::sample_metadata(), "a.bvh", "a", test::synthetic_motion(5, 2)));
+  }
+  const auto leftovers = [&] {
+    return std::filesystem::exists(path.string() + "-wal") || std::filesystem::exists(path.string() + "-shm");
+  };
+  ASSERT_FALSE(leftovers());
+  const std::string bytes = test::read_bytes(path);
+  {
+    auto library = Library::open(path, OpenMode::ReadOnly);
+    ASSERT_TRUE(library) << library.error().message;
+    EXPECT_EQ(library->list_takes().value().size(), 1u);
+    EXPECT_TRUE(library->check().value().empty());
+    EXPECT_FALSE(library->add_clip(1, {.begin_frame = 0, .end_frame = 2}));
+  }
+  EXPECT_FALSE(leftovers());
+  EXPECT_TRUE(test::read_bytes(path) == bytes);
+}
+
 TEST(Library, TwoConnectionsSeeEachOthersCommits) {
   const auto path = temp_library_path();
   Library writer = create_library(path);
