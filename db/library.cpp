@@ -181,7 +181,9 @@ bool remove_library_files(const std::filesystem::path& path) {
 // open of a file and folder the user may write is a read-write connection kept read-only by query_only, so that
 // its close, as the last connection, checkpoints and removes the -wal and -shm (a SQLITE_OPEN_READONLY one cannot,
 // and left them after every reading command).
-Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3*& db, bool& read_only, bool& created) {
+// `immutable` says the file was opened with ?immutable=1.
+Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3*& db, bool& read_only, bool& immutable,
+                       bool& created) {
   std::error_code error;
   const bool exists = std::filesystem::exists(path, error);
   // A symbolic link loop, a folder we may not enter: say so, rather than "no such file".
@@ -205,6 +207,7 @@ Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3
     // is opened immutable, which needs none.
     name = immutable_uri(path);
     flags |= SQLITE_OPEN_URI;
+    immutable = true;
   }
   const int opened = sqlite3_open_v2(name.c_str(), &db, flags, nullptr);
   created = !exists && opened == SQLITE_OK;
@@ -217,8 +220,8 @@ Status open_connection(const std::filesystem::path& path, OpenMode mode, sqlite3
 // Opens the file, identifies it before changing anything in it, and (unless read-only) switches it to WAL and
 // runs the migrations it lacks.
 Status open_library_file(const std::filesystem::path& path, OpenMode mode, sqlite3*& db, bool& read_only,
-                         bool& created) {
-  MW_TRY(open_connection(path, mode, db, read_only, created));
+                         bool& immutable, bool& created) {
+  MW_TRY(open_connection(path, mode, db, read_only, immutable, created));
   auto application_id = query_int(db, "PRAGMA application_id");
   if (!application_id) return Error{"not a SQLite database (" + application_id.error().message + ")"};
   auto version = query_int(db, "PRAGMA user_version");
@@ -268,6 +271,8 @@ Library::~Library() = default;
 
 const std::filesystem::path& Library::path() const { return impl_->path; }
 int Library::schema_version() const { return impl_->schema_version; }
+bool Library::read_only() const { return impl_->read_only; }
+bool Library::immutable() const { return impl_->immutable; }
 
 Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) {
   auto impl = std::make_unique<Impl>();
@@ -277,7 +282,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
   Impl& state = *impl;
   auto opened = state.run([&]() -> Status {
     bool created = false;
-    Status status = open_library_file(path, mode, state.db, state.read_only, created);
+    Status status = open_library_file(path, mode, state.db, state.read_only, state.immutable, created);
     if (status || !created) return status;
     // Nothing half made is left of a file this open created: it is removed when it holds nothing (a fresh file's
     // migrations are one transaction, so a failure leaves it empty; another process may have filled it meanwhile).
