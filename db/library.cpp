@@ -291,7 +291,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
     state.db = nullptr;
     std::string kept = "; the empty file is left";
     if (empty && remove_library_files(path)) kept = "; nothing was kept";
-    const bool full = status.error().message.starts_with(kDiskFullPrefix);
+    const bool full = status.error().kind == ErrorKind::NoSpace;
     return Error{
         "cannot create the library: " + status.error().message + kept + (full ? "; free some space and try again" : ""),
         status.error().kind};

@@ -429,17 +429,20 @@ Status run_migrations(sqlite3* db, std::span<const Migration> list) {
 
 namespace {
 
-// Whether SQLite ran out of room: SQLITE_FULL, from a full disk (ENOSPC) or the file's page limit.
+// Whether SQLite ran out of room: SQLITE_FULL, from a full disk (ENOSPC) or the file's page limit (the kind
+// sqlite_error and exec set, kept by every context added since).
 bool out_of_room(sqlite3* db, const Error& error) {
-  return (sqlite3_extended_errcode(db) & 0xff) == SQLITE_FULL ||
-         error.message.find(sqlite3_errstr(SQLITE_FULL)) != std::string::npos;
+  return error.kind == ErrorKind::NoSpace || (sqlite3_extended_errcode(db) & 0xff) == SQLITE_FULL;
 }
 
 // The error of a migration batch that failed, its transaction not yet rolled back: a full disk is named first; an
 // existing file says the version it keeps (a fresh one keeps nothing: Library::open says so).
 Error migration_failed(sqlite3* db, Error error, int64_t kept_version) {
   const bool full = out_of_room(db, error);
-  if (full) error.message = std::string(kDiskFullPrefix) + error.message;
+  if (full) {
+    error.message = std::string(kDiskFullPrefix) + error.message;
+    error.kind = ErrorKind::NoSpace;
+  }
   if (kept_version > 0) {
     error.message += "; the library stays at schema version " + std::to_string(kept_version);
     if (full) error.message += "; free some space and open it again";

@@ -8,7 +8,8 @@ Error sqlite_error(sqlite3* db, std::string_view what) {
   std::string message(what);
   message += ": ";
   message += db ? sqlite3_errmsg(db) : "out of memory";
-  return Error{std::move(message)};
+  const bool full = db && (sqlite3_extended_errcode(db) & 0xff) == SQLITE_FULL;
+  return Error{std::move(message), full ? ErrorKind::NoSpace : ErrorKind::Failed};
 }
 
 Result<Statement> Statement::prepare(sqlite3* db, std::string_view sql) {
@@ -120,7 +121,7 @@ Status exec(sqlite3* db, std::string_view sql) {
   if (rc == SQLITE_OK) return {};
   std::string what = message ? message : sqlite3_errstr(rc);
   sqlite3_free(message);
-  return Error{std::move(what)};
+  return Error{std::move(what), (rc & 0xff) == SQLITE_FULL ? ErrorKind::NoSpace : ErrorKind::Failed};
 }
 
 Result<int64_t> query_int(sqlite3* db, std::string_view sql) {
@@ -153,7 +154,7 @@ Transaction::~Transaction() {
 Status Transaction::commit() {
   if (joined_) return {};
   if (!db_) return Error{"committing: the transaction is no longer active"};
-  if (auto status = exec(db_, "COMMIT"); !status) return Error{"committing: " + status.error().message};
+  if (auto status = exec(db_, "COMMIT"); !status) return with_context("committing: ", status.error());
   db_ = nullptr;
   return {};
 }

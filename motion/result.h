@@ -20,6 +20,7 @@ enum class ErrorKind {
   Invalid,       // the request or its input is malformed or outside its limits
   Conflict,      // the request is well formed but clashes with what is there (a name taken, a stale edit)
   Forbidden,     // the caller may not do this
+  NoSpace,       // the disk (or the file's size limit) is full: SQLite's SQLITE_FULL
 };
 
 struct Error {

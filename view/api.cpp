@@ -39,6 +39,8 @@ int http_status(ErrorKind kind, int otherwise) {
       return 400;
     case ErrorKind::Forbidden:
       return 403;
+    case ErrorKind::NoSpace:
+      return 507;  // Insufficient Storage
     case ErrorKind::Conflict:
     case ErrorKind::Referenced:
       return 409;
