@@ -145,9 +145,9 @@ Result<int64_t> Library::save_composition(std::string_view name, std::string_vie
                                           const std::vector<CompositionSource>& sources) {
   return impl_->run([&]() -> Result<int64_t> {
     MW_TRY(impl_->require_writable());
-    if (name.empty()) return Error{"a composition needs a name"};
+    if (name.empty()) return Error{"a composition needs a name", ErrorKind::Invalid};
     if (!nlohmann::json::accept(recipe_json))
-      return Error{"composition " + std::string(name) + ": the recipe is not JSON"};
+      return Error{"composition " + std::string(name) + ": the recipe is not JSON", ErrorKind::Invalid};
     sqlite3* db = impl_->db;
     auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
@@ -158,7 +158,8 @@ Result<int64_t> Library::save_composition(std::string_view name, std::string_vie
     if (!row) return row.error();
     if (*row) {
       return Error{"a composition named \"" + std::string(name) + "\" exists (id " +
-                   std::to_string(existing->int64(0)) + "): choose another name"};
+                       std::to_string(existing->int64(0)) + "): choose another name",
+                   ErrorKind::Conflict};
     }
     auto insert = Statement::prepare(db, "INSERT INTO composition (name, recipe) VALUES (?1, ?2)");
     if (!insert) return insert.error();
