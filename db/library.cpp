@@ -169,6 +169,8 @@ Library::~Library() = default;
 
 const std::filesystem::path& Library::path() const { return impl_->path; }
 int Library::schema_version() const { return impl_->schema_version; }
+bool Library::read_only() const { return impl_->read_only; }
+bool Library::immutable() const { return impl_->immutable; }
 
 Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) {
   auto impl = std::make_unique<Impl>();
@@ -199,6 +201,7 @@ Result<Library> Library::open(const std::filesystem::path& path, OpenMode mode) 
       // is opened immutable, which needs none.
       name = immutable_uri(path);
       flags |= SQLITE_OPEN_URI;
+      impl->immutable = true;
     }
     if (sqlite3_open_v2(name.c_str(), &impl->db, flags, nullptr) != SQLITE_OK) {
       return impl::sqlite_error(impl->db, "cannot open");

@@ -43,6 +43,13 @@ class Library {
 
   const std::filesystem::path& path() const;
   int schema_version() const;
+  // Whether every write is refused: opened ReadOnly, or a file or folder the user cannot write.
+  bool read_only() const;
+  // Whether the file was opened `immutable` (read-only, in a folder the user cannot write, with no -wal beside it):
+  // SQLite then reads the file with no locks and no -shm, assuming nobody changes it, so a write by another user
+  // is not seen and can make later reads inconsistent; a caller that stays open must notice the file changed and
+  // open it again.
+  bool immutable() const;
   // Incremented by every write that changes motions or clips (a take imported, a clip added or removed). The pose
   // index records the generation it was built from, to detect that it is stale.
   Result<int64_t> generation() const;

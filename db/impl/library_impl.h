@@ -17,6 +17,7 @@ struct Library::Impl {
   std::string label;  // the path as error messages show it
   sqlite3* db = nullptr;
   bool read_only = false;
+  bool immutable = false;  // opened with ?immutable=1 (Library::immutable)
   int schema_version = 0;
 
   ~Impl() { sqlite3_close_v2(db); }
