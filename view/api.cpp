@@ -75,12 +75,15 @@ const char* kind_name(OwnerKind kind) {
   return "take";
 }
 
+// A library's message without the "PATH: " it starts with.
+std::string without_path(const std::string& message, const std::filesystem::path& path) {
+  const std::string prefix = path.string() + ": ";
+  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+}
+
 // A library error as a reply, its status from its kind; the library's file name is left out of the message.
 Reply library_error(const Error& error, const Library& library) {
-  std::string m = error.message;
-  const std::string prefix = library.path().string() + ": ";
-  if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
-  return error_reply(http_status(error.kind, 500), m);
+  return error_reply(http_status(error.kind, 500), without_path(error.message, library.path()));
 }
 
 nlohmann::ordered_json body_json(const BodyRecord& body) {
@@ -109,16 +112,18 @@ struct LibraryApi::LoadedMotion {
   std::optional<ScoreOwner> owner;  // whose stored score goes with it
 };
 
-LibraryApi::LibraryApi(Library library) : library_(std::move(library)) {}
+LibraryApi::LibraryApi(Library library, std::filesystem::path path)
+    : library_(std::move(library)), library_path_(std::move(path)) {}
 LibraryApi::~LibraryApi() = default;
 
 Result<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::filesystem::path& library_path) {
-  auto library = Library::open(library_path, OpenMode::MustExist);
+  // Read-only: nothing the viewer reads can write the file, and an older schema is refused, not migrated.
+  auto library = Library::open(library_path, OpenMode::ReadOnly);
   if (!library) return library.error();
   struct stat status {};
   if (::stat(library_path.c_str(), &status) != 0)
     return Error{library_path.string() + ": cannot stat the library file"};
-  std::unique_ptr<LibraryApi> api(new LibraryApi(std::move(*library)));
+  std::unique_ptr<LibraryApi> api(new LibraryApi(std::move(*library), library_path));
   api->library_device_ = static_cast<uint64_t>(status.st_dev);
   api->library_inode_ = static_cast<uint64_t>(status.st_ino);
   return api;
@@ -150,14 +155,37 @@ Result<std::shared_ptr<const ComposedMotion>> LibraryApi::composed(OwnerKind kin
 }
 
 std::optional<std::string> LibraryApi::library_file_problem() {
+  std::lock_guard lock(mutex_);
+  return replaced_problem();
+}
+
+std::optional<std::string> LibraryApi::replaced_problem() const {
   struct stat status {};
-  const bool same = ::stat(library_.path().c_str(), &status) == 0 &&
+  const bool same = ::stat(library_path_.c_str(), &status) == 0 &&
                     static_cast<uint64_t>(status.st_dev) == library_device_ &&
                     static_cast<uint64_t>(status.st_ino) == library_inode_;
   if (same) return std::nullopt;
-  return "the library file " + library_.path().filename().string() +
+  return "the library file " + library_path_.filename().string() +
          " was replaced or removed while the viewer ran; the viewer no longer reads or writes it (restart the "
          "viewer on the new file)";
+}
+
+Result<Library> LibraryApi::open_for_saving() {
+  const std::string name = library_path_.filename().string();
+  auto library = Library::open(library_path_, OpenMode::MustExist);
+  if (!library) {
+    const std::string why = without_path(library.error().message, library_path_);
+    return Error{"cannot open the library " + name + " for writing to save the composition: " + why,
+                 library.error().kind};
+  }
+  if (library->read_only()) {
+    return Error{"the viewer's user cannot write the library " + name +
+                     " (the file or its folder is read-only); the composition was not saved",
+                 ErrorKind::Forbidden};
+  }
+  // The file opened for writing must be the one the viewer reads (it was checked before the route, by path).
+  if (auto replaced = replaced_problem()) return Error{*replaced};
+  return library;
 }
 
 Reply LibraryApi::composed_info(OwnerKind kind, std::string_view id_text) {

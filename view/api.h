@@ -1,6 +1,6 @@
 // The viewer's JSON API (docs/viewer.md), independent of HTTP: each call takes the request's parts and returns
-// the reply. The library is opened once and kept; calls are serialised (a Library is used by one thread at a
-// time), so the HTTP server may call from its worker threads.
+// the reply. The library is opened read-only once and kept; calls are serialised (a Library is used by one thread
+// at a time), so the HTTP server may call from its worker threads.
 #pragma once
 
 #include <cstdint>
@@ -72,7 +72,10 @@ struct ComposedMotion {
 
 class LibraryApi {
  public:
-  // Opens the library read-only (the viewer never changes it unless a compose asks to save).
+  // Opens the library read-only (OpenMode::ReadOnly) for everything the viewer reads: nothing is written through
+  // this connection, and a library of an older schema is refused ("... needs migrating ...; open it once for
+  // writing"), not migrated. The one write, a compose asked to "save", opens the file for writing for that save
+  // alone and closes it after.
   static Result<std::unique_ptr<LibraryApi>> open(const std::filesystem::path& library_path);
   ~LibraryApi();
   LibraryApi(const LibraryApi&) = delete;
@@ -131,8 +134,12 @@ class LibraryApi {
   }
 
  private:
-  explicit LibraryApi(Library library);
+  LibraryApi(Library library, std::filesystem::path path);
   struct LoadedMotion;
+  // Under mutex_: library_file_problem's work.
+  std::optional<std::string> replaced_problem() const;
+  // The library opened for writing for one save (Forbidden when the viewer's user cannot write it).
+  Result<Library> open_for_saving();
   Result<LoadedMotion> load(OwnerKind kind, int64_t id);
 
   std::mutex mutex_;
@@ -149,6 +156,7 @@ class LibraryApi {
   void keep_result(int64_t id, ComposedMotion result);
   void drop_composed(const std::string& key);
   // The library file as opened (device and inode), to refuse requests once it has been replaced or removed.
+  const std::filesystem::path library_path_;
   uint64_t library_device_ = 0;
   uint64_t library_inode_ = 0;
 

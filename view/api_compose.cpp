@@ -146,12 +146,22 @@ Reply LibraryApi::compose(const std::string& body) {
   if (!settings) return error_reply(400, settings.error().message);
   if (settings->join == JoinMode::Fixed) return error_reply(400, "join: must be best or end (fixed is for recipes)");
   std::lock_guard lock(mutex_);
+  // The viewer reads through a read-only connection; a save opens the file for writing for this request alone
+  // (composing from it too, so that what is pinned is what was composed) and closes it after.
+  std::optional<Library> writable;
+  if (!save->empty()) {
+    auto opened = open_for_saving();
+    if (!opened) return error_reply(http_status(opened.error().kind, 503), opened.error().message);
+    writable.emplace(std::move(*opened));
+  }
+  const Library& source = writable ? *writable : library_;
   const Recipe recipe = workflow::recipe_of_pair(*a, *b, *settings);
-  auto composed = workflow::compose_recipe(recipe, [this]() -> const Library* { return &library_; });
+  auto composed = workflow::compose_recipe(recipe, [&source]() -> const Library* { return &source; });
   if (!composed) return error_reply(http_status(composed.error().kind, 400), composed.error().message);
   std::optional<int64_t> saved;
-  if (!save->empty()) {
-    auto id = workflow::save_composed_recipe(library_, *save, recipe, composed->composition);
+  if (writable) {
+    auto id = workflow::save_composed_recipe(*writable, *save, recipe, composed->composition);
+    writable.reset();
     if (!id) return error_reply(http_status(id.error().kind, 400), id.error().message);
     saved = *id;
   }
