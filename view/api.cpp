@@ -116,7 +116,20 @@ LibraryApi::LibraryApi(Library library, std::filesystem::path path)
     : library_(std::move(library)), library_path_(std::move(path)) {}
 LibraryApi::~LibraryApi() = default;
 
+std::optional<LibraryApi::FileStamp> LibraryApi::stamp_of(const std::filesystem::path& path) {
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0) return std::nullopt;
+  FileStamp stamp;
+  stamp.size = static_cast<uint64_t>(status.st_size);
+  stamp.modified_ns = static_cast<int64_t>(status.st_mtim.tv_sec) * 1000000000 + status.st_mtim.tv_nsec;
+  struct stat wal {};
+  stamp.has_wal = ::stat((path.string() + "-wal").c_str(), &wal) == 0;
+  return stamp;
+}
+
 Result<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::filesystem::path& library_path) {
+  // Taken before opening: a change made while the file is opened is then seen as a change at the first request.
+  const std::optional<FileStamp> stamp = stamp_of(library_path);
   // Read-only: nothing the viewer reads can write the file, and an older schema is refused, not migrated.
   auto library = Library::open(library_path, OpenMode::ReadOnly);
   if (!library) return library.error();
@@ -126,6 +139,7 @@ Result<std::unique_ptr<LibraryApi>> LibraryApi::open(const std::filesystem::path
   std::unique_ptr<LibraryApi> api(new LibraryApi(std::move(*library), library_path));
   api->library_device_ = static_cast<uint64_t>(status.st_dev);
   api->library_inode_ = static_cast<uint64_t>(status.st_ino);
+  if (api->library_.immutable()) api->opened_stamp_ = stamp;
   return api;
 }
 
@@ -156,7 +170,8 @@ Result<std::shared_ptr<const ComposedMotion>> LibraryApi::composed(OwnerKind kin
 
 std::optional<std::string> LibraryApi::library_file_problem() {
   std::lock_guard lock(mutex_);
-  return replaced_problem();
+  if (auto replaced = replaced_problem()) return replaced;
+  return reopen_if_changed();
 }
 
 std::optional<std::string> LibraryApi::replaced_problem() const {
@@ -168,6 +183,35 @@ std::optional<std::string> LibraryApi::replaced_problem() const {
   return "the library file " + library_path_.filename().string() +
          " was replaced or removed while the viewer ran; the viewer no longer reads or writes it (restart the "
          "viewer on the new file)";
+}
+
+// An immutable connection reads the file with no locks and ignores any -wal: once another user writes the file it
+// would answer from the old pages, or from a mixture of old and new. Opened again, it reads the file as it is now
+// (immutable again when no -wal is there, else through the -wal as any reader does).
+std::optional<std::string> LibraryApi::reopen_if_changed() {
+  if (!library_.immutable()) return std::nullopt;
+  const std::optional<FileStamp> now = stamp_of(library_path_);
+  if (now && now == opened_stamp_) return std::nullopt;
+  auto reopened = Library::open(library_path_, OpenMode::ReadOnly);
+  if (!reopened) {
+    const std::string why = without_path(reopened.error().message, library_path_);
+    return "the library file " + library_path_.filename().string() +
+           " changed since the viewer opened it (another user writes it) and cannot be read again: " + why;
+  }
+  library_ = std::move(*reopened);
+  opened_stamp_ = library_.immutable() ? now : std::nullopt;
+  return std::nullopt;
+}
+
+std::optional<std::string> LibraryApi::library_changed_while_read() {
+  std::lock_guard lock(mutex_);
+  if (!library_.immutable() || !opened_stamp_) return std::nullopt;
+  // A -wal appearing leaves the file's own pages as they were; only a write to the file itself can tear a read.
+  const std::optional<FileStamp> now = stamp_of(library_path_);
+  if (now && now->size == opened_stamp_->size && now->modified_ns == opened_stamp_->modified_ns) return std::nullopt;
+  return "the library file " + library_path_.filename().string() +
+         " changed while the viewer read it (another user writes it, and the viewer, which cannot write its "
+         "folder, reads it without locks); ask again";
 }
 
 Result<Library> LibraryApi::open_for_saving() {

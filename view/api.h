@@ -1,6 +1,7 @@
 // The viewer's JSON API (docs/viewer.md), independent of HTTP: each call takes the request's parts and returns
-// the reply. The library is opened read-only once and kept; calls are serialised (a Library is used by one thread
-// at a time), so the HTTP server may call from its worker threads.
+// the reply. The library is opened read-only once and kept (opened again only when it was opened immutable and
+// has changed since; library_file_problem); calls are serialised (a Library is used by one thread at a time), so
+// the HTTP server may call from its worker threads.
 #pragma once
 
 #include <cstdint>
@@ -119,8 +120,13 @@ class LibraryApi {
   Reply composed_info(OwnerKind kind, std::string_view id_text);
   // Why the server must not touch its library any more, or nothing: the file at the library's path is no longer
   // the one opened (replaced by `mv`, or removed), and SQLite would write the old file's journal beside the new
-  // one. Checked before every route.
+  // one. Checked before every route. A library opened `immutable` (Library::immutable: a folder the viewer's user
+  // cannot write) that has changed since (a -wal beside it, or another size or modification time) is opened again
+  // first, so that no answer mixes the old file with the new; why it cannot be, if it cannot.
   std::optional<std::string> library_file_problem();
+  // After a route: why its answer may mix two states of the file, or nothing. Only a library opened `immutable`
+  // can be read torn (SQLite takes no locks on it): its file changed while the route read it.
+  std::optional<std::string> library_changed_while_read();
   // Composes two library references with the request's settings (JSON, see docs/viewer.md); saves the recipe as a
   // composition only when "save" names it. view/api_compose.cpp.
   Reply compose(const std::string& body);
@@ -136,8 +142,18 @@ class LibraryApi {
  private:
   LibraryApi(Library library, std::filesystem::path path);
   struct LoadedMotion;
+  // The library file's size and modification time, and whether a -wal is beside it: what changes when another
+  // process writes it.
+  struct FileStamp {
+    uint64_t size = 0;
+    int64_t modified_ns = 0;
+    bool has_wal = false;
+    bool operator==(const FileStamp&) const = default;
+  };
+  static std::optional<FileStamp> stamp_of(const std::filesystem::path& path);
   // Under mutex_: library_file_problem's work.
   std::optional<std::string> replaced_problem() const;
+  std::optional<std::string> reopen_if_changed();
   // The library opened for writing for one save (Forbidden when the viewer's user cannot write it).
   Result<Library> open_for_saving();
   Result<LoadedMotion> load(OwnerKind kind, int64_t id);
@@ -159,6 +175,8 @@ class LibraryApi {
   const std::filesystem::path library_path_;
   uint64_t library_device_ = 0;
   uint64_t library_inode_ = 0;
+  // For a library opened immutable: the file as it was when opened (reopen_if_changed).
+  std::optional<FileStamp> opened_stamp_;
 
   // The motion cache (under mutex_). A cached reply: its bytes and its headers.
   struct CachedMotion {

@@ -175,7 +175,9 @@ void add_routes(httplib::Server& server, LibraryApi& api, const RequestGuard& gu
     const Handler handler = route.handler;
     httplib::Server::Handler wrapped = [&api, &guard, handler](const httplib::Request& req, httplib::Response& res) {
       if (auto refused = before_route(api)) return send(res, std::move(*refused));
-      send(res, handler(RouteContext{api, guard, res}, req));
+      Reply reply = handler(RouteContext{api, guard, res}, req);
+      if (auto torn = api.library_changed_while_read()) reply = error_reply(503, *torn);
+      send(res, std::move(reply));
     };
     if (std::string_view(route.method) == "GET") {
       server.Get(route.pattern, std::move(wrapped));

@@ -1,10 +1,17 @@
 // How the viewer holds its library: every read through a read-only connection (an older schema refused, not
 // migrated, its file left byte for byte), the one write (a compose's "save") through a writable open made for it
-// alone.
+// alone, and, served by a user who cannot write the library's folder (`nobody`, through setpriv), a library opened
+// `immutable` that another user then writes: the viewer's answers follow the file, and a save is refused in one
+// line while every read works.
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,6 +20,7 @@
 #include "common/test_data.h"
 #include "db/library.h"
 #include "view/api.h"
+#include "view/http_get.h"
 
 namespace mw::testing {
 namespace {
@@ -94,6 +102,147 @@ TEST(ViewLibraryAccess, ReadsThroughAReadOnlyConnectionAndSavesThroughAWritableO
   const RunResult command = run_motionwave({"--library", library.string(), "list", "compositions"}, dir);
   EXPECT_EQ(command.status, 0) << command.err;
   EXPECT_NE(command.out.find("phrase"), std::string::npos) << command.out;
+  EXPECT_EQ(run_motionwave({"--library", library.string(), "check"}, dir).status, 0);
+}
+
+// `motionwave --library LIBRARY view --port 0` run as `nobody` (setpriv), its standard error in a file.
+class NobodyViewer {
+ public:
+  NobodyViewer(const std::filesystem::path& dir, const std::filesystem::path& library) : err_path_(dir / "view.err") {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      close(out[1]);
+      FILE* err = std::freopen(err_path_.c_str(), "w", stderr);
+      (void)err;
+      if (chdir(dir.c_str()) != 0) _exit(126);
+      std::vector<std::string> all{"/usr/bin/setpriv", "--reuid=nobody",
+                                   "--regid=nogroup",  "--clear-groups",
+                                   MW_MOTIONWAVE_BIN,  "--library",
+                                   library.string(),   "view",
+                                   "--port",           "0"};
+      std::vector<char*> argv;
+      for (std::string& arg : all) argv.push_back(arg.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    out_ = out[0];
+  }
+  ~NobodyViewer() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_ >= 0) close(out_);
+  }
+  // The port of the address on the first line of standard output (waiting up to 60 s), or 0.
+  int port() {
+    std::string line;
+    char c = 0;
+    while (line.empty() || line.back() != '\n') {
+      pollfd wait{out_, POLLIN, 0};
+      if (poll(&wait, 1, 60000) <= 0 || read(out_, &c, 1) != 1) break;
+      line += c;
+    }
+    const size_t colon = line.rfind(':');
+    return colon == std::string::npos ? 0 : std::atoi(line.c_str() + colon + 1);
+  }
+  int interrupt() {
+    kill(pid_, SIGINT);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    exited_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::string err() const { return file_bytes(err_path_); }
+
+ private:
+  std::filesystem::path err_path_;
+  pid_t pid_ = -1;
+  int out_ = -1;
+  bool exited_ = false;
+};
+
+nlohmann::json json_at(int port, const std::string& target) {
+  const HttpReply reply = http_get(port, target);
+  EXPECT_EQ(reply.status, 200) << target << ": " << reply.body;
+  return nlohmann::json::parse(reply.body, nullptr, false);
+}
+
+// The takes as /api/library counts them, as /api/takes lists them, and how many of those listed answer 200.
+void expect_takes(int port, size_t count) {
+  EXPECT_EQ(json_at(port, "/api/library")["takes"], count);
+  const nlohmann::json takes = json_at(port, "/api/takes")["takes"];
+  ASSERT_EQ(takes.size(), count) << takes.dump();
+  for (const auto& take : takes) {
+    const std::string target = "/api/takes/" + std::to_string(take["id"].get<int>());
+    EXPECT_EQ(http_get(port, target).status, 200) << target;
+    EXPECT_EQ(http_get(port, target + "/frames").status, 200) << target;
+  }
+}
+
+// The per-run token the page carries (<meta name="motionwave-token" content="...">).
+std::string page_token(int port) {
+  const std::string page = http_get(port, "/").body;
+  const std::string marker = "name=\"motionwave-token\" content=\"";
+  const size_t at = page.find(marker);
+  if (at == std::string::npos) return "";
+  const size_t begin = at + marker.size();
+  return page.substr(begin, page.find('"', begin) - begin);
+}
+
+TEST(ViewLibraryAccess, AnImmutableLibraryWrittenByAnotherUserIsReadAgain) {
+  if (geteuid() != 0 || access("/usr/bin/setpriv", X_OK) != 0) GTEST_SKIP() << "needs root and setpriv";
+  const std::filesystem::path dir = scratch_dir("nobody");
+  const std::filesystem::path library = make_library(dir);
+  // Root's folder and file, which nobody may read but not write; cleanly closed, so the viewer opens it immutable.
+  std::filesystem::permissions(dir, std::filesystem::perms(0755));
+  std::filesystem::permissions(library, std::filesystem::perms(0644));
+  ASSERT_FALSE(std::filesystem::exists(library.string() + "-wal"));
+  NobodyViewer viewer(dir, library);
+  const int port = viewer.port();
+  ASSERT_GT(port, 0) << viewer.err();
+  expect_takes(port, 1);
+
+  // A save is refused in one line (the viewer's user cannot write the library), and reading goes on.
+  const HttpReply save =
+      http_request(port, "POST", "/api/compose", R"({"a": "take:1:0-100", "b": "take:1:150-300", "save": "phrase"})",
+                   page_headers(port, page_token(port)));
+  EXPECT_EQ(save.status, 403) << save.body;
+  const nlohmann::json refusal = nlohmann::json::parse(save.body, nullptr, false);
+  ASSERT_TRUE(refusal.contains("error")) << save.body;
+  const std::string message = refusal["error"];
+  EXPECT_NE(message.find("cannot write the library lib.db"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  expect_takes(port, 1);
+
+  // Another user (root) imports a take and closes the file: the same -wal-less file, another size and time.
+  const RunResult imported =
+      run_motionwave({"--library", library.string(), "import", data_path("bvh/cmu131/131_03.bvh").string()}, dir);
+  ASSERT_EQ(imported.status, 0) << imported.err;
+  expect_takes(port, 2);
+
+  // Root writes again while holding the file open: the -wal stays beside it, and the viewer reads through it.
+  auto holder = Library::open(library, OpenMode::MustExist);
+  ASSERT_TRUE(holder.ok()) << holder.error().message;
+  ASSERT_TRUE(holder->list_takes().ok());
+  const RunResult third =
+      run_motionwave({"--library", library.string(), "import", data_path("bvh/cmu05/005_02.bvh").string()}, dir);
+  ASSERT_EQ(third.status, 0) << third.err;
+  EXPECT_TRUE(std::filesystem::exists(library.string() + "-wal"));
+  expect_takes(port, 3);
+  const RunResult fourth =
+      run_motionwave({"--library", library.string(), "import", data_path("bvh/cmu05/005_06.bvh").string()}, dir);
+  ASSERT_EQ(fourth.status, 0) << fourth.err;
+  expect_takes(port, 4);
+
+  EXPECT_EQ(viewer.interrupt(), 0);
+  EXPECT_EQ(viewer.err().find("error"), std::string::npos) << viewer.err();
   EXPECT_EQ(run_motionwave({"--library", library.string(), "check"}, dir).status, 0);
 }
 
