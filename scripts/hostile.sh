@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hostile command lines against motionwave (issue 16): outputs that would destroy the archive, special files and
+# Hostile command lines against motionwave (issues 16 and 29): outputs that would destroy the archive, special files and
 # links as inputs, files that lie about their size or rate, failures that must leave the library unchanged, and a
 # read-only archive. Prints one row per case and a summary table.
 #
@@ -91,6 +91,41 @@ open("recipe_fifo_score.json", "w").write('{"format": "motionwave-recipe", "vers
     '{"ref": "take:1:0-100", "score": "fifo.json"}, {"ref": "take:1:100-200", "join": {"join": "end"}}]}')
 EOF
 sed 's/^Dirn   1 186   97 /Dirn   1 186   200000000 /' "$data/laban/lbn/mw_arms_support.lbn" >far.lbn
+# Issue 29's inputs: CR-only line endings, two joints of one name, values finite as doubles but not as floats, files
+# of unknown kinds, a recipe frame past int, JSON 100,000 arrays deep, one LED line 100,000 times, a GLB whose node
+# is its own child, a 100,000-bar score, a take at 10,000 fps, a file name that is not UTF-8.
+tr '\n' '\r' <"$walk" >cr_only.bvh
+sed '0,/JOINT /{s/^\([[:space:]]*JOINT \).*/\1Hips/}' "$walk" >two_names.bvh
+awk 'f && NF > 3 {$4 = "1e300"} /^Frame Time/ {f = 1} {print}' "$walk" >rotation_1e300.bvh
+awk 'f && NF > 3 {$1 = "1e39"} /^Frame Time/ {f = 1} {print}' "$walk" >position_1e39.bvh
+printf 'trial\tend_frame\n1\t10\n' >table.tsv
+mkdir -p unknown && cp table.tsv unknown/a.tsv && printf 'C3D?' >unknown/b.c3d
+awk 'f && n < 10 {print; n++; next} f {next} /^Frames:/ {print "Frames: 10"; next} /^Frame Time:/ {print "Frame Time: 0.0001"; f = 1; next} {print}' "$walk" >fast_short.bvh
+cp "$walk" "$(printf 'name\xff.bvh')"
+python3 - "$data" <<'EOF2'
+import json, struct, sys
+data = sys.argv[1]
+open("recipe_frames_2_32.json", "w").write('{"format": "motionwave-recipe", "version": 2, "clips": [{"ref": "take:1"}, '
+    '{"ref": "take:2", "join": {"frames": 4294967297}}]}')
+open("nested.json", "w").write('{"format": "motionwave-laban", "version": 1, "symbols": ' + "[" * 100000 + "]" * 100000 + "}")
+lbn = open(data + "/laban/lbn/mw_arms_support.lbn").read().splitlines()
+dirn = next(line for line in lbn if line.startswith("Dirn"))
+open("dirn_100000.lbn", "w").write("\n".join(lbn + [dirn] * 100000) + "\n")
+glb = open(data + "/bodies/stickfigure_cmu31_tpose.glb", "rb").read()
+length, = struct.unpack("<I", glb[12:16])
+model = json.loads(glb[20:20 + length])
+model["nodes"][1]["children"] = model["nodes"][1].get("children", []) + [1]
+chunk = json.dumps(model).encode()
+chunk += b" " * (-len(chunk) % 4)
+rest = glb[20 + length:]
+out = struct.pack("<4sII", b"glTF", 2, 12 + 8 + len(chunk) + len(rest)) + struct.pack("<I4s", len(chunk), b"JSON")
+open("self_child.glb", "wb").write(out + chunk + rest)
+score = {"format": "motionwave-laban", "version": 1, "tempo_bpm": 480, "beats_per_bar": 4, "symbols": [
+    {"part": "head", "direction": "forward", "level": "high", "start_s": 0, "duration_s": 0.5},
+    {"part": "head", "direction": "forward", "level": "high", "start_s": 99998 * 0.5, "duration_s": 0.5}]}
+open("bars_100000.json", "w").write(json.dumps(score))
+EOF2
+mw import fast_short.bvh >/dev/null 2>&1  # take 3: 10 frames at 10,000 fps
 mw laban generate take 1 --save >/dev/null 2>&1
 
 # ---- running a case -------------------------------------------------------------------------------------------
@@ -205,6 +240,33 @@ run_case "laban import /dev/urandom" fail 0 -- mw laban import /dev/urandom --ta
 run_case "laban render --file a FIFO" fail 0 -- mw laban render --file fifo.json --out x.svg
 run_case "--library a symlink loop: list" fail 0 -- "$bin" --library loop1.db list takes
 run_case "--library a symlink loop: init" fail 0 -- "$bin" --library loop1.db init
+# Issue 29 (hardening, round three).
+run_case "import CR-only line endings" fail "$(size cr_only.bvh)" -- mw import cr_only.bvh
+run_case "import two joints of one name" fail 0 -- mw import two_names.bvh
+run_case "import a rotation of 1e300" fail 0 -- mw import rotation_1e300.bvh
+run_case "import a position of 1e39" fail 0 -- mw import position_1e39.bvh
+run_case "import a .tsv" fail 0 -- mw import table.tsv
+run_case "import a folder of unknown kinds" fail 0 -- mw import unknown
+run_case "import --json, a name not UTF-8" ok 0 -- mw --json import "$(printf 'name\xff.bvh')"
+run_case "compose, recipe frames 2^32 + 1" fail 0 -- mw compose --recipe recipe_frames_2_32.json --out r.bvh
+run_case "compose A too short (names A)" fail 0 -- mw compose take:1:0-20 take:2 --policy front --frames 30 \
+  --out short.bvh
+run_case "compose A 10 frames at 10,000 fps" fail 0 -- mw compose take:3 take:2 --out fast.bvh
+run_case "laban import 100,000 arrays deep" fail "$(size nested.json)" -- mw laban import nested.json --take 1
+run_case "laban render LBN Dirn x 100,000" ok "$(size dirn_100000.lbn)" -- mw laban render --file dirn_100000.lbn \
+  --out dirn.svg --to 10
+run_case "laban render 99,999 bars to PNG" fail 0 -- mw laban render --file bars_100000.json --out bars.png
+run_case "laban render --from past the end" fail 0 -- mw laban render take 1 --from 100000 --out late.svg
+run_case "body import, a node its own child" fail "$(size self_child.glb)" -- mw body import self_child.glb \
+  --name loop --licence CC0
+run_case "index build" ok 0 -- mw index build
+# On a copy no sqlite3 dump has touched (the dumps' read-only connections leave a -wal and -shm of their own).
+mkdir idx && sqlite3 "$lib" "VACUUM INTO 'idx/lib.db'"
+"$bin" --library idx/lib.db index build >/dev/null 2>&1
+if [[ -e idx/lib.db-wal || -e idx/lib.db-shm ]]; then
+  rows+=("| index build left $(cd idx && ls lib.db-wal lib.db-shm 2>/dev/null | tr '\n' ' ')behind |")
+  wrong=$((wrong + 1))
+fi
 [[ "$(cat victim.txt)" == keep ]] || rows+=("| victim.txt was overwritten through a link |")
 
 # A read-only archive: the file and its folder read-only; as root, the commands run as nobody.
