@@ -21,41 +21,23 @@
 #include "db/library.h"
 #include "view/api.h"
 #include "view/http_get.h"
+#include "view_process.h"
 
 namespace mw::testing {
 namespace {
-
-std::string file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-// A library made by the command in `dir`, holding data/bvh/wspr/walk.bvh as take 1.
-std::filesystem::path make_library(const std::filesystem::path& dir) {
-  const std::string library = (dir / "lib.db").string();
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--library", library, "init"},
-        {"--library", library, "import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"}}) {
-    const RunResult result = run_motionwave(args, dir);
-    EXPECT_EQ(result.status, 0) << result.err;
-  }
-  return library;
-}
 
 TEST(ViewLibraryAccess, AnOlderSchemaIsRefusedAndLeftAsItWas) {
   const std::filesystem::path dir = scratch_dir("old");
   const std::filesystem::path library = dir / "old.db";
   std::filesystem::copy_file(std::filesystem::path(MW_TESTS_DIR) / "db/fixtures/library-v1.sqlite", library);
-  const std::string before = file_bytes(library);
+  const std::string before = read_text(library);
   ASSERT_FALSE(before.empty());
 
   auto api = view::LibraryApi::open(library);
   ASSERT_FALSE(api.ok());
   EXPECT_NE(api.error().message.find("schema version 1 needs migrating"), std::string::npos) << api.error().message;
   EXPECT_NE(api.error().message.find("open it once for writing"), std::string::npos) << api.error().message;
-  EXPECT_EQ(file_bytes(library), before);
+  EXPECT_EQ(read_text(library), before);
 
   // `motionwave view` says so in one line and exits 1, serving nothing.
   const RunResult served = run_motionwave({"--library", library.string(), "view", "--port", "0"}, dir);
@@ -63,12 +45,12 @@ TEST(ViewLibraryAccess, AnOlderSchemaIsRefusedAndLeftAsItWas) {
   EXPECT_TRUE(served.out.empty()) << served.out;
   EXPECT_EQ(std::count(served.err.begin(), served.err.end(), '\n'), 1) << served.err;
   EXPECT_NE(served.err.find("open it once for writing"), std::string::npos) << served.err;
-  EXPECT_EQ(file_bytes(library), before);
+  EXPECT_EQ(read_text(library), before);
 }
 
 TEST(ViewLibraryAccess, ReadsThroughAReadOnlyConnectionAndSavesThroughAWritableOne) {
   const std::filesystem::path dir = scratch_dir("rw");
-  const std::filesystem::path library = make_library(dir);
+  const std::filesystem::path library = make_walk_library(dir);
   auto api = view::LibraryApi::open(library);
   ASSERT_TRUE(api.ok()) << api.error().message;
 
@@ -105,69 +87,6 @@ TEST(ViewLibraryAccess, ReadsThroughAReadOnlyConnectionAndSavesThroughAWritableO
   EXPECT_EQ(run_motionwave({"--library", library.string(), "check"}, dir).status, 0);
 }
 
-// `motionwave --library LIBRARY view --port 0` run as `nobody` (setpriv), its standard error in a file.
-class NobodyViewer {
- public:
-  NobodyViewer(const std::filesystem::path& dir, const std::filesystem::path& library) : err_path_(dir / "view.err") {
-    int out[2];
-    if (pipe(out) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      dup2(out[1], STDOUT_FILENO);
-      close(out[0]);
-      close(out[1]);
-      FILE* err = std::freopen(err_path_.c_str(), "w", stderr);
-      (void)err;
-      if (chdir(dir.c_str()) != 0) _exit(126);
-      std::vector<std::string> all{"/usr/bin/setpriv", "--reuid=nobody",
-                                   "--regid=nogroup",  "--clear-groups",
-                                   MW_MOTIONWAVE_BIN,  "--library",
-                                   library.string(),   "view",
-                                   "--port",           "0"};
-      std::vector<char*> argv;
-      for (std::string& arg : all) argv.push_back(arg.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(out[1]);
-    out_ = out[0];
-  }
-  ~NobodyViewer() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (out_ >= 0) close(out_);
-  }
-  // The port of the address on the first line of standard output (waiting up to 60 s), or 0.
-  int port() {
-    std::string line;
-    char c = 0;
-    while (line.empty() || line.back() != '\n') {
-      pollfd wait{out_, POLLIN, 0};
-      if (poll(&wait, 1, 60000) <= 0 || read(out_, &c, 1) != 1) break;
-      line += c;
-    }
-    const size_t colon = line.rfind(':');
-    return colon == std::string::npos ? 0 : std::atoi(line.c_str() + colon + 1);
-  }
-  int interrupt() {
-    kill(pid_, SIGINT);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    exited_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string err() const { return file_bytes(err_path_); }
-
- private:
-  std::filesystem::path err_path_;
-  pid_t pid_ = -1;
-  int out_ = -1;
-  bool exited_ = false;
-};
-
 nlohmann::json json_at(int port, const std::string& target) {
   const HttpReply reply = http_get(port, target);
   EXPECT_EQ(reply.status, 200) << target << ": " << reply.body;
@@ -199,12 +118,15 @@ std::string page_token(int port) {
 TEST(ViewLibraryAccess, AnImmutableLibraryWrittenByAnotherUserIsReadAgain) {
   if (geteuid() != 0 || access("/usr/bin/setpriv", X_OK) != 0) GTEST_SKIP() << "needs root and setpriv";
   const std::filesystem::path dir = scratch_dir("nobody");
-  const std::filesystem::path library = make_library(dir);
+  const std::filesystem::path library = make_walk_library(dir);
   // Root's folder and file, which nobody may read but not write; cleanly closed, so the viewer opens it immutable.
   std::filesystem::permissions(dir, std::filesystem::perms(0755));
   std::filesystem::permissions(library, std::filesystem::perms(0644));
   ASSERT_FALSE(std::filesystem::exists(library.string() + "-wal"));
-  NobodyViewer viewer(dir, library);
+  // As nobody (setpriv): root's library in root's folder, readable and not writable.
+  std::vector<std::string> as_nobody{"/usr/bin/setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups"};
+  for (const std::string& arg : view_command(library.string(), {"--port", "0"})) as_nobody.push_back(arg);
+  ViewProcess viewer(dir, as_nobody);
   const int port = viewer.port();
   ASSERT_GT(port, 0) << viewer.err();
   expect_takes(port, 1);

@@ -18,24 +18,12 @@
 #include "view/request_guard.h"
 #include "view/routes.h"
 #include "view/server.h"
+#include "view_process.h"
 
 namespace mw::testing {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// A library with one take (data/bvh/wspr/walk.bvh), made by the command.
-std::filesystem::path make_library(const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
-  const std::string library = (dir / "lib.db").string();
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--library", library, "init"},
-        {"--library", library, "import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"}}) {
-    const RunResult result = run_motionwave(args, dir);
-    EXPECT_EQ(result.status, 0) << result.err;
-  }
-  return library;
-}
 
 // A server running on its own thread until the object goes.
 class RunningServer {
@@ -64,7 +52,7 @@ class ServerGuardTest : public ::testing::Test {
   void SetUp() override {
     dir_ = std::filesystem::path(MW_TEST_TMP) / ("ServerGuardTest." + std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
-    library_ = make_library(dir_);
+    library_ = make_walk_library(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   view::ServerOptions options() const { return view::ServerOptions{library_, "127.0.0.1", 0}; }
@@ -258,7 +246,7 @@ TEST_F(ServerGuardTest, AReplacedLibraryIsLeftAlone) {
   const int port = server->port();
   ASSERT_EQ(http_get(port, "/api/takes").status, 200);
   // Another library moved over the served one, as `mv new.db lib.db` does.
-  const std::filesystem::path other = make_library(dir_ / "other");
+  const std::filesystem::path other = make_walk_library(dir_ / "other");
   std::filesystem::rename(other, library_);
   const auto before = std::filesystem::last_write_time(library_);
   const HttpReply read = http_get(port, "/api/takes");
