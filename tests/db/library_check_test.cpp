@@ -16,6 +16,16 @@
 namespace mw {
 namespace {
 
+// Opens the library at `path` again and returns check()'s problems.
+std::vector<CheckProblem> check_problems(const std::filesystem::path& path) {
+  auto library = Library::open(path, OpenMode::MustExist);
+  EXPECT_TRUE(library) << library.error().message;
+  if (!library) return {};
+  auto found = library->check();
+  EXPECT_TRUE(found) << found.error().message;
+  return found ? *found : std::vector<CheckProblem>{};
+}
+
 class CheckTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -29,15 +39,7 @@ class CheckTest : public ::testing::Test {
     ASSERT_TRUE(library.check().value().empty());
   }
 
-  // Reopens the library and returns check()'s problems.
-  std::vector<CheckProblem> problems() {
-    auto library = Library::open(path_, OpenMode::MustExist);
-    EXPECT_TRUE(library) << library.error().message;
-    if (!library) return {};
-    auto found = library->check();
-    EXPECT_TRUE(found) << found.error().message;
-    return found ? *found : std::vector<CheckProblem>{};
-  }
+  std::vector<CheckProblem> problems() { return check_problems(path_); }
 
   static bool mentions(const std::vector<CheckProblem>& problems, int64_t take_id, std::string_view text) {
     return std::any_of(problems.begin(), problems.end(), [&](const CheckProblem& problem) {
@@ -195,14 +197,7 @@ class CheckDamageTest : public ::testing::Test {
     ASSERT_TRUE(library.check().value().empty()) << describe(library.check().value());
   }
 
-  std::vector<CheckProblem> problems() {
-    auto library = Library::open(path_, OpenMode::MustExist);
-    EXPECT_TRUE(library) << library.error().message;
-    if (!library) return {};
-    auto found = library->check();
-    EXPECT_TRUE(found) << found.error().message;
-    return found ? *found : std::vector<CheckProblem>{};
-  }
+  std::vector<CheckProblem> problems() { return check_problems(path_); }
 
   static bool has(const std::vector<CheckProblem>& problems, int64_t take_id, std::string_view what) {
     return std::any_of(problems.begin(), problems.end(),

@@ -234,6 +234,14 @@ class RawDatabase {
   sqlite3* db_ = nullptr;
 };
 
+// What the migrations of `list` {1, 2 "era", 3 "broken"} give: version 3 failed, named with its summary.
+void expect_broken_third(const Status& status) {
+  ASSERT_FALSE(status);
+  EXPECT_NE(status.error().message.find("migrating to schema version 3 (broken): something went wrong"),
+            std::string::npos)
+      << status.error().message;
+}
+
 // A file that has a version gets each further migration in its own transaction.
 TEST(Migration, EachMigrationIsOneTransaction) {
   const auto path = temp_library_path();
@@ -246,11 +254,7 @@ TEST(Migration, EachMigrationIsOneTransaction) {
   ASSERT_EQ(raw_user_version(path), 1);
   {
     RawDatabase db(path);
-    const Status status = impl::run_migrations(db.get(), list);
-    ASSERT_FALSE(status);
-    EXPECT_NE(status.error().message.find("migrating to schema version 3 (broken): something went wrong"),
-              std::string::npos)
-        << status.error().message;
+    expect_broken_third(impl::run_migrations(db.get(), list));
   }
   // Versions 1 and 2 stay; version 3's half-made table was rolled back.
   EXPECT_EQ(raw_user_version(path), 2);
@@ -278,11 +282,7 @@ TEST(Migration, AFreshFileIsMigratedInOneTransaction) {
   const impl::Migration list[] = {impl::migrations()[0], {2, "era", &add_era_column}, {3, "broken", &half_then_fail}};
   {
     RawDatabase db(path);
-    const Status status = impl::run_migrations(db.get(), list);
-    ASSERT_FALSE(status);
-    EXPECT_NE(status.error().message.find("migrating to schema version 3 (broken): something went wrong"),
-              std::string::npos)
-        << status.error().message;
+    expect_broken_third(impl::run_migrations(db.get(), list));
   }
   EXPECT_EQ(raw_user_version(path), 0);
   EXPECT_NE(test::raw_sql_error(path, "SELECT count(*) FROM take"), "");
