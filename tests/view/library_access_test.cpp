@@ -115,9 +115,29 @@ std::string page_token(int port) {
   return page.substr(begin, page.find('"', begin) - begin);
 }
 
+// A fresh folder in the system's temporary folder (which every user may reach, where the build tree's folders may
+// not be), removed with the object.
+class ReachableFolder {
+ public:
+  ReachableFolder() {
+    std::string name = (std::filesystem::temp_directory_path() / "mw-view-access-XXXXXX").string();
+    if (mkdtemp(name.data()) != nullptr) path_ = name;
+  }
+  ~ReachableFolder() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 TEST(ViewLibraryAccess, AnImmutableLibraryWrittenByAnotherUserIsReadAgain) {
   if (geteuid() != 0 || access("/usr/bin/setpriv", X_OK) != 0) GTEST_SKIP() << "needs root and setpriv";
-  const std::filesystem::path dir = scratch_dir("nobody");
+  const ReachableFolder folder;
+  ASSERT_FALSE(folder.path().empty());
+  const std::filesystem::path dir = folder.path();
   const std::filesystem::path library = make_walk_library(dir);
   // Root's folder and file, which nobody may read but not write; cleanly closed, so the viewer opens it immutable.
   std::filesystem::permissions(dir, std::filesystem::perms(0755));
@@ -125,6 +145,9 @@ TEST(ViewLibraryAccess, AnImmutableLibraryWrittenByAnotherUserIsReadAgain) {
   ASSERT_FALSE(std::filesystem::exists(library.string() + "-wal"));
   // As nobody (setpriv): root's library in root's folder, readable and not writable.
   std::vector<std::string> as_nobody{"/usr/bin/setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups"};
+  const std::string reach =
+      "/usr/bin/setpriv --reuid=nobody --regid=nogroup --clear-groups test -r " + library.string();
+  if (std::system(reach.c_str()) != 0) GTEST_SKIP() << "nobody cannot reach " << library;
   for (const std::string& arg : view_command(library.string(), {"--port", "0"})) as_nobody.push_back(arg);
   ViewProcess viewer(dir, as_nobody);
   const int port = viewer.port();
