@@ -244,10 +244,13 @@ struct ExportScoreCommand {
   bool force = false;
 };
 
-// The score that stands for the item, by the rule the viewer and compose follow (workflow::find_item_score): a
-// clip's own score, else its take's cut to the clip, which a note on standard error says.
+// The score that stands for the item, by the rule the viewer and compose follow (workflow::find_item_score): its
+// own score, else (a clip) its take's cut to the clip, which a note on standard error says.
 Result<Score> stored_score(const Context& context, const Library& library, const workflow::LibraryItem& resolved,
                            const Target& target) {
+  auto own = workflow::load_own_score(library, resolved);
+  if (!own) return own.error();
+  if (own->has_value()) return std::move(**own);
   auto score = workflow::find_item_score(library, resolved);
   if (!score) return score.error();
   const std::string named = target.kind + " " + target.id;
@@ -260,14 +263,11 @@ Result<Score> stored_score(const Context& context, const Library& library, const
                  ErrorKind::NotFound};
   }
   if (resolved.owner.kind == ScoreOwner::Kind::Clip) {
-    auto own = library.load_score(resolved.owner);
-    if (own && !own->has_value()) {
-      char span[64];
-      std::snprintf(span, sizeof span, "%.2f to %.2f s", resolved.frames.begin_s(resolved.frame_rate),
-                    resolved.frames.end_s(resolved.frame_rate));
-      context.error("note: " + named + " has no score of its own; this is its take " +
-                    std::to_string(resolved.take_id) + "'s score cut to the clip (" + span + " of the take)");
-    }
+    char span[64];
+    std::snprintf(span, sizeof span, "%.2f to %.2f s", resolved.frames.begin_s(resolved.frame_rate),
+                  resolved.frames.end_s(resolved.frame_rate));
+    context.error("note: " + named + " has no score of its own; this is its take " + std::to_string(resolved.take_id) +
+                  "'s score cut to the clip (" + span + " of the take)");
   }
   return std::move(**score);
 }
@@ -400,11 +400,13 @@ int run_render(const Context& context, const RenderCommand& command) {
   options.bars_per_column = command.bars_per_column;
   // Too large a picture is refused before anything is drawn: rsvg-convert held 981 MB for 22 s on a 100,000-bar
   // score before it failed.
-  if (const StaffSize size = staff_size(*score, options);
-      format == "png" && workflow::png_size_problem(size.width_px, size.height_px)) {
-    context.error("laban render: " + *workflow::png_size_problem(size.width_px, size.height_px) +
-                  ": render part of the score (--from, --to), more bars a column (--bars-per-column) or an SVG");
-    return kExitFailure;
+  if (format == "png") {
+    const StaffSize size = staff_size(*score, options);
+    if (const auto too_large = workflow::png_size_problem(size.width_px, size.height_px)) {
+      context.error("laban render: " + *too_large +
+                    ": render part of the score (--from, --to), more bars a column (--bars-per-column) or an SVG");
+      return kExitFailure;
+    }
   }
   RenderSummary drawn;
   const std::string svg = render_svg(*score, options, &drawn);

@@ -322,7 +322,8 @@ Status check_search_rows(sqlite3* db, Problems& problems) {
   return {};
 }
 
-// Every score decodes and validates, its symbol rows are the document's symbols, and its owner exists.
+// Every score decodes (read_native_json validates it too), its symbol rows are the document's symbols, and its owner
+// exists.
 Status check_scores(sqlite3* db, Problems& problems) {
   MW_TRY(for_each_row(
       db,
@@ -335,7 +336,6 @@ Status check_scores(sqlite3* db, Problems& problems) {
           problems.add(s.int64(1), label + " does not decode: " + score.error().message);
           return;
         }
-        if (auto valid = validate_score(*score); !valid) problems.add(s.int64(1), label + ": " + valid.error().message);
         const int64_t symbols = static_cast<int64_t>(score->symbols.size());
         if (symbols != s.int64(3) || symbols != s.int64(4)) {
           problems.add(s.int64(1), label + ": " + std::to_string(symbols) + " symbols in the document, " + s.text(3) +
@@ -370,14 +370,11 @@ Status check_bodies(sqlite3* db, Problems& problems) {
   return hashing;
 }
 
-// A pinned step's score (what replaying the composition reads) decodes and validates.
+// A pinned step's score (what replaying the composition reads) decodes (read_native_json validates it too).
 void check_pinned_score(const CompositionSource& source, const std::string& where, Problems& problems) {
   if (!source.score_json) return;
-  auto score = read_native_json(*source.score_json, "the pinned score");
-  if (!score) {
+  if (auto score = read_native_json(*source.score_json, "the pinned score"); !score) {
     problems.add(source.take_id, where + score.error().message);
-  } else if (auto valid = validate_score(*score); !valid) {
-    problems.add(source.take_id, where + "the pinned score: " + valid.error().message);
   }
 }
 
