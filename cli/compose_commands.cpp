@@ -1,4 +1,4 @@
-// `motionwave compose REF_A REF_B`, `motionwave compose --recipe FILE`, `motionwave compose next REF`.
+// `motionwave compose REF REF ...`, `motionwave compose --recipe FILE`, `motionwave compose next REF`.
 // The algorithms are in compose/; this file resolves references, calls them and prints.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -92,14 +92,15 @@ std::vector<std::string> command_join_names() {
   return names;
 }
 
-// The recipe the command line asks for: a stored composition's, a recipe file, or REF_A REF_B with the join
-// options. Prints the error and sets `status` on failure.
+// The recipe the command line asks for: a stored composition's, a recipe file, or REF REF ... with the join
+// options (each reference joined to the one before with the same settings). Prints the error and sets `status` on
+// failure.
 std::optional<Recipe> requested_recipe(const Context& context, const ComposeOptions& options, int& status) {
   status = kExitUsage;
   if (options.stored) return options.stored->recipe;
   if (!options.recipe.empty()) {
     if (!options.refs.empty()) {
-      context.error("compose: give either REF_A REF_B or --recipe FILE, not both");
+      context.error("compose: give either REF REF ... or --recipe FILE, not both");
       return std::nullopt;
     }
     status = kExitFailure;
@@ -111,8 +112,10 @@ std::optional<Recipe> requested_recipe(const Context& context, const ComposeOpti
     }
     return std::move(*read);
   }
-  if (options.refs.size() != 2) {
-    context.error("compose: needs REF_A and REF_B (or --recipe FILE); see 'motionwave help compose'");
+  if (options.refs.size() < 2) {
+    context.error(
+        "compose: needs two or more references, REF REF ... (or --recipe FILE); see 'motionwave help "
+        "compose'");
     return std::nullopt;
   }
   auto settings = join_settings(options);
@@ -120,7 +123,7 @@ std::optional<Recipe> requested_recipe(const Context& context, const ComposeOpti
     context.error("compose: " + settings.error().message);
     return std::nullopt;
   }
-  return workflow::recipe_of_pair(options.refs[0], options.refs[1], *settings);
+  return workflow::recipe_of_refs(options.refs, *settings);
 }
 
 // --out and --score-out, opened and written but not yet published (cli/output_file.h). Prints the error and
@@ -190,7 +193,7 @@ void print_compose_json(const Context& context, const ComposeOptions& options, c
                         std::optional<int64_t> saved) {
   const Composition& composition = composed.composition;
   nlohmann::ordered_json document;
-  if (options.recipe.empty() && !options.stored) {
+  if (options.recipe.empty() && !options.stored && options.refs.size() == 2) {
     document = to_json(composition.joins.front());
     document.erase("clip");
     document.erase("pairs_evaluated");
@@ -245,6 +248,12 @@ void print_compose_text(const Context& context, const ComposeOptions& options, c
                     s.source_foot_sliding_m, s.root_spin_rad, s.joint_acceleration_peak_rad_s2,
                     s.source_joint_acceleration_rad_s2);
       out << line;
+      const std::vector<std::string> misses = seam_target_misses(s);
+      if (!misses.empty()) {
+        std::string joined;
+        for (const std::string& miss : misses) joined += (joined.empty() ? "" : ", ") + miss;
+        out << "  over the seam targets (docs/composition.md): " << joined << '\n';
+      }
     }
   }
   out << composition.motion.frame_count << " frames at " << composition.motion.frame_rate << " fps";
@@ -312,6 +321,9 @@ void print_next(const Context& context, const std::string& ref, const workflow::
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
     for (const workflow::RankedClip& r : next.ranked) {
       list.push_back({{"ref", r.ref},
+                      {"take", r.take_id},
+                      {"label", r.label},
+                      {"retargeted", r.retargeted},
                       {"join", {{"a_frame", r.candidate.join.a_frame}, {"b_frame", r.candidate.join.b_frame}}},
                       {"distance_m2", r.candidate.end_poses.distance_m2},
                       {"yaw_rad", r.candidate.end_poses.alignment.yaw_rad}});
@@ -320,16 +332,20 @@ void print_next(const Context& context, const std::string& ref, const workflow::
     return;
   }
   std::ostream& out = *context.out;
-  out << "  rank  ref              a_frame  b_frame  distance (m^2)\n";
+  out << "  rank  ref              take  a_frame  b_frame  distance (m^2)  label\n";
+  int retargeted = 0;
   for (size_t k = 0; k < next.ranked.size(); ++k) {
     const workflow::RankedClip& r = next.ranked[k];
     char line[256];
-    std::snprintf(line, sizeof line, "  %4zu  %-16.16s %7d  %7d  %.6g\n", k + 1, r.ref.c_str(),
-                  r.candidate.join.a_frame, r.candidate.join.b_frame, r.candidate.end_poses.distance_m2);
-    out << line;
+    std::snprintf(line, sizeof line, "  %4zu  %-16.16s %4lld  %7d  %7d  %-14.6g  ", k + 1, r.ref.c_str(),
+                  static_cast<long long>(r.take_id), r.candidate.join.a_frame, r.candidate.join.b_frame,
+                  r.candidate.end_poses.distance_m2);
+    out << line << r.label << (r.retargeted ? " (retargeted)" : "") << '\n';
+    retargeted += r.retargeted ? 1 : 0;
   }
   out << next.ranked.size() << " candidate" << (next.ranked.size() == 1 ? "" : "s");
-  if (next.skipped > 0) out << " (" << next.skipped << " of another skeleton or too short left out)";
+  if (retargeted > 0) out << ", " << retargeted << " of another skeleton (compared on the standard skeleton)";
+  if (next.skipped > 0) out << " (" << next.skipped << " too short left out)";
   out << '\n';
 }
 
@@ -380,9 +396,10 @@ int export_composition(const Context& context, int64_t composition_id, const std
 void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
   auto options = std::make_shared<ComposeOptions>();
   auto next_options = std::make_shared<NextOptions>();
-  CLI::App* composer = app.add_subcommand("compose", "Join two clips (or a recipe of clips) into one dance");
-  composer->add_option("refs", options->refs, "REF_A REF_B: clip:ID, take:ID, take:ID:BEGIN-END or a motion file")
-      ->expected(0, 2);
+  CLI::App* composer =
+      app.add_subcommand("compose", "Join two or more clips (or a recipe of clips) into one dance, in order");
+  composer->add_option("refs", options->refs, "REF REF ...: clip:ID, take:ID, take:ID:BEGIN-END or a motion file")
+      ->expected(0, -1);
   composer->add_option("--policy", options->policy, "Interpolation policy: add, front or back (paper, section 6.4)")
       ->check(CLI::IsMember(policy_names()))
       ->capture_default_str();
@@ -422,6 +439,7 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands) {
   composer->footer(
       "Examples:\n"
       "  motionwave compose clip:3 clip:7 --out dance.bvh --score-out dance.json\n"
+      "  motionwave compose clip:3 clip:7 clip:12 clip:4 --policy front --save \"four parts\"\n"
       "  motionwave compose data/bvh/cmu05/005_02.bvh data/bvh/cmu05/005_06.bvh --policy back --frames 20 --json\n"
       "  motionwave compose take:1:0-240 take:2 --join end --root-motion carry --report\n"
       "  motionwave compose a.bvh b.bvh --blend linear --feet free --report --json\n"

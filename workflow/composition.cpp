@@ -46,10 +46,9 @@ Result<SourceClip> read_pinned_source(const Library& library, const CompositionS
 
 }  // namespace
 
-Recipe recipe_of_pair(std::string_view a, std::string_view b, const JoinSettings& settings) {
+Recipe recipe_of_refs(const std::vector<std::string>& refs, const JoinSettings& settings) {
   Recipe recipe;
-  recipe.steps.push_back({std::string(a), "", {}});
-  recipe.steps.push_back({std::string(b), "", settings});
+  for (const std::string& ref : refs) recipe.steps.push_back({ref, "", settings});
   return recipe;
 }
 

@@ -22,8 +22,9 @@ struct ComposedRecipe {
   std::string retarget_note;  // why and how the sources were retargeted; empty when they share a rig
 };
 
-// The recipe of two references joined with `settings` (what `compose REF_A REF_B` makes).
-Recipe recipe_of_pair(std::string_view a, std::string_view b, const JoinSettings& settings);
+// The recipe of two or more references in order, each joined to the one before with `settings` (what
+// `compose REF REF REF ...` makes).
+Recipe recipe_of_refs(const std::vector<std::string>& refs, const JoinSettings& settings);
 
 // What a composed score is called: "composition: clip:3 + clip:7", or with the recipe's title
 // "composition: phrase (clip:3 + clip:7)".

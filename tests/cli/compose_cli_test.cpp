@@ -120,13 +120,52 @@ TEST_F(ComposeCli, ComposesARecipeAndPinsIt) {
   EXPECT_EQ(*first, *second);
 }
 
+// `compose REF REF REF REF`: every reference joined to the one before with the command's settings, as the recipe of
+// those four steps composes them.
+TEST_F(ComposeCli, ComposesFourReferencesInOrderAsTheirRecipeDoes) {
+  const std::string c = data_path("bvh/cmu05/005_11.bvh").string();
+  const json report =
+      run_json({"compose", a_, b_, c, a_, "--policy", "front", "--frames", "8", "--report", "--out", "four.bvh"});
+  EXPECT_EQ(report["clips"], 4);
+  ASSERT_EQ(report["joins"].size(), 3u);
+  for (const json& join : report["joins"]) {
+    EXPECT_EQ(join["policy"], "front") << join.dump();
+    EXPECT_EQ(join["frames"], 8) << join.dump();
+    ASSERT_TRUE(join["seam"]["over_targets"].is_array()) << join.dump();
+  }
+  EXPECT_EQ(report["joins"][1]["clip"], "005_11.bvh");
+  write(dir_ / "four.json", R"({"format": "motionwave-recipe", "version": 2, "clips": [{"ref": ")" + a_ +
+                                R"("}, {"ref": ")" + b_ + R"(", "join": {"policy": "front", "frames": 8}}, {"ref": ")" +
+                                c + R"(", "join": {"policy": "front", "frames": 8}}, {"ref": ")" + a_ +
+                                R"(", "join": {"policy": "front", "frames": 8}}]})");
+  const json recipe = run_json({"compose", "--recipe", "four.json", "--out", "recipe.bvh"});
+  EXPECT_EQ(recipe["output_frames"], report["output_frames"]);
+  auto from_refs = read_file_bytes(dir_ / "four.bvh"), from_recipe = read_file_bytes(dir_ / "recipe.bvh");
+  ASSERT_TRUE(from_refs.ok() && from_recipe.ok());
+  EXPECT_EQ(*from_refs, *from_recipe);
+  const RunResult text = run({"compose", a_, b_, c, "--report"});
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("join 2: add policy"), std::string::npos) << text.out;
+}
+
 TEST_F(ComposeCli, NextRanksTheLibrarysClips) {
   ASSERT_EQ(run({"init"}).status, 0);
   ASSERT_EQ(run({"import", data_path("bvh/cmu05").string()}).status, 0);
   ASSERT_EQ(run({"import", data_path("bvh/wspr/walk.bvh").string()}).status, 0);
   const json report = run_json({"compose", "next", "take:1", "-k", "2"});
   ASSERT_EQ(report["next"].size(), 2u);
-  EXPECT_EQ(report["skipped"], 1);  // walk.bvh is another skeleton
+  EXPECT_EQ(report["skipped"], 0);  // walk.bvh, another skeleton, is offered too, retargeted
+  for (const json& next : report["next"]) {
+    EXPECT_GT(next["take"].get<int>(), 1) << next.dump();
+    EXPECT_FALSE(next["label"].get<std::string>().empty()) << next.dump();
+  }
+  const json every = run_json({"compose", "next", "take:1", "-k", "50"});
+  const auto walk = std::find_if(every["next"].begin(), every["next"].end(),
+                                 [](const json& next) { return next["label"] == "walk.bvh"; });
+  ASSERT_NE(walk, every["next"].end()) << every.dump();
+  EXPECT_TRUE((*walk)["retargeted"].get<bool>());
+  const RunResult text = run({"compose", "next", "take:1", "-k", "50"});
+  EXPECT_NE(text.out.find("walk.bvh (retargeted)"), std::string::npos) << text.out;
   EXPECT_LE(report["next"][0]["distance_m2"].get<double>(), report["next"][1]["distance_m2"].get<double>());
   EXPECT_NE(report["next"][0]["ref"], "take:1");
   const RunResult take_range = run({"compose", "take:1:0-200", "take:2", "--join", "end"});
@@ -139,7 +178,7 @@ TEST_F(ComposeCli, FailsWithOneClearLine) {
     EXPECT_EQ(result.status, status) << result.err;
     EXPECT_NE(result.err.find(message), std::string::npos) << result.err;
   };
-  expect_failure({"compose", a_}, 2, "needs REF_A and REF_B");
+  expect_failure({"compose", a_}, 2, "needs two or more references");
   expect_failure({"compose", a_, b_, "--policy", "mix"}, 2, "policy");
   expect_failure({"compose", a_, "missing.bvh"}, 1, "missing.bvh");
   // Two rigs are no longer an error: both are retargeted onto the standard skeleton, and the user is told.

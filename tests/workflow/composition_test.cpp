@@ -31,7 +31,7 @@ TEST_F(CompositionTest, ASavedCompositionReplaysToTheSameMotion) {
   JoinSettings settings;
   settings.join = JoinMode::End;
   const Recipe recipe =
-      recipe_of_pair("take:" + std::to_string(a_) + ":0-240", "take:" + std::to_string(b_) + ":0-240", settings);
+      recipe_of_refs({"take:" + std::to_string(a_) + ":0-240", "take:" + std::to_string(b_) + ":0-240"}, settings);
   auto composed = compose_recipe(recipe, access_);
   ASSERT_TRUE(composed.ok()) << composed.error().message;
   ASSERT_EQ(composed->clips.size(), 2u);
@@ -54,7 +54,7 @@ TEST_F(CompositionTest, ASavedCompositionReplaysToTheSameMotion) {
 
   // A file reference cannot be stored: it may change or vanish.
   const Recipe with_file =
-      recipe_of_pair(mw::testing::data_path("bvh/cmu05/005_02.bvh").string(), "take:" + std::to_string(b_), settings);
+      recipe_of_refs({mw::testing::data_path("bvh/cmu05/005_02.bvh").string(), "take:" + std::to_string(b_)}, settings);
   EXPECT_FALSE(save_composed_recipe(*library_, "file", with_file, composed->composition).ok());
   EXPECT_FALSE(load_composition_recipe(*library_, 999).ok());
 }
@@ -67,7 +67,7 @@ TEST_F(CompositionTest, APinnedCompositionOutlivesItsClips) {
   JoinSettings settings;
   settings.join = JoinMode::End;
   const Recipe recipe =
-      recipe_of_pair("clip:" + std::to_string(clips->ids[0]), "clip:" + std::to_string(clips->ids[1]), settings);
+      recipe_of_refs({"clip:" + std::to_string(clips->ids[0]), "clip:" + std::to_string(clips->ids[1])}, settings);
   auto composed = compose_recipe(recipe, access_);
   ASSERT_TRUE(composed.ok()) << composed.error().message;
   auto id = save_composed_recipe(*library_, "clips", recipe, composed->composition);
@@ -111,7 +111,7 @@ TEST_F(CompositionTest, EncodesTheComposedMotionAsBvhAndOnABody) {
   JoinSettings settings;
   settings.join = JoinMode::End;
   auto composed = compose_recipe(
-      recipe_of_pair("take:" + std::to_string(a_) + ":0-120", "take:" + std::to_string(b_) + ":0-120", settings),
+      recipe_of_refs({"take:" + std::to_string(a_) + ":0-120", "take:" + std::to_string(b_) + ":0-120"}, settings),
       access_);
   ASSERT_TRUE(composed.ok()) << composed.error().message;
   const Composition& c = composed->composition;
@@ -129,7 +129,7 @@ TEST_F(CompositionTest, EncodesTheComposedMotionAsBvhAndOnABody) {
 }
 
 TEST(CompositionTitle, SaysWhatTheScoreIs) {
-  Recipe recipe = recipe_of_pair("clip:3", "clip:7", JoinSettings{});
+  Recipe recipe = recipe_of_refs({"clip:3", "clip:7"}, JoinSettings{});
   EXPECT_EQ(composition_title(recipe), "composition: clip:3 + clip:7");
   recipe.title = "phrase";
   EXPECT_EQ(composition_title(recipe), "composition: phrase (clip:3 + clip:7)");

@@ -1,5 +1,6 @@
 // Ranking what could follow a clip (`compose next`): every clip and clipless take that does not share the
-// reference's frames, by the window distance of its best join, at most k, those of another rig or too short skipped.
+// reference's frames, by the window distance of its best join, at most k, those too short skipped and those of
+// another rig compared on the standard skeleton, as compose joins them.
 #include "workflow/next_clips.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <algorithm>
 
 #include "workflow/clip_source.h"
+#include "workflow/motion_encoding.h"
 #include "workflow/suite_library.h"
 #include "workflow/workflow_test_support.h"
 
@@ -83,9 +85,9 @@ TEST_F(NextClipsTest, RanksEveryCandidateByItsBestJoinLeavingOutWhatSharesItsFra
   const SourceClip a = source(clip(first_));
   auto next = rank_next_clips(a, clip(first_), *library_, quick(), 10);
   ASSERT_TRUE(next.ok()) << next.error().message;
-  // Neither the clip itself nor the middle clip (sharing frames 150-200); 131_03 is of another rig: skipped.
-  EXPECT_EQ(sorted(refs_of(*next)), sorted({clip(last_), clip(tiny_), clip(rest_), take(other_)}));
-  EXPECT_EQ(next->skipped, 1);
+  // Neither the clip itself nor the middle clip (sharing frames 150-200); 131_03, of another rig, retargeted.
+  EXPECT_EQ(sorted(refs_of(*next)), sorted({clip(last_), clip(tiny_), clip(rest_), take(other_), take(hop_)}));
+  EXPECT_EQ(next->skipped, 0);
   JoinSettings best = quick();
   best.join = JoinMode::Best;
   for (size_t k = 0; k < next->ranked.size(); ++k) {
@@ -93,8 +95,27 @@ TEST_F(NextClipsTest, RanksEveryCandidateByItsBestJoinLeavingOutWhatSharesItsFra
     if (k > 0) {
       EXPECT_LE(next->ranked[k - 1].candidate.end_poses.distance_m2, ranked.candidate.end_poses.distance_m2);
     }
-    // Each candidate is the search's best join of it after A.
-    auto direct = find_best_join(a, source(ranked.ref), best);
+    // Each candidate is named by its take and label, and is the search's best join of it after A (both on the
+    // standard skeleton for 131_03, another rig).
+    EXPECT_EQ(ranked.retargeted, ranked.ref == take(hop_)) << ranked.ref;
+    const bool of_short = ranked.ref == clip(tiny_) || ranked.ref == clip(rest_);
+    const int64_t take_id = ranked.ref == take(hop_)     ? hop_
+                            : ranked.ref == take(other_) ? other_
+                            : of_short                   ? short_
+                                                         : dance_;
+    EXPECT_EQ(ranked.take_id, take_id) << ranked.ref;
+    if (ranked.ref.rfind("take:", 0) == 0) {
+      EXPECT_FALSE(ranked.label.empty()) << ranked.ref;
+    }
+    SourceClip b = source(ranked.ref);
+    SourceClip joined_a = a;
+    if (ranked.retargeted) {
+      std::vector<SourceClip> pair{a, std::move(b)};
+      ASSERT_TRUE(retarget_mixed_rigs(pair).ok());
+      joined_a = pair[0];
+      b = pair[1];
+    }
+    auto direct = find_best_join(joined_a, b, best);
     ASSERT_TRUE(direct.ok()) << ranked.ref << ": " << direct.error().message;
     EXPECT_EQ(ranked.candidate.join, direct->join) << ranked.ref;
     EXPECT_EQ(ranked.candidate.end_poses.distance_m2, direct->end_poses.distance_m2) << ranked.ref;
@@ -109,7 +130,7 @@ TEST_F(NextClipsTest, TheJoinIsAlwaysSearchedAndKBoundsTheList) {
   auto searched = rank_next_clips(a, clip(middle_), *library_, quick(), 10);
   ASSERT_TRUE(searched.ok()) << searched.error().message;
   // The middle clip (150-350) shares frames with the first and the last starts where it ends.
-  EXPECT_EQ(sorted(refs_of(*searched)), sorted({clip(last_), clip(tiny_), clip(rest_), take(other_)}));
+  EXPECT_EQ(sorted(refs_of(*searched)), sorted({clip(last_), clip(tiny_), clip(rest_), take(other_), take(hop_)}));
   JoinSettings end = quick();
   end.join = JoinMode::End;  // forced to best: the same ranking
   auto at_end = rank_next_clips(a, clip(middle_), *library_, end, 10);
@@ -137,9 +158,9 @@ TEST_F(NextClipsTest, ACandidateTooShortForTheTransitionIsSkipped) {
   const SourceClip a = source(clip(last_));
   auto next = rank_next_clips(a, clip(last_), *library_, back, 10);
   ASSERT_TRUE(next.ok()) << next.error().message;
-  // The 10-frame clip and 131_03 are skipped; the first and middle clips may follow the last.
-  EXPECT_EQ(sorted(refs_of(*next)), sorted({clip(first_), clip(middle_), clip(rest_), take(other_)}));
-  EXPECT_EQ(next->skipped, 2);
+  // The 10-frame clip is skipped; the first and middle clips may follow the last, and 131_03, retargeted.
+  EXPECT_EQ(sorted(refs_of(*next)), sorted({clip(first_), clip(middle_), clip(rest_), take(other_), take(hop_)}));
+  EXPECT_EQ(next->skipped, 1);
 }
 
 TEST_F(NextClipsTest, AFileSharesNoFramesAndABadReferenceFails) {
@@ -151,13 +172,13 @@ TEST_F(NextClipsTest, AFileSharesNoFramesAndABadReferenceFails) {
   a.motion = file->motion;
   auto next = rank_next_clips(a, "005_06.bvh", *library_, quick(), 3);
   ASSERT_TRUE(next.ok()) << next.error().message;
-  EXPECT_EQ(next->ranked.size(), 3u);  // of the six same-rig candidates, the best three
-  EXPECT_EQ(next->skipped, 1);
+  EXPECT_EQ(next->ranked.size(), 3u);  // of the seven candidates, the best three
+  EXPECT_EQ(next->skipped, 0);
   // The take the file was imported as is a candidate too: a file shares frames with nothing in the library.
   auto all = rank_next_clips(a, "005_06.bvh", *library_, quick(), 10);
   ASSERT_TRUE(all.ok()) << all.error().message;
   EXPECT_EQ(sorted(refs_of(*all)),
-            sorted({clip(first_), clip(middle_), clip(last_), clip(tiny_), clip(rest_), take(other_)}));
+            sorted({clip(first_), clip(middle_), clip(last_), clip(tiny_), clip(rest_), take(other_), take(hop_)}));
 
   auto malformed = rank_next_clips(a, "clip:0", *library_, quick(), 3);
   ASSERT_FALSE(malformed.ok());
