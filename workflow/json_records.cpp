@@ -116,6 +116,7 @@ nlohmann::ordered_json to_json(const JoinReport& join) {
 nlohmann::ordered_json to_json(const SeamQuality& seam) {
   nlohmann::ordered_json out;
   for (const SeamField& field : seam_report_fields(seam)) out[std::string(field.name)] = field.value;
+  out["over_targets"] = seam_target_misses(seam);
   return out;
 }
 

@@ -281,9 +281,10 @@ TEST(JsonRecords, ASeamHasTheReportsFieldsByName) {
   seam.source_joint_acceleration_rad_s2 = 20.0;
   const Json json = printed(to_json(seam));
   const std::vector<SeamField> fields = seam_report_fields(seam);
-  ASSERT_EQ(json.size(), fields.size());
+  ASSERT_EQ(json.size(), fields.size() + 1);  // and the targets missed, last
   size_t k = 0;
   for (const auto& [key, value] : json.items()) {
+    if (key == "over_targets") break;
     EXPECT_EQ(key, fields[k].name);
     EXPECT_EQ(value.get<double>(), fields[k].value) << key;
     ++k;
@@ -291,6 +292,14 @@ TEST(JsonRecords, ASeamHasTheReportsFieldsByName) {
   EXPECT_EQ(json["velocity_jump_m_s"].get<double>(), 1.5);
   EXPECT_EQ(json["velocity_jump_ratio"].get<double>(), 3.0);
   EXPECT_EQ(json["root_spin_rad"].get<double>(), 0.25);
+  // Ratio 3 over 1.5 and a spin of 0.25 rad miss their targets; 0.02 m of sliding is within the sources' + 0.05.
+  EXPECT_EQ(json["over_targets"], Json::array({"velocity_jump_ratio 3 over 1.5", "root_spin_rad 0.25 over 0.01"}));
+  seam.velocity_jump_ratio = 1.2;
+  seam.root_spin_rad = 0.001;
+  seam.foot_sliding_m = 0.07;
+  EXPECT_EQ(seam_target_misses(seam), std::vector<std::string>({"foot_sliding_m 0.07 over 0.06"}));
+  seam.foot_sliding_m = 0.05;
+  EXPECT_TRUE(seam_target_misses(seam).empty());
 }
 
 }  // namespace
