@@ -111,8 +111,9 @@ class LibraryApi {
   // Bytes held by the motion cache now (motions, replies), for tests.
   std::pair<size_t, size_t> cache_bytes();
 
-  // Moments like frame `frame` of the take or clip, from the library's pose index (built by motionwave index
-  // build; loaded on first use and kept). view/api_query.cpp.
+  // Moments like frame `frame` of the take, clip, composition or compose result, from the library's pose index
+  // (built by motionwave index build; loaded on first use and kept); a composed frame's pose is measured on the
+  // composed motion. view/api_query.cpp.
   Reply pose_query(OwnerKind kind, std::string_view id_text, std::string_view frame_text, std::string_view k_text);
   // Spans of the stored scores where the Laban query holds, best first (laban/query.h).
   Reply laban_query(const std::string& text, std::string_view within_text);
@@ -157,6 +158,9 @@ class LibraryApi {
   // The library opened for writing for one save (Forbidden when the viewer's user cannot write it).
   Result<Library> open_for_saving();
   Result<LoadedMotion> load(OwnerKind kind, int64_t id);
+  // Under mutex_: the pose index, opened on first use (NotFound when the library has none).
+  Status open_pose_index();
+  Reply composed_pose_query(OwnerKind kind, int64_t id, int frame, const PoseQueryOptions& options);
 
   std::mutex mutex_;
   Library library_;

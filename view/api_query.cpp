@@ -1,9 +1,12 @@
 // The viewer's queries: "find moments like this pose" (the pose index) and the Laban query box (stored scores).
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "index/pose_features.h"
 #include "index/pose_index_store.h"
 #include "laban/query.h"
+#include "motion/motion_ops.h"
 #include "view/api.h"
 #include "view/impl/route.h"
 #include "workflow/json_records.h"
@@ -34,12 +37,18 @@ std::vector<Route> query_routes() {
   return {
       {"GET", "/api/query/pose", "/api/query/pose?take=1&frame=10",
        [](const RouteContext& c, const httplib::Request& req) {
-         const bool clip = req.has_param("clip");
-         const auto id = parameter(req, clip ? "clip" : "take");
-         const auto frame = parameter(req, "frame");
-         if (!id || !frame) return error_reply(400, "pose query needs ?take=ID (or clip=ID) and frame=N");
-         return c.api.pose_query(clip ? OwnerKind::Clip : OwnerKind::Take, *id, *frame,
-                                 parameter(req, "k").value_or(""));
+         static constexpr std::pair<const char*, OwnerKind> kOwners[] = {{"take", OwnerKind::Take},
+                                                                         {"clip", OwnerKind::Clip},
+                                                                         {"composition", OwnerKind::Composition},
+                                                                         {"result", OwnerKind::Result}};
+         for (const auto& [name, kind] : kOwners) {
+           const auto id = parameter(req, name);
+           const auto frame = parameter(req, "frame");
+           if (!id) continue;
+           if (!frame) break;
+           return c.api.pose_query(kind, *id, *frame, parameter(req, "k").value_or(""));
+         }
+         return error_reply(400, "pose query needs ?take=ID (or clip=, composition= or result=ID) and frame=N");
        }},
       {"GET", "/api/query/laban", "/api/query/laban?q=support",
        [](const RouteContext& c, const httplib::Request& req) {
@@ -50,9 +59,56 @@ std::vector<Route> query_routes() {
   };
 }
 
+namespace {
+
+// The pose of frame `frame` of a composed motion as the index's rows are: its features (velocities from the frames
+// either side) normalised like them.
+Result<std::vector<float>> composed_pose(const ComposedMotion& composed, int frame, const PoseIndex& index) {
+  const int begin = std::max(0, frame - 1), end = std::min(composed.motion.frame_count, frame + 2);
+  MW_ASSIGN_OR_RETURN(const Motion window, extract_frames(composed.motion, begin, end));
+  MW_ASSIGN_OR_RETURN(const std::vector<float> raw,
+                      pose_features_compute(composed.skeleton, window, index.info().features));
+  const size_t count = static_cast<size_t>(index.features().feature_count);
+  return index.normalise(std::span<const float>(raw).subspan(static_cast<size_t>(frame - begin) * count, count));
+}
+
+}  // namespace
+
+// The pose index, opened the first time a query needs it.
+Status LibraryApi::open_pose_index() {
+  if (pose_index_) return {};
+  // The library as the pose index sees it, as the query commands make it (workflow/pose_library_view.h).
+  MW_ASSIGN_OR_RETURN(const auto view, workflow::pose_library_view(library_));
+  PoseIndexOpenOptions open;
+  open.rebuild = false;  // the viewer never writes the index; `motionwave index build` does
+  auto index = pose_index_open(view, open);
+  if (!index) return Error{index.error().message + " (run motionwave index build)", ErrorKind::NotFound};
+  pose_index_ = std::make_unique<PoseIndex>(std::move(*index));
+  return {};
+}
+
+// A pose query from a frame of a composition or a compose result: the frame's pose measured on the composed motion.
+Reply LibraryApi::composed_pose_query(OwnerKind kind, int64_t id, int frame, const PoseQueryOptions& options) {
+  auto composed = this->composed(kind, id);
+  if (!composed) return error_reply(http_status(composed.error().kind, 500), composed.error().message);
+  const std::string owner = kind == OwnerKind::Composition ? "composition" : "result";
+  const std::string name = owner + " " + std::to_string(id);
+  if (frame >= (*composed)->motion.frame_count)
+    return error_reply(404, name + " has no frame " + std::to_string(frame));
+  if (Status opened = open_pose_index(); !opened) {
+    return error_reply(http_status(opened.error().kind, 500), opened.error().message);
+  }
+  auto pose = composed_pose(**composed, frame, *pose_index_);
+  if (!pose) return error_reply(400, name + ": " + pose.error().message);
+  auto matches = pose_index_->query(*pose, options);
+  if (!matches) return error_reply(500, matches.error().message);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const PoseMatch& match : *matches) list.push_back(to_json(match));
+  return json_reply({{owner, id}, {"frame", frame}, {"matches", list}});
+}
+
 Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::string_view frame_text,
                              std::string_view k_text) {
-  if (kind == OwnerKind::Composition) return error_reply(400, "pose queries start from a take or a clip");
   const auto id = parse_positive_id(id_text);
   if (!id) return error_reply(400, "'" + std::string(id_text) + "' is not an id (a positive whole number)");
   const auto frame = parse_number(frame_text);
@@ -63,6 +119,11 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
   if (!k || *k < 1 || *k > 1000 || *k != static_cast<int>(*k)) return error_reply(400, "k must be 1-1000");
   std::lock_guard lock(mutex_);
   check_cache_generation();  // a pose index loaded at another generation is dropped, and opened again below
+  PoseQueryOptions options;
+  options.k = static_cast<int>(*k);
+  if (kind == OwnerKind::Composition || kind == OwnerKind::Result) {
+    return composed_pose_query(kind, *id, static_cast<int>(*frame), options);
+  }
   int64_t take_id = *id;
   int take_frame = static_cast<int>(*frame);
   if (kind == OwnerKind::Clip) {
@@ -73,15 +134,8 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
     if (take_frame >= clip->end_frame)
       return error_reply(404, "clip " + std::to_string(*id) + " has no frame " + std::string(frame_text));
   }
-  if (!pose_index_) {
-    // The library as the pose index sees it, as the query commands make it (workflow/pose_library_view.h).
-    auto view = workflow::pose_library_view(library_);
-    if (!view) return error_reply(500, view.error().message);
-    PoseIndexOpenOptions open;
-    open.rebuild = false;  // the viewer never writes the index; `motionwave index build` does
-    auto index = pose_index_open(*view, open);
-    if (!index) return error_reply(404, index.error().message + " (run motionwave index build)");
-    pose_index_ = std::make_unique<PoseIndex>(std::move(*index));
+  if (Status opened = open_pose_index(); !opened) {
+    return error_reply(http_status(opened.error().kind, 500), opened.error().message);
   }
   const PoseTakeRows* take = pose_index_->features().find_take(take_id);
   if (!take) return error_reply(404, "take " + std::to_string(take_id) + " is not in the pose index");
@@ -90,8 +144,6 @@ Reply LibraryApi::pose_query(OwnerKind kind, std::string_view id_text, std::stri
   }
   const float* row = pose_index_->features().row(take->first_row + take_frame);
   const std::vector<float> pose(row, row + pose_index_->features().feature_count);
-  PoseQueryOptions options;
-  options.k = static_cast<int>(*k);
   auto matches = pose_index_->query(pose, options);
   if (!matches) return error_reply(500, matches.error().message);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();

@@ -11,6 +11,7 @@
 #include "body/retarget.h"
 #include "body/standard_skeleton.h"
 #include "cli/cli_support.h"
+#include "compose/composition.h"
 #include "db/library.h"
 #include "motion/kinematics.h"
 #include "view/http_get.h"
@@ -249,6 +250,69 @@ TEST_F(ViewApiTest, ComposesWithoutSavingAndTitlesTheScore) {
   const nlohmann::json score = json_of(get("/api/results/" + id + "/score.json"));
   EXPECT_EQ(score["title"], "composition: take:1:0-150 + take:1:180-344");
   expect_error("/api/results/" + id + "/score.png", 404);
+}
+
+// {"clips": [...]}: three parts, each join with its own settings over the top level's; each join's seam report with
+// the targets it misses; a pose query from a frame of the result.
+TEST_F(ViewApiTest, ComposesManyPartsEachJoinWithItsSettings) {
+  const std::string request = R"({"frames": 20, "clips": [{"ref": "take:1:0-100"},
+      {"ref": "take:1:120-220", "join": {"policy": "front"}},
+      {"ref": "take:1:240-344", "join": {"policy": "back", "frames": 10}}]})";
+  const HttpReply reply =
+      http_request(server_->port(), "POST", "/api/compose", request, page_headers(server_->port(), server_->token()));
+  ASSERT_EQ(reply.status, 200) << reply.body;
+  const nlohmann::json result = json_of(reply);
+  ASSERT_EQ(result["joins"].size(), 2u);
+  EXPECT_EQ(result["joins"][0]["policy"], "front");
+  EXPECT_EQ(result["joins"][0]["frames"], 20);
+  EXPECT_EQ(result["joins"][1]["policy"], "back");
+  EXPECT_EQ(result["joins"][1]["frames"], 10);
+  for (const nlohmann::json& join : result["joins"]) {
+    EXPECT_TRUE(join["seam"]["velocity_jump_ratio"].is_number()) << join.dump();
+    EXPECT_TRUE(join["seam"]["over_targets"].is_array()) << join.dump();
+  }
+  ASSERT_EQ(result["marks"].size(), 5u);
+  std::vector<std::string> kinds;
+  for (const nlohmann::json& mark : result["marks"]) kinds.push_back(mark["kind"]);
+  EXPECT_EQ(kinds, std::vector<std::string>({"a", "transition", "b", "transition", "a"}));
+  EXPECT_EQ(result["marks"][4]["part"], 2);
+  EXPECT_EQ(result["marks"][3]["join"], 1);
+  EXPECT_EQ(result["marks"][4]["label"], "C take:1:240-344");
+  EXPECT_EQ(result["name"], "take:1:0-100 then take:1:120-220 then take:1:240-344");
+
+  const std::string id = std::to_string(result["id"].get<int>());
+  const nlohmann::json pose = json_of(get("/api/query/pose?result=" + id + "&frame=10&k=3"));
+  EXPECT_EQ(pose["result"], result["id"]);
+  ASSERT_FALSE(pose["matches"].empty()) << pose.dump();
+  // Frame 10 of the result is frame 10 of take 1 (the first part, before any transition): itself comes first.
+  EXPECT_EQ(pose["matches"][0]["take"], 1);
+  EXPECT_NEAR(pose["matches"][0]["frame"].get<int>(), 10, 2);
+  expect_error("/api/query/pose?result=" + id + "&frame=100000", 404);
+  expect_error("/api/query/pose?result=999&frame=1", 404);
+
+  auto refused = [&](const std::string& body, const std::string& message) {
+    const HttpReply answer =
+        http_request(server_->port(), "POST", "/api/compose", body, page_headers(server_->port(), server_->token()));
+    EXPECT_EQ(answer.status, 400) << body;
+    EXPECT_NE(json_of(answer)["error"].get<std::string>().find(message), std::string::npos) << answer.body;
+  };
+  refused(R"({"clips": [{"ref": "take:1"}]})", "2 to 64 parts");
+  refused(R"({"a": "take:1", "clips": [{"ref": "take:1"}, {"ref": "take:1"}]})", "not both");
+  refused(R"({"clips": [{"ref": "take:1"}, {"ref": "take:1", "join": {"policy": "mix"}}]})", "clips[1].join.policy");
+  refused(R"({"clips": [{"ref": "take:1", "score": "x.json"}, {"ref": "take:1"}]})", "clips[0].score: unknown field");
+  refused(R"({"clips": [{"ref": "take:1"}, {"ref": "/etc/passwd"}]})", "is not a library reference");
+}
+
+// The page's compose panel starts from the command's defaults.
+TEST_F(ViewApiTest, ServesTheJoinDefaultsOfTheCommand) {
+  const nlohmann::json defaults = json_of(get("/api/compose/defaults"));
+  const JoinSettings settings;
+  EXPECT_EQ(defaults["policy"], policy_name(settings.policy));
+  EXPECT_EQ(defaults["blend"], blend_name(settings.blend));
+  EXPECT_EQ(defaults["feet"], feet_policy_name(settings.feet));
+  EXPECT_EQ(defaults["join"], join_mode_name(settings.join));
+  EXPECT_TRUE(defaults["frames"].is_null());
+  EXPECT_EQ(defaults["choices"]["policy"].size(), policy_names().size());
 }
 
 TEST_F(ViewApiTest, ErrorsAreJson) {
