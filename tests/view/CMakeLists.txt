@@ -17,3 +17,14 @@ add_test(NAME view.browser
           MW_SCREENSHOTS=${CMAKE_BINARY_DIR}/view-screenshots MW_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp/view-browser
           ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.mjs)
 set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The stage (issue 28): the staff following on a 40 s and a one-hour take, the camera's views, a 640x400 window, a
+# four-part composition built in the page, a three-dancer performance in sync, and the frame rate with one and
+# three dancers (printed). Skipped as view.browser is.
+add_test(NAME view.stage
+  COMMAND ${CMAKE_COMMAND} -E env
+          MW_MOTIONWAVE_BIN=$<TARGET_FILE:motionwave> MW_DATA_DIR=${PROJECT_SOURCE_DIR}/data
+          MW_NODE_MODULES=${PROJECT_SOURCE_DIR}/tools/node/node_modules
+          MW_SCREENSHOTS=${CMAKE_BINARY_DIR}/view-screenshots MW_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp/view-stage
+          ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${CMAKE_CURRENT_SOURCE_DIR}/stage_test.mjs)
+set_tests_properties(view.stage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)

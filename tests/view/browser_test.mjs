@@ -6,36 +6,12 @@
 // moments like this pose" and Laban query (each result clicked: the page jumps to that take or clip and frame),
 // the compose panel composing two clip:IDs and playing the result, the page fitting a 1280x800 window, and no
 // console errors; then the API's errors and path traversal, sent raw. Screenshots go to $MW_SCREENSHOTS.
-import { spawn, spawnSync } from 'node:child_process';
-import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
-import { createRequire } from 'node:module';
-import readline from 'node:readline';
 
-const require = createRequire(import.meta.url);
-const { chromium } = require(path.join(process.env.MW_NODE_MODULES, 'playwright-core'));
+import { check, finish, launch, motionwave, newPage, readyOn, shots, sleep, startServer, stateOf } from './browser_harness.mjs';
 
-const bin = process.env.MW_MOTIONWAVE_BIN;
 const data = process.env.MW_DATA_DIR;
-const work = process.env.MW_TEST_TMP;
-const shots = process.env.MW_SCREENSHOTS;
-fs.rmSync(work, { recursive: true, force: true });
-fs.mkdirSync(work, { recursive: true });
-fs.mkdirSync(shots, { recursive: true });
-const library = path.join(work, 'lib.db');
-
-let failures = 0;
-function check(ok, what, detail = '') {
-  console.log((ok ? 'ok   ' : 'FAIL ') + what + (detail ? ': ' + detail : ''));
-  if (!ok) failures++;
-}
-
-function motionwave(...args) {
-  const run = spawnSync(bin, ['--library', library, ...args], { encoding: 'utf8' });
-  if (run.status !== 0) throw new Error('motionwave ' + args.join(' ') + ' failed: ' + run.stderr);
-  return run.stdout;
-}
 
 // A GET with the target sent exactly as written (fetch would normalise "..").
 function rawGet(port, target) {
@@ -47,15 +23,6 @@ function rawGet(port, target) {
     });
     request.on('error', reject);
     request.end();
-  });
-}
-
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const server = spawn(bin, ['--library', library, 'view', '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-    const lines = readline.createInterface({ input: server.stdout });
-    lines.once('line', (line) => resolve({ server, url: line.trim() }));
-    server.once('exit', (code) => reject(new Error('motionwave view exited with ' + code)));
   });
 }
 
@@ -74,25 +41,14 @@ const { server, url } = await startServer();
 check(/^http:\/\/127\.0\.0\.1:\d+\/$/.test(url), 'the first line of standard output is the address', url);
 const port = Number(new URL(url).port);
 
-const browser = await chromium.launch({
-  executablePath: process.env.MW_CHROMIUM,
-  args: ['--no-sandbox', '--use-gl=swiftshader', '--enable-unsafe-swiftshader'],
-});
+const browser = await launch();
 const consoleErrors = [];
 const viewport = { width: 1280, height: 800 };
-const page = await browser.newPage({ viewport });
-// The machine may be loaded (CTest runs tests in parallel): generous waits, as the checks measure rates, not times.
-page.setDefaultNavigationTimeout(180000);
-page.setDefaultTimeout(120000);
-page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
-page.on('pageerror', (error) => consoleErrors.push(String(error)));
-
-const state = () => page.evaluate(() => ({ ...window.motionwave, now: performance.now() }));
-const ready = (body) => page.waitForFunction((b) => window.motionwave && window.motionwave.ready &&
-                                                   (!b || window.motionwave.body === b), body, { timeout: 180000 });
+const page = await newPage(browser, viewport, consoleErrors);
+const state = () => stateOf(page);
+const ready = (body) => readyOn(page, body);
 const cursorY = () => page.evaluate(() => Number(document.querySelector('[data-role="staff-cursor"]').getAttribute('y1')));
 const button = (name) => page.getByRole('button', { name, exact: true });
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 const at = (kind, id, frame) => page.waitForFunction(([k, i, f]) => window.motionwave.ready &&
     window.motionwave.kind === k && window.motionwave.id === i && window.motionwave.frame === f,
     [kind, id, frame], { timeout: 180000 });
@@ -123,6 +79,10 @@ try {
   check(s.frame === 2, 'Step forward x3, Step back x1: frame +2 exactly', 'frame ' + s.frame);
   const yBefore = await cursorY();
 
+  // Loop off while playing, so that a stall of the loaded machine between Play and Pause stops the motion at its
+  // end instead of wrapping it round to the start, below where the cursor began (seen under ctest with builds
+  // beside it: y 275 -> 275.5).
+  await page.getByLabel('Loop').uncheck();
   await button('Play').click();
   const a = await state();
   await sleep(1000);
@@ -134,9 +94,8 @@ try {
   const yAfter = await cursorY();
   check(yAfter < yBefore, 'the staff cursor moves up as time goes on', 'y ' + yBefore + ' -> ' + yAfter);
 
-  // Loop off while reversing, so that a stall of the loaded machine stops the motion at frame 0 instead of
+  // Loop still off while reversing, so that a stall of the loaded machine stops the motion at frame 0 instead of
   // wrapping it round to the end.
-  await page.getByLabel('Loop').uncheck();
   // From the last frame, so that reversing has the whole take to run through however long the clicks take on a
   // loaded machine: a pause that landed past the end had wrapped the playhead to the start (loop on), where
   // reverse has nowhere to go (seen as "0 -> 0" under ctest -j2 with builds beside it).
@@ -230,16 +189,19 @@ try {
                 clips.find((c) => c.take === 1 && c !== clipA && c.end_frame - c.begin_frame >= 60);
   check(clipA && clipB, 'segment made clips to compose', clips.map((c) => c.id + ':' + c.take).join(' '));
   await page.locator('#compose-panel summary').click();
-  await page.getByLabel('A', { exact: true }).fill('clip:' + clipA.id);
-  await page.getByLabel('B', { exact: true }).fill('clip:' + clipB.id);
-  await page.getByLabel('Policy', { exact: true }).selectOption('front');
-  await page.getByLabel('Frames', { exact: true }).fill('20');
+  for (const clip of [clipA, clipB]) {
+    await page.getByLabel('Part', { exact: true }).fill('clip:' + clip.id);
+    await button('Add part').click();
+  }
+  await page.getByLabel('Policy of join 1', { exact: true }).selectOption('front');
+  await page.getByLabel('Frames of join 1', { exact: true }).fill('20');
+  await page.getByLabel('Frames of join 1', { exact: true }).blur();
   await page.getByLabel('Body', { exact: true }).selectOption('female');
   await button('Compose').click();
   await page.waitForFunction(() => window.motionwave.kind === 'result' && window.motionwave.ready, null, { timeout: 300000 });
   s = await state();
   const parts = await page.locator('#timeline .timeline-part').allTextContents();
-  check(parts.length === 3 && /^A /.test(parts[0]) && /^transition/.test(parts[1]) && /^B /.test(parts[2]),
+  check(parts.length === 3 && /^A /.test(parts[0]) && /^(⚠ )?transition/.test(parts[1]) && /^B /.test(parts[2]),
         'the composition\'s timeline marks A, the transition and B', parts.join(' | '));
   check(parts[0] === 'A clip:' + clipA.id && parts[2] === 'B clip:' + clipB.id, 'the timeline names the two clips',
         parts.join(' | '));
@@ -311,10 +273,5 @@ try {
 } catch (error) {
   check(false, 'the browser test ran to its end', String(error.stack || error));
 } finally {
-  await browser.close();
-  server.kill('SIGINT');
-  const code = await new Promise((resolve) => server.once('exit', (c) => resolve(c)));
-  check(code === 0, 'motionwave view stops cleanly on SIGINT', 'exit ' + code);
+  await finish(browser, server);
 }
-console.log(failures ? failures + ' check(s) failed' : 'all checks passed');
-process.exit(failures ? 1 : 0);

@@ -1,11 +1,11 @@
 // The MotionWave viewer: plays, reverses and steps a motion (a take, clip or composition of the library) on a
 // chosen body beside its Labanotation staff. Everything comes from this server's /api/ (docs/viewer.md).
-// This file wires the page: the state (state.js), the figure (player.js), the staff (staff.js), the transport
+// This file wires the page: the state (state.js), the figures (player.js), the staves (staff.js), the transport
 // controls and keys, the animation loop, opening items, and the panels of index.html's [data-panel] blocks, each
 // the module panels/NAME.js, mounted with mount(root, state, api).
 import { State, readUrl } from '/state.js';
 import { Player } from '/player.js';
-import { Staff } from '/staff.js';
+import { Staves } from '/staff.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -13,10 +13,16 @@ const state = new State();
 window.motionwave = state;
 
 const player = new Player($('view3d'));
-state.figureCoverage = () => player.figureCoverage();
-const staff = new Staff($('staff'), (t) => state.seek(t * state.fps));
+const staffs = new Staves($('staff'), (t) => state.seek(t * state.fps));
 let bodies = [];
 let loadToken = 0;
+let figures = [];  // what is open, as figures: one, or one per dancer of a performance (figuresOf)
+// Measures for tests and scripts (docs/viewer.md): functions, so they are read when asked.
+state.figureCoverage = () => player.figureCoverage();
+state.cameraReport = () => player.cameraReport();
+state.staffCursorInView = () => staffs.cursorInView();
+// The frame each figure shows now, each in its own motion's frames.
+state.figureFrames = () => player.figureTimes().map((t, k) => Math.round(t * figures[k].rate));
 
 // What the panels are given to reach the server and the player.
 const api = {
@@ -49,13 +55,19 @@ function drawControls() {
   state.subscribe(['frame', 'frameCount'], (s, changed) => {
     if (changed.has('frameCount')) $('frame-slider').max = String(s.lastFrame());
     $('frame-slider').value = String(s.frame);
-    $('frame-readout').textContent = s.frame + ' / ' + s.lastFrame();
+    // Frames are counted from 0 everywhere (the slider, the address, the command's take:ID:BEGIN-END); the label
+    // says so once.
+    $('frame-readout').textContent = 'frame ' + s.frame + ' of ' + s.frameCount;
   });
   state.subscribe(['position', 'playing'], (s) => {
     if (s.fps > 0) {
       player.pose(s.position / s.fps);
-      staff.setTime(s.position / s.fps, s.playing);
+      staffs.setTime(s.position / s.fps, { often: s.playing, direction: s.direction, smooth: s.playing });
     }
+  });
+  state.subscribe(['view'], (s) => {
+    for (const b of document.querySelectorAll('[data-view]')) b.setAttribute('aria-pressed', String(b.dataset.view === s.view));
+    player.setView(s.view);
   });
   state.subscribe(['speed'], (s) => { $('speed').value = String(s.speed); });
   state.subscribe(['loop'], (s) => { $('loop').checked = s.loop; });
@@ -68,14 +80,30 @@ function drawControls() {
   });
   state.subscribe(['info'], (s) => {
     const info = s.info;
-    $('title').textContent = s.kind + ' ' + s.id + (info.name ? ': ' + info.name : '') +
-        (info.dance ? ' (' + info.dance + ')' : '') + (info.label ? ' ' + info.label : '') + ', ' + info.frames +
-        ' frames at ' + info.frame_rate + ' fps';
-    drawTimeline(info.marks || []);
+    $('title').textContent = title(s.kind, s.id, info);
+    drawTimeline(info.marks || [], info.joins || []);
   });
 }
 
-function drawTimeline(marks) {
+// A rate as the command prints it (six significant digits): 29.999994000001198 is "30".
+export function formatRate(rate) { return String(Number(Number(rate).toPrecision(6))); }
+
+// "take 3: walk (Walk), 344 frames at 120 fps", each name once: a dance or label that repeats what is already said
+// (ASCII case aside) is left out.
+function title(kind, id, info) {
+  const said = [];
+  const fresh = (text) => text && !said.some((s) => s.includes(String(text).toLowerCase())) &&
+      (said.push(String(text).toLowerCase()), true);
+  let text = kind + ' ' + id;
+  if (fresh(info.name)) text += ': ' + info.name;
+  if (fresh(info.dance)) text += ' (' + info.dance + ')';
+  if (fresh(info.label)) text += ' ' + info.label;
+  return text + ', ' + info.frames + ' frames at ' + formatRate(info.frame_rate) + ' fps';
+}
+
+// The parts and transitions of a composition along the time, each join's seam report on its transition (its title),
+// those over the seam targets flagged.
+function drawTimeline(marks, joins) {
   const box = $('timeline');
   box.replaceChildren();
   box.hidden = !marks.length;
@@ -83,11 +111,33 @@ function drawTimeline(marks) {
     const part = document.createElement('button');
     part.type = 'button';
     part.className = 'timeline-part timeline-' + mark.kind;
+    part.dataset.role = 'timeline-' + (mark.kind === 'transition' ? 'join' : 'part');
     part.textContent = mark.label;
+    const seam = mark.kind === 'transition' && joins[mark.join] ? joins[mark.join].seam : null;
+    if (seam) {
+      const over = seam.over_targets || [];
+      part.title = 'velocity jump ' + seam.velocity_jump_ratio.toFixed(2) + 'x the sources\' p95, foot sliding ' +
+          seam.foot_sliding_m.toFixed(3) + ' m (sources ' + seam.source_foot_sliding_m.toFixed(3) + ' m), root spin ' +
+          seam.root_spin_rad.toExponential(1) + ' rad' + (over.length ? '; over the seam targets: ' + over.join(', ') : '');
+      if (over.length) {
+        part.classList.add('timeline-over');
+        part.dataset.over = 'true';
+        part.textContent = '⚠ ' + mark.label;
+      }
+    }
     part.style.flexGrow = String(Math.max(0.01, mark.to_s - mark.from_s));
     part.addEventListener('click', () => state.seek(mark.from_s * state.fps));
     box.appendChild(part);
   }
+}
+
+// The camera's keys: 1 front, 2 side, 3 top, 4 follow.
+const VIEW_KEYS = { 1: 'front', 2: 'side', 3: 'top', 4: 'follow' };
+
+// A failure shown next to the control that caused it (and on the status line).
+function failNear(id, error) {
+  $(id).textContent = String((error && error.message) || error);
+  state.fail(error);
 }
 
 // The transport controls and keys change the state, and only that.
@@ -103,7 +153,12 @@ function wireControls() {
   });
   $('speed').addEventListener('change', (e) => state.set({ speed: Number(e.target.value) }));
   $('loop').addEventListener('change', (e) => state.set({ loop: e.target.checked }));
-  $('body').addEventListener('change', (e) => setBody(e.target.value).catch((error) => state.fail(error)));
+  $('side-by-side').addEventListener('change', (e) => {
+    state.set({ sideBySide: e.target.checked });
+    loadFigure().catch((error) => state.fail(error));
+  });
+  $('body').addEventListener('change', (e) => setBody(e.target.value).catch((error) => failNear('body-status', error)));
+  for (const b of document.querySelectorAll('[data-view]')) b.addEventListener('click', () => state.set({ view: b.dataset.view }));
   document.addEventListener('keydown', (e) => {
     if (e.target.closest('input, select, textarea') && e.target.type !== 'range') return;
     if (e.key === ' ') {
@@ -116,6 +171,12 @@ function wireControls() {
     } else if (e.key === 'ArrowLeft') {
       e.preventDefault();
       state.step(-1);
+    } else if (e.key === 'Home' || e.key === 'End') {
+      e.preventDefault();
+      state.set({ playing: false });
+      state.seek(e.key === 'Home' ? 0 : state.lastFrame());
+    } else if (VIEW_KEYS[e.key]) {
+      state.set({ view: VIEW_KEYS[e.key] });
     }
   });
 }
@@ -132,39 +193,65 @@ function tick(now) {
   requestAnimationFrame(tick);
 }
 
-// Loads the motion on the body; `ready` turns true after the first drawing of the new figure.
+// The figures an item shows: itself, or each dancer of a performance (a take, starting offset_s into it).
+function figuresOf(kind, id, info) {
+  if (kind !== 'performance') {
+    return [{ kind, id, offset: 0, rate: info.frame_rate, duration: info.frames / info.frame_rate,
+              hasScore: info.has_score, marks: info.marks || [], title: kind + ' ' + id }];
+  }
+  return info.dancers.map((d) => ({ kind: 'take', id: d.take, offset: d.offset_s, rate: d.frame_rate,
+                                    duration: d.frames / d.frame_rate, hasScore: d.has_score, marks: [],
+                                    title: (d.performers && d.performers.length ? d.performers.join(', ') + ', ' : '') +
+                                           'take ' + d.take }));
+}
+
+// Where each figure stands: where it was captured, or side by side (a metre and a half apart, across the floor).
+function shiftsOf() {
+  if (!state.sideBySide) return figures.map(() => [0, 0]);
+  return figures.map((f, k) => [(k - (figures.length - 1) / 2) * 1.5, 0]);
+}
+
+// Loads the motions on the body; `ready` turns true after the first drawing of the new figures.
 async function loadFigure() {
   const token = ++loadToken;
   state.set({ ready: false, status: 'loading ' + state.kind + ' ' + state.id + ' on ' + state.body + '…' });
-  const response = await get(motionPath(state.kind, state.id) + '/motion.glb?body=' + encodeURIComponent(state.body));
-  const bytes = await response.arrayBuffer();
+  const buffers = await Promise.all(figures.map(async (f) => (await get(
+      motionPath(f.kind, f.id) + '/motion.glb?body=' + encodeURIComponent(state.body))).arrayBuffer()));
   if (token !== loadToken) return;
-  await player.show(bytes);
+  await player.show(buffers, { offsets: figures.map((f) => f.offset), shifts: shiftsOf() });
   if (token !== loadToken) return;
   player.pose(state.position / state.fps);
-  player.follow();
+  player.setView(state.view);
   player.render();
+  $('body-status').textContent = '';
   state.set({ status: '' });
   requestAnimationFrame(() => { if (token === loadToken) state.set({ ready: true }); });
 }
 
-async function loadStaff(info) {
-  if (!info.has_score) return staff.clear('no score for this ' + state.kind + ' (motionwave laban generate ' +
-                                          state.kind + ' ' + state.id + ' --save)');
-  const svg = await (await get(motionPath(state.kind, state.id) + '/score.svg')).text();
-  staff.show(svg, state.frameCount / state.fps, info.marks || []);
-  staff.setTime(state.position / state.fps);
+async function loadStaff() {
+  const parts = await Promise.all(figures.map(async (f) => ({
+    svg: f.hasScore ? await (await get(motionPath(f.kind, f.id) + '/score.svg')).text() : null,
+    duration: f.duration, marks: f.marks, offset: f.offset, title: f.title,
+    missing: 'no score for ' + f.kind + ' ' + f.id + ' (motionwave laban generate ' + f.kind + ' ' + f.id + ' --save)',
+  })));
+  staffs.show(parts);
+  staffs.setTime(state.position / state.fps, { smooth: false });
 }
 
-// Opens a take, clip, composition or result at `startFrame` on the current body.
+// Opens a take, clip, composition, result or performance at `startFrame` on the current body.
 async function open(kind, id, startFrame = 0) {
   state.set({ ready: false, playing: false });
   const info = await (await get(motionPath(kind, id))).json();
-  const frameCount = info.frames;
+  figures = figuresOf(kind, id, info);
+  // A performance plays in the time of its first dancer's frames, to the end of the last to finish.
+  const fps = figures[0].rate;
+  const frameCount = kind === 'performance' ? Math.round(info.duration_s * fps) : info.frames;
+  const frames = kind === 'performance' ? { ...info, frames: frameCount, frame_rate: fps } : info;
   const start = Math.min(Math.max(0, Number(startFrame) || 0), Math.max(0, frameCount - 1));
-  state.set({ kind, id: Number(id), frameCount, fps: info.frame_rate, position: start, info, ready: false });
+  state.set({ kind, id: Number(id), frameCount, fps, position: start, info: frames, ready: false });
+  $('side-by-side-box').hidden = kind !== 'performance';
   // The staff first, so that `ready` (set once the figure is drawn) means everything is in place.
-  await loadStaff(info);
+  await loadStaff();
   await loadFigure();
 }
 
@@ -176,6 +263,7 @@ async function setBody(name) {
 // Going back or forward to an address of this page opens what it names.
 async function reopen(target) {
   const body = bodies.some((b) => b.name === target.body) ? target.body : state.body;
+  state.set({ view: target.view });
   if (target.kind && (target.kind !== state.kind || target.id !== state.id)) {
     state.set({ body });
     await open(target.kind, target.id, target.frame);
@@ -202,7 +290,7 @@ async function start() {
   for (const body of bodies) $('body').add(new Option(body.name, body.name));
   const body = bodies.some((b) => b.name === wanted.body) ? wanted.body
       : (bodies.some((b) => b.name === 'female') ? 'female' : bodies[0].name);
-  state.set({ body });
+  state.set({ body, view: wanted.view });
   $('body').value = body;
   await mountPanels();
   let { kind, id } = wanted;

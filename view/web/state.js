@@ -1,7 +1,8 @@
 // The page's one state: what is open and how it plays. Controls and panels draw from it (they subscribe) and change
 // it only through its setters; nothing else keeps a copy. It is also `window.motionwave`, what tests and scripts
 // read (docs/viewer.md): its own fields are exactly the state, the methods and the playhead live on the class.
-const KINDS = ['take', 'clip', 'composition', 'result'];
+const KINDS = ['take', 'clip', 'composition', 'result', 'performance'];
+export const VIEWS = ['front', 'side', 'top', 'follow'];
 
 export class State {
   #listeners = new Set();
@@ -15,7 +16,7 @@ export class State {
     this.playing = false;
     this.direction = 1;      // 1 forward, -1 reverse
     this.body = 'female';
-    this.kind = null;        // take, clip, composition or result
+    this.kind = null;        // take, clip, composition, result or performance
     this.id = null;
     this.fps = 0;
     this.speed = 1;
@@ -25,6 +26,8 @@ export class State {
     this.info = null;        // the API's description of what is open (title, frames, marks, has_score)
     this.status = '';        // the status line: what is loading, or the last error
     this.libraryVersion = 0; // counts the page's own changes to the library (a composition saved)
+    this.view = 'front';     // the camera: front, side, top or follow (VIEWS)
+    this.sideBySide = false; // a performance's dancers side by side instead of where they were captured
   }
 
   get position() { return this.#position; }
@@ -117,6 +120,7 @@ export class State {
     if (this.kind) params.set(this.kind, this.id);
     params.set('body', this.body);
     params.set('frame', String(this.frame));
+    params.set('view', this.view);
     const url = '?' + params.toString();
     if (location.search !== url) history.replaceState(null, '', url);
   }
@@ -124,19 +128,21 @@ export class State {
   // From now on the address follows the state, and going back or forward to an address calls reopen(target) with
   // what it names (readUrl's answer).
   syncUrl(reopen) {
-    this.subscribe(['kind', 'id', 'body', 'frame', 'playing'], (state, changed) => {
+    this.subscribe(['kind', 'id', 'body', 'frame', 'playing', 'view'], (state, changed) => {
       const onlyPlaying = state.playing && changed.has('frame') &&
-          !['kind', 'id', 'body', 'playing'].some((k) => changed.has(k));
+          !['kind', 'id', 'body', 'playing', 'view'].some((k) => changed.has(k));
       this.writeUrl(!onlyPlaying);
     });
     window.addEventListener('popstate', () => reopen(readUrl()));
   }
 }
 
-// What the address names: {kind, id, body, frame} (kind and id null when it names nothing).
+// What the address names: {kind, id, body, frame, view} (kind and id null when it names nothing; view front
+// unless it names one of VIEWS).
 export function readUrl() {
   const params = new URLSearchParams(location.search);
   const kind = KINDS.find((k) => params.has(k)) || null;
   return { kind, id: kind ? Number(params.get(kind)) : null, body: params.get('body'),
-           frame: Number(params.get('frame') || 0) || 0 };
+           frame: Number(params.get('frame') || 0) || 0,
+           view: VIEWS.includes(params.get('view')) ? params.get('view') : 'front' };
 }

@@ -17,9 +17,24 @@ export function item(text, onClick, target) {
   return li;
 }
 
-// An item that opens target ({kind, id, frame}) in the player, and says so on its link.
+// An item that opens target ({kind, id, frame}) in the player, and says so on its link; a take or clip also gets a
+// "+" that adds it to the composition being built (the compose panel's api.addPart).
 export function opener(text, api, target) {
-  return item(text, () => api.open(target.kind, target.id, target.frame), target);
+  const li = item(text, () => api.open(target.kind, target.id, target.frame), target);
+  if (target.kind === 'take' || target.kind === 'clip') li.appendChild(adder(api, target.kind + ':' + target.id));
+  return li;
+}
+
+// The "+" of a list item: adds `ref` as a part of the composition.
+export function adder(api, ref) {
+  const button = document.createElement('button');
+  button.type = 'button';
+  button.className = 'add-part';
+  button.textContent = '+';
+  button.title = 'Add ' + ref + ' to the composition (Compose)';
+  button.setAttribute('aria-label', 'Add ' + ref + ' to the composition');
+  button.addEventListener('click', () => { if (api.addPart) api.addPart(ref); });
+  return button;
 }
 
 // A list item of plain text (className 'error' for a failure).

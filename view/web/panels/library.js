@@ -1,6 +1,7 @@
-// The library lists: dances, takes, clips and compositions; each take, clip or composition opens in the player.
+// The library lists: dances, takes, clips, compositions and performances; each take, clip, composition or
+// performance opens in the player, and a take or clip can be added to the composition being built ("+").
 // The compositions are listed again whenever the page stores one (state.libraryVersion).
-import { item, line } from '/ui.js';
+import { adder, item, line, say } from '/ui.js';
 
 export async function mount(root, state, api) {
   const $ = (id) => root.querySelector('#' + id);
@@ -11,13 +12,22 @@ export async function mount(root, state, api) {
 
   const [dances, takes, clips, compositions] = await Promise.all(
       ['/api/dances', '/api/takes', '/api/clips', '/api/compositions'].map((p) => api.json(p)));
+  const addable = (li, ref) => { li.appendChild(adder(api, ref)); return li; };
   $('dances').replaceChildren(...dances.dances.map((d) =>
       line(d.title + (d.genre ? ' (' + d.genre + ')' : '') + ': ' + d.takes + ' take(s)')));
-  $('takes').replaceChildren(...takes.takes.map((t) => item(
-      t.id + '. ' + t.name + (t.dance ? ' (' + t.dance + ')' : '') + ', ' + t.frames + ' frames', open('take', t.id))));
-  $('clips').replaceChildren(...clips.clips.map((c) => item(
+  $('takes').replaceChildren(...takes.takes.map((t) => addable(item(
+      t.id + '. ' + t.name + (t.dance ? ' (' + t.dance + ')' : '') + ', ' + t.frames + ' frames', open('take', t.id),
+      { kind: 'take', id: t.id, frame: 0 }), 'take:' + t.id)));
+  $('clips').replaceChildren(...clips.clips.map((c) => addable(item(
       c.id + '. take ' + c.take + ' ' + c.begin_frame + '-' + c.end_frame + (c.label ? ' ' + c.label : ''),
-      open('clip', c.id))));
+      open('clip', c.id), { kind: 'clip', id: c.id, frame: 0 }), 'clip:' + c.id)));
+  // A list that cannot be read says so in its place; the others still show.
+  api.json('/api/performances').then((performances) => {
+    const list = Array.isArray(performances) ? performances : performances.performances;
+    $('performances').replaceChildren(...list.map((p) => item(
+        p.id + '. ' + p.name + ', ' + p.dancers + ' dancer' + (p.dancers === 1 ? '' : 's'), open('performance', p.id),
+        { kind: 'performance', id: p.id, frame: 0 })));
+  }, (error) => say($('performances'), error));
   showCompositions(compositions.compositions);
 
   state.subscribe(['libraryVersion'], () => {
