@@ -7,24 +7,22 @@ target_compile_definitions(view_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:m
                                               MW_VIEW_WEB_DIR="${PROJECT_SOURCE_DIR}/view/web")
 add_dependencies(view_tests motionwave)
 
-# The page in Debian's chromium, driven by playwright-core (tools/node); skipped (77) when Node, chromium or
+# The pages in Debian's chromium, driven by playwright-core (tools/node); skipped (77) when Node, chromium or
 # playwright-core are absent. Screenshots go to ${CMAKE_BINARY_DIR}/view-screenshots.
 find_program(MW_NODE node)
-add_test(NAME view.browser
-  COMMAND ${CMAKE_COMMAND} -E env
-          MW_MOTIONWAVE_BIN=$<TARGET_FILE:motionwave> MW_DATA_DIR=${PROJECT_SOURCE_DIR}/data
-          MW_NODE_MODULES=${PROJECT_SOURCE_DIR}/tools/node/node_modules
-          MW_SCREENSHOTS=${CMAKE_BINARY_DIR}/view-screenshots MW_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp/view-browser
-          ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.mjs)
-set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+function(mw_add_browser_test name script timeout)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -E env
+            MW_MOTIONWAVE_BIN=$<TARGET_FILE:motionwave> MW_DATA_DIR=${PROJECT_SOURCE_DIR}/data
+            MW_NODE_MODULES=${PROJECT_SOURCE_DIR}/tools/node/node_modules
+            MW_SCREENSHOTS=${CMAKE_BINARY_DIR}/view-screenshots MW_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp/${name}
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${timeout})
+endfunction()
 
-# The stage (issue 28): the staff following on a 40 s and a one-hour take, the camera's views, a 640x400 window, a
-# four-part composition built in the page, a three-dancer performance in sync, and the frame rate with one and
-# three dancers (printed). Skipped as view.browser is.
-add_test(NAME view.stage
-  COMMAND ${CMAKE_COMMAND} -E env
-          MW_MOTIONWAVE_BIN=$<TARGET_FILE:motionwave> MW_DATA_DIR=${PROJECT_SOURCE_DIR}/data
-          MW_NODE_MODULES=${PROJECT_SOURCE_DIR}/tools/node/node_modules
-          MW_SCREENSHOTS=${CMAKE_BINARY_DIR}/view-screenshots MW_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp/view-stage
-          ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${CMAKE_CURRENT_SOURCE_DIR}/stage_test.mjs)
-set_tests_properties(view.stage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+# The page: transport, bodies, URL state, search, queries, compose, and what another origin cannot do.
+mw_add_browser_test(view.browser browser_test.mjs 600)
+# The stage (issue 28): the staff following on a 40 s and a one-hour take, the camera's views, 640x400 and 4K
+# windows, a four-part composition built in the page, a three-dancer performance in sync, and the frame rate with
+# one and three dancers (printed).
+mw_add_browser_test(view.stage stage_test.mjs 1500)

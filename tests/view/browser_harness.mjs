@@ -59,6 +59,15 @@ export async function newPage(browser, viewport, errors) {
   return page;
 }
 
+// A page at `viewport` (1280x800 unless given) with what every test asks of it: its console errors, its state,
+// a wait until it is ready, and its buttons by name.
+export async function pageSession(browser, viewport = { width: 1280, height: 800 }) {
+  const errors = [];
+  const page = await newPage(browser, viewport, errors);
+  return { page, viewport, errors, state: () => stateOf(page), ready: (body) => readyOn(page, body),
+           button: (name) => page.getByRole('button', { name, exact: true }) };
+}
+
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // The page's state, as window.motionwave holds it, with the page's clock.

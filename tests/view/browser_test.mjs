@@ -9,7 +9,7 @@
 import http from 'node:http';
 import path from 'node:path';
 
-import { check, finish, launch, motionwave, newPage, readyOn, shots, sleep, startServer, stateOf } from './browser_harness.mjs';
+import { check, finish, launch, motionwave, pageSession, shots, sleep, startServer } from './browser_harness.mjs';
 
 const data = process.env.MW_DATA_DIR;
 
@@ -42,13 +42,8 @@ check(/^http:\/\/127\.0\.0\.1:\d+\/$/.test(url), 'the first line of standard out
 const port = Number(new URL(url).port);
 
 const browser = await launch();
-const consoleErrors = [];
-const viewport = { width: 1280, height: 800 };
-const page = await newPage(browser, viewport, consoleErrors);
-const state = () => stateOf(page);
-const ready = (body) => readyOn(page, body);
+const { page, viewport, errors: consoleErrors, state, ready, button } = await pageSession(browser);
 const cursorY = () => page.evaluate(() => Number(document.querySelector('[data-role="staff-cursor"]').getAttribute('y1')));
-const button = (name) => page.getByRole('button', { name, exact: true });
 const at = (kind, id, frame) => page.waitForFunction(([k, i, f]) => window.motionwave.ready &&
     window.motionwave.kind === k && window.motionwave.id === i && window.motionwave.frame === f,
     [kind, id, frame], { timeout: 180000 });

@@ -3,15 +3,15 @@
 // while reversing, and clicking it still seeks; Home and End; the frame readout and the rate as the command prints
 // it; the URL current when playback stops; the camera's front, side, top and follow views (front facing the dancer,
 // checked against the direction the toes point), in the URL; a 640x400 window where Play, the slider and Body can
-// be clicked and the canvas shows; a four-part composition built in the page, its joins' seam reports on the
+// be clicked and the canvas shows, and a 3840x2160 one the page fills; a four-part composition built in the page, its joins' seam reports on the
 // timeline, saved and reopened; "find moments like this pose" from a composition; a three-dancer performance in
 // sync (the three frames equal at every step), one staff per dancer; and the page's frame rate with one and three
 // skinned dancers in SwiftShader at 1280x800, printed. Screenshots go to $MW_SCREENSHOTS.
 import fs from 'node:fs';
 import path from 'node:path';
 
-import { check, data, finish, launch, motionwave, newPage, readyOn, shots, sleep, startServer, stateOf, work }
-  from './browser_harness.mjs';
+import { check, data, finish, launch, motionwave, newPage, pageSession, readyOn, shots, sleep, startServer, stateOf,
+         work } from './browser_harness.mjs';
 
 // A BVH of `frames` frames at `frameTime` seconds: the frames of `source` taken every `every`th and repeated.
 function repeatedBvh(source, out, frames, { every = 1, frameTime = null } = {}) {
@@ -49,12 +49,7 @@ motionwave('performance', 'create', 'Trio', 'take:1', 'take:2', 'take:3');
 
 const { server, url } = await startServer();
 const browser = await launch();
-const consoleErrors = [];
-const viewport = { width: 1280, height: 800 };
-const page = await newPage(browser, viewport, consoleErrors);
-const state = () => stateOf(page);
-const ready = (body) => readyOn(page, body);
-const button = (name) => page.getByRole('button', { name, exact: true });
+const { page, viewport, errors: consoleErrors, state, ready, button } = await pageSession(browser);
 const inView = () => page.evaluate(() => window.motionwave.staffCursorInView());
 const settle = () => sleep(800);  // a smooth scroll's length and more
 // The staff panel's size against its content.
@@ -298,6 +293,21 @@ try {
   check((await stateOf(small)).frame > 0, '640x400: Play plays');
   await small.screenshot({ path: path.join(shots, 'stage-640x400.png') });
   await small.close();
+
+  // A 4K window: the page fits it (nothing scrolls but the panels), the canvas takes most of the width and the
+  // staff column grows within its limit.
+  const large = await newPage(browser, { width: 3840, height: 2160 }, consoleErrors);
+  await large.goto(url + '?take=2&body=stick&frame=0');
+  await readyOn(large, 'stick');
+  const layout = await large.evaluate(() => ({
+    page: [document.documentElement.scrollWidth, document.documentElement.scrollHeight],
+    canvas: document.getElementById('view3d').getBoundingClientRect().toJSON(),
+    staff: document.getElementById('staff-panel').getBoundingClientRect().width,
+  }));
+  check(layout.page[0] <= 3840 && layout.page[1] <= 2160 && layout.canvas.width > 2400 && layout.canvas.height > 1600 &&
+        layout.staff > 600 && layout.staff <= 720, '3840x2160: the page fits, the canvas and the staff fill it',
+        JSON.stringify(layout));
+  await large.close();
 
   check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
 } catch (error) {
