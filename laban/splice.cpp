@@ -96,34 +96,4 @@ Score join_scores(const Score& first, const Score& second, double at_s) {
   return out;
 }
 
-namespace {
-
-// The items of `items` of dancer `dancer`, renumbered as dancer 0.
-template <typename Item>
-std::vector<Item> of_dancer(const std::vector<Item>& items, int dancer) {
-  std::vector<Item> out;
-  for (const Item& item : items) {
-    if (item.dancer != dancer) continue;
-    out.push_back(item);
-    out.back().dancer = 0;
-  }
-  return out;
-}
-
-}  // namespace
-
-Score dancer_score(const Score& score, int dancer) {
-  if (score.dancers.empty()) return score;
-  Score out = score;
-  out.symbols = of_dancer(score.symbols, dancer);
-  out.turns = of_dancer(score.turns, dancer);
-  out.holds = of_dancer(score.holds, dancer);
-  out.marks = of_dancer(score.marks, dancer);
-  out.unsupported.clear();
-  out.dancers.clear();
-  const std::string& name = score.dancers[static_cast<size_t>(dancer)];
-  out.title = score.title.empty() ? name : score.title + ": " + name;
-  return out;
-}
-
 }  // namespace mw

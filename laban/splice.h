@@ -26,9 +26,4 @@ void merge_adjacent_symbols(Score& score, double tolerance_s = 1e-6);
 // Title, tempo and meter come from `first`.
 Score join_scores(const Score& first, const Score& second, double at_s);
 
-// Dancer `dancer`'s staff of a score of several (Score::dancers) as a score of one: that dancer's symbols, turns,
-// holds and marks, each of dancer 0, titled "TITLE: NAME" (the name alone without a title); tempo, meter and
-// source as the score's. Unsupported symbols name no dancer and stay out. A score of one dancer is itself for 0.
-Score dancer_score(const Score& score, int dancer);
-
 }  // namespace mw

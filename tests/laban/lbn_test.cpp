@@ -1,5 +1,4 @@
 #include "laban/lbn.h"
-#include "laban/splice.h"
 
 #include <gtest/gtest.h>
 
@@ -78,34 +77,6 @@ TEST(Lbn, OwnScoreImportsWithTheRightSymbols) {
   ASSERT_EQ(score->marks.size(), 1u);
   EXPECT_EQ(score->marks[0].kind, "pin");
   EXPECT_EQ(score->marks[0].part, BodyPart::SupportRight);
-}
-
-// A duet's two staves as two one-dancer scores (what `laban import --performance` stores with each dancer's take):
-// every sign in exactly one of them, each titled by its dancer.
-TEST(Lbn, ADuetSplitsIntoOneScorePerDancer) {
-  const Result<Score> score = read_score_file(fs::path(MW_DATA_DIR) / "laban/lbn/mw_duet_turns.lbn");
-  ASSERT_TRUE(score.ok()) << score.error().message;
-  ASSERT_EQ(score->dancer_count(), 2);
-  size_t symbols = 0, turns = 0, holds = 0, marks = 0;
-  for (int dancer = 0; dancer < 2; ++dancer) {
-    const Score one = dancer_score(*score, dancer);
-    EXPECT_EQ(one.dancer_count(), 1);
-    EXPECT_EQ(one.title, "Duet with turns: " + score->dancers[static_cast<size_t>(dancer)]);
-    for (const Symbol& symbol : one.symbols) EXPECT_EQ(symbol.dancer, 0);
-    for (const BodyPart part : {BodyPart::SupportLeft, BodyPart::SupportRight, BodyPart::ArmUpperLeft}) {
-      EXPECT_EQ(one.symbols_of(part).size(), score->symbols_of(part, dancer).size()) << dancer;
-    }
-    EXPECT_TRUE(validate_score(one).ok()) << dancer;
-    symbols += one.symbols.size();
-    turns += one.turns.size();
-    holds += one.holds.size();
-    marks += one.marks.size();
-  }
-  EXPECT_EQ(symbols, score->symbols.size());
-  EXPECT_EQ(turns, score->turns.size());
-  EXPECT_EQ(holds, score->holds.size());
-  EXPECT_EQ(marks, score->marks.size());
-  EXPECT_EQ(dancer_score(dancer_score(*score, 1), 0), dancer_score(*score, 1));  // one dancer: itself
 }
 
 TEST(Lbn, DuetWithCommentsTitleTurnAmountsAndEveryItemKind) {
