@@ -211,8 +211,10 @@ function shiftsOf() {
   return figures.map((f, k) => [(k - (figures.length - 1) / 2) * 1.5, 0]);
 }
 
-// Loads the motions on the body; `ready` turns true after the first drawing of the new figures.
-async function loadFigure() {
+// Loads the motions on the body; `ready` turns true after the first drawing of the new figures. `placeCamera` (when
+// an item opens) puts the camera in the state's view of the dancer at the opening frame; otherwise (another body,
+// side by side) it stays where the user left it.
+async function loadFigure(placeCamera = false) {
   const token = ++loadToken;
   state.set({ ready: false, status: 'loading ' + state.kind + ' ' + state.id + ' on ' + state.body + '…' });
   const buffers = await Promise.all(figures.map(async (f) => (await get(
@@ -221,7 +223,7 @@ async function loadFigure() {
   await player.show(buffers, { offsets: figures.map((f) => f.offset), shifts: shiftsOf() });
   if (token !== loadToken) return;
   player.pose(state.position / state.fps);
-  player.setView(state.view);
+  if (placeCamera) player.setView(state.view);
   player.render();
   $('body-status').textContent = '';
   state.set({ status: '' });
@@ -252,7 +254,7 @@ async function open(kind, id, startFrame = 0) {
   $('side-by-side-box').hidden = kind !== 'performance';
   // The staff first, so that `ready` (set once the figure is drawn) means everything is in place.
   await loadStaff();
-  await loadFigure();
+  await loadFigure(true);
 }
 
 async function setBody(name) {

@@ -163,7 +163,10 @@ export class Player {
     const now = this.hipsNow || (this.hipsNow = new THREE.Vector3());
     const delta = this.hipsDelta || (this.hipsDelta = new THREE.Vector3());
     if (!this.hipsCentre(now)) return;
-    if (!this.lastHips) return this.setView(this.view || 'front');
+    if (!this.lastHips) {
+      this.lastHips = now.clone();  // new figures: the camera moves with them from here
+      return;
+    }
     delta.subVectors(now, this.lastHips);
     delta.y = 0;
     this.camera.position.add(delta);
