@@ -17,6 +17,7 @@ add_library(mw_db STATIC
   library_compositions.cpp
   library_delete.cpp
   library_edit.cpp
+  library_performances.cpp
   bodies.cpp
 )
 mw_install_module(mw_db db)

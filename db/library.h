@@ -22,7 +22,7 @@
 namespace mw {
 
 // The schema version this build writes; files of older versions are migrated on open.
-inline constexpr int kLibrarySchemaVersion = 5;
+inline constexpr int kLibrarySchemaVersion = 6;
 
 enum class OpenMode {
   CreateIfMissing,  // create and initialise the file if it does not exist
@@ -143,6 +143,25 @@ class Library {
   Result<CompositionRecord> get_composition(int64_t composition_id) const;
   Result<std::vector<CompositionRecord>> list_compositions() const;
 
+  // Performances: takes recorded together, one dancer each, with each take's start (db/library_performances.cpp).
+  // Each write is one transaction and changes nothing on error: an empty name or one that is a whole number
+  // (Invalid), a name taken (Conflict), a take that does not exist (NotFound), a take listed twice (Invalid), a take
+  // already in another performance (Conflict), an offset that is negative or not finite (Invalid).
+  Result<int64_t> create_performance(const PerformanceSpec& spec);
+  Result<std::vector<PerformanceRecord>> list_performances() const;  // by id
+  Result<PerformanceRecord> get_performance(int64_t performance_id) const;
+  Result<PerformanceRecord> find_performance(std::string_view name) const;  // by name, case-insensitively
+  // The performance the take is in, if any.
+  Result<std::optional<PerformanceRecord>> performance_of_take(int64_t take_id) const;
+  // Returns one line per change ("name: \"a\" -> \"b\"", "added take 5 at 0.5 s"); removing a take that is not
+  // a member, or setting the offset of one, is Invalid.
+  Result<std::vector<std::string>> edit_performance(int64_t performance_id, const PerformanceEdit& edit);
+  // Adds the take at the end of the performance named `name` (created when absent); nothing changes and false is
+  // returned when it is a member already. What import does for a take it skips.
+  Result<bool> join_performance(std::string_view name, const PerformanceMember& member);
+  // The performance goes; its takes stay.
+  Result<Deletion> delete_performance(int64_t performance_id);
+
   // Body models (db/bodies.cpp). Names are unique, case-insensitively; the bytes are stored as given.
   Result<int64_t> add_body(const BodySpec& body);
   Result<std::vector<BodyRecord>> list_bodies() const;  // by name
@@ -154,8 +173,9 @@ class Library {
   // SHA-256 and each take's dedup key, every skeleton and motion decoding with sizes matching its take, every clip
   // inside its take, the search index in step with the records, every score, every body's GLB against its SHA-256,
   // and every composition's pinned scores and references: a pinned source whose take is gone or whose frames no
-  // longer hash to the pin (changed), an unpinned step naming a clip or take that is gone (dangling). An empty
-  // list means the library is sound; an error means the check itself could not run.
+  // longer hash to the pin (changed), an unpinned step naming a clip or take that is gone (dangling); and every
+  // performance's members (a take or performance that is gone, an offset that is negative or not finite).
+  // An empty list means the library is sound; an error means the check itself could not run.
   Result<std::vector<CheckProblem>> check() const;
 
   // Every table's rows as text, in a deterministic order (blobs longer than 32 bytes as size and SHA-256). Two

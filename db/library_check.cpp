@@ -432,6 +432,34 @@ Status check_composition_references(const Library& library, sqlite3* db, Problem
   return {};
 }
 
+// Every performance's members: a take or performance that is gone (foreign keys off when it went), an offset that is
+// negative or not finite (a NaN is stored as NULL, which NOT NULL refuses; an infinity is not).
+Status check_performances(sqlite3* db, Problems& problems) {
+  MW_TRY(for_each_row(db,
+                      "SELECT m.performance_id, ifnull(p.name, ''), m.take_id, p.id IS NULL, t.id IS NULL FROM "
+                      "performance_take m LEFT JOIN performance p ON p.id = m.performance_id LEFT JOIN take t ON "
+                      "t.id = m.take_id WHERE p.id IS NULL OR t.id IS NULL ORDER BY m.performance_id, m.position",
+                      [&](const Statement& s) {
+                        const std::string take = "take " + s.text(2);
+                        if (s.int64(3) != 0) {
+                          problems.add(0, "performance " + s.text(0) + " is gone but still lists " + take);
+                        } else {
+                          problems.add(0,
+                                       performance_label(s.int64(0), s.text(1)) + " lists " + take + ", which is gone");
+                        }
+                      }));
+  return for_each_row(db,
+                      "SELECT p.id, p.name, m.take_id, m.offset_s FROM performance_take m JOIN performance p ON p.id "
+                      "= m.performance_id ORDER BY p.id, m.position",
+                      [&](const Statement& s) {
+                        const double offset = s.real(3);
+                        if (std::isfinite(offset) && offset >= 0.0) return;
+                        problems.add(s.int64(2), performance_label(s.int64(0), s.text(1)) + ": take " + s.text(2) +
+                                                     " starts at " + s.text(3) +
+                                                     " s, not a time from the performance's start");
+                      });
+}
+
 }  // namespace
 
 Result<std::vector<CheckProblem>> Library::check() const {
@@ -449,6 +477,7 @@ Result<std::vector<CheckProblem>> Library::check() const {
     MW_TRY(check_scores(db, problems));
     MW_TRY(check_bodies(db, problems));
     MW_TRY(check_composition_references(*this, db, problems));
+    MW_TRY(check_performances(db, problems));
     return problems.list;
   });
 }

@@ -78,6 +78,21 @@ Status delete_row(sqlite3* db, std::string_view table, int64_t id) {
   return {};
 }
 
+// "take 3 from performance 1 (trio)" when the take is in one: deleting the take removes it from its performance.
+Status note_performance_of(sqlite3* db, int64_t take_id, std::vector<std::string>& removed) {
+  auto statement = Statement::prepare(db,
+                                      "SELECT p.id, p.name FROM performance_take m JOIN performance p ON p.id = "
+                                      "m.performance_id WHERE m.take_id = ?1");
+  if (!statement) return statement.error();
+  statement->bind(1, take_id);
+  MW_ASSIGN_OR_RETURN(const bool row, statement->step());
+  if (row) {
+    removed.push_back("take " + std::to_string(take_id) + " from " +
+                      performance_label(statement->int64(0), statement->text(1)));
+  }
+  return {};
+}
+
 // "still referenced by 3 clips, 2 scores and composition 1 (phrase)"
 std::string reference_summary(size_t clips, size_t scores, const std::vector<std::string>& compositions) {
   std::vector<std::string> parts;
@@ -118,7 +133,9 @@ Result<Deletion> Library::delete_take(int64_t take_id, bool cascade) {
     MW_TRY(delete_compositions(db, uses, deletion.removed));
     for (const ScoreRow& score : scores) deletion.removed.push_back(score.line);
     for (const ClipRow& clip : clips) deletion.removed.push_back(clip.line);
-    // Its originals, skeleton, motion, performers' credits, tags, clips and scores go with it (ON DELETE CASCADE).
+    MW_TRY(note_performance_of(db, take_id, deletion.removed));
+    // Its originals, skeleton, motion, performers' credits, tags, clips, scores and place in a performance go with
+    // it (ON DELETE CASCADE).
     MW_TRY(delete_row(db, "take", take_id));
     deletion.removed.push_back("take " + std::to_string(take_id) + " with its original files, skeleton and motion");
     auto unindex = Statement::prepare(db, "DELETE FROM take_fts WHERE rowid = ?1");

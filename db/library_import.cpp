@@ -427,6 +427,10 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
     auto take_id = write_take(db, *take, parsed, stage, result.warnings);
     if (!take_id) return with_name(take_id.error());
     result.take_id = *take_id;
+    if (!options.performance.empty()) {
+      auto joined = join_performance_named(db, options.performance, {*take_id, options.performance_offset_s});
+      if (!joined) return with_name(joined.error());
+    }
     if (auto status = transaction->commit(); !status) return with_name(status.error());
     return result;
   });

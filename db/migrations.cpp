@@ -394,12 +394,34 @@ Status migrate_to_v5(sqlite3* db) {
   return {};
 }
 
+// Version 6: performances, takes recorded together (one dancer each), with each take's start in seconds after the
+// performance's. A take is in at most one performance (take_id is unique) and leaves it when it is deleted.
+constexpr std::string_view kSchemaV6 = R"sql(
+CREATE TABLE performance (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  name TEXT NOT NULL COLLATE NOCASE UNIQUE CHECK (name <> ''),
+  notes TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+) STRICT;
+
+CREATE TABLE performance_take (
+  performance_id INTEGER NOT NULL REFERENCES performance(id) ON DELETE CASCADE,
+  take_id INTEGER NOT NULL UNIQUE REFERENCES take(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  offset_s REAL NOT NULL DEFAULT 0 CHECK (offset_s >= 0),
+  PRIMARY KEY (performance_id, position)
+) STRICT, WITHOUT ROWID;
+)sql";
+
+Status migrate_to_v6(sqlite3* db) { return exec(db, kSchemaV6); }
+
 constexpr Migration kMigrations[] = {
     {1, "catalogue, originals, skeletons, motions, clips, search index", &migrate_to_v1},
     {2, "Labanotation scores and their symbols; compositions", &migrate_to_v2},
     {3, "body models, with the shipped ones", &migrate_to_v3},
     {4, "ids never reused, dedup over all files, take and clip tags, composition pins", &migrate_to_v4},
     {5, "a take's own tags in the search index", &migrate_to_v5},
+    {6, "performances: takes recorded together, with each one's start", &migrate_to_v6},
 };
 
 }  // namespace

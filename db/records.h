@@ -95,6 +95,10 @@ struct ImportOptions {
   // Called between the stages of an import ("dance", "performers", "take", "original", "skeleton", "motion",
   // "index", "commit"); returning false cancels it and rolls everything back. For Ctrl-C handling and tests.
   std::function<bool(std::string_view stage)> keep_going;
+  // The performance the take joins, by name (created when absent), in the import's transaction; empty for none.
+  // A skipped import changes nothing: its caller may join the existing take with Library::join_performance.
+  std::string performance;
+  double performance_offset_s = 0.0;  // its start relative to the performance's start
 };
 
 enum class ImportOutcome { Imported, Skipped };
@@ -260,6 +264,37 @@ struct BodyRecord {
   std::string sha256;
   bool shipped = false;  // added by init or the schema-3 migration from the shipped bodies
   std::string created_at;
+};
+
+// A take of a performance (several takes recorded together, one dancer each) and when it starts, in seconds
+// after the performance's start (>= 0). A take is in at most one performance.
+struct PerformanceMember {
+  int64_t take_id = 0;
+  double offset_s = 0.0;
+};
+
+struct PerformanceSpec {
+  std::string name;  // unique, case-insensitive for ASCII; not empty and not a whole number (that reads as an id)
+  std::string notes;
+  std::vector<PerformanceMember> members;  // in dancer order
+};
+
+struct PerformanceRecord {
+  int64_t id = 0;
+  std::string name;
+  std::string notes;
+  std::string created_at;
+  std::vector<PerformanceMember> members;  // in dancer order
+};
+
+// Changes to a performance, applied in this order: removals, additions (at the end, in the order given), offsets,
+// name, notes. Unset fields stay.
+struct PerformanceEdit {
+  std::optional<std::string> name{};
+  std::optional<std::string> notes{};
+  std::vector<PerformanceMember> add{};
+  std::vector<int64_t> remove{};
+  std::vector<PerformanceMember> offsets{};  // new offsets of members
 };
 
 struct CheckProblem {

@@ -94,4 +94,11 @@ Result<CompositionRecord> read_composition_record(sqlite3* db, int64_t compositi
 // "composition 4 (phrase)"
 std::string composition_label(int64_t id, std::string_view name);
 
+// library_performances.cpp: inside the caller's write transaction, adds the take at the end of the performance
+// named `name`, creating it when absent; false when the take is in it already (nothing changes), Conflict when it is
+// in another one. Used by import_take and join_performance.
+Result<bool> join_performance_named(sqlite3* db, std::string_view name, const PerformanceMember& member);
+// "performance 2 (trio)"
+std::string performance_label(int64_t id, std::string_view name);
+
 }  // namespace mw::impl
