@@ -1,6 +1,7 @@
 #include "body/glb_export.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <deque>
@@ -208,16 +209,13 @@ struct BinLayout {
   size_t rotation_at(int j) const { return rotations_at + 4 * sizeof(float) * size_t(frames) * size_t(j); }
 };
 
-// The JSON chunk, as tinygltf writes it for the model with its animation, padded with spaces to 4 bytes.
-std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, const GlbExportOptions& options,
-                           const BinLayout& layout) {
-  const int frames = motion.frame_count;
+// One figure's channels into `animation`: its key times (first_time ... last_time), the Hips translation and every
+// standard joint's rotation, on the body's nodes numbered from `node_base`, their samples where `layout` puts them.
+void add_figure_channels(tinygltf::Model& model, tinygltf::Animation& animation, const GlbBody::Prepared& p,
+                         int node_base, const BinLayout& layout, double first_time, double last_time) {
+  const int frames = layout.frames;
   const int joints = standard_skeleton().joint_count();
-  tinygltf::Model model = p.model;
-  tinygltf::Animation animation;
-  animation.name = options.animation_name;
-  const float last_time = static_cast<float>((frames - 1) / motion.frame_rate);
-  const int input = add_accessor(model, layout.times_at, frames, TINYGLTF_TYPE_SCALAR, 1, {0.0}, {double(last_time)});
+  const int input = add_accessor(model, layout.times_at, frames, TINYGLTF_TYPE_SCALAR, 1, {first_time}, {last_time});
   auto add_channel = [&](int node, const char* path, int output) {
     tinygltf::AnimationSampler sampler;
     sampler.input = input;
@@ -226,7 +224,7 @@ std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, con
     animation.samplers.push_back(sampler);
     tinygltf::AnimationChannel channel;
     channel.sampler = static_cast<int>(animation.samplers.size()) - 1;
-    channel.target_node = node;
+    channel.target_node = node_base + node;
     channel.target_path = path;
     animation.channels.push_back(channel);
   };
@@ -234,6 +232,11 @@ std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, con
   for (int j = 0; j < joints; ++j) {
     add_channel(p.node_of[j], "rotation", add_accessor(model, layout.rotation_at(j), frames, TINYGLTF_TYPE_VEC4, 4));
   }
+}
+
+// The JSON chunk as tinygltf writes `model` with `animation`, buffer 0 `bin_bytes` long, padded with spaces to 4
+// bytes.
+std::string model_json(tinygltf::Model& model, const tinygltf::Animation& animation, size_t bin_bytes) {
   model.animations = {animation};
   model.asset.generator = "MotionWave (tinygltf)";
   // tinygltf writes buffer 0's byteLength from its data, which stays empty here: the length is set in the JSON.
@@ -241,10 +244,21 @@ std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, con
   uint32_t json_length = 0;
   std::memcpy(&json_length, json_only.data() + 12, 4);
   nlohmann::json document = nlohmann::json::parse(json_only.substr(20, json_length));
-  document["buffers"][0]["byteLength"] = layout.bin_bytes;
+  document["buffers"][0]["byteLength"] = bin_bytes;
   std::string json = document.dump();
   json.resize(round_up4(json.size()), ' ');
   return json;
+}
+
+// The JSON chunk, as tinygltf writes it for the model with its animation, padded with spaces to 4 bytes.
+std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, const GlbExportOptions& options,
+                           const BinLayout& layout) {
+  tinygltf::Model model = p.model;
+  tinygltf::Animation animation;
+  animation.name = options.animation_name;
+  const float last_time = static_cast<float>((motion.frame_count - 1) / motion.frame_rate);
+  add_figure_channels(model, animation, p, 0, layout, 0.0, double(last_time));
+  return model_json(model, animation, layout.bin_bytes);
 }
 
 // The GLB: header, JSON chunk, BIN chunk (little-endian lengths, as glTF 2.0 defines them), the BIN chunk holding
@@ -269,11 +283,11 @@ std::string glb_container(const std::string& json, const std::vector<unsigned ch
 // Frame f's samples into the binary chunk `bin`: its time, each standard joint's rotation as the body's local one
 // and the Hips translation. std_world and body_world are work space, per standard joint and per body node.
 void write_frame(char* bin, const BinLayout& layout, const GlbBody::Prepared& p, const Motion& motion, int f,
-                 std::vector<Quat>& std_world, std::vector<Quat>& body_world) {
+                 std::vector<Quat>& std_world, std::vector<Quat>& body_world, double offset_s = 0.0) {
   const Skeleton& standard = standard_skeleton();
   const NodeRest& rest = p.rest;
   const int joints = standard.joint_count();
-  const float time = static_cast<float>(f / motion.frame_rate);
+  const float time = static_cast<float>(offset_s + f / motion.frame_rate);
   std::memcpy(bin + layout.times_at + sizeof(float) * size_t(f), &time, sizeof(float));
   for (int j = 0; j < joints; ++j) {
     const int parent = standard.joints[j].parent;
@@ -315,6 +329,107 @@ Result<std::string> export_glb(const GlbBody& body, const Motion& motion, const 
   std::vector<Quat> std_world(standard.joints.size());
   std::vector<Quat> body_world(p.model.nodes.size());
   for (int f = 0; f < motion.frame_count; ++f) write_frame(bin, layout, p, motion, f, std_world, body_world);
+  return out;
+}
+
+namespace {
+
+// The nodes the body's scene shows (its default scene's, else the first's, else every node without a parent).
+std::vector<int> scene_roots(const tinygltf::Model& model, const NodeRest& rest) {
+  if (!model.scenes.empty()) {
+    const size_t scene = model.defaultScene >= 0 ? size_t(model.defaultScene) : 0;
+    if (scene < model.scenes.size()) return model.scenes[scene].nodes;
+  }
+  std::vector<int> roots;
+  for (size_t n = 0; n < rest.parents.size(); ++n) {
+    if (rest.parents[n] < 0) roots.push_back(static_cast<int>(n));
+  }
+  return roots;
+}
+
+// The body's nodes and skins once per figure (figure k's node n is k * N + n, its skin s is k * S + s; meshes,
+// accessors and materials are shared), each figure's joints under a root node named as it is, and one scene of those
+// roots, each followed by its figure's skinned mesh nodes.
+void repeat_body(tinygltf::Model& model, const NodeRest& rest, const std::vector<GlbFigure>& figures) {
+  const int node_count = static_cast<int>(model.nodes.size());
+  const int skin_count = static_cast<int>(model.skins.size());
+  const std::vector<int> roots = scene_roots(model, rest);
+  const std::vector<tinygltf::Node> nodes = model.nodes;
+  const std::vector<tinygltf::Skin> skins = model.skins;
+  for (int k = 1; k < static_cast<int>(figures.size()); ++k) {
+    for (tinygltf::Node node : nodes) {
+      for (int& child : node.children) child += k * node_count;
+      if (node.skin >= 0) node.skin += k * skin_count;
+      model.nodes.push_back(std::move(node));
+    }
+    for (tinygltf::Skin skin : skins) {
+      for (int& joint : skin.joints) joint += k * node_count;
+      if (skin.skeleton >= 0) skin.skeleton += k * node_count;
+      model.skins.push_back(std::move(skin));
+    }
+  }
+  tinygltf::Scene scene;
+  scene.name = "performance";
+  for (int k = 0; k < static_cast<int>(figures.size()); ++k) {
+    tinygltf::Node root;
+    root.name = figures[k].name;
+    std::vector<int> skinned;  // a skinned mesh stays a root of the scene, as glTF advises (its parents do not move it)
+    for (const int n : roots) (nodes[n].skin >= 0 ? skinned : root.children).push_back(k * node_count + n);
+    model.nodes.push_back(std::move(root));
+    scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+    scene.nodes.insert(scene.nodes.end(), skinned.begin(), skinned.end());
+  }
+  model.scenes = {scene};
+  model.defaultScene = 0;
+}
+
+std::optional<Error> figures_error(const std::vector<GlbFigure>& figures) {
+  if (figures.empty()) return Error{"export to glTF: no figures to export"};
+  for (size_t k = 0; k < figures.size(); ++k) {
+    const std::string which = "export to glTF: figure " + std::to_string(k + 1) + " (" + figures[k].name + "): ";
+    if (figures[k].standard_motion == nullptr) return Error{which + "no motion"};
+    if (auto error = motion_error(*figures[k].standard_motion)) return with_context(which, *error);
+    if (!std::isfinite(figures[k].offset_s) || figures[k].offset_s < 0.0) {
+      return Error{which + "its offset is not a time from the start (0 s or later)", ErrorKind::Invalid};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+Result<std::string> export_glb_figures(const GlbBody& body, const std::vector<GlbFigure>& figures,
+                                       const GlbExportOptions& options) {
+  if (auto error = figures_error(figures)) return *error;
+  const GlbBody::Prepared& p = body.prepared();
+  const int joints = standard_skeleton().joint_count();
+  std::vector<BinLayout> layouts;  // each figure's samples after the previous figure's
+  for (const GlbFigure& figure : figures) {
+    const size_t after = layouts.empty() ? p.buffer.size() : layouts.back().bin_bytes;
+    layouts.emplace_back(after, figure.standard_motion->frame_count, joints);
+  }
+  tinygltf::Model model = p.model;
+  const int node_count = static_cast<int>(model.nodes.size());
+  repeat_body(model, p.rest, figures);
+  tinygltf::Animation animation;
+  animation.name = options.animation_name;
+  for (size_t k = 0; k < figures.size(); ++k) {
+    const Motion& motion = *figures[k].standard_motion;
+    const float first = static_cast<float>(figures[k].offset_s);
+    const float last = static_cast<float>(figures[k].offset_s + (motion.frame_count - 1) / motion.frame_rate);
+    add_figure_channels(model, animation, p, static_cast<int>(k) * node_count, layouts[k], first, last);
+  }
+  const std::string json = model_json(model, animation, layouts.back().bin_bytes);
+  std::string out = glb_container(json, p.buffer, layouts.back());
+  char* bin = out.data() + (out.size() - layouts.back().bin_bytes);
+  std::vector<Quat> std_world(static_cast<size_t>(joints));
+  std::vector<Quat> body_world(p.model.nodes.size());
+  for (size_t k = 0; k < figures.size(); ++k) {
+    const Motion& motion = *figures[k].standard_motion;
+    for (int f = 0; f < motion.frame_count; ++f) {
+      write_frame(bin, layouts[k], p, motion, f, std_world, body_world, figures[k].offset_s);
+    }
+  }
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "motion/motion.h"
 #include "motion/result.h"
@@ -42,6 +43,23 @@ class GlbBody {
 // binary chunk, after the body's buffer: times, the Hips translations, then each joint's rotations.
 Result<std::string> export_glb(const GlbBody& body, const Motion& standard_motion,
                                const GlbExportOptions& options = {});
+
+// One figure of a GLB that holds several (a performance's dancers): its motion on the standard skeleton, when it
+// starts in the shared animation (seconds, >= 0), and the name of the node that holds it.
+struct GlbFigure {
+  const Motion* standard_motion = nullptr;
+  double offset_s = 0.0;
+  std::string name;
+};
+
+// The body once per figure, each figure's joints under a root node of its own named as the figure is (its skinned
+// meshes stay roots of the scene, as glTF advises), posed by its motion in ONE animation (so that a glTF viewer
+// plays them in sync): every figure's channels as export_glb writes them, its key times shifted by its offset
+// (before its first key a figure holds its first pose, as glTF samplers clamp). The body's meshes, accessors and
+// materials are shared; each figure has its own nodes and skins. The animation lasts the longest of offset +
+// (frames - 1) / frame_rate.
+Result<std::string> export_glb_figures(const GlbBody& body, const std::vector<GlbFigure>& figures,
+                                       const GlbExportOptions& options = {});
 
 // The same from the body's GLB bytes (named `body_name` in messages): GlbBody::parse, then export_glb.
 Result<std::string> export_glb(std::string_view body_glb, std::string_view body_name, const Motion& standard_motion,

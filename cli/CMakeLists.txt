@@ -20,6 +20,7 @@ add_library(mw_cli STATIC
   laban_commands.cpp
   body_commands.cpp
   view_command.cpp
+  performance_commands.cpp
 )
 target_include_directories(mw_cli PUBLIC ${MW_INCLUDE_ROOT})
 target_link_libraries(mw_cli PUBLIC mw_workflow mw_db mw_segment mw_index mw_motion mw_compose mw_body mw_view PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -160,6 +160,7 @@ int run(int argc, char** argv) {
   add_query_commands(app, context, commands);
   add_laban_commands(app, context, commands);
   add_compose_commands(app, context, commands);
+  add_performance_commands(app, context, commands);
   add_body_commands(app, context, commands);
   add_view_command(app, context, commands);
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace CLI {
@@ -40,11 +41,17 @@ void add_compose_commands(CLI::App& app, Context& context, Commands& commands); 
 void add_laban_commands(CLI::App& app, Context& context, Commands& commands);
 void add_body_commands(CLI::App& app, Context& context, Commands& commands);  // body list|show|import|export
 void add_view_command(CLI::App& app, Context& context, Commands& commands);   // view (the browser viewer)
+// performance create|list|show|edit|delete
+void add_performance_commands(CLI::App& app, Context& context, Commands& commands);
 
 // Re-composes a stored composition from its pinned recipe and writes the motion (and score) as compose does.
 // `encoding` chooses BVH on the composition's skeleton (the default), BVH on the standard skeleton or a GLB.
 int export_composition(const Context& context, int64_t composition_id, const std::filesystem::path& out,
                        const std::filesystem::path& score_out, bool force, const workflow::MotionEncoding& encoding);
+
+// Writes the performance `ref` names (an id or a name) as one GLB with a figure per dancer on `encoding.body`.
+int export_performance(const Context& context, const std::string& ref, const std::filesystem::path& out, bool force,
+                       const workflow::MotionEncoding& encoding);
 
 // Runs the command line; returns the exit status.
 int run(int argc, char** argv);

@@ -1,5 +1,6 @@
 // `motionwave export take|clip ID --out FILE [--format bvh|original|glb] [--range BEGIN:END]
-// [--skeleton source|standard] [--body NAME] [--allow-partial]`, and `export composition ID`.
+// [--skeleton source|standard] [--body NAME] [--allow-partial]`, `export composition ID`, and `export performance
+// ID|NAME --format glb --body NAME` (cli/performance_commands.cpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -39,6 +40,12 @@ std::optional<std::string> export_usage_problem(const ExportOptions& options) {
     return "export --format glb: name the body to show the motion on, e.g. --body female (motionwave body list)";
   }
   if (options.format != "glb" && !options.body.empty()) return "export: --body applies to --format glb";
+  if (options.kind == "performance") {
+    if (options.format != "glb" || !options.range.empty() || !options.score_out.empty()) {
+      return "export performance: writes one GLB with a figure per dancer: --format glb --body NAME";
+    }
+    return std::nullopt;
+  }
   if (!parse_id(options.id)) {
     return "export " + options.kind + ": '" + options.id + "' is not a " + options.kind +
            " id (a positive whole number)";
@@ -147,6 +154,9 @@ int run_export(const Context& context, const ExportOptions& options) {
     context.error(*problem);
     return kExitUsage;
   }
+  if (options.kind == "performance") {
+    return export_performance(context, options.id, options.out, options.force, encoding_of(options));
+  }
   const int64_t id = *parse_id(options.id);
   if (options.kind == "composition") {
     return export_composition(context, id, options.out, options.score_out, options.force, encoding_of(options));
@@ -178,14 +188,14 @@ void add_encoding_options(CLI::App* exporter, ExportOptions& options) {
 
 void add_export_command(CLI::App& app, Context& context, Commands& commands) {
   const auto options = std::make_shared<ExportOptions>();
-  CLI::App* exporter =
-      app.add_subcommand("export",
-                         "Write a take or clip as BVH, GLB on a body, or its original file; or re-make a "
-                         "composition");
-  exporter->add_option("kind", options->kind, "What to export: take, clip or composition")
+  CLI::App* exporter = app.add_subcommand("export",
+                                          "Write a take or clip as BVH, GLB on a body, or its original file; re-make a "
+                                          "composition; a performance as one GLB");
+  exporter->add_option("kind", options->kind, "What to export: take, clip, composition or performance")
       ->required()
-      ->check(CLI::IsMember({"take", "clip", "composition"}));
-  exporter->add_option("id", options->id, "The take's, clip's or composition's id")->required();
+      ->check(CLI::IsMember({"take", "clip", "composition", "performance"}));
+  exporter->add_option("id", options->id, "The take's, clip's or composition's id; a performance's id or name")
+      ->required();
   exporter->add_option("--out,-o", options->out, "The file to write (- for standard output)")
       ->required()
       ->type_name("FILE");
@@ -204,6 +214,7 @@ void add_export_command(CLI::App& app, Context& context, Commands& commands) {
                 "motionwave export composition 1 --out duet.bvh --score-out duet.json",
                 "motionwave export take 3 --format glb --body female --out take3.glb",
                 "motionwave export composition 1 --format glb --body mascot --out duet.glb",
+                "motionwave export performance trio --format glb --body female --out trio.glb",
                 "motionwave export take 3 --format bvh --skeleton standard --out take3-standard.bvh",
                 "motionwave export take 3 --out take3.bvh --force", "motionwave export take 3 --out - | head"});
   commands.push_back({exporter, [&context, options] { return run_export(context, *options); }});

@@ -171,6 +171,9 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
   add_field("--capture-system", "capture_system", "The capture system, e.g. \"Vicon MX, 12 cameras\"");
   add_field("--licence", "licence", "Licence and provenance of the data");
   add_field("--notes", "notes", "Notes about this capture session");
+  add_field("--performance", "performance",
+            "The performance each take joins, by name (created when absent; see 'motionwave help performance')");
+  add_field("--performance-offset", "performance_offset", "With --performance: the takes' start in it (0.5s, 500ms)");
   import
       ->add_option("--manifest", options->manifest, "CSV with a 'path' column and a column per field (see docs/cli.md)")
       ->type_name("FILE.csv");
@@ -190,6 +193,7 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave import data/amc/cmu86/86_01.amc --performer \"CMU subject 86\" --licence \"CMU terms\"\n"
       "  motionwave import walk.bvh --unit cmu --tag walk --tag demo --take-tag rehearsal\n"
       "  motionwave import --manifest catalogue.csv --json\n"
+      "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --performance \"study ensemble\"\n"
       "  motionwave import data/amc/cmu86 --segment ppca");
   commands.push_back({import, [&context, options] {
                         // Flags never given leave empty strings in the map; drop them so manifest rows see them unset.

@@ -20,6 +20,7 @@ add_library(mw_workflow STATIC
   item_export.cpp
   next_clips.cpp
   staff_png.cpp
+  performance.cpp
 )
 mw_install_module(mw_workflow workflow)
 target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion)

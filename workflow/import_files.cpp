@@ -1,6 +1,8 @@
 #include "workflow/import_files.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 
 #include "db/sha256.h"
 #include "motion/motion_file.h"
@@ -96,6 +98,30 @@ Result<MotionFile> read_item(const ImportItem& item, std::string bytes, const Im
   return file;
 }
 
+// The item's performance_offset: seconds ("0.5", "0.5s", "500ms"), 0 when not given.
+Result<double> performance_offset(const ImportItem& item) {
+  const std::string given = field(item, "performance_offset");
+  std::string_view text = given;
+  if (text.empty()) return 0.0;
+  double scale = 1.0;
+  if (text.ends_with("ms")) {
+    text.remove_suffix(2);
+    scale = 0.001;
+  } else if (text.ends_with("s")) {
+    text.remove_suffix(1);
+  }
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value) || value < 0) {
+    return Error{"performance_offset \"" + given + "\" is not a time from the performance's start (0.5, 0.5s or 500ms)",
+                 ErrorKind::Invalid};
+  }
+  if (field(item, "performance").empty()) {
+    return Error{"performance_offset is given without a performance to start in", ErrorKind::Invalid};
+  }
+  return value * scale;
+}
+
 }  // namespace
 
 Result<ImportPlan> plan_import(const ImportRequest& request) {
@@ -154,30 +180,39 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
   auto fail = [&](const Error& error) { return Error{with_origin(item, error.message), error.kind}; };
   ImportedFile out;
   out.name = item.path.filename().string();
+  const auto offset = performance_offset(item);
+  if (!offset) return fail(offset.error());
+  // A skipped take joins the row's performance all the same (unless it is in it already).
+  const auto skipped = [&](int64_t take_id) -> Result<ImportedFile> {
+    out.outcome = ImportOutcome::Skipped;
+    out.take_id = take_id;
+    if (const std::string name = field(item, "performance"); !name.empty()) {
+      if (auto joined = library.join_performance(name, {take_id, *offset}); !joined) return fail(joined.error());
+    }
+    return out;
+  };
   auto bytes = read_file_bytes(item.path);
   if (!bytes) return fail(bytes.error());
   // The same bytes imported before: skip without parsing.
   if (auto sha = sha256_hex(*bytes)) {
     auto existing = library.find_take_by_sha256(*sha);
-    if (existing && existing->has_value()) {
-      out.outcome = ImportOutcome::Skipped;
-      out.take_id = **existing;
-      return out;
-    }
+    if (existing && existing->has_value()) return skipped(**existing);
   }
   auto read = read_item(item, std::move(*bytes), options);
   if (!read) return fail(read.error());
   ImportOptions import_options;
   import_options.keep_going = options.keep_going;
+  import_options.performance = field(item, "performance");
+  import_options.performance_offset_s = *offset;
   for (size_t k = 1; k < read->files.size(); ++k) {
     import_options.companion_files.push_back({read->files[k].name, read->files[k].bytes});
   }
   const ParsedMotion& parsed = *read->motion;
   auto result = library.import_take(import_metadata(item), out.name, read->files.front().bytes, parsed, import_options);
   if (!result) return fail(result.error());
+  if (result->outcome == ImportOutcome::Skipped) return skipped(result->take_id);
   out.outcome = result->outcome;
   out.take_id = result->take_id;
-  if (result->outcome == ImportOutcome::Skipped) return out;
   out.frames = parsed.motion.frame_count;
   out.frame_rate = parsed.motion.frame_rate;
   out.joints = parsed.skeleton.joint_count();

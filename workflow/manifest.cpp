@@ -74,8 +74,9 @@ Result<std::vector<CsvRecord>> parse_csv(std::string_view text, const std::strin
 
 const std::vector<std::string>& manifest_columns() {
   static const std::vector<std::string> columns = {
-      "dance", "genre",          "choreographer", "tradition", "dance_notes", "tags", "performer", "date",
-      "place", "capture_system", "licence",       "notes",     "take_tags",   "unit", "asf"};
+      "dance",     "genre", "choreographer", "tradition",      "dance_notes",       "tags",
+      "performer", "date",  "place",         "capture_system", "licence",           "notes",
+      "take_tags", "unit",  "asf",           "performance",    "performance_offset"};
   return columns;
 }
 
