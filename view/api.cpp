@@ -253,7 +253,9 @@ Reply LibraryApi::library_summary() {
   auto clips = library_.list_clips();
   auto compositions = library_.list_compositions();
   auto bodies = library_.list_bodies();
+  auto performances = library_.list_performances();
   if (!takes) return library_error(takes.error(), library_);
+  if (!performances) return library_error(performances.error(), library_);
   if (!clips) return library_error(clips.error(), library_);
   if (!compositions) return library_error(compositions.error(), library_);
   if (!bodies) return library_error(bodies.error(), library_);
@@ -262,6 +264,7 @@ Reply LibraryApi::library_summary() {
                      {"takes", takes->size()},
                      {"clips", clips->size()},
                      {"compositions", compositions->size()},
+                     {"performances", performances->size()},
                      {"bodies", bodies->size()}});
 }
 
