@@ -226,7 +226,7 @@ TEST(PerformanceMigration, AVersionFiveFileGainsEmptyPerformanceTables) {
   sqlite3_close(db);
   ASSERT_TRUE(status) << status.error().message;
   Library library = Library::open(path, OpenMode::MustExist).value();
-  EXPECT_EQ(library.schema_version(), 6);
+  EXPECT_EQ(library.schema_version(), kLibrarySchemaVersion);  // 6, then on
   EXPECT_EQ(library.list_takes().value().size(), 3u);
   EXPECT_TRUE(library.list_performances().value().empty());
   const int64_t id = library.create_performance({"fixture trio", "", {{1, 0.0}, {2, 0.1}, {3, 0.2}}}).value();

@@ -129,7 +129,7 @@ TEST(MigrationV5, MakesTheTagsOfAVersionFourFileSearchable) {
   test::raw_exec(path, "INSERT INTO take_tag (take_id, tag) VALUES (1, 'fixturetag');");
   auto library = Library::open(path, OpenMode::MustExist);
   ASSERT_TRUE(library) << library.error().message;
-  EXPECT_EQ(library->schema_version(), 5);
+  EXPECT_EQ(library->schema_version(), kLibrarySchemaVersion);  // 5, then on
   EXPECT_EQ(test::search_order(*library, "fixturetag"), (std::vector<std::string>{"take 1"}));
   EXPECT_TRUE(library->check().value().empty());
 }
