@@ -12,6 +12,7 @@
 #include "cli/context.h"
 #include "cli/examples.h"
 #include "cli/output_file.h"
+#include "laban/score_file.h"
 #include "workflow/performance.h"
 
 namespace mw::cli {
@@ -88,6 +89,7 @@ struct PerformanceOptions {
   std::string notes;
   std::vector<std::string> takes;
   std::vector<std::string> offsets, adds, removes;
+  std::string file;  // score
   CLI::Option *name_option = nullptr, *notes_option = nullptr;
 };
 
@@ -272,6 +274,36 @@ int run_delete(const Context& context, const PerformanceOptions& options) {
   return kExitOk;
 }
 
+// performance score ID|NAME FILE: staff k of the file to dancer k's take.
+int run_score(const Context& context, const PerformanceOptions& options) {
+  std::vector<std::string> warnings;
+  auto score = read_score_file(options.file, &warnings);
+  if (!score) return fail(context, "score", score.error());
+  auto library = context.open_library(OpenMode::MustExist);
+  if (!library) return kExitFailure;
+  auto record = workflow::find_performance_ref(*library, options.ref);
+  if (!record) return fail(context, "score", record.error());
+  auto view = workflow::load_performance_view(*library, *record);
+  if (!view) return fail(context, "score", view.error());
+  const std::string file_name = std::filesystem::path(options.file).filename().string();
+  auto ids = workflow::save_performance_score(*library, *view, *score, file_name);
+  if (!ids) return fail(context, "score", ids.error());
+  for (const std::string& warning : warnings) context.error("warning: " + warning);
+  nlohmann::ordered_json saved = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < ids->size(); ++k) {
+    const int64_t take = view->dancers[k].take.id;
+    const size_t symbols =
+        workflow::dancer_staff(*score, static_cast<int>(k), view->dancers[k].member.offset_s).symbols.size();
+    saved.push_back({{"staff", k + 1}, {"take", take}, {"score", (*ids)[k]}, {"symbols", symbols}});
+    if (!context.json) {
+      *context.out << "staff " << k + 1 << " of " << file_name << " -> take " << take << " (score " << (*ids)[k] << ", "
+                   << symbols << " symbols)\n";
+    }
+  }
+  if (context.json) context.print_json({{"performance", view->record.id}, {"scores", saved}});
+  return kExitOk;
+}
+
 }  // namespace
 
 int export_performance(const Context& context, const std::string& ref, const std::filesystem::path& out, bool force,
@@ -365,6 +397,16 @@ void add_performance_commands(CLI::App& app, Context& context, Commands& command
                    "\nOne transaction, applied as removals, additions, offsets, name, notes; each change is "
                    "printed.");
   commands.push_back({edit, [&context, options] { return checked_run(context, "edit", *options, run_edit); }});
+
+  CLI::App* score = group->add_subcommand("score", "Give each dancer its staff of a score of several staves");
+  score->add_option("performance", options->ref, "Its id or name")->required();
+  score->add_option("file", options->file, "The score: an LED .lbn (one staff per dancer) or any score file")
+      ->required();
+  set_examples(
+      score, {"motionwave performance score trio trio.lbn", "motionwave performance score 1 duet.lbn --json"},
+      "Staff k (from the left) becomes dancer k's take's score, on the take's time (the staff's time less the\n"
+      "dancer's offset), replacing its score; all in one transaction. The staves must match the dancers.");
+  commands.push_back({score, [&context, options] { return run_score(context, *options); }});
 
   CLI::App* remove = group->add_subcommand("delete", "Delete a performance (its takes stay)");
   remove->add_option("performance", options->ref, "Its id or name")->required();

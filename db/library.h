@@ -127,6 +127,9 @@ class Library {
   // The Labanotation score of a take or clip: stored as native JSON and as symbol rows, replacing the owner's
   // previous score, in one transaction. The score must validate. Returns the score's id.
   Result<int64_t> save_score(const ScoreOwner& owner, const Score& score, std::string_view source);
+  // Several owners' scores in one transaction, each as save_score writes it: all are saved or, on any error (a score
+  // that does not validate, an owner that is not there), none. Returns their ids, in order.
+  Result<std::vector<int64_t>> save_scores(const std::vector<OwnedScore>& scores);
   // The owner's score, or nullopt when it has none.
   Result<std::optional<Score>> load_score(const ScoreOwner& owner) const;
   // Every stored score with its owner, ordered by take, then the take's own score before its clips'.

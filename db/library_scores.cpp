@@ -95,6 +95,22 @@ Result<int64_t> Library::save_score(const ScoreOwner& owner, const Score& score,
   });
 }
 
+Result<std::vector<int64_t>> Library::save_scores(const std::vector<OwnedScore>& scores) {
+  return impl_->run([&]() -> Result<std::vector<int64_t>> {
+    MW_TRY(impl_->require_writable());
+    auto transaction = Transaction::begin(impl_->db, Transaction::Kind::Write);
+    if (!transaction) return transaction.error();
+    std::vector<int64_t> ids;
+    for (const OwnedScore& owned : scores) {
+      auto score_id = write_score(impl_->db, owned.owner, owned.score, owned.source);
+      if (!score_id) return score_id.error();
+      ids.push_back(*score_id);
+    }
+    MW_TRY(transaction->commit());
+    return ids;
+  });
+}
+
 Result<std::optional<Score>> Library::load_score(const ScoreOwner& owner) const {
   return impl_->run([&]() -> Result<std::optional<Score>> {
     sqlite3* db = impl_->db;

@@ -266,6 +266,13 @@ struct BodyRecord {
   std::string created_at;
 };
 
+// A score to save for its owner (Library::save_scores), with how it came ("imported: duet.lbn, staff 2").
+struct OwnedScore {
+  ScoreOwner owner;
+  Score score;
+  std::string source;
+};
+
 // A take of a performance (several takes recorded together, one dancer each) and when it starts, in seconds
 // after the performance's start (>= 0). A take is in at most one performance.
 struct PerformanceMember {

@@ -125,4 +125,73 @@ Result<PerformanceGlb> export_performance_glb(const Library& library, const Perf
   return out;
 }
 
+namespace {
+
+// The items of `dancer`'s staff, as dancer 0, `offset_s` earlier; those ending by the new time 0 are left out, those
+// that began before it are cut there.
+template <class Item>
+std::vector<Item> staff_items(const std::vector<Item>& items, int dancer, double offset_s) {
+  std::vector<Item> out;
+  for (Item item : items) {
+    if (item.dancer != dancer) continue;
+    item.dancer = 0;
+    item.start_s -= offset_s;
+    if (item.start_s < 0.0) {
+      if (item.start_s + item.duration_s <= 0.0) continue;
+      item.duration_s += item.start_s;
+      item.start_s = 0.0;
+    }
+    out.push_back(std::move(item));
+  }
+  return out;
+}
+
+}  // namespace
+
+Score dancer_staff(const Score& score, int dancer, double offset_s) {
+  Score staff;
+  staff.title = score.title;
+  if (static_cast<size_t>(dancer) < score.dancers.size()) {
+    staff.title += (staff.title.empty() ? "" : ", ") + score.dancers[static_cast<size_t>(dancer)];
+  }
+  staff.source = score.source;
+  staff.tempo_bpm = score.tempo_bpm;
+  staff.beats_per_bar = score.beats_per_bar;
+  staff.symbols = staff_items(score.symbols, dancer, offset_s);
+  staff.turns = staff_items(score.turns, dancer, offset_s);
+  staff.holds = staff_items(score.holds, dancer, offset_s);
+  staff.marks = staff_items(score.marks, dancer, offset_s);
+  if (dancer == 0) {
+    for (UnsupportedSymbol item : score.unsupported) {
+      item.start_s = std::max(0.0, item.start_s - offset_s);
+      staff.unsupported.push_back(std::move(item));
+    }
+  }
+  staff.normalize();
+  return staff;
+}
+
+Result<std::vector<int64_t>> save_performance_score(Library& library, const PerformanceView& view, const Score& score,
+                                                    std::string_view file_name) {
+  const std::string label = "performance " + std::to_string(view.record.id) + " (" + view.record.name + ")";
+  const size_t staves = static_cast<size_t>(score.dancer_count());
+  if (staves != view.dancers.size()) {
+    return Error{std::string(file_name) + " has " + std::to_string(staves) + (staves == 1 ? " staff; " : " staves; ") +
+                     label + " has " + std::to_string(view.dancers.size()) +
+                     (view.dancers.size() == 1 ? " dancer" : " dancers") +
+                     ": a performance's score has one staff per dancer, staff k for dancer k",
+                 ErrorKind::Invalid};
+  }
+  std::vector<OwnedScore> scores;
+  for (size_t k = 0; k < view.dancers.size(); ++k) {
+    const PerformanceDancer& dancer = view.dancers[k];
+    OwnedScore owned{ScoreOwner{ScoreOwner::Kind::Take, dancer.take.id},
+                     dancer_staff(score, static_cast<int>(k), dancer.member.offset_s),
+                     "imported: " + std::string(file_name) + ", staff " + std::to_string(k + 1) + " of " + label};
+    owned.score.take_id = dancer.take.id;
+    scores.push_back(std::move(owned));
+  }
+  return library.save_scores(scores);
+}
+
 }  // namespace mw::workflow

@@ -56,4 +56,15 @@ struct PerformanceGlb {
 Result<PerformanceGlb> export_performance_glb(const Library& library, const PerformanceView& view,
                                               const MotionEncoding& encoding);
 
+// Staff `dancer` of a score of several staves (an LED file's: Score::dancers), as a score of one dancer on its take's
+// time: the staff's symbols, turns, holds and marks, shifted back by the dancer's offset (what lies before the
+// take's start is cut there). The score's items the staves do not own (unsupported ones) go with staff 0.
+Score dancer_staff(const Score& score, int dancer, double offset_s);
+
+// Gives each dancer of the performance its staff of `score` (one staff per dancer, in the dancers' order: staff k is
+// dancer k's) as its take's score, replacing the take's previous one, all in one transaction. A score whose staves
+// do not match the dancers one for one is refused (Invalid), changing nothing. Returns the scores' ids, by dancer.
+Result<std::vector<int64_t>> save_performance_score(Library& library, const PerformanceView& view, const Score& score,
+                                                    std::string_view file_name);
+
 }  // namespace mw::workflow

@@ -9,6 +9,8 @@
 
 #include "body/impl/gltf_io.h"
 #include "cli/library_cli_support.h"
+#include "laban/native_json.h"
+#include "laban/score_file.h"
 
 namespace mw::testing {
 namespace {
@@ -188,6 +190,48 @@ TEST_F(PerformanceCliTest, ExportsOneGlbWithAFigurePerDancerInOneAnimation) {
   const RunResult bvh = run({"export", "performance", "1", "--out", "trio.bvh"});
   EXPECT_EQ(bvh.status, 2);
   EXPECT_NE(bvh.err.find("--format glb --body NAME"), std::string::npos) << bvh.err;
+}
+
+// An LED score of two staves (data/laban/lbn/mw_duet_turns.lbn) given to a duet: staff k becomes dancer k's take's
+// score, on the take's time (the staff's time less the dancer's offset); a score whose staves do not match the
+// dancers changes nothing.
+TEST_F(PerformanceCliTest, AScoreOfTwoStavesGivesEachDancerItsStaff) {
+  const std::string lbn = data_path("laban/lbn/mw_duet_turns.lbn").string();
+  ASSERT_EQ(run({"performance", "create", "duet", "take:1", "take:2", "--offset", "take:2=0.25s"}).status, 0);
+  ASSERT_EQ(run({"performance", "create", "trio", "take:3"}).status, 0);
+  before_ = dump();
+  expect_one_line_refusal(run({"performance", "score", "trio", lbn}), {"has 2 staves", "has 1 dancer:"});
+  const nlohmann::json saved = run_json({"performance", "score", "duet", lbn});
+  ASSERT_EQ(saved["scores"].size(), 2u);
+  const Score file = read_score_file(lbn).value();
+  const double offsets[2] = {0.0, 0.25};
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE("dancer " + std::to_string(k + 1));
+    EXPECT_EQ(saved["scores"][k]["take"], k + 1);
+    ASSERT_EQ(run({"laban", "export", "take", std::to_string(k + 1), "--out", "staff.json", "--force"}).status, 0);
+    const Score stored = read_native_json(read(dir_ / "staff.json"), "staff.json").value();
+    std::vector<std::pair<double, double>> expected;  // the staff's symbols on the take's time
+    for (const Symbol& symbol : file.symbols) {
+      if (symbol.dancer != k || symbol.end_s() - offsets[k] <= 0) continue;
+      expected.emplace_back(std::max(0.0, symbol.start_s - offsets[k]), symbol.end_s() - offsets[k]);
+    }
+    ASSERT_FALSE(expected.empty());
+    ASSERT_EQ(stored.symbols.size(), expected.size());
+    EXPECT_EQ(saved["scores"][k]["symbols"], expected.size());
+    std::vector<std::pair<double, double>> got;
+    for (const Symbol& symbol : stored.symbols) got.emplace_back(symbol.start_s, symbol.end_s());
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_NEAR(got[i].first, expected[i].first, 1e-6);
+      EXPECT_NEAR(got[i].second, expected[i].second, 1e-6);
+    }
+    EXPECT_TRUE(stored.dancers.empty());
+  }
+  const nlohmann::json duet = run_json({"performance", "show", "duet"});
+  EXPECT_EQ(duet["dancers"][0]["has_score"], true);
+  EXPECT_EQ(duet["dancers"][1]["has_score"], true);
+  EXPECT_EQ(run({"check"}).status, 0);
 }
 
 }  // namespace

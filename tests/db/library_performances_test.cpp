@@ -234,6 +234,26 @@ TEST(PerformanceMigration, AVersionFiveFileGainsEmptyPerformanceTables) {
   EXPECT_TRUE(library.check().value().empty());
 }
 
+// save_scores (a performance's staves, one per dancer's take) saves every score or, when one cannot be, none.
+TEST_F(PerformanceTest, SavingSeveralScoresIsAllOrNothing) {
+  Score staff;
+  staff.symbols.push_back({BodyPart::ArmUpperRight, Direction::Forward, Level::High, 0.0, 0.5});
+  const std::string before = dump();
+  auto refused = library_->save_scores({{{ScoreOwner::Kind::Take, takes_[0]}, staff, "imported: duet.lbn, staff 1"},
+                                        {{ScoreOwner::Kind::Take, 999}, staff, "imported: duet.lbn, staff 2"}});
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().kind, ErrorKind::NotFound) << refused.error().message;
+  EXPECT_EQ(dump(), before);
+  const std::vector<int64_t> ids =
+      library_
+          ->save_scores({{{ScoreOwner::Kind::Take, takes_[0]}, staff, "imported: duet.lbn, staff 1"},
+                         {{ScoreOwner::Kind::Take, takes_[1]}, staff, "imported: duet.lbn, staff 2"}})
+          .value();
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_TRUE(library_->load_score({ScoreOwner::Kind::Take, takes_[1]}).value().has_value());
+  EXPECT_EQ(library_->list_scores().value().size(), 2u);
+}
+
 TEST_F(PerformanceTest, ReadOnlyRefusesEveryWrite) {
   library_.reset();
   Library reader = Library::open(path_, OpenMode::ReadOnly).value();
