@@ -152,7 +152,8 @@ Score dancer_staff(const Score& score, int dancer, double offset_s) {
   Score staff;
   staff.title = score.title;
   if (static_cast<size_t>(dancer) < score.dancers.size()) {
-    staff.title += (staff.title.empty() ? "" : ", ") + score.dancers[static_cast<size_t>(dancer)];
+    const std::string& name = score.dancers[static_cast<size_t>(dancer)];
+    staff.title = score.title.empty() ? name : score.title + ": " + name;
   }
   staff.source = score.source;
   staff.tempo_bpm = score.tempo_bpm;
@@ -161,12 +162,6 @@ Score dancer_staff(const Score& score, int dancer, double offset_s) {
   staff.turns = staff_items(score.turns, dancer, offset_s);
   staff.holds = staff_items(score.holds, dancer, offset_s);
   staff.marks = staff_items(score.marks, dancer, offset_s);
-  if (dancer == 0) {
-    for (UnsupportedSymbol item : score.unsupported) {
-      item.start_s = std::max(0.0, item.start_s - offset_s);
-      staff.unsupported.push_back(std::move(item));
-    }
-  }
   staff.normalize();
   return staff;
 }

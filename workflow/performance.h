@@ -58,7 +58,7 @@ Result<PerformanceGlb> export_performance_glb(const Library& library, const Perf
 
 // Staff `dancer` of a score of several staves (an LED file's: Score::dancers), as a score of one dancer on its take's
 // time: the staff's symbols, turns, holds and marks, shifted back by the dancer's offset (what lies before the
-// take's start is cut there). The score's items the staves do not own (unsupported ones) go with staff 0.
+// take's start is cut there), titled "TITLE: NAME". Unsupported symbols name no dancer and stay out.
 Score dancer_staff(const Score& score, int dancer, double offset_s);
 
 // Gives each dancer of the performance its staff of `score` (one staff per dancer, in the dancers' order: staff k is
