@@ -2,8 +2,9 @@
 # Builds MotionWave and runs it on the sample data in data/: creates a library, imports the takes with their
 # catalogue data, lists and searches them, exports takes (BVH, original, GLB on a body), segments them, generates
 # and renders their scores, builds the pose index, runs a pose query and a Laban query, composes a dance from two
-# of the clips segment made (clip:ID) with each policy (BVH and GLB on the female body), then serves the library with `motionwave view` and prints
-# its address. `./demo.sh --no-view` stops before serving (for scripts and CI).
+# of the clips segment made (clip:ID) with each policy (BVH and GLB on the female body) and one of three, groups
+# three takes as a performance (a GLB with a figure per dancer), then serves the library with `motionwave view`
+# and prints its address. `./demo.sh --no-view` stops before serving (for scripts and CI).
 # Installs the Debian packages it needs first.
 # The library is demo/motionwave.db (made anew each run); your own ./motionwave.db is never touched.
 set -euo pipefail
@@ -77,6 +78,14 @@ done
 step compose "clip:$clip_a" "clip:$clip_b" --policy front --save "walk then hop"
 step export composition 1 --format glb --body female --out demo/walk-hop-female.glb --force
 step export composition 1 --out demo/walk-hop.bvh --force
+# A dance of three parts (each join with the same settings), its seams reported.
+clip_c=$(longest_clip 1)
+step compose "clip:$clip_a" "clip:$clip_b" "clip:$clip_c" --policy front --report --save "walk, hop, pirouette"
+# The three CMU subject 5 takes as one performance, for the viewer's several-dancer stage (they were captured one
+# after another, not together: a stand-in until a real ensemble capture is in data/), the second half a second in.
+step performance create "CMU 5 trio" take:1 take:2 take:3 --offset take:2=0.5s --notes "three solos side by side"
+step performance show "CMU 5 trio"
+step export performance "CMU 5 trio" --format glb --body stick --out demo/cmu5-trio-stick.glb --force
 step check
 printf '\nThe demo library is %s\n' "$MOTIONWAVE_LIBRARY"
 if [ "$serve" = 1 ]; then

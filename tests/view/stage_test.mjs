@@ -184,7 +184,7 @@ try {
   await page.getByLabel('Move part 4 up', { exact: true }).click();
   await page.getByLabel('Move part 3 down', { exact: true }).click();
   let partRefs = await page.locator('.compose-part-ref').allTextContents();
-  check(partRefs.join('|') === ['A clip:' + long[0].id, 'B take:2', 'C clip:' + long[1].id, 'D take:3'].join('|'),
+  check(partRefs.join('|') === ['A clip:' + long[0].id, 'B take:2:0-400', 'C clip:' + long[1].id, 'D take:3:100-500'].join('|'),
         'moving a part up and back down keeps the order', partRefs.join(' | '));
   await page.getByLabel('Policy of join 2', { exact: true }).selectOption('front');
   await button('Compose').click();
