@@ -186,6 +186,16 @@ try {
   let partRefs = await page.locator('.compose-part-ref').allTextContents();
   check(partRefs.join('|') === ['A clip:' + long[0].id, 'B take:2:0-400', 'C clip:' + long[1].id, 'D take:3:100-500'].join('|'),
         'moving a part up and back down keeps the order', partRefs.join(' | '));
+  // Part 4 removed, and take 3 added again from the Takes list's "+", trimmed to frames 100-500 in the panel.
+  await page.getByLabel('Remove part 4', { exact: true }).click();
+  await page.locator('#library-panel summary', { hasText: 'Takes' }).first().scrollIntoViewIfNeeded();
+  await page.getByLabel('Add take:3 to the composition', { exact: true }).first().click();
+  await page.waitForFunction(() => document.querySelectorAll('[data-role="compose-part"]').length === 4);
+  await page.getByLabel('First frame of part 4', { exact: true }).fill('100');
+  await page.getByLabel('End frame of part 4', { exact: true }).fill('500');
+  await page.getByLabel('End frame of part 4', { exact: true }).blur();
+  partRefs = await page.locator('.compose-part-ref').allTextContents();
+  check(partRefs[3] === 'D take:3', 'the "+" of a library take adds it as a part', partRefs.join(' | '));
   await page.getByLabel('Policy of join 2', { exact: true }).selectOption('front');
   await button('Compose').click();
   await page.waitForFunction(() => window.motionwave.kind === 'result' && window.motionwave.ready, null, { timeout: 300000 });
@@ -224,9 +234,14 @@ try {
   await page.locator('#pose-results li a').first().waitFor({ timeout: 60000 });
   check(await page.locator('#pose-results li a').count() > 0, 'find moments like this pose works from a composition');
 
-  // The trio in sync: three figures, the three frames equal at every step, one staff per dancer.
-  await page.goto(url + '?performance=1&body=female&frame=0');
+  // The trio in sync, opened from one of its takes: three figures, the three frames equal at every step, one staff
+  // per dancer.
+  await page.goto(url + '?take=2&body=female&frame=0');
   await ready('female');
+  await page.locator('[data-role="performance-link"]').click();
+  await page.waitForFunction(() => window.motionwave.kind === 'performance' && window.motionwave.ready);
+  check(new URL(page.url()).searchParams.get('performance') === '1', 'take 2 opens its performance, the trio',
+        page.url());
   const frames = () => page.evaluate(() => window.motionwave.figureFrames());
   const steps = [];
   for (let i = 0; i < 5; i++) {
@@ -248,6 +263,14 @@ try {
   check(steps[steps.length - 1][0] === s.frame, 'the dancers are at the page\'s frame', s.frame + '');
   check(await page.locator('[data-role="staff-column"]').count() === 3, 'one staff per dancer');
   check((await page.evaluate(() => window.motionwave.figureCoverage())) > 0.002, 'the trio is drawn');
+  // Each dancer on a body of its own, kept in the URL.
+  await page.getByLabel('Body of dancer 2', { exact: true }).selectOption('stick');
+  await page.waitForFunction(() => window.motionwave.ready && window.motionwave.figureBodies()[1] === 'stick');
+  const chosen = await page.evaluate(() => window.motionwave.figureBodies());
+  check(chosen.join(',') === 'female,stick,female' && new URL(page.url()).searchParams.get('bodies') === chosen.join(','),
+        'each dancer on its chosen body, in the URL', chosen.join(',') + ' ' + page.url());
+  const synced = await frames();
+  check(synced[0] === synced[1] && synced[1] === synced[2], 'still in sync after a body changed', synced.join('/'));
   await page.screenshot({ path: path.join(shots, 'stage-trio.png') });
 
   // The page's frame rate, one dancer and three, on the skinned female body, 1280x800, SwiftShader.

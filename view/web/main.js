@@ -23,6 +23,8 @@ state.cameraReport = () => player.cameraReport();
 state.staffCursorInView = () => staffs.cursorInView();
 // The frame each figure shows now, each in its own motion's frames.
 state.figureFrames = () => player.figureTimes().map((t, k) => Math.round(t * figures[k].rate));
+// The body each figure is shown on.
+state.figureBodies = () => figures.map((_, k) => bodyOf(k));
 
 // What the panels are given to reach the server and the player.
 const api = {
@@ -81,6 +83,16 @@ function drawControls() {
   state.subscribe(['info'], (s) => {
     const info = s.info;
     $('title').textContent = title(s.kind, s.id, info);
+    // A take that is a dancer of a performance offers the performance, every dancer in sync.
+    const link = $('performance-link');
+    link.hidden = !(s.kind === 'take' && info.performance);
+    if (!link.hidden) {
+      link.textContent = 'with the other dancers of ' + info.performance.name;
+      link.onclick = (e) => {
+        e.preventDefault();
+        api.open('performance', info.performance.id, 0);
+      };
+    }
     drawTimeline(info.marks || [], info.joins || []);
   });
 }
@@ -205,6 +217,32 @@ function figuresOf(kind, id, info) {
                                            'take ' + d.take }));
 }
 
+// The body figure k is shown on: its own when the dancers' bodies were chosen one by one, else the page's.
+function bodyOf(k) {
+  const own = state.dancerBodies[k];
+  return own && bodies.some((b) => b.name === own) ? own : state.body;
+}
+
+// For a performance, one Body choice per dancer ("Body of dancer K"), each starting at the page's body.
+function drawDancerBodies() {
+  const box = $('dancer-bodies');
+  box.hidden = figures.length < 2;
+  box.replaceChildren(...(box.hidden ? [] : figures.map((f, k) => {
+    const select = document.createElement('select');
+    for (const body of bodies) select.add(new Option(body.name, body.name));
+    select.value = bodyOf(k);
+    select.setAttribute('aria-label', 'Body of dancer ' + (k + 1));
+    select.title = f.title;
+    select.addEventListener('change', () => {
+      const chosen = figures.map((_, j) => bodyOf(j));
+      chosen[k] = select.value;
+      state.set({ dancerBodies: chosen });
+      loadFigure().catch((error) => failNear('body-status', error));
+    });
+    return select;
+  })));
+}
+
 // Where each figure stands: where it was captured, or side by side (a metre and a half apart, across the floor).
 function shiftsOf() {
   if (!state.sideBySide) return figures.map(() => [0, 0]);
@@ -217,8 +255,8 @@ function shiftsOf() {
 async function loadFigure(placeCamera = false) {
   const token = ++loadToken;
   state.set({ ready: false, status: 'loading ' + state.kind + ' ' + state.id + ' on ' + state.body + '…' });
-  const buffers = await Promise.all(figures.map(async (f) => (await get(
-      motionPath(f.kind, f.id) + '/motion.glb?body=' + encodeURIComponent(state.body))).arrayBuffer()));
+  const buffers = await Promise.all(figures.map(async (f, k) => (await get(
+      motionPath(f.kind, f.id) + '/motion.glb?body=' + encodeURIComponent(bodyOf(k)))).arrayBuffer()));
   if (token !== loadToken) return;
   await player.show(buffers, { offsets: figures.map((f) => f.offset), shifts: shiftsOf() });
   if (token !== loadToken) return;
@@ -252,13 +290,17 @@ async function open(kind, id, startFrame = 0) {
   const start = Math.min(Math.max(0, Number(startFrame) || 0), Math.max(0, frameCount - 1));
   state.set({ kind, id: Number(id), frameCount, fps, position: start, info: frames, ready: false });
   $('side-by-side-box').hidden = kind !== 'performance';
+  if (kind !== 'performance') state.set({ dancerBodies: [] });
+  drawDancerBodies();
   // The staff first, so that `ready` (set once the figure is drawn) means everything is in place.
   await loadStaff();
   await loadFigure(true);
 }
 
+// The page's body, for every figure (a performance's dancers chosen one by one are all set to it).
 async function setBody(name) {
-  state.set({ body: name });
+  state.set({ body: name, dancerBodies: [] });
+  drawDancerBodies();
   await loadFigure();
 }
 
@@ -267,7 +309,7 @@ async function reopen(target) {
   const body = bodies.some((b) => b.name === target.body) ? target.body : state.body;
   state.set({ view: target.view });
   if (target.kind && (target.kind !== state.kind || target.id !== state.id)) {
-    state.set({ body });
+    state.set({ body, dancerBodies: target.bodies });
     await open(target.kind, target.id, target.frame);
   } else {
     if (body !== state.body) await setBody(body);
@@ -292,7 +334,7 @@ async function start() {
   for (const body of bodies) $('body').add(new Option(body.name, body.name));
   const body = bodies.some((b) => b.name === wanted.body) ? wanted.body
       : (bodies.some((b) => b.name === 'female') ? 'female' : bodies[0].name);
-  state.set({ body, view: wanted.view });
+  state.set({ body, view: wanted.view, dancerBodies: wanted.bodies });
   $('body').value = body;
   await mountPanels();
   let { kind, id } = wanted;

@@ -28,6 +28,7 @@ export class State {
     this.libraryVersion = 0; // counts the page's own changes to the library (a composition saved)
     this.view = 'front';     // the camera: front, side, top or follow (VIEWS)
     this.sideBySide = false; // a performance's dancers side by side instead of where they were captured
+    this.dancerBodies = [];  // a performance's dancers' bodies, chosen one by one (empty: all on `body`)
   }
 
   get position() { return this.#position; }
@@ -121,6 +122,7 @@ export class State {
     params.set('body', this.body);
     params.set('frame', String(this.frame));
     params.set('view', this.view);
+    if (this.dancerBodies.length) params.set('bodies', this.dancerBodies.join(','));
     const url = '?' + params.toString();
     if (location.search !== url) history.replaceState(null, '', url);
   }
@@ -128,21 +130,22 @@ export class State {
   // From now on the address follows the state, and going back or forward to an address calls reopen(target) with
   // what it names (readUrl's answer).
   syncUrl(reopen) {
-    this.subscribe(['kind', 'id', 'body', 'frame', 'playing', 'view'], (state, changed) => {
+    this.subscribe(['kind', 'id', 'body', 'frame', 'playing', 'view', 'dancerBodies'], (state, changed) => {
       const onlyPlaying = state.playing && changed.has('frame') &&
-          !['kind', 'id', 'body', 'playing', 'view'].some((k) => changed.has(k));
+          !['kind', 'id', 'body', 'playing', 'view', 'dancerBodies'].some((k) => changed.has(k));
       this.writeUrl(!onlyPlaying);
     });
     window.addEventListener('popstate', () => reopen(readUrl()));
   }
 }
 
-// What the address names: {kind, id, body, frame, view} (kind and id null when it names nothing; view front
-// unless it names one of VIEWS).
+// What the address names: {kind, id, body, frame, view, bodies} (kind and id null when it names nothing; view front
+// unless it names one of VIEWS; bodies, a performance's dancers' bodies one by one, empty unless named).
 export function readUrl() {
   const params = new URLSearchParams(location.search);
   const kind = KINDS.find((k) => params.has(k)) || null;
   return { kind, id: kind ? Number(params.get(kind)) : null, body: params.get('body'),
            frame: Number(params.get('frame') || 0) || 0,
-           view: VIEWS.includes(params.get('view')) ? params.get('view') : 'front' };
+           view: VIEWS.includes(params.get('view')) ? params.get('view') : 'front',
+           bodies: (params.get('bodies') || '').split(',').filter((b) => b.length) };
 }
