@@ -113,11 +113,15 @@ Result<double> performance_offset(const ImportItem& item) {
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value) || value < 0) {
-    return Error{"performance_offset \"" + given + "\" is not a time from the performance's start (0.5, 0.5s or 500ms)",
+    return Error{item.path.string() + ": performance_offset \"" + given +
+                     "\" is not a time from the performance's start (0.5, 0.5s or 500ms)",
                  ErrorKind::Invalid};
   }
   if (field(item, "performance").empty()) {
-    return Error{"performance_offset is given without a performance to start in", ErrorKind::Invalid};
+    return Error{item.path.string() +
+                     ": performance_offset (--performance-offset) is given without a performance (--performance) to "
+                     "start in",
+                 ErrorKind::Invalid};
   }
   return value * scale;
 }

@@ -122,6 +122,16 @@ TEST_F(PerformanceCliTest, TheManifestGroupsTakesIntoPerformances) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("bad.csv:2"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("performance_offset \"soon\""), std::string::npos) << bad.err;
+  // The flags: --performance groups every file given; an offset without a performance names both flags.
+  const RunResult flags = run(
+      {"import", data_path("bvh/cmu05/005_06.bvh").string(), "--performance", "solo", "--performance-offset", "2s"});
+  ASSERT_EQ(flags.status, 0) << flags.err;
+  const nlohmann::json solo = run_json({"performance", "show", "solo"});
+  ASSERT_EQ(solo["dancers"].size(), 1u);
+  EXPECT_DOUBLE_EQ(solo["dancers"][0]["offset_s"].get<double>(), 2.0);
+  const RunResult alone = run({"import", data_path("bvh/cmu05/005_11.bvh").string(), "--performance-offset", "1s"});
+  EXPECT_EQ(alone.status, 1);
+  EXPECT_NE(alone.err.find("without a performance (--performance)"), std::string::npos) << alone.err;
 }
 
 TEST_F(PerformanceCliTest, ExportsOneGlbWithAFigurePerDancerInOneAnimation) {
