@@ -286,6 +286,12 @@ Reply LibraryApi::take(std::string_view id_text) {
   auto score = library_.load_score(ScoreOwner{ScoreOwner::Kind::Take, *id});
   nlohmann::ordered_json document = to_json(*take);
   document["has_score"] = score && score->has_value();
+  // The performance the take is a dancer of, so that the page can open the others with it.
+  auto performance = library_.performance_of_take(*id);
+  if (!performance) return library_error(performance.error(), library_);
+  document["performance"] = *performance
+                                ? nlohmann::ordered_json{{"id", (*performance)->id}, {"name", (*performance)->name}}
+                                : nlohmann::ordered_json(nullptr);
   return json_reply(document);
 }
 

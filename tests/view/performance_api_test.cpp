@@ -95,8 +95,9 @@ TEST_F(PerformanceApiTest, ShowsEachDancerWithItsTakeOffsetRateAndScore) {
   EXPECT_EQ(second["offset_s"], 0.5);
   EXPECT_NEAR(second["frame_rate"].get<double>(), 60.0, 1e-3);
   EXPECT_EQ(second["has_score"], false);
-  // Each dancer's motion is there through the take routes the page already uses.
+  // Each dancer's motion is there through the take routes the page already uses, and a take names its performance.
   EXPECT_EQ(http_get(server_->port(), "/api/takes/2/frames").status, 200);
+  EXPECT_EQ(get_json("/api/takes/2")["performance"], (nlohmann::json{{"id", 1}, {"name", "duet"}}));
 }
 
 TEST_F(PerformanceApiTest, AnswersBadAndMissingIdsWithJsonErrors) {
