@@ -11,6 +11,7 @@
 #include "cli/cli_support.h"
 #include "view/http_get.h"
 #include "view/server.h"
+#include "view/suite_server.h"
 
 namespace mw::testing {
 namespace {
@@ -18,50 +19,27 @@ namespace {
 class PerformanceApiTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(std::filesystem::path(MW_TEST_TMP) /
-                                     ("PerformanceApiTest." + std::to_string(getpid())));
-    std::filesystem::remove_all(*dir_);
-    std::filesystem::create_directories(*dir_);
-    const std::string library = (*dir_ / "lib.db").string();
-    for (const std::vector<std::string>& args :
-         {std::vector<std::string>{"--library", library, "init"},
-          {"--library", library, "import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk", "--performer",
-           "Ann"},
-          {"--library", library, "import", data_path("bvh/cmu05/005_11.bvh").string(), "--performer", "Bo"},
-          {"--library", library, "laban", "generate", "take", "1", "--save"},
-          {"--library", library, "performance", "create", "duet", "take:1", "take:2", "--offset", "take:2=0.5s",
-           "--notes", "studio B"}}) {
-      const RunResult result = run_motionwave(args, *dir_);
-      ASSERT_EQ(result.status, 0) << result.err;
-    }
-    auto server = view::ViewServer::start({library, "127.0.0.1", 0});
-    ASSERT_TRUE(server.ok()) << server.error().message;
-    server_ = server->release();
-    thread_ = new std::thread([] { server_->run(); });
+    suite_.start(
+        "PerformanceApiTest",
+        {{"init"},
+         {"import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk", "--performer", "Ann"},
+         {"import", data_path("bvh/cmu05/005_11.bvh").string(), "--performer", "Bo"},
+         {"laban", "generate", "take", "1", "--save"},
+         {"performance", "create", "duet", "take:1", "take:2", "--offset", "take:2=0.5s", "--notes", "studio B"}});
   }
-  static void TearDownTestSuite() {
-    if (server_) server_->stop();
-    if (thread_) thread_->join();
-    delete thread_;
-    delete server_;
-    delete dir_;
-  }
+  static void TearDownTestSuite() { suite_.stop(); }
   static nlohmann::json get_json(const std::string& target, int status = 200) {
-    const HttpReply reply = http_get(server_->port(), target);
+    const HttpReply reply = http_get(suite_.port(), target);
     EXPECT_EQ(reply.status, status) << target << ": " << reply.body.substr(0, 200);
     EXPECT_EQ(reply.header("content-type"), "application/json");
     nlohmann::json document = nlohmann::json::parse(reply.body, nullptr, false);
     EXPECT_FALSE(document.is_discarded()) << "not JSON: " << reply.body.substr(0, 200);
     return document;
   }
-  static std::filesystem::path* dir_;
-  static view::ViewServer* server_;
-  static std::thread* thread_;
+  static SuiteServer suite_;
 };
 
-std::filesystem::path* PerformanceApiTest::dir_ = nullptr;
-view::ViewServer* PerformanceApiTest::server_ = nullptr;
-std::thread* PerformanceApiTest::thread_ = nullptr;
+SuiteServer PerformanceApiTest::suite_;
 
 TEST_F(PerformanceApiTest, ListsPerformancesWithDancersAndDuration) {
   const nlohmann::json list = get_json("/api/performances");
@@ -96,7 +74,7 @@ TEST_F(PerformanceApiTest, ShowsEachDancerWithItsTakeOffsetRateAndScore) {
   EXPECT_NEAR(second["frame_rate"].get<double>(), 60.0, 1e-3);
   EXPECT_EQ(second["has_score"], false);
   // Each dancer's motion is there through the take routes the page already uses, and a take names its performance.
-  EXPECT_EQ(http_get(server_->port(), "/api/takes/2/frames").status, 200);
+  EXPECT_EQ(http_get(suite_.port(), "/api/takes/2/frames").status, 200);
   EXPECT_EQ(get_json("/api/takes/2")["performance"], (nlohmann::json{{"id", 1}, {"name", "duet"}}));
 }
 

@@ -16,6 +16,7 @@
 #include "motion/kinematics.h"
 #include "view/http_get.h"
 #include "view/server.h"
+#include "view/suite_server.h"
 
 namespace mw::testing {
 namespace {
@@ -23,32 +24,13 @@ namespace {
 class ViewApiTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // One folder per process: CTest runs each test in its own process, several at once.
-    dir_ = new std::filesystem::path(std::filesystem::path(MW_TEST_TMP) / ("ViewApiTest." + std::to_string(getpid())));
-    std::filesystem::remove_all(*dir_);
-    std::filesystem::create_directories(*dir_);
-    const std::string library = (*dir_ / "lib.db").string();
-    for (const std::vector<std::string>& args :
-         {std::vector<std::string>{"--library", library, "init"},
-          {"--library", library, "import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"},
-          {"--library", library, "laban", "generate", "take", "1", "--save"},
-          {"--library", library, "index", "build"}}) {
-      const RunResult result = run_motionwave(args, *dir_);
-      ASSERT_EQ(result.status, 0) << result.err;
-    }
-    auto server = view::ViewServer::start({library, "127.0.0.1", 0});
-    ASSERT_TRUE(server.ok()) << server.error().message;
-    server_ = server->release();
-    thread_ = new std::thread([] { server_->run(); });
+    suite_.start("ViewApiTest", {{"init"},
+                                 {"import", data_path("bvh/wspr/walk.bvh").string(), "--dance", "Walk"},
+                                 {"laban", "generate", "take", "1", "--save"},
+                                 {"index", "build"}});
   }
-  static void TearDownTestSuite() {
-    if (server_) server_->stop();
-    if (thread_) thread_->join();
-    delete thread_;
-    delete server_;
-    delete dir_;
-  }
-  static HttpReply get(const std::string& target) { return http_get(server_->port(), target); }
+  static void TearDownTestSuite() { suite_.stop(); }
+  static HttpReply get(const std::string& target) { return http_get(suite_.port(), target); }
   static nlohmann::json json_of(const HttpReply& reply) {
     nlohmann::json document = nlohmann::json::parse(reply.body, nullptr, false);
     EXPECT_FALSE(document.is_discarded()) << "not JSON: " << reply.body.substr(0, 200);
@@ -67,14 +49,10 @@ class ViewApiTest : public ::testing::Test {
     EXPECT_EQ(reply.body.find("root:"), std::string::npos);
     EXPECT_EQ(reply.body.find("cmake_minimum_required"), std::string::npos);
   }
-  static std::filesystem::path* dir_;
-  static view::ViewServer* server_;
-  static std::thread* thread_;
+  static SuiteServer suite_;
 };
 
-std::filesystem::path* ViewApiTest::dir_ = nullptr;
-view::ViewServer* ViewApiTest::server_ = nullptr;
-std::thread* ViewApiTest::thread_ = nullptr;
+SuiteServer ViewApiTest::suite_;
 
 TEST_F(ViewApiTest, ListsTakesWithTheirShape) {
   const HttpReply reply = get("/api/takes");
@@ -143,10 +121,10 @@ TEST_F(ViewApiTest, ServesJointPositionsAsFloats) {
 TEST_F(ViewApiTest, SendsTheCommandsGlbBytesMadeOrKept) {
   for (const std::string name : {"female", "mascot", "skeleton", "stick"}) {
     SCOPED_TRACE(name);
-    const std::filesystem::path out = *dir_ / ("export-" + name + ".glb");
-    const RunResult exported = run_motionwave({"--library", (*dir_ / "lib.db").string(), "export", "take", "1",
+    const std::filesystem::path out = suite_.dir() / ("export-" + name + ".glb");
+    const RunResult exported = run_motionwave({"--library", (suite_.dir() / "lib.db").string(), "export", "take", "1",
                                                "--format", "glb", "--body", name, "--out", out.string()},
-                                              *dir_);
+                                              suite_.dir());
     ASSERT_EQ(exported.status, 0) << exported.err;
     std::ifstream file(out, std::ios::binary);
     const std::string command_bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
@@ -166,7 +144,7 @@ TEST_F(ViewApiTest, SendsTheCommandsGlbBytesMadeOrKept) {
 // The joint positions are the standard skeleton's forward kinematics of the retargeted take, as the route computed
 // them before it kept them: retarget_to_standard (partial rigs allowed), then global_positions, as float32.
 TEST_F(ViewApiTest, SendsTheJointPositionsOfTheRetargetedTakeMadeOrKept) {
-  auto library = Library::open(*dir_ / "lib.db", OpenMode::MustExist);
+  auto library = Library::open(suite_.dir() / "lib.db", OpenMode::MustExist);
   ASSERT_TRUE(library.ok()) << library.error().message;
   auto parsed = library->load_motion(1);
   ASSERT_TRUE(parsed.ok());
@@ -236,8 +214,8 @@ TEST_F(ViewApiTest, AnswersLabanQueries) {
 
 TEST_F(ViewApiTest, ComposesWithoutSavingAndTitlesTheScore) {
   const std::string request = R"({"a": "take:1:0-150", "b": "take:1:180-344", "policy": "front", "frames": 20})";
-  const HttpReply reply =
-      http_request(server_->port(), "POST", "/api/compose", request, page_headers(server_->port(), server_->token()));
+  const HttpReply reply = http_request(suite_.port(), "POST", "/api/compose", request,
+                                       page_headers(suite_.port(), suite_.server().token()));
   ASSERT_EQ(reply.status, 200) << reply.body;
   const nlohmann::json result = json_of(reply);
   EXPECT_EQ(result["kind"], "result");
@@ -258,8 +236,8 @@ TEST_F(ViewApiTest, ComposesManyPartsEachJoinWithItsSettings) {
   const std::string request = R"({"frames": 20, "clips": [{"ref": "take:1:0-100"},
       {"ref": "take:1:120-220", "join": {"policy": "front"}},
       {"ref": "take:1:240-344", "join": {"policy": "back", "frames": 10}}]})";
-  const HttpReply reply =
-      http_request(server_->port(), "POST", "/api/compose", request, page_headers(server_->port(), server_->token()));
+  const HttpReply reply = http_request(suite_.port(), "POST", "/api/compose", request,
+                                       page_headers(suite_.port(), suite_.server().token()));
   ASSERT_EQ(reply.status, 200) << reply.body;
   const nlohmann::json result = json_of(reply);
   ASSERT_EQ(result["joins"].size(), 2u);
@@ -292,7 +270,7 @@ TEST_F(ViewApiTest, ComposesManyPartsEachJoinWithItsSettings) {
 
   auto refused = [&](const std::string& body, const std::string& message) {
     const HttpReply answer =
-        http_request(server_->port(), "POST", "/api/compose", body, page_headers(server_->port(), server_->token()));
+        http_request(suite_.port(), "POST", "/api/compose", body, page_headers(suite_.port(), suite_.server().token()));
     EXPECT_EQ(answer.status, 400) << body;
     EXPECT_NE(json_of(answer)["error"].get<std::string>().find(message), std::string::npos) << answer.body;
   };
@@ -337,7 +315,7 @@ TEST_F(ViewApiTest, ErrorsAreJson) {
   expect_error("/api/query/laban?q=support&within=inf", 400);
   expect_error("/api/query/pose?take=1&frame=nan", 400);
   expect_error("/no-such-page.html", 404);
-  const HttpReply post = http_request(server_->port(), "DELETE", "/api/takes/1");
+  const HttpReply post = http_request(suite_.port(), "DELETE", "/api/takes/1");
   EXPECT_GE(post.status, 400);
   EXPECT_FALSE(json_of(post)["error"].get<std::string>().empty());
 }
