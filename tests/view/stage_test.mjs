@@ -227,6 +227,8 @@ try {
   await ready('stick');
   const reopened = await page.locator('[data-role="timeline-part"]').allTextContents();
   check(reopened.join('|') === parts.join('|'), 'the saved composition reopens with its four parts', reopened.join(' | '));
+  const composedTitle = await page.locator('[data-role="title"]').textContent();
+  check(composedTitle.split('composition ' + saved).length === 2, 'the composition\'s title names it once', composedTitle);
   await page.screenshot({ path: path.join(shots, 'stage-four-parts.png') });
   // "Find moments like this pose" from the composition.
   await page.locator('#pose-panel summary').click();

@@ -106,8 +106,11 @@ function title(kind, id, info) {
   const said = [];
   const fresh = (text) => text && !said.some((s) => s.includes(String(text).toLowerCase())) &&
       (said.push(String(text).toLowerCase()), true);
-  let text = kind + ' ' + id;
-  if (fresh(info.name)) text += ': ' + info.name;
+  const own = kind + ' ' + id;
+  fresh(own);
+  // A stored composition's name already says "composition N (NAME)".
+  let text = info.name && String(info.name).toLowerCase().startsWith(own) ? info.name : own;
+  if (text === own && fresh(info.name)) text += ': ' + info.name;
   if (fresh(info.dance)) text += ' (' + info.dance + ')';
   if (fresh(info.label)) text += ' ' + info.label;
   return text + ', ' + info.frames + ' frames at ' + formatRate(info.frame_rate) + ' fps';
