@@ -12,6 +12,7 @@ add_library(mw_cli STATIC
   export_original.cpp
   maintenance_commands.cpp
   archive_commands.cpp
+  verify_command.cpp
   segment_command.cpp
   segment_evaluate_command.cpp
   index_commands.cpp

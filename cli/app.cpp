@@ -153,6 +153,7 @@ int run(int argc, char** argv) {
   add_catalogue_commands(app, context, commands);
   add_export_command(app, context, commands);
   add_check_command(app, context, commands);
+  add_verify_command(app, context, commands);
   add_delete_command(app, context, commands);
   add_edit_command(app, context, commands);
   add_segment_command(app, context, commands);

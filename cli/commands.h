@@ -31,6 +31,7 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands);
 void add_catalogue_commands(CLI::App& app, Context& context, Commands& commands);  // list, show, search
 void add_export_command(CLI::App& app, Context& context, Commands& commands);
 void add_check_command(CLI::App& app, Context& context, Commands& commands);
+void add_verify_command(CLI::App& app, Context& context, Commands& commands);  // verify take ID... | --all
 void add_delete_command(CLI::App& app, Context& context, Commands& commands);    // delete take|clip|score|composition
 void add_edit_command(CLI::App& app, Context& context, Commands& commands);      // edit take
 void add_segment_command(CLI::App& app, Context& context, Commands& commands);   // segment, segment evaluate

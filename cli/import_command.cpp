@@ -1,5 +1,6 @@
 // `motionwave import PATH... [metadata options] [--manifest FILE.csv] [--unit U]`.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <map>
@@ -10,6 +11,7 @@
 #include "cli/progress.h"
 #include "segment/segment.h"
 #include "workflow/import_files.h"
+#include "workflow/manifest.h"
 
 namespace mw::cli {
 namespace {
@@ -27,7 +29,8 @@ struct ImportCommandOptions {
   std::vector<std::string> performers;
   std::vector<std::string> tags;
   std::vector<std::string> take_tags;
-  std::string segment;  // --segment METHOD: segment each imported take
+  std::string segment;                    // --segment METHOD: segment each imported take
+  std::vector<std::string> local_fields;  // --field NAME=VALUE
 };
 
 // What the import did, file by file, as the command reports it.
@@ -174,6 +177,17 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
   add_field("--performance", "performance",
             "The performance each take joins, by name (created when absent; see 'motionwave help performance')");
   add_field("--performance-offset", "performance_offset", "With --performance: the takes' start in it (0.5s, 500ms)");
+  // The archive fields (docs/archival.md), one flag per manifest column: --music-title, --rights-holder, ...
+  for (const workflow::ArchiveColumn& column : workflow::archive_columns()) {
+    std::string flag = "--" + std::string(column.column);
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    add_field(flag, std::string(column.column),
+              std::string("Archive field: the ") + (column.of_dance ? "dance's " : "take's ") +
+                  std::string(column.field) + (column.list ? " (several separated by ';')" : ""));
+  }
+  add_field("--source", "source", "Where the files came from (default: each file's absolute path)");
+  import->add_option("--field", options->local_fields, "A field of the archive's own, NAME=VALUE (repeat)")
+      ->type_name("NAME=VALUE");
   import
       ->add_option("--manifest", options->manifest, "CSV with a 'path' column and a column per field (see docs/cli.md)")
       ->type_name("FILE.csv");
@@ -194,12 +208,24 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave import walk.bvh --unit cmu --tag walk --tag demo --take-tag rehearsal\n"
       "  motionwave import --manifest catalogue.csv --json\n"
       "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --performance \"study ensemble\"\n"
-      "  motionwave import data/amc/cmu86 --segment ppca");
+      "  motionwave import data/amc/cmu86 --segment ppca\n"
+      "  motionwave import solo.bvh --dance Bolero --music-title Bolero --music-composer \"Maurice Ravel\" \\\n"
+      "      --rights-holder \"Leeds University\" --accession LU-1998-004 --field collection=\"Spring gala\"");
   commands.push_back({import, [&context, options] {
                         // Flags never given leave empty strings in the map; drop them so manifest rows see them unset.
                         ImportCommandOptions effective = *options;
                         for (auto it = effective.fields.begin(); it != effective.fields.end();) {
                           it = it->second.empty() ? effective.fields.erase(it) : std::next(it);
+                        }
+                        for (const std::string& given : options->local_fields) {
+                          const size_t equals = given.find('=');
+                          const std::string name =
+                              equals == std::string::npos ? "" : workflow::local_field_name(given.substr(0, equals));
+                          if (name.empty() || equals + 1 >= given.size()) {
+                            context.error("import: --field " + given + ": expected NAME=VALUE (collection=Gala)");
+                            return kExitUsage;
+                          }
+                          effective.fields[name] = given.substr(equals + 1);
                         }
                         return run_import(context, effective);
                       }});

@@ -47,20 +47,36 @@ void add_check_command(CLI::App& app, Context& context, Commands& commands) {
            context.error(problems.error().message);
            return kExitFailure;
          }
+         auto fixity = library->fixity_status();
+         if (!fixity) {
+           context.error(fixity.error().message);
+           return kExitFailure;
+         }
+         const nlohmann::ordered_json fixity_json = {{"files", fixity->files},
+                                                     {"never_verified", fixity->never_verified},
+                                                     {"last_check_failed", fixity->failing},
+                                                     {"oldest_verification", fixity->oldest_verified_at}};
+         const std::string fixity_line =
+             "fixity: " + std::to_string(fixity->files) + " original files, " + std::to_string(fixity->never_verified) +
+             " never verified" +
+             (fixity->oldest_verified_at.empty() ? "" : ", oldest verification " + fixity->oldest_verified_at) +
+             (fixity->failing > 0 ? ", " + std::to_string(fixity->failing) + " failed their last verification" : "") +
+             " (motionwave verify)\n";
          if (context.json) {
            nlohmann::ordered_json list = nlohmann::ordered_json::array();
            for (const CheckProblem& p : *problems) {
              list.push_back({{"take", p.take_id ? nlohmann::ordered_json(p.take_id) : nlohmann::ordered_json(nullptr)},
                              {"problem", p.what}});
            }
-           context.print_json({{"ok", problems->empty()}, {"problems", list}});
+           context.print_json({{"ok", problems->empty()}, {"problems", list}, {"fixity", fixity_json}});
          } else if (problems->empty()) {
-           *context.out << "ok: " << context.library_path.string() << " is sound\n";
+           *context.out << "ok: " << context.library_path.string() << " is sound\n" << fixity_line;
          } else {
            // Each problem names its subject (take, clip, score, composition) itself: a "take N: " prefix repeated
            // it, or named a take that is not the subject.
            for (const CheckProblem& p : *problems) *context.out << p.what << '\n';
-           *context.out << problems->size() << " problem" << (problems->size() == 1 ? "" : "s") << " found\n";
+           *context.out << problems->size() << " problem" << (problems->size() == 1 ? "" : "s") << " found\n"
+                        << fixity_line;
          }
          return problems->empty() ? kExitOk : kExitFailure;
        }});

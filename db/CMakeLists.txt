@@ -17,6 +17,8 @@ add_library(mw_db STATIC
   library_compositions.cpp
   library_delete.cpp
   library_edit.cpp
+  library_fields.cpp
+  library_fixity.cpp
   library_performances.cpp
   bodies.cpp
 )

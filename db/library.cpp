@@ -113,6 +113,11 @@ Result<TakeRecord> take_from_row(sqlite3* db, const Statement& s) {
   auto tags = string_column(db, "SELECT tag FROM take_tag WHERE take_id = ?1 ORDER BY id", take.id);
   if (!tags) return tags.error();
   take.tags = std::move(*tags);
+  MW_ASSIGN_OR_RETURN(take.fields, read_fields(db, "take", take.id));
+  MW_ASSIGN_OR_RETURN(
+      const std::vector<std::string> paths,
+      string_column(db, "SELECT source_path FROM original WHERE take_id = ?1 AND position = 0", take.id));
+  if (!paths.empty()) take.source_path = paths.front();
   return take;
 }
 
@@ -132,6 +137,7 @@ Result<DanceRecord> dance_from_row(sqlite3* db, const Statement& s) {
   auto tags = dance_tags(db, dance.id);
   if (!tags) return tags.error();
   dance.info.tags = std::move(*tags);
+  MW_ASSIGN_OR_RETURN(dance.info.fields, read_fields(db, "dance", dance.id));
   return dance;
 }
 
@@ -381,14 +387,18 @@ Result<TakeRecord> Library::get_take(int64_t take_id) const {
   });
 }
 
+Result<DanceRecord> impl::get_dance_record(sqlite3* db, int64_t dance_id) {
+  return get_row<DanceRecord>(db, std::string(kDanceColumns) + "WHERE d.id = ?1", dance_id,
+                              "no dance with id " + std::to_string(dance_id),
+                              [&](const Statement& row) { return dance_from_row(db, row); });
+}
+
 Result<DanceRecord> Library::get_dance(int64_t dance_id) const {
   return impl_->run([&]() -> Result<DanceRecord> {
     sqlite3* db = impl_->db;
     auto transaction = Transaction::begin(db, Transaction::Kind::Read);
     if (!transaction) return transaction.error();
-    return get_row<DanceRecord>(db, std::string(kDanceColumns) + "WHERE d.id = ?1", dance_id,
-                                "no dance with id " + std::to_string(dance_id),
-                                [&](const Statement& row) { return dance_from_row(db, row); });
+    return get_dance_record(db, dance_id);
   });
 }
 

@@ -22,7 +22,7 @@
 namespace mw {
 
 // The schema version this build writes; files of older versions are migrated on open.
-inline constexpr int kLibrarySchemaVersion = 6;
+inline constexpr int kLibrarySchemaVersion = 7;
 
 enum class OpenMode {
   CreateIfMissing,  // create and initialise the file if it does not exist
@@ -115,12 +115,17 @@ class Library {
   Result<Deletion> delete_clip(int64_t clip_id, bool cascade);
   Result<Deletion> delete_score(int64_t score_id);
   Result<Deletion> delete_composition(int64_t composition_id);
+  // A dance with no takes (a mistyped title left behind); one that has takes is Referenced.
+  Result<Deletion> delete_dance(int64_t dance_id);
 
   // Changes a take's catalogue fields in one transaction (db/library_edit.cpp); its original files, skeleton and
   // motion stay as imported. Returns one line per change ("place: \"\" -> \"Leeds\""); fails, changing nothing,
   // on a bad value or an unknown tag to remove.
   Result<std::vector<std::string>> edit_take(int64_t take_id, const TakeEdit& edit);
 
+  // The same for a dance's title, genre, choreographer, tradition, notes, tags and fields (db/library_edit.cpp);
+  // a title another dance has is a Conflict.
+  Result<std::vector<std::string>> edit_dance(int64_t dance_id, const DanceEdit& edit);
   // The same for a clip's label, notes and tags (db/library_edit.cpp).
   Result<std::vector<std::string>> edit_clip(int64_t clip_id, const ClipEdit& edit);
 
@@ -164,6 +169,16 @@ class Library {
   Result<bool> join_performance(std::string_view name, const PerformanceMember& member);
   // The performance goes; its takes stay.
   Result<Deletion> delete_performance(int64_t performance_id);
+
+  // Fixity (db/library_fixity.cpp): reads originals in full, hashes them again and records one FixityEvent per
+  // file, each in its own short write transaction after the read (the read itself holds no write lock). A file
+  // whose bytes differ, or cannot be read (a damaged page), is a failed event, never an error of the run; the run
+  // fails only when the library cannot be read or written at all. Nothing is repaired.
+  Result<VerifyReport> verify_originals(const VerifyOptions& options);
+  Result<std::vector<FixityEvent>> fixity_events(int64_t take_id) const;  // oldest first
+  Result<FixityStatus> fixity_status() const;
+  // When every dance and take last changed or was deleted, by time (db/library_fields.cpp).
+  Result<std::vector<RecordStamp>> record_stamps() const;
 
   // Body models (db/bodies.cpp). Names are unique, case-insensitively; the bytes are stored as given.
   Result<int64_t> add_body(const BodySpec& body);

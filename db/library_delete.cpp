@@ -215,4 +215,27 @@ Result<Deletion> Library::delete_composition(int64_t composition_id) {
   });
 }
 
+Result<Deletion> Library::delete_dance(int64_t dance_id) {
+  return impl_->run([&]() -> Result<Deletion> {
+    MW_TRY(impl_->require_writable());
+    sqlite3* db = impl_->db;
+    MW_ASSIGN_OR_RETURN(Transaction transaction, Transaction::begin(db, Transaction::Kind::Write));
+    MW_ASSIGN_OR_RETURN(const DanceRecord dance, get_dance_record(db, dance_id));
+    if (dance.take_count > 0) {
+      return Error{"dance " + std::to_string(dance_id) + " (" + dance.info.title + ") still has " +
+                       std::to_string(dance.take_count) + (dance.take_count == 1 ? " take" : " takes") +
+                       "; move them to another dance with edit take ID --dance TITLE first",
+                   ErrorKind::Referenced};
+    }
+    MW_TRY(delete_row(db, "dance", dance_id));  // its tags and fields go with it
+    MW_ASSIGN_OR_RETURN(Statement unindex, Statement::prepare(db, "DELETE FROM dance_fts WHERE rowid = ?1"));
+    unindex.bind(1, dance_id);
+    MW_TRY(unindex.run());
+    Deletion deletion;
+    deletion.removed.push_back("dance " + std::to_string(dance_id) + " (" + dance.info.title + ")");
+    MW_TRY(transaction.commit());
+    return deletion;
+  });
+}
+
 }  // namespace mw

@@ -107,7 +107,79 @@ Status change_tags(sqlite3* db, std::string_view owner, int64_t owner_id, const 
   return {};
 }
 
+// Sets and unsets archive and local fields of a dance or take (`owner`), whose fields are now `fields`.
+Status edit_fields(sqlite3* db, std::string_view owner, int64_t id, const std::vector<RecordField>& fields,
+                   const std::vector<RecordField>& set, const std::vector<std::string>& unset,
+                   std::vector<std::string>& changes) {
+  const std::string where = std::string(owner) + " " + std::to_string(id);
+  MW_ASSIGN_OR_RETURN(const std::vector<RecordField> given, normalise_fields(where, set));
+  std::vector<RecordField> unset_names;
+  for (const std::string& name : unset) unset_names.push_back({name, "-"});
+  MW_ASSIGN_OR_RETURN(const std::vector<RecordField> checked, normalise_fields(where, unset_names));
+  std::vector<std::string> names;
+  for (const RecordField& field : checked) {
+    if (std::none_of(fields.begin(), fields.end(), [&](const RecordField& f) { return f.name == field.name; })) {
+      return Error{where + " has no field " + in_quotes(field.name), ErrorKind::NotFound};
+    }
+    names.push_back(field.name);
+  }
+  const size_t before = changes.size();
+  const std::vector<RecordField> after = edited_fields(fields, given, names, changes);
+  if (changes.size() == before) return {};
+  return write_fields(db, owner, id, after);
+}
+
+// The dance's new title: non-empty, valid, and no other dance's (titles compare case-insensitively).
+Status check_dance_title(sqlite3* db, int64_t dance_id, const std::string& title) {
+  if (title.empty()) return Error{"title: a dance's title cannot be empty", ErrorKind::Invalid};
+  MW_TRY(check_text("title", title));
+  MW_ASSIGN_OR_RETURN(Statement other, Statement::prepare(db, "SELECT id FROM dance WHERE title = ?1 AND id <> ?2"));
+  other.bind(1, title).bind(2, dance_id);
+  MW_ASSIGN_OR_RETURN(const bool taken, other.step());
+  if (taken) {
+    return Error{"title " + in_quotes(title) + " is dance " + std::to_string(other.int64(0)) + "'s",
+                 ErrorKind::Conflict};
+  }
+  return {};
+}
+
 }  // namespace
+
+Result<std::vector<std::string>> Library::edit_dance(int64_t dance_id, const DanceEdit& edit) {
+  return impl_->run([&]() -> Result<std::vector<std::string>> {
+    MW_TRY(impl_->require_writable());
+    sqlite3* db = impl_->db;
+    MW_ASSIGN_OR_RETURN(Transaction transaction, Transaction::begin(db, Transaction::Kind::Write));
+    MW_ASSIGN_OR_RETURN(const DanceRecord dance, get_dance_record(db, dance_id));
+    const struct {
+      const char* column;
+      const std::string& before;
+      const std::optional<std::string>& given;
+    } texts[] = {{"title", dance.info.title, edit.title},
+                 {"genre", dance.info.genre, edit.genre},
+                 {"choreographer", dance.info.choreographer, edit.choreographer},
+                 {"tradition", dance.info.tradition, edit.tradition},
+                 {"notes", dance.info.notes, edit.notes}};
+    std::vector<std::string> changes;
+    for (const auto& text : texts) {
+      if (!text.given) continue;
+      const std::string after = trim(*text.given);
+      MW_TRY(check_text(text.column, after));
+      if (std::string_view(text.column) == "title") MW_TRY(check_dance_title(db, dance_id, after));
+      if (after == text.before) continue;
+      MW_ASSIGN_OR_RETURN(Statement update, Statement::prepare(db, std::string("UPDATE dance SET ") + text.column +
+                                                                       " = ?1 WHERE id = ?2"));
+      update.bind(1, after).bind(2, dance_id);
+      MW_TRY(update.run());
+      changes.push_back(std::string(text.column) + ": " + in_quotes(text.before) + " -> " + in_quotes(after));
+    }
+    MW_TRY(change_tags(db, "dance", dance_id, edit.add_tags, edit.remove_tags, changes));
+    MW_TRY(edit_fields(db, "dance", dance_id, dance.info.fields, edit.set_fields, edit.unset_fields, changes));
+    MW_TRY(index_dance(db, dance_id));
+    MW_TRY(transaction.commit());
+    return changes;
+  });
+}
 
 Result<std::vector<std::string>> Library::edit_take(int64_t take_id, const TakeEdit& edit) {
   return impl_->run([&]() -> Result<std::vector<std::string>> {
@@ -149,6 +221,7 @@ Result<std::vector<std::string>> Library::edit_take(int64_t take_id, const TakeE
       changes.push_back(std::string(field.column) + ": " + in_quotes(field.before) + " -> " + in_quotes(field.after));
     }
     MW_TRY(change_tags(db, "take", take_id, edit.add_tags, edit.remove_tags, changes));
+    MW_TRY(edit_fields(db, "take", take_id, take.fields, edit.set_fields, edit.unset_fields, changes));
     if (reindexed_dance) MW_TRY(index_dance(db, *reindexed_dance));
     MW_TRY(index_take(db, take_id));
     MW_TRY(transaction->commit());

@@ -83,7 +83,10 @@ Result<TakeMetadata> normalise(const TakeMetadata& given) {
   MW_TRY(field("capture_system", given.capture_system, m.capture_system));
   MW_TRY(field("licence", given.licence, m.licence));
   MW_TRY(field("notes", given.notes, m.notes));
+  MW_TRY(field("source_path", given.source_path, m.source_path));
   MW_TRY(check_date(m.date));
+  MW_ASSIGN_OR_RETURN(m.dance.fields, normalise_fields("dance", given.dance.fields));
+  MW_ASSIGN_OR_RETURN(m.fields, normalise_fields("take", given.fields));
   const auto list = [](std::string_view name, const std::vector<std::string>& values,
                        std::vector<std::string>& out) -> Status {
     for (size_t i = 0; i < values.size(); ++i) {
@@ -100,9 +103,10 @@ Result<TakeMetadata> normalise(const TakeMetadata& given) {
   MW_TRY(list("dance.tags", given.dance.tags, m.dance.tags));
   MW_TRY(list("performers", given.performers, m.performers));
   MW_TRY(list("tags", given.tags, m.tags));
-  if (m.dance.title.empty() && (!m.dance.genre.empty() || !m.dance.choreographer.empty() ||
-                                !m.dance.tradition.empty() || !m.dance.notes.empty() || !m.dance.tags.empty())) {
-    return Error{"dance: genre, choreographer, tradition, notes or tags given without a title"};
+  if (m.dance.title.empty() &&
+      (!m.dance.genre.empty() || !m.dance.choreographer.empty() || !m.dance.tradition.empty() ||
+       !m.dance.notes.empty() || !m.dance.tags.empty() || !m.dance.fields.empty())) {
+    return Error{"dance: genre, choreographer, tradition, notes, tags or fields given without a title"};
   }
   return m;
 }
@@ -126,6 +130,30 @@ Status check_parsed(const ParsedMotion& parsed) {
 
 // ---- import ------------------------------------------------------------------------------------------------
 
+// An existing dance's fields with the import's: a name it lacks is added, a value it has is kept; a relation
+// the import adds is kept besides its own; any other value that differs is a warning, as for its columns.
+Status merge_dance_fields(sqlite3* db, int64_t dance_id, const std::string& title,
+                          const std::vector<RecordField>& given, std::vector<std::string>& warnings, bool& changed) {
+  if (given.empty()) return {};
+  MW_ASSIGN_OR_RETURN(std::vector<RecordField> fields, read_fields(db, "dance", dance_id));
+  bool added = false;
+  for (const RecordField& field : given) {
+    if (std::find(fields.begin(), fields.end(), field) != fields.end()) continue;
+    const auto stored =
+        std::find_if(fields.begin(), fields.end(), [&](const RecordField& f) { return f.name == field.name; });
+    if (stored != fields.end() && field.name != "relation") {
+      warnings.push_back("dance \"" + title + "\": " + field.name + " stays \"" + stored->value +
+                         "\" (the import gave \"" + field.value + "\")");
+      continue;
+    }
+    fields.push_back(field);
+    added = true;
+  }
+  if (!added) return {};
+  changed = true;
+  return write_fields(db, "dance", dance_id, fields);
+}
+
 // Finds the dance by title or creates it. An existing dance keeps its values; empty ones are filled in and new
 // tags added. `changed` tells whether the dance's text changed (its search rows must then be rewritten).
 Result<int64_t> find_or_create_dance(sqlite3* db, const DanceInfo& dance, std::vector<std::string>& warnings,
@@ -146,6 +174,7 @@ Result<int64_t> find_or_create_dance(sqlite3* db, const DanceInfo& dance, std::v
     insert->bind(5, dance.notes);
     MW_TRY(insert->run());
     dance_id = sqlite3_last_insert_rowid(db);
+    MW_TRY(write_fields(db, "dance", dance_id, dance.fields));
     changed = true;
   } else {
     dance_id = find->int64(0);
@@ -173,6 +202,7 @@ Result<int64_t> find_or_create_dance(sqlite3* db, const DanceInfo& dance, std::v
       changed = true;
     }
   }
+  if (*row) MW_TRY(merge_dance_fields(db, dance_id, find->text(1), dance.fields, warnings, changed));
   auto tag = Statement::prepare(db, "INSERT INTO dance_tag (dance_id, tag) VALUES (?1, ?2) ON CONFLICT DO NOTHING");
   if (!tag) return tag.error();
   for (const std::string& value : dance.tags) {
@@ -226,6 +256,7 @@ struct StoredOriginal {
   std::string name;
   std::string_view bytes;
   std::string sha256;
+  std::string source_path;  // where it came from ("" when not known)
 };
 
 // Everything an import writes, checked and computed before the transaction, so that inside it only rows are
@@ -247,13 +278,14 @@ Result<PreparedTake> prepare_files(const TakeMetadata& metadata, const std::stri
   MW_ASSIGN_OR_RETURN(take.meta, normalise(metadata));
   MW_TRY(check_parsed(parsed));
   MW_ASSIGN_OR_RETURN(std::string sha256, sha256_hex(original_bytes));
-  take.originals.push_back({name, original_bytes, std::move(sha256)});
+  take.originals.push_back({name, original_bytes, std::move(sha256), take.meta.source_path});
   for (size_t i = 0; i < options.companion_files.size(); ++i) {
     const CompanionFile& file = options.companion_files[i];
     const std::string field_name = "companion file " + std::to_string(i);
-    StoredOriginal companion{trim(file.name), file.bytes, ""};
+    StoredOriginal companion{trim(file.name), file.bytes, "", trim(file.source_path)};
     if (companion.name.empty()) return Error{field_name + ": the name is empty"};
     MW_TRY(check_text(field_name, companion.name));
+    MW_TRY(check_text(field_name + " source path", companion.source_path));
     MW_ASSIGN_OR_RETURN(companion.sha256, sha256_hex(file.bytes));
     take.originals.push_back(std::move(companion));
   }
@@ -317,6 +349,7 @@ Result<int64_t> write_take_row(sqlite3* db, const PreparedTake& take, const Pars
     tag.bind(1, take_id).bind(2, value);
     MW_TRY(tag.run());
   }
+  MW_TRY(write_fields(db, "take", take_id, meta.fields));
   return take_id;
 }
 
@@ -324,13 +357,15 @@ Status write_originals(sqlite3* db, int64_t take_id, const std::vector<StoredOri
   MW_ASSIGN_OR_RETURN(
       Statement insert,
       Statement::prepare(
-          db, "INSERT INTO original (take_id, position, name, size, sha256, bytes) VALUES (?1, ?2, ?3, ?4, ?5, ?6)"));
+          db,
+          "INSERT INTO original (take_id, position, name, size, sha256, bytes, source_path) VALUES (?1, ?2, ?3, ?4, "
+          "?5, ?6, ?7)"));
   for (size_t i = 0; i < originals.size(); ++i) {
     const StoredOriginal& original = originals[i];
     insert.reset();
     insert.bind(1, take_id).bind(2, static_cast<int64_t>(i)).bind(3, original.name);
     insert.bind(4, static_cast<int64_t>(original.bytes.size())).bind(5, original.sha256);
-    insert.bind_blob_static(6, original.bytes);
+    insert.bind_blob_static(6, original.bytes).bind(7, original.source_path);
     MW_TRY(insert.run());
   }
   return {};

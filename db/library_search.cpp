@@ -32,12 +32,28 @@ namespace impl {
 
 // ---- search index ------------------------------------------------------------------------------------------
 
-constexpr const char* kDanceFtsColumns[] = {"title", "genre", "choreographer", "tradition", "notes", "tags"};
-constexpr const char* kTakeFtsColumns[] = {
-    "dance_title", "genre",          "choreographer", "tradition", "dance_notes", "tags",     "performers",
-    "place",       "capture_system", "source_name",   "licence",   "notes",       "take_tags"};
+constexpr const char* kDanceFtsColumns[] = {"title", "genre", "choreographer", "tradition", "notes", "tags", "fields"};
+constexpr const char* kTakeFtsColumns[] = {"dance_title", "genre",          "choreographer", "tradition",
+                                           "dance_notes", "tags",           "dance_fields",  "performers",
+                                           "place",       "capture_system", "source_name",   "licence",
+                                           "notes",       "take_tags",      "take_fields"};
 
-// The dance_fts row a dance should have: title, genre, choreographer, tradition, notes, tags.
+// The text of a record's archive and local fields, one "name: value" per field, and for a take its source path.
+Result<std::string> fields_text(sqlite3* db, std::string_view owner, int64_t id) {
+  const std::string sql = "SELECT name || ': ' || value FROM " + std::string(owner) + "_field WHERE " +
+                          std::string(owner) + "_id = ?1 ORDER BY position";
+  MW_ASSIGN_OR_RETURN(std::vector<std::string> lines, string_column(db, sql, id));
+  if (owner == "take") {
+    MW_ASSIGN_OR_RETURN(
+        std::vector<std::string> paths,
+        string_column(db, "SELECT source_path FROM original WHERE take_id = ?1 AND source_path <> '' ORDER BY position",
+                      id));
+    lines.insert(lines.end(), paths.begin(), paths.end());
+  }
+  return join_text(lines, "\n");
+}
+
+// The dance_fts row a dance should have: title, genre, choreographer, tradition, notes, tags, fields.
 Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id) {
   MW_ASSIGN_OR_RETURN(std::vector<std::string> values,
                       get_row<std::vector<std::string>>(
@@ -50,6 +66,8 @@ Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id)
   auto tags = dance_tags(db, dance_id);
   if (!tags) return tags.error();
   values.push_back(join_text(*tags, ", "));
+  MW_ASSIGN_OR_RETURN(std::string fields, fields_text(db, "dance", dance_id));
+  values.push_back(std::move(fields));
   return values;
 }
 
@@ -83,6 +101,8 @@ Result<std::vector<std::string>> take_fts_values(sqlite3* db, int64_t take_id) {
   auto tags = string_column(db, "SELECT tag FROM take_tag WHERE take_id = ?1 ORDER BY id", take_id);
   if (!tags) return tags.error();
   values.push_back(join_text(*tags, ", "));
+  MW_ASSIGN_OR_RETURN(std::string fields, fields_text(db, "take", take_id));
+  values.push_back(std::move(fields));
   return values;
 }
 

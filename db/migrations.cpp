@@ -386,13 +386,8 @@ CREATE VIRTUAL TABLE take_fts USING fts5(
   tokenize = 'unicode61 remove_diacritics 2');
 )sql";
 
-Status migrate_to_v5(sqlite3* db) {
-  MW_TRY(exec(db, kSchemaV5));
-  MW_ASSIGN_OR_RETURN(const std::vector<int64_t> takes,
-                      id_column(db, "SELECT id FROM take WHERE id > ?1 ORDER BY id", 0));
-  for (const int64_t id : takes) MW_TRY(index_take(db, id));
-  return {};
-}
+// The rows are written by version 7, which makes the index anew with today's columns (index_take writes those).
+Status migrate_to_v5(sqlite3* db) { return exec(db, kSchemaV5); }
 
 // Version 6: performances, takes recorded together (one dancer each), with each take's start in seconds after the
 // performance's. A take is in at most one performance (take_id is unique) and leaves it when it is deleted.
@@ -415,6 +410,123 @@ CREATE TABLE performance_take (
 
 Status migrate_to_v6(sqlite3* db) { return exec(db, kSchemaV6); }
 
+// Version 7: the archive (docs/archival.md). Archive and local fields of dances and takes; where each original
+// came from; fixity checks of the originals; when each dance and take record last changed or was deleted (kept
+// by triggers, so that no write path can forget it: OAI-PMH harvesting reads it); and the search index anew,
+// with the fields.
+constexpr std::string_view kSchemaV7 = R"sql(
+ALTER TABLE original ADD COLUMN source_path TEXT NOT NULL DEFAULT '';
+
+CREATE TABLE dance_field (
+  dance_id INTEGER NOT NULL REFERENCES dance(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  name TEXT NOT NULL CHECK (length(name) BETWEEN 1 AND 40 AND name GLOB '[a-z]*' AND name NOT GLOB '*[^a-z0-9_]*'),
+  value TEXT NOT NULL CHECK (value <> ''),
+  PRIMARY KEY (dance_id, position)
+) STRICT, WITHOUT ROWID;
+CREATE TABLE take_field (
+  take_id INTEGER NOT NULL REFERENCES take(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  name TEXT NOT NULL CHECK (length(name) BETWEEN 1 AND 40 AND name GLOB '[a-z]*' AND name NOT GLOB '*[^a-z0-9_]*'),
+  value TEXT NOT NULL CHECK (value <> ''),
+  PRIMARY KEY (take_id, position)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE fixity_event (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  take_id INTEGER NOT NULL REFERENCES take(id) ON DELETE CASCADE,
+  position INTEGER NOT NULL CHECK (position >= 0),
+  name TEXT NOT NULL,
+  checked_at TEXT NOT NULL,
+  agent TEXT NOT NULL,
+  outcome TEXT NOT NULL CHECK (outcome IN ('pass', 'fail')),
+  expected_sha256 TEXT NOT NULL,
+  found_sha256 TEXT NOT NULL,
+  detail TEXT NOT NULL DEFAULT ''
+) STRICT;
+CREATE INDEX fixity_event_by_file ON fixity_event(take_id, position, id);
+
+CREATE TABLE record_stamp (
+  kind TEXT NOT NULL CHECK (kind IN ('dance', 'take')),
+  record_id INTEGER NOT NULL,
+  changed_at TEXT NOT NULL,
+  deleted INTEGER NOT NULL DEFAULT 0 CHECK (deleted IN (0, 1)),
+  PRIMARY KEY (kind, record_id)
+) STRICT, WITHOUT ROWID;
+CREATE INDEX record_stamp_by_time ON record_stamp(changed_at, kind, record_id);
+INSERT INTO record_stamp (kind, record_id, changed_at) SELECT 'take', id, created_at FROM take;
+INSERT INTO record_stamp (kind, record_id, changed_at)
+  SELECT 'dance', d.id, ifnull((SELECT min(t.created_at) FROM take t WHERE t.dance_id = d.id),
+                               strftime('%Y-%m-%dT%H:%M:%SZ', 'now')) FROM dance d;
+
+CREATE TRIGGER take_stamp_insert AFTER INSERT ON take BEGIN
+  INSERT INTO record_stamp (kind, record_id, changed_at) VALUES ('take', NEW.id, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+  ON CONFLICT DO UPDATE SET changed_at = excluded.changed_at, deleted = 0; END;
+CREATE TRIGGER take_stamp_update AFTER UPDATE ON take BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE kind = 'take' AND record_id = NEW.id; END;
+CREATE TRIGGER take_stamp_delete AFTER DELETE ON take BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), deleted = 1
+  WHERE kind = 'take' AND record_id = OLD.id; END;
+CREATE TRIGGER dance_stamp_insert AFTER INSERT ON dance BEGIN
+  INSERT INTO record_stamp (kind, record_id, changed_at) VALUES ('dance', NEW.id, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+  ON CONFLICT DO UPDATE SET changed_at = excluded.changed_at, deleted = 0; END;
+CREATE TRIGGER dance_stamp_update AFTER UPDATE ON dance BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE kind = 'dance' AND record_id = NEW.id; END;
+CREATE TRIGGER dance_stamp_delete AFTER DELETE ON dance BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), deleted = 1
+  WHERE kind = 'dance' AND record_id = OLD.id; END;
+)sql";
+
+// The rows a take's or a dance's tags, performers and fields live in: a change to any is a change of the record.
+struct StampedChild {
+  const char* table;
+  const char* kind;
+  const char* id_column;
+};
+constexpr StampedChild kStampedChildren[] = {
+    {"take_tag", "take", "take_id"},    {"take_performer", "take", "take_id"}, {"take_field", "take", "take_id"},
+    {"dance_tag", "dance", "dance_id"}, {"dance_field", "dance", "dance_id"},
+};
+
+Status stamp_children(sqlite3* db) {
+  for (const StampedChild& child : kStampedChildren) {
+    for (const char* event : {"INSERT", "UPDATE", "DELETE"}) {
+      const std::string row = std::string_view(event) == "DELETE" ? "OLD." : "NEW.";
+      const std::string sql =
+          std::string("CREATE TRIGGER ") + child.table + "_stamp_" + event + " AFTER " + event + " ON " + child.table +
+          " BEGIN UPDATE record_stamp SET changed_at = " + "strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE kind = '" +
+          child.kind + "' AND record_id = " + row + child.id_column + "; END;";
+      MW_TRY(exec(db, sql));
+    }
+  }
+  return {};
+}
+
+constexpr std::string_view kSearchV7 = R"sql(
+DROP TABLE dance_fts;
+DROP TABLE take_fts;
+CREATE VIRTUAL TABLE dance_fts USING fts5(
+  title, genre, choreographer, tradition, notes, tags, fields,
+  tokenize = 'unicode61 remove_diacritics 2');
+CREATE VIRTUAL TABLE take_fts USING fts5(
+  dance_title, genre, choreographer, tradition, dance_notes, tags, dance_fields,
+  performers, place, capture_system, source_name, licence, notes, take_tags, take_fields,
+  tokenize = 'unicode61 remove_diacritics 2');
+)sql";
+
+Status migrate_to_v7(sqlite3* db) {
+  MW_TRY(exec(db, kSchemaV7));
+  MW_TRY(stamp_children(db));
+  MW_TRY(exec(db, kSearchV7));
+  MW_ASSIGN_OR_RETURN(const std::vector<int64_t> dances,
+                      id_column(db, "SELECT id FROM dance WHERE id > ?1 ORDER BY id", 0));
+  for (const int64_t id : dances) MW_TRY(index_dance(db, id));  // and each dance's takes
+  MW_ASSIGN_OR_RETURN(const std::vector<int64_t> takes,
+                      id_column(db, "SELECT id FROM take WHERE id > ?1 AND dance_id IS NULL ORDER BY id", 0));
+  for (const int64_t id : takes) MW_TRY(index_take(db, id));
+  return {};
+}
+
 constexpr Migration kMigrations[] = {
     {1, "catalogue, originals, skeletons, motions, clips, search index", &migrate_to_v1},
     {2, "Labanotation scores and their symbols; compositions", &migrate_to_v2},
@@ -422,6 +534,7 @@ constexpr Migration kMigrations[] = {
     {4, "ids never reused, dedup over all files, take and clip tags, composition pins", &migrate_to_v4},
     {5, "a take's own tags in the search index", &migrate_to_v5},
     {6, "performances: takes recorded together, with each one's start", &migrate_to_v6},
+    {7, "the archive: archive and local fields, sources, fixity checks, record change dates", &migrate_to_v7},
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,6 +12,42 @@
 #include "laban/score.h"
 
 namespace mw {
+
+// A catalogue field beyond the fixed columns, on a dance or a take: one of the archive fields below, or a field
+// the archive defines itself (a "local" field, e.g. a manifest column of its own). Names are lowercase ASCII
+// letters, digits and '_', starting with a letter, at most 40 characters; values are non-empty UTF-8 text. A name
+// may repeat (several relations); the order is kept.
+struct RecordField {
+  std::string name;
+  std::string value;
+  bool operator==(const RecordField&) const = default;
+};
+
+// The archive fields dance archives record (docs/archival.md maps each to Dublin Core). Any other name is local.
+inline constexpr std::string_view kDanceArchiveFields[] = {
+    "date",  // the dance's date: made or first performed ("", YYYY, YYYY-MM or YYYY-MM-DD)
+    "music_title",   "music_composer", "music_recording",
+    "production",     // the event or production the dance belongs to
+    "rights_holder",  // who holds the rights (the licence says what may be done)
+    "accession",      // the archive's accession number
+    "provenance",     // free-form: where it came from, through whose hands
+    "relation",       // another record: "take:12", "dance:3" or an address, optionally after a DCMI term
+                      // ("isVersionOf dance:3")
+};
+inline constexpr std::string_view kTakeArchiveFields[] = {
+    "roles",  // the dancers' roles, in the performers' order, separated by ';' ("Juliet; Romeo")
+    "event",  // the event or production the session was part of
+    "music_recording", "rights_holder", "accession", "provenance", "relation",
+};
+
+// Whether `name` is one of the archive fields of a dance (`of_dance`) or a take; any other name is local.
+inline bool is_archive_field(bool of_dance, std::string_view name) {
+  for (const std::string_view known : of_dance ? std::span<const std::string_view>(kDanceArchiveFields)
+                                               : std::span<const std::string_view>(kTakeArchiveFields)) {
+    if (known == name) return true;
+  }
+  return false;
+}
 
 // What an archivist says about a dance. A dance is identified by its title (case-insensitive for ASCII).
 struct DanceInfo {
@@ -20,6 +57,7 @@ struct DanceInfo {
   std::string tradition;  // tradition or school
   std::string notes;
   std::vector<std::string> tags;
+  std::vector<RecordField> fields{};  // archive and local fields (RecordField)
 };
 
 struct DanceRecord {
@@ -35,10 +73,12 @@ struct TakeMetadata {
   std::vector<std::string> performers;  // in credit order; found or created by name
   std::string date;                     // "", "YYYY", "YYYY-MM" or "YYYY-MM-DD"
   std::string place;
-  std::string capture_system;     // "Vicon MX, 12 cameras"
-  std::string licence;            // licence and provenance, free text
-  std::string notes;              // about this session (the dance's notes are in `dance.notes`)
-  std::vector<std::string> tags;  // the take's own tags (the dance's are in `dance.tags`)
+  std::string capture_system;         // "Vicon MX, 12 cameras"
+  std::string licence;                // licence and provenance, free text
+  std::string notes;                  // about this session (the dance's notes are in `dance.notes`)
+  std::vector<std::string> tags;      // the take's own tags (the dance's are in `dance.tags`)
+  std::vector<RecordField> fields{};  // archive and local fields (RecordField)
+  std::string source_path{};          // where the original came from at import: its path or address
 };
 
 struct TakeRecord {
@@ -65,6 +105,8 @@ struct TakeRecord {
   std::string unit_source;                   // how the unit was decided ("inferred from height 1.71 m")
   std::string created_at;                    // UTC, "2025-01-31T12:00:00Z"
   int clip_count = 0;
+  std::vector<RecordField> fields{};  // archive and local fields (RecordField)
+  std::string source_path;            // where the original came from at import ("" before schema version 7)
 
   double duration_s() const { return frame_rate > 0 ? frame_count / frame_rate : 0.0; }
 };
@@ -80,8 +122,9 @@ struct TakeFilter {
 
 // A file that the reader needed besides the imported one (the ASF skeleton of an AMC motion).
 struct CompanionFile {
-  std::string name;        // the file's name
-  std::string_view bytes;  // its exact content; must stay alive during import_take
+  std::string name;           // the file's name
+  std::string_view bytes;     // its exact content; must stay alive during import_take
+  std::string source_path{};  // where it came from ("" when not known)
 };
 
 struct StoredFile {
@@ -234,6 +277,69 @@ struct TakeEdit {
   std::optional<std::string> notes{};
   std::vector<std::string> add_tags{};
   std::vector<std::string> remove_tags{};
+  // Archive and local fields: each name given here has all its values replaced by the ones given (in order);
+  // each name in `unset_fields` loses all its values.
+  std::vector<RecordField> set_fields{};
+  std::vector<std::string> unset_fields{};
+};
+
+// One fixity check of one original file (Library::verify_originals): its bytes read in full and hashed again.
+struct FixityEvent {
+  int64_t id = 0;
+  int64_t take_id = 0;
+  int position = 0;        // 0 for the imported file, 1, 2, ... for its companion files
+  std::string name;        // the file's name
+  std::string checked_at;  // UTC, "2026-12-25T10:00:00Z"
+  std::string agent;       // who ran it: "cli:OSUSER" or "serve"
+  bool passed = false;
+  std::string expected_sha256;  // as recorded at import
+  std::string found_sha256;     // of the bytes read now; "" when they could not be read
+  std::string detail;           // why they could not be read, or the sizes when they differ; "" otherwise
+};
+
+struct VerifyOptions {
+  std::vector<int64_t> take_ids{};  // empty: every take
+  // Stop starting new files once this many seconds have passed (the file being read is finished); the
+  // files are taken never-verified first, then oldest-verified first, so repeated runs cover the archive.
+  std::optional<double> budget_s{};
+  std::string agent = "cli";
+  std::function<void(const FixityEvent&)> on_event{};  // after each file, for progress
+};
+
+struct VerifyReport {
+  std::vector<FixityEvent> events;  // one per file read, in the order read
+  int64_t not_reached = 0;          // files of the selection left for a later run by the budget
+  int64_t bytes_read = 0;
+};
+
+// What check says about fixity: how many originals were never verified and the oldest last verification.
+struct FixityStatus {
+  int64_t files = 0;
+  int64_t never_verified = 0;
+  int64_t failing = 0;             // files whose last check failed
+  std::string oldest_verified_at;  // the oldest of the files' last checks; "" when none has been checked
+};
+
+// When a dance or take record last changed, or was deleted (kept for harvesters: OAI-PMH's deleted records).
+struct RecordStamp {
+  enum class Kind { Dance, Take };
+  Kind kind = Kind::Take;
+  int64_t id = 0;
+  std::string changed_at;  // UTC, "2026-12-25T10:00:00Z"
+  bool deleted = false;
+};
+
+// Changes to a dance's catalogue fields; unset fields stay. A new title must not be another dance's.
+struct DanceEdit {
+  std::optional<std::string> title{};
+  std::optional<std::string> genre{};
+  std::optional<std::string> choreographer{};
+  std::optional<std::string> tradition{};
+  std::optional<std::string> notes{};
+  std::vector<std::string> add_tags{};
+  std::vector<std::string> remove_tags{};
+  std::vector<RecordField> set_fields{};  // as TakeEdit's
+  std::vector<std::string> unset_fields{};
 };
 
 // Changes to a clip's catalogue fields; unset fields stay. Its frames and method are never changed (segment and

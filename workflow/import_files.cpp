@@ -162,6 +162,18 @@ Result<ImportPlan> plan_import(const ImportRequest& request) {
   return plan;
 }
 
+namespace {
+
+// Where a companion file was read from: the ASF named by the row or the option, else the one beside the file.
+std::string companion_path(const ImportItem& item, const ImportFileOptions& options, const std::string& name) {
+  std::filesystem::path path = item.path.parent_path() / name;
+  if (const std::string asf = field(item, "asf"); !asf.empty()) path = asf;
+  if (options.asf) path = *options.asf;
+  return std::filesystem::absolute(path).lexically_normal().string();
+}
+
+}  // namespace
+
 TakeMetadata import_metadata(const ImportItem& item) {
   TakeMetadata metadata;
   metadata.dance.title = field(item, "dance");
@@ -177,6 +189,24 @@ TakeMetadata import_metadata(const ImportItem& item) {
   metadata.licence = field(item, "licence");
   metadata.notes = field(item, "notes");
   metadata.tags = item.take_tags;
+  metadata.source_path = field(item, "source");
+  if (metadata.source_path.empty())
+    metadata.source_path = std::filesystem::absolute(item.path).lexically_normal().string();
+  const auto& known = manifest_columns();
+  for (const ArchiveColumn& column : archive_columns()) {
+    const std::string value = field(item, std::string(column.column));
+    if (value.empty()) continue;
+    std::vector<RecordField>& fields = column.of_dance ? metadata.dance.fields : metadata.fields;
+    for (const std::string& one : column.list ? split_list(value) : std::vector<std::string>{value}) {
+      fields.push_back({std::string(column.field), one});
+    }
+  }
+  // Every other column is the archive's own: a local field of the take.
+  for (const auto& [name, value] : item.fields) {
+    if (!value.empty() && std::find(known.begin(), known.end(), name) == known.end()) {
+      metadata.fields.push_back({name, value});
+    }
+  }
   return metadata;
 }
 
@@ -209,7 +239,8 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
   import_options.performance = field(item, "performance");
   import_options.performance_offset_s = *offset;
   for (size_t k = 1; k < read->files.size(); ++k) {
-    import_options.companion_files.push_back({read->files[k].name, read->files[k].bytes});
+    import_options.companion_files.push_back(
+        {read->files[k].name, read->files[k].bytes, companion_path(item, options, read->files[k].name)});
   }
   const ParsedMotion& parsed = *read->motion;
   auto result = library.import_take(import_metadata(item), out.name, read->files.front().bytes, parsed, import_options);

@@ -4,6 +4,15 @@
 
 namespace mw {
 
+// [{"name": "music_title", "value": "Bolero", "local": false}, ...]: in order, repeats kept.
+nlohmann::ordered_json fields_json(const std::vector<RecordField>& fields, bool of_dance) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const RecordField& field : fields) {
+    list.push_back({{"name", field.name}, {"value", field.value}, {"local", !is_archive_field(of_dance, field.name)}});
+  }
+  return list;
+}
+
 nlohmann::ordered_json to_json(const TakeRecord& take) {
   return {
       {"id", take.id},
@@ -17,6 +26,8 @@ nlohmann::ordered_json to_json(const TakeRecord& take) {
       {"licence", take.licence},
       {"notes", take.notes},
       {"tags", take.tags},
+      {"fields", fields_json(take.fields, false)},
+      {"source_path", take.source_path},
       {"frames", take.frame_count},
       {"frame_rate", take.frame_rate},
       {"duration_s", take.duration_s()},
@@ -41,6 +52,7 @@ nlohmann::ordered_json to_json(const DanceRecord& dance) {
       {"tradition", dance.info.tradition},
       {"notes", dance.info.notes},
       {"tags", dance.info.tags},
+      {"fields", fields_json(dance.info.fields, true)},
       {"takes", dance.take_count},
   };
 }

@@ -12,6 +12,8 @@
 namespace mw {
 
 nlohmann::ordered_json to_json(const TakeRecord& take);
+// A record's archive and local fields (RecordField) as a JSON array, each marked local or not.
+nlohmann::ordered_json fields_json(const std::vector<RecordField>& fields, bool of_dance);
 nlohmann::ordered_json to_json(const DanceRecord& dance);
 nlohmann::ordered_json to_json(const ClipRecord& clip, double frame_rate);
 // A full-text search hit (`search --json`, the viewer's /api/search).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <optional>
 
 #include "motion/file_io.h"
 #include "motion/motion_file.h"
@@ -72,13 +73,82 @@ Result<std::vector<CsvRecord>> parse_csv(std::string_view text, const std::strin
 
 }  // namespace
 
-const std::vector<std::string>& manifest_columns() {
-  static const std::vector<std::string> columns = {
-      "dance",     "genre", "choreographer", "tradition",      "dance_notes",       "tags",
-      "performer", "date",  "place",         "capture_system", "licence",           "notes",
-      "take_tags", "unit",  "asf",           "performance",    "performance_offset"};
+const std::vector<ArchiveColumn>& archive_columns() {
+  static const std::vector<ArchiveColumn> columns = {
+      {"dance_date", true, "date"},
+      {"music_title", true, "music_title"},
+      {"music_composer", true, "music_composer"},
+      {"music_recording", true, "music_recording"},
+      {"production", true, "production"},
+      {"dance_accession", true, "accession"},
+      {"dance_rights_holder", true, "rights_holder"},
+      {"dance_provenance", true, "provenance"},
+      {"dance_relation", true, "relation", true},
+      {"roles", false, "roles"},
+      {"event", false, "event"},
+      {"rights_holder", false, "rights_holder"},
+      {"accession", false, "accession"},
+      {"provenance", false, "provenance"},
+      {"relation", false, "relation", true},
+  };
   return columns;
 }
+
+const std::vector<std::string>& manifest_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> list = {
+        "dance", "genre",       "choreographer",      "tradition", "dance_notes", "tags",      "performer",
+        "date",  "place",       "capture_system",     "licence",   "notes",       "take_tags", "unit",
+        "asf",   "performance", "performance_offset", "source"};
+    for (const ArchiveColumn& column : archive_columns()) list.emplace_back(column.column);
+    return list;
+  }();
+  return columns;
+}
+
+std::string local_field_name(std::string_view column) {
+  std::string name;
+  for (const char c : column) {
+    const char lower = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool keep = (lower >= 'a' && lower <= 'z') || (lower >= '0' && lower <= '9');
+    if (keep) {
+      name += lower;
+    } else if (!name.empty() && name.back() != '_') {
+      name += '_';
+    }
+  }
+  while (!name.empty() && name.back() == '_') name.pop_back();
+  while (!name.empty() && !(name[0] >= 'a' && name[0] <= 'z')) name.erase(0, 1);
+  return name.substr(0, 40);
+}
+
+namespace {
+
+// Levenshtein distance, for telling a misspelt column from one the archive defines.
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known column `column` is probably a misspelling of, if any.
+std::optional<std::string> misspelt(const std::string& column) {
+  for (const std::string& known : manifest_columns()) {
+    if (known.size() > 3 && edit_distance(column, known) <= 2) return known;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 Result<std::vector<ManifestRow>> read_manifest(const std::filesystem::path& file) {
   auto bytes = read_file_bytes(file, kMaxTextFileBytes);
@@ -104,9 +174,17 @@ Result<std::vector<ManifestRow>> parse_manifest(std::string_view text, const std
     if (header[c] == "path") {
       path_column = static_cast<int>(c);
     } else if (std::find(known.begin(), known.end(), header[c]) == known.end()) {
-      std::string list = "path";
-      for (const std::string& k : known) list += ", " + k;
-      return parse_error(name, 1, 0, "unknown column '" + header[c] + "': expected one of " + list);
+      if (const auto meant = misspelt(header[c])) {
+        return parse_error(name, 1, 0,
+                           "unknown column '" + header[c] + "': did you mean '" + *meant +
+                               "'? (a column of the archive's own must differ from every known column by more "
+                               "than two letters)");
+      }
+      const std::string local = local_field_name(header[c]);
+      if (local.empty()) {
+        return parse_error(name, 1, 0, "column '" + header[c] + "': a local field's name needs a letter");
+      }
+      header[c] = local;
     }
   }
   if (path_column < 0) return parse_error(name, 1, 0, "no 'path' column in the header row");

@@ -31,8 +31,9 @@ Result<int> take_frame_count(sqlite3* db, int64_t take_id);  // and that the tak
 // "no take with id 7": the NotFound message of every lookup of a take by id.
 std::string no_take_with_id(int64_t take_id);
 
-// library.cpp: the take's record, inside the caller's transaction.
+// library.cpp: the take's and the dance's record, inside the caller's transaction.
 Result<TakeRecord> get_take_record(sqlite3* db, int64_t take_id);
+Result<DanceRecord> get_dance_record(sqlite3* db, int64_t dance_id);
 
 // The one row `sql` selects with `key` bound to ?1, converted by `convert` (returning T or Result<T>); an error of
 // kind NotFound saying `missing` when there is none. Every lookup by id or name goes through here.
@@ -68,6 +69,15 @@ Status check_parsed(const ParsedMotion& parsed);
 Result<int64_t> find_or_create_dance(sqlite3* db, const DanceInfo& dance, std::vector<std::string>& warnings,
                                      bool& changed);
 Result<int64_t> find_or_create_performer(sqlite3* db, const std::string& name);
+
+// library_fields.cpp: archive and local fields (RecordField) of a dance ("dance") or take ("take"), in order.
+// normalise_fields trims names and values and checks them (`where` names the record in messages).
+Result<std::vector<RecordField>> normalise_fields(std::string_view where, const std::vector<RecordField>& fields);
+Result<std::vector<RecordField>> read_fields(sqlite3* db, std::string_view owner, int64_t id);
+Status write_fields(sqlite3* db, std::string_view owner, int64_t id, const std::vector<RecordField>& fields);
+// Applies set/unset (TakeEdit::set_fields) to `fields`; appends one line per change to `changes`.
+std::vector<RecordField> edited_fields(const std::vector<RecordField>& fields, const std::vector<RecordField>& set,
+                                       const std::vector<std::string>& unset, std::vector<std::string>& changes);
 
 // library_search.cpp: the search rows of a dance or take, as they should be and as they are stored.
 Result<std::vector<std::string>> dance_fts_values(sqlite3* db, int64_t dance_id);

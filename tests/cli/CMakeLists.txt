@@ -13,7 +13,7 @@ add_dependencies(cli_tests motionwave)
 add_test(NAME cli.help_lists_commands COMMAND motionwave help)
 set_tests_properties(cli.help_lists_commands PROPERTIES PASS_REGULAR_EXPRESSION "import.*export.*check")
 foreach(command init import list show search export check laban body delete edit compose segment evaluate index query
-        performance)
+        performance verify)
   add_test(NAME cli.help_${command}_has_examples COMMAND motionwave help ${command})
   set_tests_properties(cli.help_${command}_has_examples PROPERTIES PASS_REGULAR_EXPRESSION "Examples:\n  motionwave")
 endforeach()
