@@ -64,6 +64,7 @@ add_library(mw_view STATIC
   static_files.cpp
   request_guard.cpp
   connection_guard.cpp
+  oai.cpp
   ${mw_view_embedded}
 )
 target_include_directories(mw_view PUBLIC ${MW_INCLUDE_ROOT})
