@@ -14,6 +14,7 @@ packages=(
   sqlite3 time     # scripts/hostile.sh: compares library dumps and measures peak memory (/usr/bin/time -v)
   chromium         # tests: the viewer's browser tests (driven headless by npm playwright-core, no browser download)
   libcpp-httplib-dev  # cli/: `motionwave view`, the local HTTP server of the viewer (header-only cpp-httplib)
+  libxml2-dev      # tests: the OAI-PMH engine's replies parsed and queried with XPath (view/oai.h)
   clang libclang-rt-dev  # fuzz/: one libFuzzer target per reader (clang's -fsanitize=fuzzer runtime)
 )
 # npm: Debian's package, unless the nodejs installed already brings npm (NodeSource's does, and conflicts with it).

@@ -300,16 +300,19 @@ std::optional<std::vector<std::string>> read_fields(std::string_view bytes) {
   return fields;
 }
 
+// The fields in decode_token()'s order; an absent from, until or set is empty (none of them may be given empty).
 std::string encode_token(const ListState& state) {
+  const std::vector<std::string> fields = {std::string(kTokenVersion),
+                                           state.verb,
+                                           state.prefix,
+                                           state.query.from.value_or(""),
+                                           state.query.until.value_or(""),
+                                           state.query.set.value_or(""),
+                                           state.after->datestamp,
+                                           state.after->identifier,
+                                           std::to_string(state.cursor)};
   std::string payload;
-  for (std::string_view field :
-       {kTokenVersion, std::string_view(state.verb), std::string_view(state.prefix),
-        std::string_view(state.query.from.value_or("")), std::string_view(state.query.until.value_or("")),
-        std::string_view(state.query.set.value_or("")), std::string_view(state.after->datestamp),
-        std::string_view(state.after->identifier)}) {
-    append_field(payload, field);
-  }
-  append_field(payload, std::to_string(state.cursor));
+  for (const std::string& field : fields) append_field(payload, field);
   const uint64_t sum = checksum(payload);
   for (int shift = 56; shift >= 0; shift -= 8) payload += static_cast<char>((sum >> shift) & 0xff);
   return base64url(payload);

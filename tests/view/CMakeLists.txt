@@ -7,6 +7,10 @@ target_compile_definitions(view_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:m
                                               MW_VIEW_WEB_DIR="${PROJECT_SOURCE_DIR}/view/web")
 add_dependencies(view_tests motionwave)
 
+# The OAI-PMH engine (view/oai.h) over an in-memory repository; replies parsed and queried with libxml2's XPath.
+find_package(LibXml2 REQUIRED)
+mw_add_gtest(oai_tests SOURCES oai_test.cpp LIBS mw_view LibXml2::LibXml2)
+
 # The pages in Debian's chromium, driven by playwright-core (tools/node); skipped (77) when Node, chromium or
 # playwright-core are absent. Screenshots go to ${CMAKE_BINARY_DIR}/view-screenshots.
 find_program(MW_NODE node)
