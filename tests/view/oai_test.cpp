@@ -336,6 +336,34 @@ TEST_F(OaiHarvestTest, RecordsAddedDuringAHarvestComeAtItsEndOnce) {
   EXPECT_TRUE(got.tokens.back().empty());
 }
 
+TEST_F(OaiHarvestTest, ARecordChangedDuringAHarvestIsSentAtItsNewDatestamp) {
+  // After page 2, a take already sent (take:1) and one not yet sent (take:500) are edited: each gets a new
+  // datestamp and so a new place at the list's end, where the harvest meets it (again, for take:1).
+  const Harvest got = harvest(repository_, "ListIdentifiers", {100}, [&](size_t page) {
+    if (page != 2) return;
+    repository_.record_list[0].datestamp = "2024-03-02T00:00:00Z";
+    repository_.record_list[499].datestamp = "2024-03-02T00:00:01Z";
+  });
+  const auto sent = [&](const std::string& id) {
+    return std::count(got.identifiers.begin(), got.identifiers.end(), id);
+  };
+  EXPECT_EQ(sent("oai:motionwave:take:1"), 2);
+  EXPECT_EQ(sent("oai:motionwave:take:500"), 1);
+  ASSERT_GE(got.identifiers.size(), 2u);
+  EXPECT_EQ(got.identifiers[got.identifiers.size() - 2], "oai:motionwave:take:1");
+  EXPECT_EQ(got.identifiers.back(), "oai:motionwave:take:500");
+  EXPECT_EQ(got.identifiers.size(), 1001u);
+  std::vector<std::string> unique = got.identifiers;
+  std::sort(unique.begin(), unique.end());
+  EXPECT_EQ(std::unique(unique.begin(), unique.end()) - unique.begin(), 1000) << "no record skipped";
+}
+
+TEST_F(OaiHarvestTest, APageSizeBelowOneIsOne) {
+  const std::unique_ptr<Xml> xml = ask(repository_, {{"verb", "ListIdentifiers"}, {"metadataPrefix", "oai_dc"}}, {0});
+  EXPECT_EQ(xml->count("//oai:header"), 1u);
+  EXPECT_EQ(xml->attributes("//oai:resumptionToken").at("completeListSize"), "1000");
+}
+
 TEST_F(OaiHarvestTest, AListThatFitsOnePageHasNoToken) {
   const std::unique_ptr<Xml> xml =
       ask(repository_, {{"verb", "ListIdentifiers"}, {"metadataPrefix", "oai_dc"}}, {2000});
