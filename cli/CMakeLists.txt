@@ -13,6 +13,7 @@ add_library(mw_cli STATIC
   maintenance_commands.cpp
   archive_commands.cpp
   verify_command.cpp
+  export_archive.cpp
   segment_command.cpp
   segment_evaluate_command.cpp
   index_commands.cpp

@@ -31,7 +31,7 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands);
 void add_catalogue_commands(CLI::App& app, Context& context, Commands& commands);  // list, show, search
 void add_export_command(CLI::App& app, Context& context, Commands& commands);
 void add_check_command(CLI::App& app, Context& context, Commands& commands);
-void add_verify_command(CLI::App& app, Context& context, Commands& commands);  // verify take ID... | --all
+void add_verify_command(CLI::App& app, Context& context, Commands& commands);    // verify take ID... | --all
 void add_delete_command(CLI::App& app, Context& context, Commands& commands);    // delete take|clip|score|composition
 void add_edit_command(CLI::App& app, Context& context, Commands& commands);      // edit take
 void add_segment_command(CLI::App& app, Context& context, Commands& commands);   // segment, segment evaluate
@@ -53,6 +53,15 @@ int export_composition(const Context& context, int64_t composition_id, const std
 // Writes the performance `ref` names (an id or a name) as one GLB with a figure per dancer on `encoding.body`.
 int export_performance(const Context& context, const std::string& ref, const std::filesystem::path& out, bool force,
                        const workflow::MotionEncoding& encoding);
+
+// `export catalogue --format dc-xml|csv|json` (cli/export_archive.cpp).
+int export_catalogue(const Context& context, const std::string& format, const std::filesystem::path& out, bool force,
+                     const std::string& publisher);
+
+// `export bag (take ID | dance ID | composition ID | --all) --out DIR` and `import bag DIR` (cli/export_archive.cpp).
+int export_bag(const Context& context, const std::vector<std::string>& what, bool all, const std::filesystem::path& out,
+               const std::string& publisher);
+int import_bag(const Context& context, const std::filesystem::path& dir);
 
 // Runs the command line; returns the exit status.
 int run(int argc, char** argv);

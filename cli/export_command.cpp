@@ -19,6 +19,7 @@ namespace {
 
 struct ExportOptions {
   std::string kind;
+  std::vector<std::string> args;  // the id; "take 3" for a bag; nothing for the catalogue
   std::string id;
   std::filesystem::path out;
   std::filesystem::path score_out;
@@ -28,6 +29,8 @@ struct ExportOptions {
   std::string skeleton = "source";
   std::string body;
   bool allow_partial = false;
+  std::string publisher;
+  bool all = false;
 };
 
 workflow::MotionEncoding encoding_of(const ExportOptions& options) {
@@ -36,6 +39,18 @@ workflow::MotionEncoding encoding_of(const ExportOptions& options) {
 
 // The option combinations that cannot work, as one line each; nullopt when the options make sense together.
 std::optional<std::string> export_usage_problem(const ExportOptions& options) {
+  const bool catalogue_format = options.format == "dc-xml" || options.format == "csv" || options.format == "json";
+  if (options.kind == "catalogue") {
+    if (!catalogue_format || !options.args.empty()) {
+      return "export catalogue: --format dc-xml, csv or json, and no id (the whole catalogue)";
+    }
+    return std::nullopt;
+  }
+  if (catalogue_format) return "export: --format " + options.format + " applies to export catalogue";
+  if (!options.publisher.empty() || options.all) {
+    return "export: --publisher applies to catalogues and bags, --all to bags";
+  }
+  if (options.args.size() != 1) return "export " + options.kind + ": give one id";
   if (options.format == "glb" && options.body.empty()) {
     return "export --format glb: name the body to show the motion on, e.g. --body female (motionwave body list)";
   }
@@ -82,6 +97,7 @@ void print_export_report(const Context& context, const ExportOptions& options, c
     if (!options.body.empty()) document["body"] = options.body;
     if (!written.retarget_summary.empty()) document["retargeted"] = written.retarget_summary;
     if (!written.body_credit.empty()) document["credit"] = written.body_credit;
+    if (!written.motion_credit.empty()) document["motion_credit"] = written.motion_credit;
     context.print_json(document);
     return;
   }
@@ -93,6 +109,7 @@ void print_export_report(const Context& context, const ExportOptions& options, c
     report << "retargeted onto the standard skeleton: " << written.retarget_summary << '\n';
   }
   if (!written.body_credit.empty()) report << "credit: " << written.body_credit << '\n';
+  if (!written.motion_credit.empty()) report << "credit: " << written.motion_credit << '\n';
 }
 
 // The take's original file (a single --out file, under any name but another format's), or the item's motion encoded.
@@ -149,10 +166,16 @@ int run_export_item(const Context& context, const ExportOptions& options, int64_
   return kExitOk;
 }
 
-int run_export(const Context& context, const ExportOptions& options) {
+int run_export(const Context& context, ExportOptions options) {
+  if (options.kind == "bag") return export_bag(context, options.args, options.all, options.out, options.publisher);
+  if (options.args.size() == 1) options.id = options.args.front();
+  if (options.kind == "catalogue" && options.format == "bvh") options.format = "";  // no default for catalogues
   if (const auto problem = export_usage_problem(options)) {
     context.error(*problem);
     return kExitUsage;
+  }
+  if (options.kind == "catalogue") {
+    return export_catalogue(context, options.format, options.out, options.force, options.publisher);
   }
   if (options.kind == "performance") {
     return export_performance(context, options.id, options.out, options.force, encoding_of(options));
@@ -171,8 +194,9 @@ int run_export(const Context& context, const ExportOptions& options) {
 void add_encoding_options(CLI::App* exporter, ExportOptions& options) {
   exporter
       ->add_option("--format", options.format,
-                   "bvh (decoded motion, any source format), original, or glb (a body posed by the motion)")
-      ->check(CLI::IsMember({"bvh", "original", "glb"}))
+                   "bvh (decoded motion, any source format), original, or glb (a body posed by the motion); "
+                   "catalogues: dc-xml, csv or json")
+      ->check(CLI::IsMember({"bvh", "original", "glb", "dc-xml", "csv", "json"}))
       ->capture_default_str();
   exporter
       ->add_option("--skeleton", options.skeleton, "bvh: the take's own skeleton, or retargeted onto the standard one")
@@ -191,12 +215,17 @@ void add_export_command(CLI::App& app, Context& context, Commands& commands) {
   CLI::App* exporter = app.add_subcommand("export",
                                           "Write a take or clip as BVH, GLB on a body, or its original file; re-make a "
                                           "composition; a performance as one GLB");
-  exporter->add_option("kind", options->kind, "What to export: take, clip, composition or performance")
+  exporter
+      ->add_option("kind", options->kind,
+                   "What to export: take, clip, composition, performance, catalogue (docs/archival.md) or bag")
       ->required()
-      ->check(CLI::IsMember({"take", "clip", "composition", "performance"}));
-  exporter->add_option("id", options->id, "The take's, clip's or composition's id; a performance's id or name")
-      ->required();
-  exporter->add_option("--out,-o", options->out, "The file to write (- for standard output)")
+      ->check(CLI::IsMember({"take", "clip", "composition", "performance", "catalogue", "bag"}));
+  exporter->add_option("id", options->args,
+                       "The take's, clip's or composition's id; a performance's id or name; for a bag, take ID, "
+                       "dance ID or composition ID");
+  exporter->add_option("--publisher", options->publisher, "catalogue, bag: the archive, as Dublin Core's publisher");
+  exporter->add_flag("--all", options->all, "bag: the whole library");
+  exporter->add_option("--out,-o", options->out, "The file to write (- for standard output); a bag's new folder")
       ->required()
       ->type_name("FILE");
   add_force_flag(exporter, options->force);
@@ -205,18 +234,26 @@ void add_export_command(CLI::App& app, Context& context, Commands& commands) {
       ->type_name("BEGIN:END");
   exporter->add_option("--score-out", options->score_out, "A composition's spliced score (native JSON)")
       ->type_name("FILE.json");
-  set_examples(exporter,
-               {"motionwave export take 3 --out take3.bvh", "motionwave export take 3 --out phrase.bvh --range 120:480",
-                "motionwave export take 7 --out 86_01.amc --format original",
-                "motionwave export take 7 --out originals/ --format original",
-                "motionwave export clip 12 --out clip12.bvh", "motionwave export clip 12 --out start.bvh --range 0:60",
-                "motionwave export clip 12 --format glb --body stick --out clip12.glb",
-                "motionwave export composition 1 --out duet.bvh --score-out duet.json",
-                "motionwave export take 3 --format glb --body female --out take3.glb",
-                "motionwave export composition 1 --format glb --body mascot --out duet.glb",
-                "motionwave export performance trio --format glb --body female --out trio.glb",
-                "motionwave export take 3 --format bvh --skeleton standard --out take3-standard.bvh",
-                "motionwave export take 3 --out take3.bvh --force", "motionwave export take 3 --out - | head"});
+  set_examples(exporter, {"motionwave export take 3 --out take3.bvh",
+                          "motionwave export take 3 --out phrase.bvh --range 120:480",
+                          "motionwave export take 7 --out 86_01.amc --format original",
+                          "motionwave export take 7 --out originals/ --format original",
+                          "motionwave export clip 12 --out clip12.bvh",
+                          "motionwave export clip 12 --out start.bvh --range 0:60",
+                          "motionwave export clip 12 --format glb --body stick --out clip12.glb",
+                          "motionwave export composition 1 --out duet.bvh --score-out duet.json",
+                          "motionwave export take 3 --format glb --body female --out take3.glb",
+                          "motionwave export composition 1 --format glb --body mascot --out duet.glb",
+                          "motionwave export performance trio --format glb --body female --out trio.glb",
+                          "motionwave export take 3 --format bvh --skeleton standard --out take3-standard.bvh",
+                          "motionwave export take 3 --out take3.bvh --force",
+                          "motionwave export take 3 --out - | head",
+                          "motionwave export catalogue --format dc-xml --out catalogue.xml",
+                          "motionwave export catalogue --format csv --out catalogue.csv",
+                          "motionwave export catalogue --format json --out - --publisher \"Leeds Dance Archive\"",
+                          "motionwave export bag dance 2 --out bags/bean-setting",
+                          "motionwave export bag take 3 --out bags/take3",
+                          "motionwave export bag --all --out bags/all"});
   commands.push_back({exporter, [&context, options] { return run_export(context, *options); }});
 }
 

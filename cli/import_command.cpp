@@ -101,6 +101,10 @@ void print_report(const Context& context, const ImportReport& report, const std:
 }
 
 int run_import(const Context& context, const ImportCommandOptions& options) {
+  // import bag DIR: a BagIt bag made by export bag (docs/archival.md).
+  if (options.paths.size() == 2 && options.paths[0] == "bag" && !std::filesystem::exists("bag")) {
+    return import_bag(context, options.paths[1]);
+  }
   workflow::ImportFileOptions file_options;
   if (!options.unit.empty()) {
     auto unit = parse_length_unit(options.unit);
@@ -209,6 +213,7 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
       "  motionwave import --manifest catalogue.csv --json\n"
       "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --performance \"study ensemble\"\n"
       "  motionwave import data/amc/cmu86 --segment ppca\n"
+      "  motionwave import bag bags/bean-setting     # a bag from export bag, validated first\n"
       "  motionwave import solo.bvh --dance Bolero --music-title Bolero --music-composer \"Maurice Ravel\" \\\n"
       "      --rights-holder \"Leeds University\" --accession LU-1998-004 --field collection=\"Spring gala\"");
   commands.push_back({import, [&context, options] {

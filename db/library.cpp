@@ -320,6 +320,15 @@ Status Library::read_transaction(const std::function<Status()>& body) const {
   return {};
 }
 
+Status Library::write_transaction(const std::function<Status()>& body) {
+  if (auto writable = impl_->require_writable(); !writable) return writable;
+  auto transaction = Transaction::begin(impl_->db, Transaction::Kind::Write);
+  if (!transaction) return Error{impl_->label + ": " + transaction.error().message};
+  MW_TRY(body());  // on an error the transaction rolls back everything `body` wrote
+  if (auto committed = transaction->commit(); !committed) return Error{impl_->label + ": " + committed.error().message};
+  return {};
+}
+
 Result<std::vector<TakeRecord>> Library::list_takes(const TakeFilter& filter) const {
   return impl_->run([&]() -> Result<std::vector<TakeRecord>> {
     sqlite3* db = impl_->db;

@@ -60,6 +60,9 @@ class Library {
   // write inside it is refused. Returns `body`'s error unchanged, or the error of beginning or ending the
   // transaction.
   Status read_transaction(const std::function<Status()>& body) const;
+  // Runs `body`, whose writes (import_take, add_clip, save_score, ...) then all happen in this one write
+  // transaction: all of them are kept, or, when `body` fails, none (import bag restores a bag so).
+  Status write_transaction(const std::function<Status()>& body);
 
   // Imports one take in one transaction. `source_name` is the file's name, `original_bytes` its exact content,
   // `parsed` what the reader made of it (options.companion_files: other files it was read from, kept too). If a

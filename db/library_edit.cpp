@@ -113,15 +113,13 @@ Status edit_fields(sqlite3* db, std::string_view owner, int64_t id, const std::v
                    std::vector<std::string>& changes) {
   const std::string where = std::string(owner) + " " + std::to_string(id);
   MW_ASSIGN_OR_RETURN(const std::vector<RecordField> given, normalise_fields(where, set));
-  std::vector<RecordField> unset_names;
-  for (const std::string& name : unset) unset_names.push_back({name, "-"});
-  MW_ASSIGN_OR_RETURN(const std::vector<RecordField> checked, normalise_fields(where, unset_names));
   std::vector<std::string> names;
-  for (const RecordField& field : checked) {
-    if (std::none_of(fields.begin(), fields.end(), [&](const RecordField& f) { return f.name == field.name; })) {
-      return Error{where + " has no field " + in_quotes(field.name), ErrorKind::NotFound};
+  for (const std::string& given_name : unset) {
+    const std::string name = trim(given_name);
+    if (std::none_of(fields.begin(), fields.end(), [&](const RecordField& f) { return f.name == name; })) {
+      return Error{where + " has no field " + in_quotes(name), ErrorKind::NotFound};
     }
-    names.push_back(field.name);
+    names.push_back(name);
   }
   const size_t before = changes.size();
   const std::vector<RecordField> after = edited_fields(fields, given, names, changes);

@@ -135,7 +135,11 @@ Result<int64_t> query_int(sqlite3* db, std::string_view sql) {
 
 Result<Transaction> Transaction::begin(sqlite3* db, Kind kind) {
   if (!sqlite3_get_autocommit(db)) {
-    if (kind == Kind::Write) return Error{"beginning a transaction: a write cannot run inside a read transaction"};
+    // Inside an outer transaction a reader joins it, and a writer joins an outer write (Library::write_transaction):
+    // the outer one commits or rolls back everything.
+    if (kind == Kind::Write && sqlite3_txn_state(db, "main") != SQLITE_TXN_WRITE) {
+      return Error{"beginning a transaction: a write cannot run inside a read transaction"};
+    }
     Transaction joined(nullptr);
     joined.joined_ = true;
     return joined;

@@ -13,6 +13,9 @@ add_library(mw_workflow STATIC
   motion_encoding.cpp
   composition.cpp
   json_records.cpp
+  dublin_core.cpp
+  catalogue_export.cpp
+  motion_credit.cpp
   laban_search.cpp
   pose_query.cpp
   next_candidates.cpp
@@ -22,6 +25,8 @@ add_library(mw_workflow STATIC
   staff_png.cpp
   performance.cpp
   bagit.cpp
+  bag_export.cpp
+  bag_restore.cpp
 )
 mw_install_module(mw_workflow workflow)
 target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -51,6 +52,18 @@ inline RunResult run_motionwave(const std::vector<std::string>& args, const std:
 }
 
 // A test with its own scratch folder and library file, running motionwave on it.
+// Runs SQL on the library file directly through SQLite (damage the tests then look for), failing on an error.
+inline void raw_sql(const std::string& library, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(library.c_str(), &db), SQLITE_OK);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
+  const std::string text = message ? message : "";
+  sqlite3_free(message);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << text;
+}
+
 class LibraryCliTest : public ::testing::Test {
  protected:
   void SetUp() override {

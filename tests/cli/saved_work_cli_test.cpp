@@ -30,16 +30,7 @@ class SavedWork : public mw::testing::ArchiveCliTest {
     ASSERT_GE(segmented["clips"].size(), 3u) << segmented.dump();
     for (const auto& clip : segmented["clips"]) clips_.push_back(clip["id"].get<int64_t>());
   }
-  void raw_sql(const std::string& sql) {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(library_.c_str(), &db), SQLITE_OK);
-    char* message = nullptr;
-    const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
-    const std::string text = message ? message : "";
-    sqlite3_free(message);
-    sqlite3_close(db);
-    ASSERT_EQ(rc, SQLITE_OK) << text;
-  }
+  void raw_sql(const std::string& sql) { mw::testing::raw_sql(library_, sql); }
   // Exports composition `id` as BVH and its score; returns both files' bytes, "" for a refused export.
   std::pair<std::string, std::string> export_composition(int id, const std::string& name, RunResult* result = nullptr) {
     const RunResult ran =

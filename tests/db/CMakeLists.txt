@@ -16,6 +16,7 @@ mw_add_gtest(db_tests
     library_scores_test.cpp
     body_store_test.cpp
     library_performances_test.cpp
+    library_archive_test.cpp
     db_test_support.cpp
     fixture_source.cpp
   LIBS mw_db SQLite::SQLite3 nlohmann_json::nlohmann_json)
