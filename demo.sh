@@ -86,6 +86,12 @@ step compose "clip:$clip_a" "clip:$clip_b" "clip:$clip_c" --policy front --repor
 step performance create "CMU 5 trio" take:1 take:2 take:3 --offset take:2=0.5s --notes "three solos side by side"
 step performance show "CMU 5 trio"
 step export performance "CMU 5 trio" --format glb --body stick --out demo/cmu5-trio-stick.glb --force
+# The archive: fields dance archives record, a fixity audit, the catalogue in Dublin Core, a dance as a BagIt bag.
+step edit dance 1 --set production="CMU motion capture database" --set relation="https://mocap.cs.cmu.edu/"
+step verify --all
+step export catalogue --format dc-xml --out demo/catalogue.xml --force
+rm -rf demo/bag-dance-1
+step export bag dance 1 --out demo/bag-dance-1
 step check
 printf '\nThe demo library is %s\n' "$MOTIONWAVE_LIBRARY"
 if [ "$serve" = 1 ]; then

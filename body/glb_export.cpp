@@ -236,7 +236,8 @@ void add_figure_channels(tinygltf::Model& model, tinygltf::Animation& animation,
 
 // The JSON chunk as tinygltf writes `model` with `animation`, buffer 0 `bin_bytes` long, padded with spaces to 4
 // bytes.
-std::string model_json(tinygltf::Model& model, const tinygltf::Animation& animation, size_t bin_bytes) {
+std::string model_json(tinygltf::Model& model, const tinygltf::Animation& animation, size_t bin_bytes,
+                       const GlbExportOptions& options) {
   model.animations = {animation};
   model.asset.generator = "MotionWave (tinygltf)";
   // tinygltf writes buffer 0's byteLength from its data, which stays empty here: the length is set in the JSON.
@@ -245,6 +246,12 @@ std::string model_json(tinygltf::Model& model, const tinygltf::Animation& animat
   std::memcpy(&json_length, json_only.data() + 12, 4);
   nlohmann::json document = nlohmann::json::parse(json_only.substr(20, json_length));
   document["buffers"][0]["byteLength"] = bin_bytes;
+  if (!options.motion_copyright.empty()) document["asset"]["copyright"] = options.motion_copyright;
+  if (!options.motion_credit_json.empty()) {
+    nlohmann::json& extras = document["asset"]["extras"];
+    if (!extras.is_null() && !extras.is_object()) extras = nlohmann::json{{"body", extras}};
+    extras["motion"] = nlohmann::json::parse(options.motion_credit_json, nullptr, false);
+  }
   std::string json = document.dump();
   json.resize(round_up4(json.size()), ' ');
   return json;
@@ -258,7 +265,7 @@ std::string animation_json(const GlbBody::Prepared& p, const Motion& motion, con
   animation.name = options.animation_name;
   const float last_time = static_cast<float>((motion.frame_count - 1) / motion.frame_rate);
   add_figure_channels(model, animation, p, 0, layout, 0.0, double(last_time));
-  return model_json(model, animation, layout.bin_bytes);
+  return model_json(model, animation, layout.bin_bytes, options);
 }
 
 // The GLB: header, JSON chunk, BIN chunk (little-endian lengths, as glTF 2.0 defines them), the BIN chunk holding
@@ -419,7 +426,7 @@ Result<std::string> export_glb_figures(const GlbBody& body, const std::vector<Gl
     const float last = static_cast<float>(figures[k].offset_s + (motion.frame_count - 1) / motion.frame_rate);
     add_figure_channels(model, animation, p, static_cast<int>(k) * node_count, layouts[k], first, last);
   }
-  const std::string json = model_json(model, animation, layouts.back().bin_bytes);
+  const std::string json = model_json(model, animation, layouts.back().bin_bytes, options);
   std::string out = glb_container(json, p.buffer, layouts.back());
   char* bin = out.data() + (out.size() - layouts.back().bin_bytes);
   std::vector<Quat> std_world(static_cast<size_t>(joints));

@@ -13,6 +13,10 @@ namespace mw {
 
 struct GlbExportOptions {
   std::string animation_name = "motion";
+  // Who the motion is from and under what licence (workflow/motion_credit.h): asset.copyright gets the line, and
+  // asset.extras.motion the JSON (an array of sources), beside what the body's own asset.extras say of the body.
+  std::string motion_copyright{};
+  std::string motion_credit_json{};
 };
 
 // A body GLB read once for exporting many motions onto it: parsed, its nodes matched to the standard joints and its

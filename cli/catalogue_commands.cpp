@@ -10,7 +10,9 @@
 #include "cli/examples.h"
 #include "motion/text_scan.h"
 #include "workflow/catalogue.h"
+#include "workflow/composition.h"
 #include "workflow/json_records.h"
+#include "workflow/motion_credit.h"
 
 namespace mw::cli {
 namespace {
@@ -208,6 +210,18 @@ Result<nlohmann::ordered_json> composition_document(const Library& library, int6
   nlohmann::ordered_json document = composition_json(summary);
   const auto recipe = nlohmann::ordered_json::parse(summary.record.recipe_json, nullptr, false);
   if (!recipe.is_discarded() && recipe.is_object() && recipe.contains("clips")) document["clips"] = recipe["clips"];
+  // Whose motion it is made of, under what licences: its pins' takes (or its references' when unpinned).
+  MW_ASSIGN_OR_RETURN(const std::vector<CompositionSource> pins, library.composition_sources(id));
+  std::vector<int64_t> takes;
+  for (const CompositionSource& pin : pins) takes.push_back(pin.take_id);
+  if (takes.empty()) {
+    if (auto stored = workflow::load_composition_recipe(library, id)) {
+      if (auto ids = workflow::recipe_take_ids(library, stored->recipe)) takes = std::move(*ids);
+    }
+  }
+  MW_ASSIGN_OR_RETURN(const workflow::MotionCredit credit, workflow::credit_of_takes(library, takes));
+  document["sources"] = credit.json();
+  document["licence_conflicts"] = workflow::licence_conflicts(credit);
   return document;
 }
 

@@ -19,6 +19,7 @@
 #include "laban/splice.h"
 #include "workflow/composition.h"
 #include "workflow/json_records.h"
+#include "workflow/motion_credit.h"
 #include "workflow/motion_encoding.h"
 #include "workflow/next_clips.h"
 
@@ -129,7 +130,9 @@ std::optional<Recipe> requested_recipe(const Context& context, const ComposeOpti
 // --out and --score-out, opened and written but not yet published (cli/output_file.h). Prints the error and
 // returns nullopt on failure.
 std::optional<std::vector<OutputFile>> prepare_outputs(const Context& context, const ComposeOptions& options,
-                                                       const Composition& composition, std::string& body_credit) {
+                                                       const Composition& composition,
+                                                       const std::vector<int64_t>& credit_takes,
+                                                       std::string& body_credit) {
   std::vector<OutputFile> outputs;
   auto prepare = [&](const std::filesystem::path& path, const std::string& bytes) -> bool {
     auto output = OutputFile::open(context, path, options.force);
@@ -147,9 +150,11 @@ std::optional<std::vector<OutputFile>> prepare_outputs(const Context& context, c
       body_library = context.open_library(OpenMode::ReadOnly);
       if (!body_library) return std::nullopt;
     }
+    workflow::MotionEncoding encoding = options.encoding;
+    if (body_library) encoding.credit_takes = credit_takes;
     auto encoded =
         workflow::encode_motion(body_library ? &*body_library : nullptr, composition.skeleton, composition.motion,
-                                options.encoding, options.stored ? options.stored->label : "composition");
+                                encoding, options.stored ? options.stored->label : "composition");
     if (!encoded) {
       context.error(encoded.error().message);
       return std::nullopt;
@@ -264,6 +269,32 @@ void print_compose_text(const Context& context, const ComposeOptions& options, c
   for (const std::string& warning : composition.warnings) *context.err << "motionwave: warning: " << warning << '\n';
 }
 
+// The takes the composition's motion comes from (its pins when stored, else its library references), with a
+// warning for each pair of licences that cannot both hold for it (workflow/motion_credit.h).
+std::vector<int64_t> credit_takes_of(const Context& context, const ComposeOptions& options, const Recipe& recipe,
+                                     LibrarySource& source) {
+  std::vector<int64_t> takes;
+  if (options.stored) {
+    for (const CompositionSource& pin : options.stored->pins) takes.push_back(pin.take_id);
+  }
+  const bool uses_library = std::any_of(recipe.steps.begin(), recipe.steps.end(), [](const RecipeStep& step) {
+    return step.ref.starts_with("clip:") || step.ref.starts_with("take:");
+  });
+  const Library* library = uses_library || !takes.empty() ? source.get() : nullptr;
+  if (!library) return takes;
+  if (takes.empty()) {
+    auto ids = workflow::recipe_take_ids(*library, recipe);
+    if (!ids) return takes;
+    takes = std::move(*ids);
+  }
+  if (auto credit = workflow::credit_of_takes(*library, takes)) {
+    for (const std::string& conflict : workflow::licence_conflicts(*credit)) {
+      *context.err << "motionwave: warning: licences: " << conflict << '\n';
+    }
+  }
+  return takes;
+}
+
 int run_compose(const Context& context, const ComposeOptions& options) {
   int status = kExitOk;
   std::optional<Recipe> recipe = requested_recipe(context, options, status);
@@ -294,7 +325,8 @@ int run_compose(const Context& context, const ComposeOptions& options) {
     return kExitUsage;
   }
   std::string body_credit;
-  auto outputs = prepare_outputs(context, options, composition, body_credit);
+  const std::vector<int64_t> credit_takes = credit_takes_of(context, options, *recipe, source);
+  auto outputs = prepare_outputs(context, options, composition, credit_takes, body_credit);
   if (!outputs) return kExitFailure;
   const std::optional<int64_t> saved = save_recipe(context, options, *recipe, composition, status);
   if (status != kExitOk) return status;

@@ -13,6 +13,7 @@
 #include "motion/kinematics.h"
 #include "workflow/json_records.h"
 #include "workflow/library_item.h"
+#include "workflow/motion_credit.h"
 #include "workflow/motion_encoding.h"
 
 namespace mw::view {
@@ -292,6 +293,10 @@ Reply LibraryApi::take(std::string_view id_text) {
   document["performance"] = *performance
                                 ? nlohmann::ordered_json{{"id", (*performance)->id}, {"name", (*performance)->name}}
                                 : nlohmann::ordered_json(nullptr);
+  // Whose motion it is and under what licence, shown beside the body's credit.
+  auto credit = workflow::credit_of_takes(library_, {*id});
+  if (!credit) return library_error(credit.error(), library_);
+  document["motion_credit"] = credit->line();
   return json_reply(document);
 }
 
@@ -332,6 +337,9 @@ Reply LibraryApi::clip(std::string_view id_text) {
   auto item = workflow::find_library_item(library_, ScoreOwner{ScoreOwner::Kind::Clip, *id});
   auto score = item ? workflow::find_item_score(library_, *item) : Result<std::optional<Score>>(item.error());
   document["has_score"] = score && score->has_value();
+  auto credit = workflow::credit_of_takes(library_, {take->id});
+  if (!credit) return library_error(credit.error(), library_);
+  document["motion_credit"] = credit->line();
   return json_reply(document);
 }
 

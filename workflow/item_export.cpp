@@ -11,7 +11,9 @@ Result<EncodedMotion> export_item_motion(const Library& library, const LibraryIt
   if (range) {
     MW_ASSIGN_OR_RETURN(parsed.motion, extract_frames(parsed.motion, range->begin, range->end));
   }
-  MW_ASSIGN_OR_RETURN(EncodedMotion encoded, encode_motion(&library, parsed.skeleton, parsed.motion, encoding, name));
+  MotionEncoding credited = encoding;
+  credited.credit_takes = {item.take_id};
+  MW_ASSIGN_OR_RETURN(EncodedMotion encoded, encode_motion(&library, parsed.skeleton, parsed.motion, credited, name));
   return encoded;
 }
 

@@ -5,6 +5,7 @@
 #include "body/standard_skeleton.h"
 #include "compose/composition.h"
 #include "motion/bvh.h"
+#include "workflow/motion_credit.h"
 
 namespace mw::workflow {
 
@@ -30,6 +31,10 @@ Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skel
                                     const MotionEncoding& encoding, std::string_view source_name) {
   EncodedMotion encoded;
   encoded.frames = motion.frame_count;
+  if (encoding.format == "bvh" && library && !encoding.credit_takes.empty()) {
+    MW_ASSIGN_OR_RETURN(const MotionCredit credit, credit_of_takes(*library, encoding.credit_takes));
+    encoded.motion_credit = credit.line();  // BVH has nowhere to hold it: the caller reports it
+  }
   if (encoding.format == "bvh" && encoding.skeleton != "standard") {
     encoded.bytes = write_bvh(skeleton, motion);
     return encoded;
@@ -49,6 +54,11 @@ Result<EncodedMotion> encode_motion(const Library* library, const Skeleton& skel
   if (!glb) return glb.error();
   GlbExportOptions options;
   options.animation_name = std::string(source_name);
+  if (!encoding.credit_takes.empty()) {
+    MW_ASSIGN_OR_RETURN(const MotionCredit credit, credit_of_takes(*library, encoding.credit_takes));
+    options.motion_copyright = encoded.motion_credit = credit.line();
+    options.motion_credit_json = credit.json().dump();
+  }
   auto bytes = export_glb(*glb, "body " + body->name, standard_motion, options);
   if (!bytes) return bytes.error();
   encoded.bytes = std::move(*bytes);

@@ -22,6 +22,8 @@ struct MotionEncoding {
   std::string skeleton = "source";  // bvh: "source" or "standard"
   std::string body;                 // glb: the library body's name
   bool allow_partial = false;       // retarget rigs that lack limbs, holding those at rest
+  // The takes the motion comes from, whose performers, licences and rights a GLB carries (workflow/motion_credit.h).
+  std::vector<int64_t> credit_takes{};
 };
 
 struct EncodedMotion {
@@ -30,6 +32,7 @@ struct EncodedMotion {
   std::string retarget_summary;  // empty when the motion was written on its own skeleton
   std::string body_credit;       // the body's credit line, when it needs one
   std::string body_licence;
+  std::string motion_credit;  // the motion's credit line (MotionCredit::line), when its takes were given
 };
 
 // A motion on the standard skeleton and what retargeting it there found ("" when it was on it already).

@@ -4,6 +4,7 @@
 #include <charconv>
 
 #include "body/glb_export.h"
+#include "workflow/motion_credit.h"
 
 namespace mw::workflow {
 
@@ -120,6 +121,11 @@ Result<PerformanceGlb> export_performance_glb(const Library& library, const Perf
   }
   GlbExportOptions options;
   options.animation_name = label;
+  std::vector<int64_t> takes;
+  for (const PerformanceDancer& dancer : view.dancers) takes.push_back(dancer.take.id);
+  MW_ASSIGN_OR_RETURN(const MotionCredit credit, credit_of_takes(library, takes));
+  options.motion_copyright = credit.line();
+  options.motion_credit_json = credit.json().dump();
   MW_ASSIGN_OR_RETURN(out.bytes, export_glb_figures(glb_body, figures, options));
   out.body_credit = body.credit;
   return out;

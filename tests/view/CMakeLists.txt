@@ -9,7 +9,10 @@ add_dependencies(view_tests motionwave)
 
 # The OAI-PMH engine (view/oai.h) over an in-memory repository; replies parsed and queried with libxml2's XPath.
 find_package(LibXml2 REQUIRED)
-mw_add_gtest(oai_tests SOURCES oai_test.cpp LIBS mw_view LibXml2::LibXml2)
+# And the /oai endpoint over a real server on a library the command builds from data/.
+mw_add_gtest(oai_tests SOURCES oai_test.cpp oai_endpoint_test.cpp LIBS mw_view LibXml2::LibXml2)
+target_compile_definitions(oai_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:motionwave>")
+add_dependencies(oai_tests motionwave)
 
 # The pages in Debian's chromium, driven by playwright-core (tools/node); skipped (77) when Node, chromium or
 # playwright-core are absent. Screenshots go to ${CMAKE_BINARY_DIR}/view-screenshots.

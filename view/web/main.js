@@ -94,7 +94,30 @@ function drawControls() {
       };
     }
     drawTimeline(info.marks || [], info.joins || []);
+    $('motion-credit').textContent = info.motion_credit || '';
+    showRecord(info);
   });
+}
+
+// The take's catalogue record: its licence, performers, where it came from, and its archive and local fields.
+function showRecord(info) {
+  const list = $('record-fields');
+  list.replaceChildren();
+  const add = (name, value) => {
+    if (value === undefined || value === null || value === '' || (Array.isArray(value) && value.length === 0)) return;
+    const term = document.createElement('dt');
+    term.textContent = name;
+    const text = document.createElement('dd');
+    text.textContent = Array.isArray(value) ? value.join('; ') : String(value);
+    list.append(term, text);
+  };
+  add('performers', info.performers);
+  add('date', info.date);
+  add('place', info.place);
+  add('licence', info.licence);
+  add('source', info.source_path);
+  for (const field of info.fields || []) add(field.local ? field.name + ' (local)' : field.name.replace(/_/g, ' '), field.value);
+  $('record').hidden = list.childElementCount === 0;
 }
 
 // A rate as the command prints it (six significant digits): 29.999994000001198 is "30".
