@@ -293,6 +293,12 @@ Reply LibraryApi::take(std::string_view id_text) {
   document["performance"] = *performance
                                 ? nlohmann::ordered_json{{"id", (*performance)->id}, {"name", (*performance)->name}}
                                 : nlohmann::ordered_json(nullptr);
+  // Its dance's record (the page shows the dance's fields, music and production, with the take's).
+  if (take->dance_id) {
+    auto dance = library_.get_dance(*take->dance_id);
+    if (!dance) return library_error(dance.error(), library_);
+    document["dance_record"] = to_json(*dance);
+  }
   // Whose motion it is and under what licence, shown beside the body's credit.
   auto credit = workflow::credit_of_takes(library_, {*id});
   if (!credit) return library_error(credit.error(), library_);
@@ -495,6 +501,26 @@ Result<const GlbBody*> LibraryApi::glb_body(const BodyRecord& body) {
   return &glb_bodies_.emplace(key, std::move(*parsed)).first->second;
 }
 
+namespace {
+
+// The takes an owner's motion comes from: a take itself, a clip's take, a stored composition's pinned sources; an
+// unsaved result's are not kept (none).
+Result<std::vector<int64_t>> credit_takes(const Library& library, OwnerKind kind, int64_t id) {
+  if (kind == OwnerKind::Take) return std::vector<int64_t>{id};
+  if (kind == OwnerKind::Clip) {
+    MW_ASSIGN_OR_RETURN(const ClipRecord clip, library.get_clip(id));
+    return std::vector<int64_t>{clip.take_id};
+  }
+  std::vector<int64_t> takes;
+  if (kind == OwnerKind::Composition) {
+    MW_ASSIGN_OR_RETURN(const std::vector<CompositionSource> pins, library.composition_sources(id));
+    for (const CompositionSource& pin : pins) takes.push_back(pin.take_id);
+  }
+  return takes;
+}
+
+}  // namespace
+
 Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::string_view body) {
   const auto id = parse_positive_id(id_text);
   if (!id) {
@@ -516,6 +542,15 @@ Reply LibraryApi::motion_glb(OwnerKind kind, std::string_view id_text, std::stri
     if (!prepared) return error_reply(400, prepared.error().message);
     GlbExportOptions options;
     options.animation_name = (*standard)->name;
+    // The motion's sources, as `export --format glb` names them (workflow/motion_credit.h).
+    auto takes = credit_takes(library_, kind, *id);
+    if (!takes) return library_error(takes.error(), library_);
+    if (!takes->empty()) {
+      auto credit = workflow::credit_of_takes(library_, *takes);
+      if (!credit) return library_error(credit.error(), library_);
+      options.motion_copyright = credit->line();
+      options.motion_credit_json = credit->json().dump();
+    }
     auto bytes = export_glb(**prepared, (*standard)->motion, options);
     if (!bytes) return error_reply(400, bytes.error().message);
     kept = std::make_shared<const CachedReply>(CachedReply{std::move(*bytes), {}});

@@ -116,7 +116,13 @@ function showRecord(info) {
   add('place', info.place);
   add('licence', info.licence);
   add('source', info.source_path);
-  for (const field of info.fields || []) add(field.local ? field.name + ' (local)' : field.name.replace(/_/g, ' '), field.value);
+  const fieldName = (field) => (field.local ? field.name + ' (local)' : field.name.replace(/_/g, ' '));
+  for (const field of info.fields || []) add(fieldName(field), field.value);
+  const dance = info.dance_record;
+  if (dance) {
+    add('choreographer', dance.choreographer);
+    for (const field of dance.fields || []) add('dance ' + fieldName(field), field.value);
+  }
   $('record').hidden = list.childElementCount === 0;
 }
 
