@@ -171,19 +171,7 @@ Result<nlohmann::ordered_json> take_document(const Library& library, int64_t id)
   MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips(ClipFilter{id, {}, {}}));
   MW_ASSIGN_OR_RETURN(const std::vector<FixityEvent> checks, library.fixity_events(id));
   nlohmann::ordered_json document = to_json(take);
-  // Each original's last fixity check (motionwave verify), or "never verified".
-  document["fixity"] = nlohmann::ordered_json::array();
-  for (size_t position = 0; position <= take.companion_files.size(); ++position) {
-    const auto last = std::find_if(checks.rbegin(), checks.rend(),
-                                   [&](const FixityEvent& e) { return e.position == static_cast<int>(position); });
-    const std::string file = position == 0 ? take.source_name : take.companion_files[position - 1];
-    if (last == checks.rend()) {
-      document["fixity"].push_back({{"file", file}, {"last_verified", nullptr}, {"outcome", "never verified"}});
-    } else {
-      document["fixity"].push_back(
-          {{"file", file}, {"last_verified", last->checked_at}, {"outcome", last->passed ? "pass" : "fail"}});
-    }
-  }
+  document["fixity"] = last_fixity_json(take, checks);  // each original's last motionwave verify
   document["clip_list"] = nlohmann::ordered_json::array();
   for (const ClipRecord& clip : clips) document["clip_list"].push_back(to_json(clip, take.frame_rate));
   return document;

@@ -1,12 +1,12 @@
 // `motionwave export catalogue`: the catalogue in Dublin Core XML, as JSON, or as an import manifest
 // (workflow/catalogue_export.h; docs/archival.md).
-#include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "cli/context.h"
 #include "cli/output_file.h"
+#include "motion/utc_time.h"
 #include "workflow/bag_export.h"
 #include "workflow/catalogue_export.h"
 
@@ -40,15 +40,6 @@ int export_catalogue(const Context& context, const std::string& format, const st
 }
 
 namespace {
-
-std::string utc_date() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[16];
-  std::strftime(text, sizeof text, "%Y-%m-%d", &utc);
-  return text;
-}
 
 // "take 3", "dance 2", "composition 1", or --all; nullopt (and a message) otherwise.
 std::optional<workflow::BagSelection> bag_selection(const Context& context, const std::vector<std::string>& what,
@@ -88,7 +79,7 @@ int export_bag(const Context& context, const std::vector<std::string>& what, boo
     context.error("export bag: " + bag.error().message);
     return kExitFailure;
   }
-  if (Status written = write_bag(out, *bag, utc_date()); !written) {
+  if (Status written = write_bag(out, *bag, utc_now("%Y-%m-%d")); !written) {
     context.error("export bag: " + written.error().message);
     return kExitFailure;
   }

@@ -18,6 +18,7 @@
 #include "motion/kinect_csv.h"
 #include "motion/text_scan.h"
 #include "workflow/library_item.h"
+#include "workflow/motion_credit.h"
 #include "workflow/staff_png.h"
 
 namespace mw::cli {
@@ -294,6 +295,8 @@ int run_export_score(const Context& context, const ExportScoreCommand& command) 
     context.error(score.error().message);
     return kExitFailure;
   }
+  // The motion's sources and licences travel with the score (native JSON's "credit").
+  if (auto credit = workflow::credit_of_takes(*library, {resolved->take_id})) score->credit = credit->line();
   std::vector<std::string> dropped;  // export writes what the format holds (see laban convert)
   auto text = write_score(score_for_format(*score, *format, dropped), *format);
   if (!text) {

@@ -12,6 +12,7 @@
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
 #include "db/library.h"
+#include "db/sha256.h"
 
 namespace mw {
 
@@ -50,16 +51,6 @@ Result<std::vector<FileToCheck>> files_to_check(sqlite3* db, const std::vector<i
   return files;
 }
 
-std::string hex(const unsigned char* digest, unsigned int size) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (unsigned int i = 0; i < size; ++i) {
-    out += kHex[digest[i] >> 4];
-    out += kHex[digest[i] & 0xF];
-  }
-  return out;
-}
-
 // The SHA-256 of the stored bytes, read incrementally in one read transaction; `bytes_read` counts what was read.
 // What stops the read (a damaged page) comes back as the error's message, for the event's detail.
 Result<std::string> hash_stored_bytes(sqlite3* db, int64_t original_id, int64_t& bytes_read) {
@@ -90,7 +81,7 @@ Result<std::string> hash_stored_bytes(sqlite3* db, int64_t original_id, int64_t&
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int digest_size = 0;
   if (EVP_DigestFinal_ex(context.get(), digest, &digest_size) != 1) return Error{"SHA-256: OpenSSL failed"};
-  return hex(digest, digest_size);
+  return lowercase_hex(digest, digest_size);
 }
 
 // Checks one file and records its event in a short write transaction of its own.

@@ -13,12 +13,16 @@ Result<std::string> sha256_hex(std::string_view bytes) {
       digest_size != 32) {
     return Error{"SHA-256: OpenSSL could not compute the digest"};
   }
+  return lowercase_hex(digest.data(), digest_size);
+}
+
+std::string lowercase_hex(const unsigned char* bytes, size_t size) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string hex;
-  hex.reserve(2 * digest_size);
-  for (unsigned int i = 0; i < digest_size; ++i) {
-    hex += kHex[digest[i] >> 4];
-    hex += kHex[digest[i] & 0xF];
+  hex.reserve(2 * size);
+  for (size_t i = 0; i < size; ++i) {
+    hex += kHex[bytes[i] >> 4];
+    hex += kHex[bytes[i] & 0xF];
   }
   return hex;
 }

@@ -50,6 +50,7 @@ class ScoreReader {
     }
     if (auto it = root.find("title"); it != root.end() && it->is_string()) score_.title = it->get<std::string>();
     if (auto it = root.find("source"); it != root.end() && it->is_string()) score_.source = it->get<std::string>();
+    if (auto it = root.find("credit"); it != root.end() && it->is_string()) score_.credit = it->get<std::string>();
     for (const char* key : {"take_id", "clip_id"}) {
       const auto it = root.find(key);
       if (it == root.end() || it->is_null()) continue;
@@ -230,6 +231,7 @@ std::string write_native_json(const Score& score) {
   root["take_id"] = score.take_id ? ordered_json(*score.take_id) : ordered_json(nullptr);
   root["clip_id"] = score.clip_id ? ordered_json(*score.clip_id) : ordered_json(nullptr);
   root["source"] = score.source;
+  if (!score.credit.empty()) root["credit"] = score.credit;
   root["tempo_bpm"] = score.tempo_bpm;
   root["beats_per_bar"] = score.beats_per_bar;
   if (!score.dancers.empty()) root["dancers"] = score.dancers;

@@ -146,7 +146,10 @@ struct Score {
   std::string title;
   std::optional<std::int64_t> take_id;  // what the score notates, when it is in a library
   std::optional<std::int64_t> clip_id;
-  std::string source;           // where it came from: "generated from walk.bvh", "imported from x.json"
+  std::string source;  // where it came from: "generated from walk.bvh", "imported from x.json"
+  // Whose motion it notates, under what licence (workflow/motion_credit.h): set by `laban export` so that the
+  // licence travels with the file; written in native JSON only when set.
+  std::string credit;
   double tempo_bpm = 120.0;     // beats per minute, for bar lines
   int beats_per_bar = 4;        // meter
   std::vector<Symbol> symbols;  // kept sorted by (part, start_s) by normalize()

@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -299,6 +300,10 @@ Reply LibraryApi::take(std::string_view id_text) {
     if (!dance) return library_error(dance.error(), library_);
     document["dance_record"] = to_json(*dance);
   }
+  // Each original's last fixity check (motionwave verify), shown in the page's catalogue record.
+  auto checks = library_.fixity_events(*id);
+  if (!checks) return library_error(checks.error(), library_);
+  document["fixity"] = last_fixity_json(*take, *checks);
   // Whose motion it is and under what licence, shown beside the body's credit.
   auto credit = workflow::credit_of_takes(library_, {*id});
   if (!credit) return library_error(credit.error(), library_);

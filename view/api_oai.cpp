@@ -1,9 +1,9 @@
 // The catalogue to harvesters: GET /oai answers OAI-PMH 2.0 (view/oai.h; docs/oai-pmh.md) with a Dublin Core
 // record per take and per dance (workflow/dublin_core.h), datestamped by when each last changed, deleted ones
 // included (the library's record stamps), in sets per dance ("dance:ID") and per genre ("genre:NAME").
-#include <ctime>
 #include <map>
 
+#include "motion/utc_time.h"
 #include "view/api.h"
 #include "view/impl/route.h"
 #include "view/oai.h"
@@ -134,15 +134,6 @@ class LibraryRepository final : public oai::Repository {
   const Library& library_;
   std::string base_url_;
 };
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 Reply oai_reply(LibraryApi& api, const httplib::Request& request) {
   std::vector<std::pair<std::string, std::string>> arguments(request.params.begin(), request.params.end());

@@ -15,6 +15,7 @@
 #include <set>
 #include <system_error>
 
+#include "db/sha256.h"
 #include "motion/file_io.h"
 #include "motion/text_scan.h"
 #include "motion/utf8.h"
@@ -72,14 +73,7 @@ Result<std::string> digest_hex(const DigestAlgorithm& algorithm, std::string_vie
   if (EVP_Digest(bytes.data(), bytes.size(), digest.data(), &digest_size, algorithm.md(), nullptr) != 1) {
     return Error{std::string(algorithm.name) + ": OpenSSL could not compute the digest"};
   }
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string hex;
-  hex.reserve(2 * digest_size);
-  for (unsigned int i = 0; i < digest_size; ++i) {
-    hex += kHex[digest[i] >> 4];
-    hex += kHex[digest[i] & 0xF];
-  }
-  return hex;
+  return lowercase_hex(digest.data(), digest_size);
 }
 
 Result<size_t> digest_hex_size(const DigestAlgorithm& algorithm) {

@@ -7,6 +7,7 @@
 
 #include "motion/text_scan.h"
 #include "motion/xml_text.h"
+#include "workflow/manifest.h"
 
 namespace mw::workflow {
 namespace {
@@ -45,18 +46,6 @@ class Statements {
   std::map<std::string, std::vector<std::string>> by_term_;
 };
 
-std::vector<std::string> split_semicolons(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t end = std::min(text.find(';', start), text.size());
-    std::string item = trim(std::string_view(text).substr(start, end - start));
-    if (!item.empty()) items.push_back(std::move(item));
-    start = end + 1;
-  }
-  return items;
-}
-
 std::vector<std::string> values_of(const std::vector<RecordField>& fields, std::string_view name) {
   std::vector<std::string> values;
   for (const RecordField& field : fields) {
@@ -73,11 +62,11 @@ std::string first_of(const std::vector<RecordField>& fields, std::string_view na
 // The dance's own statements that its takes share: the choreographer and composer as contributors of a take (the
 // performers are its creators), the subjects, the music, the production.
 void add_dance_context(Statements& dc, const DanceRecord& dance, bool for_take) {
-  for (const std::string& name : split_semicolons(dance.info.choreographer)) {
+  for (const std::string& name : split_list(dance.info.choreographer)) {
     dc.add(for_take ? "dc:contributor" : "dc:creator", for_take ? name + " (choreographer)" : name);
   }
   const std::vector<RecordField>& fields = dance.info.fields;
-  for (const std::string& name : split_semicolons(first_of(fields, "music_composer"))) {
+  for (const std::string& name : split_list(first_of(fields, "music_composer"))) {
     dc.add("dc:contributor", name + " (composer)");
   }
   dc.add("dc:subject", dance.info.genre);
@@ -125,7 +114,7 @@ DcRecord dublin_core_of_take(const TakeRecord& take, const DanceRecord* dance, c
   Statements dc;
   const std::string label = "take " + std::to_string(take.id) + " (" + take.source_name + ")";
   dc.add("dc:title", dance ? dance->info.title + ": " + label : label);
-  const std::vector<std::string> roles = split_semicolons(first_of(take.fields, "roles"));
+  const std::vector<std::string> roles = split_list(first_of(take.fields, "roles"));
   for (size_t i = 0; i < take.performers.size(); ++i) {
     dc.add("dc:creator", take.performers[i] + (i < roles.size() ? " (" + roles[i] + ")" : ""));
   }
@@ -260,7 +249,7 @@ std::string dc_xml(const std::vector<DcRecord>& records) {
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<catalogue xmlns:dc=\"http://purl.org/dc/elements/1.1/\" xmlns:dcterms=\"http://purl.org/dc/terms/\">\n";
   for (const DcRecord& record : records) {
-    xml += "  <record identifier=\"" + xml_text(record.identifier) + "\">\n";
+    xml += "  <record identifier=\"" + xml_text(record.identifier, true) + "\">\n";
     for (const DcStatement& statement : record.statements) {
       xml += "    <" + statement.term + ">" + xml_text(statement.value) + "</" + statement.term + ">\n";
     }

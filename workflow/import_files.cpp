@@ -19,19 +19,6 @@ bool is_motion_file(const std::filesystem::path& path) {
   return format != nullptr && format->has_skeleton;
 }
 
-// "a; b ;c" -> {"a", "b", "c"}: a manifest's list columns (performer, tags).
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> items;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t end = std::min(text.find(';', start), text.size());
-    std::string item = trim(std::string_view(text).substr(start, end - start));
-    if (!item.empty()) items.push_back(std::move(item));
-    start = end + 1;
-  }
-  return items;
-}
-
 std::string field(const ImportItem& item, const std::string& name) {
   const auto found = item.fields.find(name);
   return found == item.fields.end() ? std::string() : found->second;

@@ -1,8 +1,25 @@
 #include "workflow/json_records.h"
 
+#include <algorithm>
+
 #include "compose/seam_report.h"
 
 namespace mw {
+
+nlohmann::ordered_json last_fixity_json(const TakeRecord& take, const std::vector<FixityEvent>& events) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (size_t position = 0; position <= take.companion_files.size(); ++position) {
+    const auto last = std::find_if(events.rbegin(), events.rend(),
+                                   [&](const FixityEvent& e) { return e.position == static_cast<int>(position); });
+    const bool never = last == events.rend();
+    list.push_back({{"file", position == 0 ? take.source_name : take.companion_files[position - 1]},
+                    {"checked_at", never ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(last->checked_at)},
+                    {"outcome", never          ? "never verified"
+                                : last->passed ? "pass"
+                                               : "fail"}});
+  }
+  return list;
+}
 
 // [{"name": "music_title", "value": "Bolero", "local": false}, ...]: in order, repeats kept.
 nlohmann::ordered_json fields_json(const std::vector<RecordField>& fields, bool of_dance) {

@@ -12,6 +12,9 @@
 namespace mw {
 
 nlohmann::ordered_json to_json(const TakeRecord& take);
+// Each original's last fixity check: [{"file", "checked_at" (null when never), "outcome" ("pass", "fail",
+// "never verified")}], the imported file first, then its companions.
+nlohmann::ordered_json last_fixity_json(const TakeRecord& take, const std::vector<FixityEvent>& events);
 // A record's archive and local fields (RecordField) as a JSON array, each marked local or not.
 nlohmann::ordered_json fields_json(const std::vector<RecordField>& fields, bool of_dance);
 nlohmann::ordered_json to_json(const DanceRecord& dance);

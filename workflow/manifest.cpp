@@ -106,6 +106,19 @@ const std::vector<std::string>& manifest_columns() {
   return columns;
 }
 
+// "a; b ;c" -> {"a", "b", "c"}: a manifest's list columns (performer, tags).
+std::vector<std::string> split_list(std::string_view text) {
+  std::vector<std::string> items;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = std::min(text.find(';', start), text.size());
+    std::string item = trim(text.substr(start, end - start));
+    if (!item.empty()) items.push_back(std::move(item));
+    start = end + 1;
+  }
+  return items;
+}
+
 std::string local_field_name(std::string_view column) {
   std::string name;
   for (const char c : column) {

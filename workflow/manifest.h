@@ -32,6 +32,9 @@ struct ArchiveColumn {
 };
 const std::vector<ArchiveColumn>& archive_columns();
 
+// "a; b ;c" -> {"a", "b", "c"}: the list columns' values (performer, tags, relation), empty items left out.
+std::vector<std::string> split_list(std::string_view text);
+
 // The field name a column the archive defines becomes; "" when nothing of it is usable.
 std::string local_field_name(std::string_view column);
 

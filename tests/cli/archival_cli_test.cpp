@@ -172,6 +172,9 @@ class BagCli : public ArchivalCli {
     ArchivalCli::SetUp();
     import_manifest();
     ASSERT_EQ(run({"laban", "generate", "take", "1", "--save"}).status, 0);
+    const RunResult segmented = run({"segment", "take", "2"});
+    ASSERT_EQ(segmented.status, 0) << segmented.err;
+    ASSERT_EQ(run({"edit", "clip", "1", "--notes", "first phrase", "--tag", "opening"}).status, 0);
     const RunResult composed = run({"compose", "take:1:0-240", "take:2:0-240", "--save", "duet"});
     ASSERT_EQ(composed.status, 0) << composed.err;
   }
@@ -209,10 +212,20 @@ TEST_F(BagCli, ABagRestoresIntoAnotherLibraryThatExportsTheSameBytes) {
   ASSERT_EQ(run({"export", "bag", "--all", "--out", "all"}).status, 0);
   ASSERT_EQ(bag_check(dir_ / "all").status, 0);
   ASSERT_EQ(in_second({"init"}).status, 0);
-  const RunResult restored = in_second({"import", "bag", (dir_ / "all").string()});
+  const RunResult restored = in_second({"import", "bag", (dir_ / "all").string(), "--json"});
   ASSERT_EQ(restored.status, 0) << restored.err;
-  EXPECT_NE(restored.out.find("3 takes (0 already there), 0 clips, 1 scores, 1 compositions"), std::string::npos)
-      << restored.out;
+  const json report = json::parse(restored.out);
+  json clips = run_json({"list", "clips"});
+  ASSERT_GT(clips.size(), 0u);
+  EXPECT_EQ(report["takes"], 3);
+  EXPECT_EQ(report["clips"], clips.size());
+  EXPECT_EQ(report["scores"], 1);
+  EXPECT_EQ(report["compositions"], 1);
+  json restored_clips = json::parse(in_second({"list", "clips", "--json"}).out);
+  for (json* list : {&clips, &restored_clips}) {
+    for (json& clip : *list) clip.erase("created_at");
+  }
+  EXPECT_EQ(restored_clips, clips);
   for (const std::string take : {"1", "2", "3"}) {
     ASSERT_EQ(run({"export", "take", take, "--format", "original", "--out", "a" + take}).status, 0);
     ASSERT_EQ(in_second({"export", "take", take, "--format", "original", "--out", "b" + take}).status, 0);

@@ -27,7 +27,10 @@ function rawGet(port, target) {
 }
 
 motionwave('init');
-motionwave('import', path.join(data, 'bvh/wspr/walk.bvh'), '--dance', 'Walk');
+motionwave('import', path.join(data, 'bvh/wspr/walk.bvh'), '--dance', 'Walk', '--licence', 'Apache-2.0 (bvh-matlab)',
+  '--performer', 'wspr walker', '--rights-holder', 'bvh-matlab authors', '--field', 'collection=Gait studies');
+motionwave('edit', 'dance', '1', '--set', 'music_title=Walking tune');
+motionwave('verify', 'take', '1');
 motionwave('laban', 'generate', 'take', '1', '--save');
 motionwave('import', path.join(data, 'bvh/cmu131/131_03.bvh'), '--dance', 'Start, hop, stop');
 motionwave('laban', 'generate', 'take', '2', '--save');
@@ -114,6 +117,17 @@ try {
     if (body === 'skeleton') {
       const credit = await page.locator('[data-role="body-credit"]').textContent();
       check(credit.trim().length > 0, 'the skeleton body\'s credit line is shown', credit.trim().slice(0, 60));
+      // Beside the body's credit, the motion's: its performer, licence and rights holder (issue 24).
+      const motion = (await page.locator('[data-role="motion-credit"]').textContent()).trim();
+      check(motion.includes('wspr walker') && motion.includes('Apache-2.0 (bvh-matlab)') &&
+              motion.includes('bvh-matlab authors'), 'the motion\'s credit line names performer, licence and rights',
+            motion);
+      const record = await page.locator('[data-role="record-fields"]');
+      await record.locator('summary').click();
+      const fields = (await record.locator('dl').innerText()).replace(/\s+/g, ' ');
+      check(fields.includes('collection (local) Gait studies') && fields.includes('dance music title Walking tune') &&
+              /fixity of walk\.bvh pass, \d{4}-/.test(fields),
+            'the catalogue record lists the take\'s and dance\'s fields and the last fixity check', fields.slice(0, 300));
     }
     await button('Pause').click();
     await page.screenshot({ path: path.join(shots, 'body-' + body + '.png') });

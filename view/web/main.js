@@ -116,6 +116,9 @@ function showRecord(info) {
   add('place', info.place);
   add('licence', info.licence);
   add('source', info.source_path);
+  for (const check of info.fixity || []) {
+    add('fixity of ' + check.file, check.checked_at ? check.outcome + ', ' + check.checked_at : check.outcome);
+  }
   const fieldName = (field) => (field.local ? field.name + ' (local)' : field.name.replace(/_/g, ' '));
   for (const field of info.fields || []) add(fieldName(field), field.value);
   const dance = info.dance_record;
