@@ -116,7 +116,7 @@ int run_verify(const Context& context, const VerifyCommandOptions& options) {
       if (!event.passed) *context.out << failure_line(event) << '\n';
     }
     *context.out << report->events.size() << " file" << (report->events.size() == 1 ? "" : "s") << " verified ("
-                 << format_fixed(report->bytes_read / 1e6, 1) << " MB in " << format_fixed(elapsed.count(), 1)
+                 << format_fixed(report->bytes_read / 1e6, 1) << " MB in " << format_fixed(elapsed.count(), 2)
                  << " s): " << (report->events.size() - failed) << " intact, " << failed << " failed";
     if (report->not_reached > 0) *context.out << "; " << report->not_reached << " left for the next run (budget)";
     *context.out << '\n';

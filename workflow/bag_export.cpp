@@ -154,9 +154,17 @@ BagInfo bag_info(const BagSelection& selection, const std::vector<DcRecord>& dc,
   info.push_back({"External-Description", "MotionWave " + what +
                                               " bag: originals, catalogue records (JSON and "
                                               "Dublin Core XML), clips, scores and compositions (docs/archival.md)"});
+  // The dances' records first: a dance's bag is titled by the dance, then by its takes.
+  std::vector<const DcRecord*> records;
+  for (const bool dances : {true, false}) {
+    for (const DcRecord& record : dc) {
+      if ((record.kind == RecordStamp::Kind::Dance) == dances) records.push_back(&record);
+    }
+  }
   std::set<std::string> seen;
   for (const char* term : {"dc:title", "dc:creator", "dc:date", "dc:rights"}) {
-    for (const DcRecord& record : dc) {
+    for (const DcRecord* record_pointer : records) {
+      const DcRecord& record = *record_pointer;
       for (const DcStatement& statement : record.statements) {
         if (statement.term != term || !seen.insert(statement.term + statement.value).second) continue;
         std::string label = std::string("DC-") + char(std::toupper(term[3])) + std::string(term + 4);

@@ -182,6 +182,7 @@ TEST_F(Cli, CheckFindsACorruptedMotionBlob) {
   size_t problem_lines = 0;
   for (std::string line; std::getline(lines, line);) {
     if (line.find(" problem") != std::string::npos && line.find(" found") != std::string::npos) continue;
+    if (line.rfind("fixity: ", 0) == 0) continue;  // the fixity summary that ends every check
     ++problem_lines;
     EXPECT_EQ(line.rfind("take 1 (walk.bvh): ", 0), 0u) << line;
     EXPECT_EQ(line.find("take 1", 1), std::string::npos) << line;
@@ -235,10 +236,12 @@ TEST_F(Cli, ImportsAManifestWithPerRowFields) {
   const json dances = run_json({"list", "dances"});
   ASSERT_EQ(dances.size(), 2u);
 
-  std::ofstream(dir_ / "bad.csv") << "path,colour\nx.bvh,red\n";
+  // A column that looks like a misspelt known one is refused; any other is a local field (docs/archival.md).
+  std::ofstream(dir_ / "bad.csv") << "path,perfomer\nx.bvh,red\n";
   const RunResult bad = run({"import", "--manifest", (dir_ / "bad.csv").string()});
   EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.err.find("bad.csv:1: unknown column 'colour'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.csv:1: unknown column 'perfomer': did you mean 'performer'?"), std::string::npos)
+      << bad.err;
 }
 
 TEST_F(Cli, UsageErrorsExitWithTwo) {

@@ -60,11 +60,11 @@ TEST_F(JsonRecordsTest, ATakeHasEveryFieldInOrderAndReadsBackToItsRecord) {
   const TakeRecord take = library_->get_take(take_).value();
   const Json json = to_json(take);
   EXPECT_EQ(keys_of(json),
-            (std::vector<std::string>{"id",          "name",   "dance",          "dance_id",   "performers",
-                                      "date",        "place",  "capture_system", "licence",    "notes",
-                                      "tags",        "frames", "frame_rate",     "duration_s", "joints",
-                                      "height_m",    "format", "original_bytes", "sha256",     "unit_scale",
-                                      "unit_source", "clips",  "created_at"}));
+            (std::vector<std::string>{"id",         "name",       "dance",          "dance_id", "performers",
+                                      "date",       "place",      "capture_system", "licence",  "notes",
+                                      "tags",       "fields",     "source_path",    "frames",   "frame_rate",
+                                      "duration_s", "joints",     "height_m",       "format",   "original_bytes",
+                                      "sha256",     "unit_scale", "unit_source",    "clips",    "created_at"}));
   const Json back = printed(json);
   EXPECT_EQ(back, json);
   EXPECT_EQ(back["id"].get<int64_t>(), take_);
@@ -114,8 +114,8 @@ TEST_F(JsonRecordsTest, ADanceHasItsInfoAndItsTakeCount) {
   const std::vector<DanceRecord> dances = library_->list_dances().value();
   ASSERT_EQ(dances.size(), 1u);
   const Json json = printed(to_json(dances[0]));
-  EXPECT_EQ(keys_of(json),
-            (std::vector<std::string>{"id", "title", "genre", "choreographer", "tradition", "notes", "tags", "takes"}));
+  EXPECT_EQ(keys_of(json), (std::vector<std::string>{"id", "title", "genre", "choreographer", "tradition", "notes",
+                                                     "tags", "fields", "takes"}));
   EXPECT_EQ(json["id"].get<int64_t>(), dances[0].id);
   EXPECT_EQ(json["title"], "Swan Lake");
   EXPECT_EQ(json["genre"], "ballet");
