@@ -149,9 +149,12 @@ Reply oai_reply(LibraryApi& api, const httplib::Request& request) {
 
 }  // namespace
 
-// GET /oai: the OAI-PMH 2.0 endpoint.
+// GET /oai and POST /oai (the arguments as an application/x-www-form-urlencoded body): the OAI-PMH 2.0 endpoint.
+// Both only read; api_routes.cpp checks a POST /oai's Host as a GET's, without the page's token.
 std::vector<Route> oai_routes() {
   return {{"GET", "/oai", "/oai?verb=Identify",
+           [](const RouteContext& c, const httplib::Request& req) { return oai_reply(c.api, req); }},
+          {"POST", "/oai", "/oai",
            [](const RouteContext& c, const httplib::Request& req) { return oai_reply(c.api, req); }}};
 }
 

@@ -163,9 +163,12 @@ void add_routes(httplib::Server& server, LibraryApi& api, const RequestGuard& gu
       send(res, error_reply(400, *not_text));
       return httplib::Server::HandlerResponse::Handled;
     }
-    const auto refusal =
-        refuse_request(guard, req.method, req.get_header_value("Host"), req.get_header_value("Origin"),
-                       req.get_header_value("Content-Type"), req.get_header_value("X-MotionWave-Token"));
+    // A harvester's POST /oai only reads (OAI-PMH allows its arguments as a form): it is checked as a GET is, its
+    // Host; every other POST changes the library and must come from the page (view/request_guard.h).
+    const bool harvest = req.method == "POST" && req.path == "/oai";
+    const auto refusal = refuse_request(guard, harvest ? "GET" : req.method, req.get_header_value("Host"),
+                                        req.get_header_value("Origin"), req.get_header_value("Content-Type"),
+                                        req.get_header_value("X-MotionWave-Token"));
     if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
     connection_request_read();
     send(res, error_reply(refusal->status, refusal->message));

@@ -100,6 +100,17 @@ TEST_F(OaiEndpointTest, FromAndUntilSelectByChangeDate) {
   EXPECT_EQ(all.count("//oai:header"), 6u);
 }
 
+TEST_F(OaiEndpointTest, APostedFormIsAnsweredAsTheSameGet) {
+  const HttpReply posted = http_request(suite_.port(), "POST", "/oai",
+                                        "verb=GetRecord&metadataPrefix=oai_dc&identifier=oai%3Amotionwave%3Atake%3A1",
+                                        {{"Content-Type", "application/x-www-form-urlencoded"}});
+  ASSERT_EQ(posted.status, 200) << posted.body.substr(0, 300);
+  const Xml xml(posted.body);
+  ASSERT_TRUE(xml.ok());
+  EXPECT_EQ(xml.text("//oai:metadata/oai_dc:dc/dc:title"), "Modern study: take 1 (005_02.bvh)");
+  EXPECT_EQ(xml.texts("/oai:OAI-PMH/oai:request/@verb"), std::vector<std::string>{"GetRecord"});
+}
+
 TEST_F(OaiEndpointTest, ProtocolErrorsAreRepliedInXml) {
   EXPECT_EQ(get("verb=Dance").texts("//oai:error/@code"), std::vector<std::string>{"badVerb"});
   EXPECT_EQ(get("verb=ListRecords&metadataPrefix=mods").texts("//oai:error/@code"),

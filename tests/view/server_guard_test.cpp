@@ -145,6 +145,15 @@ TEST_F(ServerGuardTest, EveryRouteChecksWhoCalls) {
       EXPECT_NE(reply.status, 0);
       continue;
     }
+    if (route.pattern == std::string("/oai")) {
+      // The one POST that only reads: an OAI-PMH harvest with its arguments as a form, answered without the page's
+      // token (its Host is checked above), and it changes nothing (checked below: nothing was stored).
+      const HttpReply harvest =
+          http_request(port, "POST", "/oai", "verb=Identify", {{"Content-Type", "application/x-www-form-urlencoded"}});
+      EXPECT_EQ(harvest.status, 200) << harvest.body;
+      EXPECT_NE(harvest.body.find("<Identify>"), std::string::npos) << harvest.body.substr(0, 300);
+      continue;
+    }
     ++posts;
     const std::string body = R"({"a": "take:1:0-100", "b": "take:1:150-300", "save": "planted"})";
     std::map<std::string, std::string> page = page_headers(port, server->token());
