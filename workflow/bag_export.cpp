@@ -85,8 +85,8 @@ Json pin_json(const CompositionSource& pin) {
 }
 
 // A take's originals, record, clips and scores into the payload and the catalogue document.
-Status add_take(const Library& library, int64_t take_id, std::vector<BagFile>& payload, Json& catalogue,
-                std::vector<DcRecord>& dc) {
+Status add_take(const Library& library, int64_t take_id, const std::vector<StoredScore>& scores,
+                std::vector<BagFile>& payload, Json& catalogue, std::vector<DcRecord>& dc) {
   MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(take_id));
   const std::string folder = "takes/" + std::to_string(take.id) + "/";
   MW_ASSIGN_OR_RETURN(std::string original, library.original_bytes(take.id));
@@ -98,14 +98,11 @@ Status add_take(const Library& library, int64_t take_id, std::vector<BagFile>& p
     payload.push_back({folder + file.name, std::move(file.bytes)});
   }
   std::optional<DanceRecord> dance;
-  std::vector<int64_t> siblings;
   if (take.dance_id) {
     MW_ASSIGN_OR_RETURN(dance, library.get_dance(*take.dance_id));
-    MW_ASSIGN_OR_RETURN(const std::vector<TakeRecord> others,
-                        library.list_takes(TakeFilter{{}, {}, dance->info.title}));
-    for (const TakeRecord& other : others) siblings.push_back(other.id);
   }
-  dc.push_back(dublin_core_of_take(take, dance ? &*dance : nullptr, siblings, {}));
+  MW_ASSIGN_OR_RETURN(DcRecord record, dublin_core_record(library, "take:" + std::to_string(take.id), {}));
+  dc.push_back(std::move(record));
   catalogue["takes"].push_back(
       {{"record", to_json(take)}, {"dance", dance ? to_json(*dance) : Json(nullptr)}, {"files", files}});
   MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips(ClipFilter{take.id, {}, {}}));
@@ -114,7 +111,6 @@ Status add_take(const Library& library, int64_t take_id, std::vector<BagFile>& p
     catalogue["clips"].push_back(to_json(clip, take.frame_rate));
     owners.push_back({ScoreOwner::Kind::Clip, clip.id});
   }
-  MW_ASSIGN_OR_RETURN(const std::vector<StoredScore> scores, library.list_scores());
   for (const ScoreOwner& owner : owners) {
     const auto stored = std::find_if(scores.begin(), scores.end(), [&](const StoredScore& s) {
       return s.owner.kind == owner.kind && s.owner.id == owner.id;
@@ -184,7 +180,8 @@ Result<Bag> make_library_bag(const Library& library, const BagSelection& selecti
     Json catalogue = {{"format", kBagFormat},   {"version", kBagFormatVersion}, {"takes", Json::array()},
                       {"clips", Json::array()}, {"scores", Json::array()},      {"compositions", Json::array()}};
     std::vector<DcRecord> dc;
-    for (const int64_t take : contents.takes) MW_TRY(add_take(library, take, bag.payload, catalogue, dc));
+    MW_ASSIGN_OR_RETURN(const std::vector<StoredScore> scores, library.list_scores());  // once, not per take
+    for (const int64_t take : contents.takes) MW_TRY(add_take(library, take, scores, bag.payload, catalogue, dc));
     for (const int64_t id : contents.compositions) MW_TRY(add_composition(library, id, bag.payload, catalogue));
     std::set<int64_t> dances;
     for (const Json& take : catalogue["takes"]) {
