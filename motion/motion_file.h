@@ -13,6 +13,7 @@
 
 #include "motion/file_io.h"
 #include "motion/kinect_csv.h"
+#include "motion/marker_capture.h"
 #include "motion/parsed_motion.h"
 #include "motion/result.h"
 
@@ -26,9 +27,10 @@ struct SourceFile {
 
 // What a motion file holds, and every file read to get it.
 struct MotionFile {
-  std::string_view kind;                     // "BVH", "ASF/AMC", "Kinect CSV": the table's name for it
+  std::string_view kind;                     // "BVH", "ASF/AMC", "Kinect CSV", "C3D": the table's name for it
   std::optional<ParsedMotion> motion;        // a skeleton and its motion (BVH, ASF/AMC)
   std::optional<PositionCapture> positions;  // joint positions only, no skeleton (Kinect CSV)
+  std::optional<MarkerCapture> markers;      // labelled marker tracks, no skeleton (C3D, Qualisys TSV)
   std::vector<SourceFile> files;             // the file named first, then what it needed (an AMC's ASF)
 };
 

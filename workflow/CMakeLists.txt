@@ -29,7 +29,7 @@ add_library(mw_workflow STATIC
   bag_restore.cpp
 )
 mw_install_module(mw_workflow workflow)
-target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_body mw_laban mw_motion
+target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_markers mw_body mw_laban mw_motion
                                   PRIVATE OpenSSL::Crypto)  # bagit.cpp's SHA-512 (and the other BagIt digests)
 # On bagit.cpp alone, so a version bump rebuilds one file: Bag-Software-Agent names the version that wrote a bag.
 set_source_files_properties(bagit.cpp PROPERTIES COMPILE_DEFINITIONS MW_VERSION="${PROJECT_VERSION}")

@@ -2,9 +2,10 @@
 # as ACL's include validation does. Internal headers (impl/) are left out: they are not installed.
 set(MW_HEADER_MODULES motion laban segment)
 set(MW_HEADER_INCLUDES -isystem ${EIGEN3_INCLUDE_DIR})
-foreach(module db index compose body workflow)
+foreach(module db index compose body markers workflow)
   string(TOUPPER ${module} option)
-  if(MW_BUILD_${option} OR (module STREQUAL "workflow" AND MW_BUILD_CLI))
+  if(MW_BUILD_${option} OR (module STREQUAL "workflow" AND MW_BUILD_CLI)
+     OR (module STREQUAL "markers" AND MW_BUILD_COMPOSE AND MW_BUILD_BODY))
     list(APPEND MW_HEADER_MODULES ${module})
   endif()
 endforeach()
