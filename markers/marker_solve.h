@@ -21,7 +21,11 @@ struct MarkerSolveOptions {
   double robust_scale_m = 0.03;     // Cauchy loss scale: a marker this far off weighs half
   double smoothness = 0.02;         // weight of the frame-to-frame change of each rotation (per radian)
   double joint_limit_weight = 1.0;  // weight of a rotation beyond its soft limit (per radian)
-  int threads = 0;                  // 0: the machine's cores
+  // The markers are low-pass filtered before solving (a second-order Butterworth run forward and backward, so no
+  // lag, over each run of samples without a gap) at this cutoff; 0, or a cutoff at or above 0.45 x the frame rate,
+  // leaves them as measured. The stored tracks are never changed.
+  double filter_hz = 10.0;
+  int threads = 0;  // 0: the machine's cores
 };
 
 struct MarkerResidualStats {
