@@ -331,4 +331,35 @@ Result<MarkerSet> detect_marker_set(std::span<const std::string> labels) {
                ErrorKind::Invalid};
 }
 
+std::vector<int> determined_joints(const MarkerSet& set) {
+  const Skeleton& skeleton = standard_skeleton();
+  std::vector<int> determined;
+  for (int joint = 0; joint < skeleton.joint_count(); ++joint) {
+    std::vector<Eigen::Vector3f> points;
+    for (const MarkerDefinition& marker : set.markers) {
+      const int segment = marker.segment;
+      if (segment == joint || skeleton.joints[segment].parent == joint) {
+        points.push_back(standard_rest_positions()[segment] + marker.offset);
+      }
+    }
+    bool spread = false;
+    for (size_t a = 0; a < points.size() && !spread; ++a) {
+      for (size_t b = 0; b < points.size() && !spread; ++b) {
+        for (size_t c = 0; c < points.size() && a != b && !spread; ++c) {
+          const Eigen::Vector3f u = points[b] - points[a];
+          spread = u.cross(points[c] - points[a]).norm() / u.norm() >= 0.01f;
+        }
+      }
+    }
+    if (spread) determined.push_back(joint);
+  }
+  return determined;
+}
+
+std::vector<std::string> determined_joint_names(const MarkerSet& set) {
+  std::vector<std::string> names;
+  for (const int joint : determined_joints(set)) names.emplace_back(standard_joint_names()[joint]);
+  return names;
+}
+
 }  // namespace mw

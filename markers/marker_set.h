@@ -47,6 +47,11 @@ std::span<const MarkerSet> shipped_marker_sets();
 // A shipped set by name, else a JSON file at that path; NotFound names the shipped sets.
 Result<MarkerSet> load_marker_set(std::string_view name_or_path);
 
+// The standard joints whose rotation the set observes: three non-collinear points (one at least 1 cm off the line
+// through two others) among the segment's own markers and its child joints' markers, at rest. In joint order.
+std::vector<int> determined_joints(const MarkerSet& set);
+std::vector<std::string> determined_joint_names(const MarkerSet& set);
+
 // How a capture's labels match a set: the capture's marker index of each definition (-1 where absent).
 struct MarkerSetMatch {
   const MarkerSet* set = nullptr;

@@ -319,7 +319,8 @@ class FrameSolver {
       problem_->AddResidualBlock(marker_cost(cost), new ceres::CauchyLoss(options.robust_scale_m),
                                  marker_blocks(model, markers[m].joint, pose_.data(), nullptr, nullptr));
     }
-    add_pose_regularity(*problem_, model, pose_.data(), previous_.data(), &smoothness_, options);
+    smoothness_.assign(1 + model.slot_joint.size(), 0.0);
+    add_pose_regularity(*problem_, model, pose_.data(), previous_.data(), smoothness_.data(), options);
   }
 
   // Solves `frame`, from the last frame's pose (`warm`) or from scratch; false when it did not converge.
@@ -327,7 +328,7 @@ class FrameSolver {
     read_frame(capture, markers_, frame, observed_.data(), weights_.data());
     if (!warm) return solve_from_scratch();
     previous_ = pose_;
-    smoothness_ = options_.smoothness;
+    set_smoothness();
     ceres::Solver::Summary summary;
     ceres::Solve(frame_solver_options(options_.max_iterations), problem_.get(), &summary);
     return summary.termination_type == ceres::CONVERGENCE;
@@ -339,14 +340,14 @@ class FrameSolver {
   bool solve_from(const MarkerCapture& capture, int frame, const std::vector<double>& seed) {
     read_frame(capture, markers_, frame, observed_.data(), weights_.data());
     pose_ = seed;
-    smoothness_ = 0.0;
+    std::fill(smoothness_.begin(), smoothness_.end(), 0.0);
     ceres::Solver::Summary summary;
     ceres::Solve(frame_solver_options(8 * options_.max_iterations), problem_.get(), &summary);
     return summary.termination_type == ceres::CONVERGENCE;
   }
 
   bool solve_from_scratch() {
-    smoothness_ = 0.0;
+    std::fill(smoothness_.begin(), smoothness_.end(), 0.0);
     std::vector<double> best;
     double best_cost = 0.0;
     bool converged = false;
@@ -369,21 +370,35 @@ class FrameSolver {
     return converged;
   }
 
+  // The smoothness weights of a warm start: a segment that has lost more than half its own markers in this frame
+  // is held to its last rotation 25 times as firmly, so that what the markers no longer show (a shank's twist
+  // while its tibia marker is hidden) stays as it was instead of drifting.
+  void set_smoothness() {
+    std::fill(smoothness_.begin(), smoothness_.end(), options_.smoothness);
+    std::vector<int> present(model_.slot_joint.size(), 0);
+    for (size_t m = 0; m < markers_.size(); ++m) present[model_.joint_slot[markers_[m].joint]] += weights_[m] > 0;
+    for (size_t slot = 0; slot < present.size(); ++slot) {
+      const int own = model_.own_markers[model_.slot_joint[slot]];
+      if (own > 0 && 2 * present[slot] < own) smoothness_[1 + slot] = 25.0 * options_.smoothness;
+    }
+  }
+
   const std::vector<double>& pose() const { return pose_; }
   const std::vector<double>& observed() const { return observed_; }
   const std::vector<double>& weights() const { return weights_; }
 
+  // `smoothness`: one weight for the root's position, then one per slot.
   static void add_pose_regularity(ceres::Problem& problem, const SolveModel& model, double* pose,
                                   const double* previous, const double* smoothness, const MarkerSolveOptions& options) {
-    problem.AddResidualBlock(new BlockRegularity(previous, smoothness, 0.0, nullptr, 0.0), nullptr, pose);
+    problem.AddResidualBlock(new BlockRegularity(previous, &smoothness[0], 0.0, nullptr, 0.0), nullptr, pose);
     for (size_t slot = 0; slot < model.slot_joint.size(); ++slot) {
       const int joint = model.slot_joint[slot];
       // Only where the segment's own markers leave its rotation free: a prior on an observed segment would pull
       // calibration toward turning its markers' offsets instead.
       const double prior = (slot == 0 || model.own_markers[joint] >= 3) ? 0.0 : kRestPrior;
-      problem.AddResidualBlock(
-          new BlockRegularity(previous + 3 + 3 * slot, smoothness, prior, limit_of(joint), options.joint_limit_weight),
-          nullptr, pose + 3 + 3 * slot);
+      problem.AddResidualBlock(new BlockRegularity(previous + 3 + 3 * slot, &smoothness[1 + slot], prior,
+                                                   limit_of(joint), options.joint_limit_weight),
+                               nullptr, pose + 3 + 3 * slot);
     }
   }
 
@@ -398,7 +413,7 @@ class FrameSolver {
   std::vector<double> previous_;
   std::vector<double> observed_;
   std::vector<double> weights_;
-  double smoothness_ = 0.0;
+  std::vector<double> smoothness_;
   std::unique_ptr<ceres::Problem> problem_;
 };
 
@@ -434,10 +449,20 @@ void filter_run(std::vector<double>& values, double cutoff_hz, double frame_rate
   }
 }
 
-// The capture's markers filtered as MarkerSolveOptions::filter_hz says, each run of present samples on its own.
+// A marker moving faster than 15 m/s between two frames: a swap of labels, not motion (a dancer's hand reaches
+// about 10 m/s). The filter does not smooth across it, which would smear the wrong label into its neighbours.
+bool jumps(const MarkerCapture& capture, int frame, int marker, double max_step_m) {
+  const Eigen::Map<const Eigen::Vector3f> now(capture.position(frame, marker));
+  const Eigen::Map<const Eigen::Vector3f> before(capture.position(frame - 1, marker));
+  return (now - before).norm() > max_step_m;
+}
+
+// The capture's markers filtered as MarkerSolveOptions::filter_hz says, each run of present samples without a jump
+// on its own.
 MarkerCapture filtered_markers(const MarkerCapture& capture, double cutoff_hz) {
   MarkerCapture filtered = capture;
   if (cutoff_hz <= 0 || cutoff_hz >= 0.45 * capture.frame_rate) return filtered;
+  const double max_step_m = 15.0 / capture.frame_rate;
   std::vector<double> run;
   for (int marker = 0; marker < capture.marker_count(); ++marker) {
     for (int begin = 0; begin < capture.frame_count;) {
@@ -445,8 +470,11 @@ MarkerCapture filtered_markers(const MarkerCapture& capture, double cutoff_hz) {
         ++begin;
         continue;
       }
-      int end = begin;
-      while (end < capture.frame_count && capture.has_position(end, marker)) ++end;
+      int end = begin + 1;
+      while (end < capture.frame_count && capture.has_position(end, marker) &&
+             !jumps(capture, end, marker, max_step_m)) {
+        ++end;
+      }
       for (int axis = 0; axis < 3; ++axis) {
         run.clear();
         for (int frame = begin; frame < end; ++frame) run.push_back(capture.position(frame, marker)[axis]);
@@ -556,12 +584,11 @@ Calibration calibrate(const SolveModel& model, const std::vector<SolveMarker>& m
     observed.push_back(&seeds.observed[at]);
     weights.push_back(seeds.weights[at]);
   }
-  if (getenv("MW_DEBUG_NOCAL")) return calibration;
   std::vector<double> scales = calibration.scales;
   std::vector<double> offsets;
   for (const Eigen::Vector3d& offset : calibration.offsets)
     offsets.insert(offsets.end(), offset.data(), offset.data() + 3);
-  static const double kNoSmoothing = 0.0;
+  const std::vector<double> no_smoothing(1 + model.slot_joint.size(), 0.0);
   ceres::Problem problem;
   for (size_t i = 0; i < frames.size(); ++i) {
     for (size_t m = 0; m < markers.size(); ++m) {
@@ -570,7 +597,7 @@ Calibration calibrate(const SolveModel& model, const std::vector<SolveMarker>& m
       problem.AddResidualBlock(marker_cost(cost), new ceres::CauchyLoss(options.robust_scale_m),
                                marker_blocks(model, markers[m].joint, poses[i].data(), scales.data(), &offsets[3 * m]));
     }
-    FrameSolver::add_pose_regularity(problem, model, poses[i].data(), poses[i].data(), &kNoSmoothing, options);
+    FrameSolver::add_pose_regularity(problem, model, poses[i].data(), poses[i].data(), no_smoothing.data(), options);
   }
   std::vector<double> scale_weights(model.scale_count, 0.0);
   for (int joint = 0; joint < kJoints; ++joint) {
@@ -593,13 +620,6 @@ Calibration calibrate(const SolveModel& model, const std::vector<SolveMarker>& m
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
   calibration.scales = scales;
-  if (getenv("MW_DEBUG_CAL")) {
-    std::printf("%s\n", summary.BriefReport().c_str());
-    for (size_t m = 0; m < markers.size(); ++m)
-      std::printf("%s %.1f mm\n", markers[m].name.c_str(),
-                  1000 * (Eigen::Map<const Eigen::Vector3d>(&offsets[3 * m]) - markers[m].offset).norm());
-    for (int i = 0; i < model.scale_count; ++i) std::printf("scale %d %.3f\n", i, scales[i]);
-  }
   for (size_t m = 0; m < markers.size(); ++m)
     calibration.offsets[m] = Eigen::Map<const Eigen::Vector3d>(&offsets[3 * m]);
   return calibration;

@@ -175,40 +175,15 @@ TEST(ShippedMarkerSets, EveryMarkerIsNearItsSegmentsBone) {
   }
 }
 
-// The joints whose rotation a set observes: three non-collinear points (one at least 1 cm off the line through two
-// others) among the segment's own markers and its child joints' markers, at rest. docs/markers.md lists them.
-std::vector<std::string> determined_joints(const MarkerSet& set) {
-  const Skeleton& skeleton = standard_skeleton();
-  std::vector<std::string> determined;
-  for (int joint = 0; joint < skeleton.joint_count(); ++joint) {
-    std::vector<Eigen::Vector3f> points;
-    for (const MarkerDefinition& marker : set.markers) {
-      const int segment = marker.segment;
-      if (segment == joint || skeleton.joints[segment].parent == joint) points.push_back(rest_position(marker));
-    }
-    bool spread = false;
-    for (size_t a = 0; a < points.size(); ++a) {
-      for (size_t b = 0; b < points.size(); ++b) {
-        for (size_t c = 0; c < points.size() && a != b; ++c) {
-          const Eigen::Vector3f u = points[b] - points[a];
-          spread = spread || (u.cross(points[c] - points[a]).norm() / u.norm() >= 0.01f);
-        }
-      }
-    }
-    if (spread) determined.push_back(skeleton.joints[joint].name);
-  }
-  return determined;
-}
-
 TEST(ShippedMarkerSets, EachDeterminesTheJointsTheDocsList) {
   const std::string arms = "LeftShoulder LeftArm LeftForeArm LeftHand RightShoulder RightArm RightForeArm RightHand";
-  EXPECT_EQ(determined_joints(shipped("plug-in-gait")),
+  EXPECT_EQ(determined_joint_names(shipped("plug-in-gait")),
             split("Hips LeftUpLeg LeftLeg RightUpLeg RightLeg Spine Spine1 Neck1 Head " + arms));
   const std::vector<std::string> full =
       split("Hips LeftUpLeg LeftLeg LeftFoot RightUpLeg RightLeg RightFoot Spine Spine1 Neck1 Head " + arms);
-  EXPECT_EQ(determined_joints(shipped("cmu-41")), full);
-  EXPECT_EQ(determined_joints(shipped("cast")), full);
-  EXPECT_EQ(determined_joints(shipped("dance-27")), split("Hips LeftLeg RightLeg Spine Spine1 Neck1 Head"));
+  EXPECT_EQ(determined_joint_names(shipped("cmu-41")), full);
+  EXPECT_EQ(determined_joint_names(shipped("cast")), full);
+  EXPECT_EQ(determined_joint_names(shipped("dance-27")), split("Hips LeftLeg RightLeg Spine Spine1 Neck1 Head"));
 }
 
 TEST(MarkerLabels, TheKeyDropsTheSubjectAndFoldsCaseAndSeparators) {
