@@ -210,7 +210,7 @@ Status TsvReader::read_columns(const std::vector<Field>& fields, int line) {
   size_t k = 0;
   if (k < fields.size() && fields[k].text == "Frame") ++k;
   if (k < fields.size() && fields[k].text == "Time") ++k;
-  if (k == 1) return error(line, fields[1].column, "expected the columns Frame and Time together, or neither");
+  if (k == 1) return error(line, fields[0].column, "expected the columns Frame and Time together, or neither");
   columns_known_ = static_cast<int>(k);
   size_t count = fields.size();
   if (count > k && fields.back().text.empty()) --count;  // a line ending in a tab

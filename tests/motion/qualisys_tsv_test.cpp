@@ -148,6 +148,9 @@ TEST(QualisysTsv, MalformedFilesAreRefusedWithTheirPlace) {
             "s.tsv:12:5: HEAD X of frame 1: 1e+39 is outside the range of a 32-bit float (+-3.4e+38)");
   EXPECT_EQ(message_of(tiny("", "Frame\tTime\tHEAD X\tHEAD Z\tHEAD Y\tTOE X\tTOE Y\tTOE Z\n")),
             "s.tsv:11:19: expected the column 'HEAD Y', found 'HEAD Z'");
+  // A line of "Frame" alone (its second field once read past the end of the fields).
+  EXPECT_EQ(message_of(tiny(row2 + row2 + row3, "Frame\n")),
+            "s.tsv:11:1: expected the columns Frame and Time together, or neither");
   std::string names = tiny(row2);
   names.replace(names.find("\tTOE\n"), 5, "\n");
   EXPECT_EQ(message_of(names), "s.tsv:10: MARKER_NAMES gives 1 names for the 2 markers of NO_OF_MARKERS");
