@@ -13,6 +13,8 @@ set(fuzz_seeds_labanotationsuite_json ${PROJECT_SOURCE_DIR}/data/laban/labanotat
 set(fuzz_seeds_native_json ${PROJECT_SOURCE_DIR}/fuzz/corpus/native_json)
 set(fuzz_seeds_kinect_csv ${PROJECT_SOURCE_DIR}/data/laban/labanotationsuite/kinect
     ${PROJECT_SOURCE_DIR}/fuzz/corpus/kinect_csv)
+set(fuzz_seeds_c3d ${PROJECT_SOURCE_DIR}/fuzz/corpus/c3d ${PROJECT_SOURCE_DIR}/data/c3d)
+set(fuzz_seeds_qualisys_tsv ${PROJECT_SOURCE_DIR}/fuzz/corpus/qualisys_tsv ${PROJECT_SOURCE_DIR}/tests/corpus/qualisys_tsv)
 set(fuzz_seeds_manifest ${PROJECT_SOURCE_DIR}/fuzz/corpus/manifest)
 set(fuzz_seeds_glb ${PROJECT_SOURCE_DIR}/data/bodies)
 set(fuzz_seeds_labels ${PROJECT_SOURCE_DIR}/fuzz/corpus/labels ${PROJECT_SOURCE_DIR}/data/segment)
