@@ -43,3 +43,8 @@ target_compile_definitions(body_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE_DI
 add_executable(clip_retrieval_bench clip_retrieval_bench.cpp)
 target_link_libraries(clip_retrieval_bench PRIVATE mw_index mw_motion)
 target_compile_definitions(clip_retrieval_bench PRIVATE MW_BENCH_SHARED_DATA_DIR="${MW_BENCH_SHARED_DATA_DIR}")
+
+# Marker-solve benchmark (issue 25): an hour of 41 markers at 120 fps solved, as a ratio to reading the solved BVH.
+add_executable(marker_solve_bench marker_solve_bench.cpp)
+target_link_libraries(marker_solve_bench PRIVATE mw_markers mw_body mw_motion)
+target_compile_definitions(marker_solve_bench PRIVATE MW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
