@@ -4,11 +4,13 @@ add_library(mw_db STATIC
   sqlite_util.cpp
   sha256.cpp
   motion_blob.cpp
+  marker_blob.cpp
   skeleton_json.cpp
   migrations.cpp
   library.cpp
   library_internal.cpp
   library_import.cpp
+  library_markers.cpp
   library_search.cpp
   library_clips.cpp
   library_scores.cpp

@@ -78,8 +78,9 @@ void bind_optional(Statement& statement, int index, const std::optional<std::str
 constexpr std::string_view kTakeColumns =
     "SELECT t.id, t.dance_id, ifnull(d.title, ''), t.date, t.place, t.capture_system, t.licence, t.notes, "
     "t.frame_rate, t.frame_count, t.joint_count, t.height_m, t.source_name, t.source_format, t.original_size, "
-    "t.sha256, t.unit_scale, t.unit_source, t.created_at, (SELECT count(*) FROM clip c WHERE c.take_id = t.id) "
-    "FROM take t LEFT JOIN dance d ON d.id = t.dance_id ";
+    "t.sha256, t.unit_scale, t.unit_source, t.created_at, (SELECT count(*) FROM clip c WHERE c.take_id = t.id), "
+    "t.kind, ifnull(mt.marker_count, 0), ifnull(mt.source_kind, '') "
+    "FROM take t LEFT JOIN dance d ON d.id = t.dance_id LEFT JOIN marker_track mt ON mt.take_id = t.id ";
 
 Result<TakeRecord> take_from_row(sqlite3* db, const Statement& s) {
   TakeRecord take;
@@ -103,6 +104,9 @@ Result<TakeRecord> take_from_row(sqlite3* db, const Statement& s) {
   take.unit_source = s.text(17);
   take.created_at = s.text(18);
   take.clip_count = static_cast<int>(s.int64(19));
+  take.kind = s.text(20) == "marker" ? TakeKind::Marker : TakeKind::Skeleton;
+  take.marker_count = static_cast<int>(s.int64(21));
+  take.marker_source_kind = s.text(22);
   auto performers = take_performers(db, take.id);
   if (!performers) return performers.error();
   take.performers = std::move(*performers);
@@ -423,6 +427,9 @@ Result<ParsedMotion> Library::load_motion(int64_t take_id) const {
   return impl_->run([&]() -> Result<ParsedMotion> {
     const std::string where = "take " + std::to_string(take_id) + ": ";
     const auto decode = [&](const Statement& row) -> Result<ParsedMotion> {
+      if (row.text(6) == "marker") {
+        return Error{marker_take_refusal(take_id, row.text(7), static_cast<int>(row.int64(8))), ErrorKind::Invalid};
+      }
       if (row.is_null(4) || row.is_null(5)) return Error{where + "the skeleton or motion is missing"};
       ParsedMotion parsed;
       parsed.unit_source = row.text(3);
@@ -441,8 +448,9 @@ Result<ParsedMotion> Library::load_motion(int64_t take_id) const {
     };
     return get_row<ParsedMotion>(
         impl_->db,
-        "SELECT t.frame_count, t.joint_count, t.frame_rate, t.unit_source, s.json, m.data FROM take t "
-        "LEFT JOIN skeleton s ON s.take_id = t.id LEFT JOIN motion m ON m.take_id = t.id WHERE t.id = ?1",
+        "SELECT t.frame_count, t.joint_count, t.frame_rate, t.unit_source, s.json, m.data, t.kind, "
+        "ifnull(mt.source_kind, ''), ifnull(mt.marker_count, 0) FROM take t LEFT JOIN skeleton s ON s.take_id = t.id "
+        "LEFT JOIN motion m ON m.take_id = t.id LEFT JOIN marker_track mt ON mt.take_id = t.id WHERE t.id = ?1",
         take_id, no_take_with_id(take_id), decode);
   });
 }

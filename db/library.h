@@ -22,7 +22,7 @@
 namespace mw {
 
 // The schema version this build writes; files of older versions are migrated on open.
-inline constexpr int kLibrarySchemaVersion = 7;
+inline constexpr int kLibrarySchemaVersion = 8;
 
 enum class OpenMode {
   CreateIfMissing,  // create and initialise the file if it does not exist
@@ -73,6 +73,27 @@ class Library {
   Result<ImportResult> import_take(const TakeMetadata& metadata, std::string_view source_name,
                                    std::string_view original_bytes, const ParsedMotion& parsed,
                                    const ImportOptions& options = {});
+  // Imports a marker take (the labelled marker tracks of an optical capture, no skeleton) in one transaction, as
+  // import_take does a skeleton take (db/library_markers.cpp): the same dedup by its files' SHA-256, metadata,
+  // companion files and performance, the stage "markers" in place of "skeleton" and "motion". The capture is stored
+  // as given, its Filled samples marked filled; `how` says what kind of file it came from and how it was gap-filled.
+  Result<ImportResult> import_marker_take(const TakeMetadata& metadata, std::string_view source_name,
+                                          std::string_view original_bytes, const MarkerCapture& capture,
+                                          const MarkerImport& how, const ImportOptions& options = {});
+  // A marker take's tracks, verified (the blob's CRC, its sizes against the record). A skeleton take is Invalid.
+  Result<StoredMarkers> load_markers(int64_t take_id) const;
+  // Adds a skeleton take derived from take `source_take_id` (a skeleton solved from its markers) in one write
+  // transaction: the take inherits the source's catalogue record (dance, performers, date, place, capture system,
+  // licence, notes, tags, fields but its accession), its original is the BVH of `derived` (written by write_bvh,
+  // named after the source: "Qualisys.solved.bvh"), and take_derivation links it to its source with `method`, the
+  // parameters and the report (JSON objects). Deriving the same motion again finds the take already there
+  // (Skipped, its id). Nothing changes on any error.
+  Result<ImportResult> add_derived_take(int64_t source_take_id, const ParsedMotion& derived,
+                                        std::string_view parameters_json, std::string_view report_json,
+                                        std::string_view method = kMarkerSolveMethod);
+  // The take `take_id` was derived from, if any; the takes derived from it, oldest first. NotFound without the take.
+  Result<std::optional<TakeDerivation>> derived_from(int64_t take_id) const;
+  Result<std::vector<TakeDerivation>> derivations_of(int64_t take_id) const;
   // The take read from this one file alone, by its SHA-256 (lowercase hex), if any: lets a caller skip parsing a
   // known file. A take read with companion files (an AMC and its ASF) is not found by its first file's hash.
   Result<std::optional<int64_t>> find_take_by_sha256(std::string_view sha256) const;
@@ -89,7 +110,8 @@ class Library {
   // can produce a syntax error. Hits are ordered by rank, at most `limit` of them.
   Result<std::vector<SearchHit>> search(std::string_view text, int limit = 50) const;
 
-  // The skeleton and motion as imported (metres), and how the unit was decided.
+  // The skeleton and motion as imported (metres), and how the unit was decided. A marker take has none: it is
+  // refused (Invalid) with marker_take_refusal's line, so that every command that needs a motion says so.
   Result<ParsedMotion> load_motion(int64_t take_id) const;
   // The imported file's bytes, exactly (verified against their SHA-256 first).
   Result<std::string> original_bytes(int64_t take_id) const;
@@ -212,6 +234,10 @@ class Library {
 // The hash a composition pins for what a step read (CompositionSource::motion_sha256): the SHA-256 of the
 // skeleton as the library encodes it (db/skeleton_json.h), a newline, and the frames' motion blob (db/motion_blob.h).
 Result<std::string> motion_content_sha256(const Skeleton& skeleton, const Motion& motion);
+
+// The one line that refuses a marker take where a skeleton motion is needed: "take 7 is a marker take (C3D, 55
+// markers): solve it first: motionwave solve take 7".
+std::string marker_take_refusal(int64_t take_id, std::string_view source_kind, int marker_count);
 
 // The FTS5 query that search() runs for `text`: every word as a quoted string ("" for a quote inside),
 // a trailing '*' kept outside the quotes as a prefix marker, control characters as separators. Empty when the

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "db/impl/library_impl.h"
 #include "db/impl/library_internal.h"
 #include "db/impl/migrations.h"
 #include "db/library.h"
+#include "db/marker_blob.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
@@ -149,7 +151,8 @@ struct TakeRow {
   std::string files_sha256;
   int64_t size = 0;
   std::string source_name;
-  std::string where;  // "take 3 (walk.bvh): "
+  std::string where;    // "take 3 (walk.bvh): "
+  bool marker = false;  // a marker take: marker tracks, no skeleton or motion
 };
 
 // The take's original files: each one's bytes against its SHA-256 and size, the first against the take's record,
@@ -268,18 +271,73 @@ Status check_take_motion(sqlite3* db, const TakeRow& take, Problems& problems) {
   return {};
 }
 
+// A marker take's tracks: the row is there, its blob decodes (CRC, sizes against its counts, sample values) with the
+// take's frame count and rate, its names are one per marker, and every present sample is a finite position.
+Status check_marker_track(sqlite3* db, const TakeRow& take, Problems& problems) {
+  MW_ASSIGN_OR_RETURN(Statement track,
+                      Statement::prepare(db,
+                                         "SELECT format_version, frame_count, marker_count, markers, data FROM "
+                                         "marker_track WHERE take_id = ?1"));
+  track.bind(1, take.id);
+  MW_ASSIGN_OR_RETURN(const bool has_track, track.step());
+  if (!has_track) {
+    problems.add(take.id, take.where + "the marker tracks are missing");
+    return {};
+  }
+  auto decoded = decode_marker_blob(track.blob(4));
+  if (!decoded) {
+    problems.add(take.id, take.where + decoded.error().message);
+    return {};
+  }
+  const auto names = nlohmann::json::parse(track.text(3), nullptr, /*allow_exceptions=*/false);
+  if (decoded->frame_count != take.frames || track.int64(1) != take.frames || decoded->frame_rate != take.frame_rate ||
+      decoded->marker_count != track.int64(2) || track.int64(0) != kMarkerBlobVersion || !names.is_array() ||
+      static_cast<int64_t>(names.size()) != track.int64(2)) {
+    problems.add(take.id, take.where + "the marker blob's " + std::to_string(decoded->frame_count) + " frames x " +
+                              std::to_string(decoded->marker_count) + " markers at " +
+                              std::to_string(decoded->frame_rate) + " fps do not match the record's " +
+                              std::to_string(take.frames) + " x " + track.text(2) + " (" +
+                              std::to_string(names.size()) + " names)");
+    return {};
+  }
+  for (size_t i = 0; i < decoded->samples.size(); ++i) {
+    if (decoded->samples[i] == MarkerSample::Missing) continue;
+    const float* p = &decoded->positions[3 * i];
+    if (std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])) continue;
+    problems.add(take.id, take.where + "marker " + std::to_string(i % decoded->marker_count) + " at frame " +
+                              std::to_string(i / decoded->marker_count) + " is not a finite position");
+    break;
+  }
+  return {};
+}
+
+// A marker take has no skeleton or motion, a skeleton take no marker tracks.
+Status check_tracks_of_its_kind(sqlite3* db, const TakeRow& take, Problems& problems) {
+  const std::string id = std::to_string(take.id);
+  MW_ASSIGN_OR_RETURN(const int64_t skeleton_rows,
+                      query_int(db, "SELECT (SELECT count(*) FROM skeleton WHERE take_id = " + id +
+                                        ") + (SELECT count(*) FROM motion WHERE take_id = " + id + ")"));
+  MW_ASSIGN_OR_RETURN(const int64_t marker_rows,
+                      query_int(db, "SELECT count(*) FROM marker_track WHERE take_id = " + id));
+  if (take.marker && skeleton_rows > 0) problems.add(take.id, take.where + "a marker take has a skeleton or motion");
+  if (!take.marker && marker_rows > 0) problems.add(take.id, take.where + "a skeleton take has marker tracks");
+  return {};
+}
+
 Status check_takes(sqlite3* db, Problems& problems) {
   std::vector<TakeRow> takes;
   MW_TRY(for_each_row(db,
                       "SELECT id, frame_count, joint_count, frame_rate, unit_scale, sha256, original_size, "
-                      "source_name, files_sha256 FROM take ORDER BY id",
+                      "source_name, files_sha256, kind FROM take ORDER BY id",
                       [&](const Statement& s) {
                         takes.push_back({s.int64(0), s.int64(1), s.int64(2), s.real(3), s.real(4), s.text(5), s.text(8),
-                                         s.int64(6), s.text(7), "take " + s.text(0) + " (" + s.text(7) + "): "});
+                                         s.int64(6), s.text(7),
+                                         "take " + s.text(0) + " (" + s.text(7) + "): ", s.text(9) == "marker"});
                       }));
   for (const TakeRow& take : takes) {
     MW_TRY(check_take_files(db, take, problems));
-    MW_TRY(check_take_motion(db, take, problems));
+    MW_TRY(check_tracks_of_its_kind(db, take, problems));
+    MW_TRY(take.marker ? check_marker_track(db, take, problems) : check_take_motion(db, take, problems));
     MW_ASSIGN_OR_RETURN(const std::vector<std::string> expected, take_fts_values(db, take.id));
     MW_ASSIGN_OR_RETURN(const auto stored, stored_fts_row(db, "take_fts", take.id));
     if (!stored || *stored != expected)

@@ -163,7 +163,7 @@ Result<int64_t> Library::add_clip(int64_t take_id, const ClipSpec& clip) {
     sqlite3* db = impl_->db;
     auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
-    auto frames = take_frame_count(db, take_id);
+    auto frames = skeleton_take_frame_count(db, take_id);
     if (!frames) return frames.error();
     auto parameters = check_clip(clip, *frames);
     if (!parameters) return parameters.error();
@@ -185,7 +185,7 @@ Result<ClipReplacement> Library::replace_clips_made_by(int64_t take_id, std::str
     sqlite3* db = impl_->db;
     auto transaction = Transaction::begin(db, Transaction::Kind::Write);
     if (!transaction) return transaction.error();
-    auto frames = take_frame_count(db, take_id);
+    auto frames = skeleton_take_frame_count(db, take_id);
     if (!frames) return frames.error();
     std::vector<std::string> parameters;
     for (const ClipSpec& clip : clips) {

@@ -93,6 +93,25 @@ Status note_performance_of(sqlite3* db, int64_t take_id, std::vector<std::string
   return {};
 }
 
+// The links of a take to the takes it was derived from or that were derived from it: they go with it (the other
+// take stays, and is noted).
+Status note_derivations_of(sqlite3* db, int64_t take_id, Deletion& deletion) {
+  auto statement = Statement::prepare(db,
+                                      "SELECT take_id, source_take_id, method FROM take_derivation WHERE take_id = ?1 "
+                                      "OR source_take_id = ?1 ORDER BY take_id");
+  if (!statement) return statement.error();
+  statement->bind(1, take_id);
+  for (;;) {
+    MW_ASSIGN_OR_RETURN(const bool row, statement->step());
+    if (!row) return {};
+    const int64_t derived = statement->int64(0);
+    const int64_t other = derived == take_id ? statement->int64(1) : derived;
+    deletion.removed.push_back("the link of take " + statement->text(0) + " to its source, take " + statement->text(1) +
+                               " (" + statement->text(2) + ")");
+    deletion.notes.push_back("take " + std::to_string(other) + " stays");
+  }
+}
+
 // "still referenced by 3 clips, 2 scores and composition 1 (phrase)"
 std::string reference_summary(size_t clips, size_t scores, const std::vector<std::string>& compositions) {
   std::vector<std::string> parts;
@@ -134,10 +153,14 @@ Result<Deletion> Library::delete_take(int64_t take_id, bool cascade) {
     for (const ScoreRow& score : scores) deletion.removed.push_back(score.line);
     for (const ClipRow& clip : clips) deletion.removed.push_back(clip.line);
     MW_TRY(note_performance_of(db, take_id, deletion.removed));
-    // Its originals, skeleton, motion, performers' credits, tags, clips, scores and place in a performance go with
-    // it (ON DELETE CASCADE).
+    MW_TRY(note_derivations_of(db, take_id, deletion));
+    MW_ASSIGN_OR_RETURN(const int64_t marker,
+                        query_int(db, "SELECT count(*) FROM marker_track WHERE take_id = " + std::to_string(take_id)));
+    // Its originals, skeleton, motion or marker tracks, derivation links, performers' credits, tags, clips, scores and
+    // place in a performance go with it (ON DELETE CASCADE).
     MW_TRY(delete_row(db, "take", take_id));
-    deletion.removed.push_back("take " + std::to_string(take_id) + " with its original files, skeleton and motion");
+    deletion.removed.push_back("take " + std::to_string(take_id) + " with its original files, " +
+                               (marker > 0 ? "marker tracks" : "skeleton and motion"));
     auto unindex = Statement::prepare(db, "DELETE FROM take_fts WHERE rowid = ?1");
     if (!unindex) return unindex.error();
     unindex->bind(1, take_id);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <system_error>
 
@@ -16,6 +17,7 @@
 #include "db/impl/library_internal.h"
 #include "db/impl/migrations.h"
 #include "db/impl/sqlite_util.h"
+#include "db/impl/take_import.h"
 #include "db/motion_blob.h"
 #include "db/sha256.h"
 #include "db/skeleton_json.h"
@@ -249,34 +251,12 @@ Result<std::optional<int64_t>> Library::find_take_by_sha256(std::string_view sha
   return impl_->run([&] { return take_with_files_key(impl_->db, sha256); });
 }
 
-namespace {
+namespace impl {
 
-// An original file to store, with its digest.
-struct StoredOriginal {
-  std::string name;
-  std::string_view bytes;
-  std::string sha256;
-  std::string source_path;  // where it came from ("" when not known)
-};
-
-// Everything an import writes, checked and computed before the transaction, so that inside it only rows are
-// written. Views point into the caller's bytes.
-struct PreparedTake {
-  TakeMetadata meta;
-  std::vector<StoredOriginal> originals;  // the source file first, then its companions
-  std::string files_key;                  // the dedup key over every original's digest
-  std::string motion_blob;
-  std::string skeleton_json;
-  double height_m = 0;
-};
-
-// The checks that need no encoding: metadata, the parsed motion, the originals' names and digests, the files key.
 Result<PreparedTake> prepare_files(const TakeMetadata& metadata, const std::string& name,
-                                   std::string_view original_bytes, const ParsedMotion& parsed,
-                                   const ImportOptions& options) {
+                                   std::string_view original_bytes, const ImportOptions& options) {
   PreparedTake take;
   MW_ASSIGN_OR_RETURN(take.meta, normalise(metadata));
-  MW_TRY(check_parsed(parsed));
   MW_ASSIGN_OR_RETURN(std::string sha256, sha256_hex(original_bytes));
   take.originals.push_back({name, original_bytes, std::move(sha256), take.meta.source_path});
   for (size_t i = 0; i < options.companion_files.size(); ++i) {
@@ -295,24 +275,70 @@ Result<PreparedTake> prepare_files(const TakeMetadata& metadata, const std::stri
   return take;
 }
 
-// The costly part, done only for files the library does not hold: the motion and skeleton encodings and the
-// standing height.
-Status prepare_encodings(const ParsedMotion& parsed, PreparedTake& take) {
-  MW_ASSIGN_OR_RETURN(take.motion_blob, encode_motion(parsed.motion));
-  take.skeleton_json = encode_skeleton(parsed.skeleton);
-  MW_TRY(decode_skeleton(take.skeleton_json));
+}  // namespace impl
+
+namespace {
+
+Status write_skeleton(sqlite3* db, int64_t take_id, const Skeleton& skeleton, const std::string& json) {
+  MW_ASSIGN_OR_RETURN(
+      Statement insert,
+      Statement::prepare(
+          db, "INSERT INTO skeleton (take_id, encoding_version, joint_count, json) VALUES (?1, ?2, ?3, ?4)"));
+  insert.bind(1, take_id).bind(2, kSkeletonEncodingVersion).bind(3, skeleton.joint_count()).bind(4, json);
+  return insert.run();
+}
+
+Status write_motion(sqlite3* db, int64_t take_id, const Motion& motion, std::string_view blob) {
+  MW_ASSIGN_OR_RETURN(Statement insert, Statement::prepare(db,
+                                                           "INSERT INTO motion (take_id, format_version, "
+                                                           "frame_count, joint_count, data) "
+                                                           "VALUES (?1, ?2, ?3, ?4, ?5)"));
+  insert.bind(1, take_id).bind(2, static_cast<int64_t>(kMotionBlobVersion));
+  insert.bind(3, motion.frame_count).bind(4, motion.joint_count).bind_blob_static(5, blob);
+  return insert.run();
+}
+
+}  // namespace
+
+namespace impl {
+
+// The costly part of a skeleton take, done only for files the library does not hold: the motion and skeleton
+// encodings and the standing height.
+Status prepare_skeleton_take(const ParsedMotion& parsed, PreparedTake& take) {
+  auto motion_blob = std::make_shared<std::string>();
+  auto skeleton_json = std::make_shared<std::string>();
+  MW_ASSIGN_OR_RETURN(*motion_blob, encode_motion(parsed.motion));
+  *skeleton_json = encode_skeleton(parsed.skeleton);
+  MW_TRY(decode_skeleton(*skeleton_json));
   // The standing height over the motion, not the rest pose: rigs such as iClone's do not rest standing.
   take.height_m = estimate_standing_height(parsed.skeleton, parsed.motion);
   if (!std::isfinite(take.height_m)) return Error{"skeleton: standing height is not finite"};
   MW_TRY(check_text("unit source", parsed.unit_source));
   MW_TRY(check_text("source format", parsed.skeleton.source_format));
+  take.kind = TakeKind::Skeleton;
+  take.frame_rate = parsed.motion.frame_rate;
+  take.frame_count = parsed.motion.frame_count;
+  take.joint_count = parsed.skeleton.joint_count();
+  take.source_format = parsed.skeleton.source_format;
+  take.unit_scale = parsed.skeleton.unit_scale;
+  take.unit_source = parsed.unit_source;
+  take.write_tracks = [&parsed, motion_blob, skeleton_json](sqlite3* db, int64_t take_id,
+                                                            const ImportStage& stage) -> Status {
+    MW_TRY(stage("skeleton"));
+    MW_TRY(write_skeleton(db, take_id, parsed.skeleton, *skeleton_json));
+    MW_TRY(stage("motion"));
+    return write_motion(db, take_id, parsed.motion, *motion_blob);
+  };
   return {};
 }
 
-// The take row with its dance, performers and tags; returns the take's id. `dance_changed` tells whether the
-// dance's text changed.
-Result<int64_t> write_take_row(sqlite3* db, const PreparedTake& take, const ParsedMotion& parsed,
-                               std::optional<int64_t> dance_id, const std::vector<int64_t>& performer_ids) {
+}  // namespace impl
+
+namespace {
+
+// The take row with its dance, performers and tags; returns the take's id.
+Result<int64_t> write_take_row(sqlite3* db, const PreparedTake& take, std::optional<int64_t> dance_id,
+                               const std::vector<int64_t>& performer_ids) {
   const TakeMetadata& meta = take.meta;
   const StoredOriginal& source = take.originals.front();
   MW_ASSIGN_OR_RETURN(
@@ -321,18 +347,19 @@ Result<int64_t> write_take_row(sqlite3* db, const PreparedTake& take, const Pars
           db,
           "INSERT INTO take (dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count, "
           "joint_count, height_m, source_name, source_format, original_size, sha256, unit_scale, unit_source, "
-          "files_sha256) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)"));
+          "files_sha256, kind) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, "
+          "?18)"));
   if (dance_id) {
     insert.bind(1, *dance_id);
   } else {
     insert.bind_null(1);
   }
   insert.bind(2, meta.date).bind(3, meta.place).bind(4, meta.capture_system).bind(5, meta.licence);
-  insert.bind(6, meta.notes).bind(7, parsed.motion.frame_rate).bind(8, parsed.motion.frame_count);
-  insert.bind(9, parsed.skeleton.joint_count()).bind(10, take.height_m).bind(11, source.name);
-  insert.bind(12, parsed.skeleton.source_format).bind(13, static_cast<int64_t>(source.bytes.size()));
-  insert.bind(14, source.sha256).bind(15, parsed.skeleton.unit_scale).bind(16, parsed.unit_source);
-  insert.bind(17, take.files_key);
+  insert.bind(6, meta.notes).bind(7, take.frame_rate).bind(8, take.frame_count);
+  insert.bind(9, take.joint_count).bind(10, take.height_m).bind(11, source.name);
+  insert.bind(12, take.source_format).bind(13, static_cast<int64_t>(source.bytes.size()));
+  insert.bind(14, source.sha256).bind(15, take.unit_scale).bind(16, take.unit_source);
+  insert.bind(17, take.files_key).bind(18, take.kind == TakeKind::Marker ? "marker" : "skeleton");
   MW_TRY(insert.run());
   const int64_t take_id = sqlite3_last_insert_rowid(db);
   MW_ASSIGN_OR_RETURN(
@@ -371,29 +398,10 @@ Status write_originals(sqlite3* db, int64_t take_id, const std::vector<StoredOri
   return {};
 }
 
-Status write_skeleton(sqlite3* db, int64_t take_id, const Skeleton& skeleton, const std::string& json) {
-  MW_ASSIGN_OR_RETURN(
-      Statement insert,
-      Statement::prepare(
-          db, "INSERT INTO skeleton (take_id, encoding_version, joint_count, json) VALUES (?1, ?2, ?3, ?4)"));
-  insert.bind(1, take_id).bind(2, kSkeletonEncodingVersion).bind(3, skeleton.joint_count()).bind(4, json);
-  return insert.run();
-}
-
-Status write_motion(sqlite3* db, int64_t take_id, const Motion& motion, std::string_view blob) {
-  MW_ASSIGN_OR_RETURN(Statement insert, Statement::prepare(db,
-                                                           "INSERT INTO motion (take_id, format_version, "
-                                                           "frame_count, joint_count, data) "
-                                                           "VALUES (?1, ?2, ?3, ?4, ?5)"));
-  insert.bind(1, take_id).bind(2, static_cast<int64_t>(kMotionBlobVersion));
-  insert.bind(3, motion.frame_count).bind(4, motion.joint_count).bind_blob_static(5, blob);
-  return insert.run();
-}
-
 // Writes the prepared take inside the caller's write transaction, stage by stage; `stage` may cancel before each.
 // Returns the take's id.
-Result<int64_t> write_take(sqlite3* db, const PreparedTake& take, const ParsedMotion& parsed,
-                           const std::function<Status(std::string_view)>& stage, std::vector<std::string>& warnings) {
+Result<int64_t> write_take(sqlite3* db, const PreparedTake& take, const ImportStage& stage,
+                           std::vector<std::string>& warnings) {
   MW_TRY(stage("dance"));
   std::optional<int64_t> dance_id;
   bool dance_changed = false;
@@ -407,21 +415,50 @@ Result<int64_t> write_take(sqlite3* db, const PreparedTake& take, const ParsedMo
     performer_ids.push_back(id);
   }
   MW_TRY(stage("take"));
-  MW_ASSIGN_OR_RETURN(const int64_t take_id, write_take_row(db, take, parsed, dance_id, performer_ids));
+  MW_ASSIGN_OR_RETURN(const int64_t take_id, write_take_row(db, take, dance_id, performer_ids));
   MW_TRY(stage("original"));
   MW_TRY(write_originals(db, take_id, take.originals));
-  MW_TRY(stage("skeleton"));
-  MW_TRY(write_skeleton(db, take_id, parsed.skeleton, take.skeleton_json));
-  MW_TRY(stage("motion"));
-  MW_TRY(write_motion(db, take_id, parsed.motion, take.motion_blob));
+  MW_TRY(take.write_tracks(db, take_id, stage));
   MW_TRY(stage("index"));
   MW_TRY(dance_id && dance_changed ? index_dance(db, *dance_id) : index_take(db, take_id));
   MW_TRY(bump_generation(db));
-  MW_TRY(stage("commit"));
   return take_id;
 }
 
 }  // namespace
+
+namespace impl {
+
+Result<ImportResult> import_prepared(sqlite3* db, PreparedTake& take, const ImportOptions& options,
+                                     const std::function<Status(PreparedTake&)>& encode,
+                                     const std::function<Status(int64_t take_id)>& after) {
+  ImportResult result;
+  result.sha256 = take.originals.front().sha256;
+  // Known files are skipped before the costly encoding and without taking the write lock.
+  MW_ASSIGN_OR_RETURN(const std::optional<int64_t> known, take_with_files_key(db, take.files_key));
+  if (known) return ImportResult{ImportOutcome::Skipped, *known, result.sha256, {}};
+  MW_TRY(encode(take));
+  MW_ASSIGN_OR_RETURN(Transaction transaction, Transaction::begin(db, Transaction::Kind::Write));
+  // Again inside the transaction: another process may have imported the same file meanwhile.
+  MW_ASSIGN_OR_RETURN(const std::optional<int64_t> existing, take_with_files_key(db, take.files_key));
+  if (existing) return ImportResult{ImportOutcome::Skipped, *existing, result.sha256, {}};  // nothing written
+  const ImportStage stage = [&](std::string_view what) -> Status {
+    if (options.keep_going && !options.keep_going(what)) {
+      return Error{"cancelled at stage \"" + std::string(what) + "\""};
+    }
+    return {};
+  };
+  MW_ASSIGN_OR_RETURN(result.take_id, write_take(db, take, stage, result.warnings));
+  if (!options.performance.empty()) {
+    MW_TRY(join_performance_named(db, options.performance, {result.take_id, options.performance_offset_s}));
+  }
+  if (after) MW_TRY(after(result.take_id));
+  MW_TRY(stage("commit"));
+  MW_TRY(transaction.commit());
+  return result;
+}
+
+}  // namespace impl
 
 Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::string_view source_name,
                                           std::string_view original_bytes, const ParsedMotion& parsed,
@@ -433,40 +470,13 @@ Result<ImportResult> Library::import_take(const TakeMetadata& metadata, std::str
     const std::string context = "importing " + name + ": ";
     const auto with_name = [&](const Error& error) { return with_context(context, error); };
     if (auto status = check_text("source name", name); !status) return with_name(status.error());
-
     // Everything that can be checked or computed without the file comes first: the transaction then only writes.
-    auto take = prepare_files(metadata, name, original_bytes, parsed, options);
+    if (auto status = check_parsed(parsed); !status) return with_name(status.error());
+    auto take = prepare_files(metadata, name, original_bytes, options);
     if (!take) return with_name(take.error());
-    ImportResult result;
-    result.sha256 = take->originals.front().sha256;
-    // Known files are skipped before the costly encoding and without taking the write lock.
-    auto known = take_with_files_key(impl_->db, take->files_key);
-    if (!known) return with_name(known.error());
-    if (*known) return ImportResult{ImportOutcome::Skipped, **known, result.sha256, {}};
-    if (auto status = prepare_encodings(parsed, *take); !status) return with_name(status.error());
-
-    sqlite3* db = impl_->db;
-    auto transaction = Transaction::begin(db, Transaction::Kind::Write);
-    if (!transaction) return with_name(transaction.error());
-    // Again inside the transaction: another process may have imported the same file meanwhile.
-    auto existing = take_with_files_key(db, take->files_key);
-    if (!existing) return with_name(existing.error());
-    if (*existing) return ImportResult{ImportOutcome::Skipped, **existing, result.sha256, {}};  // nothing written
-
-    const std::function<Status(std::string_view)> stage = [&](std::string_view what) -> Status {
-      if (options.keep_going && !options.keep_going(what)) {
-        return Error{"cancelled at stage \"" + std::string(what) + "\""};
-      }
-      return {};
-    };
-    auto take_id = write_take(db, *take, parsed, stage, result.warnings);
-    if (!take_id) return with_name(take_id.error());
-    result.take_id = *take_id;
-    if (!options.performance.empty()) {
-      auto joined = join_performance_named(db, options.performance, {*take_id, options.performance_offset_s});
-      if (!joined) return with_name(joined.error());
-    }
-    if (auto status = transaction->commit(); !status) return with_name(status.error());
+    auto result = import_prepared(impl_->db, *take, options,
+                                  [&](PreparedTake& prepared) { return prepare_skeleton_take(parsed, prepared); });
+    if (!result) return with_name(result.error());
     return result;
   });
 }

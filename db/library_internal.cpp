@@ -88,6 +88,19 @@ Result<int> take_frame_count(sqlite3* db, int64_t take_id) {
 
 std::string no_take_with_id(int64_t take_id) { return "no take with id " + std::to_string(take_id); }
 
+Result<int> skeleton_take_frame_count(sqlite3* db, int64_t take_id) {
+  return get_row<int>(
+      db,
+      "SELECT t.frame_count, t.kind, ifnull(m.source_kind, ''), ifnull(m.marker_count, 0) FROM take "
+      "t LEFT JOIN marker_track m ON m.take_id = t.id WHERE t.id = ?1",
+      take_id, no_take_with_id(take_id), [&](const Statement& row) -> Result<int> {
+        if (row.text(1) == "marker") {
+          return Error{marker_take_refusal(take_id, row.text(2), static_cast<int>(row.int64(3))), ErrorKind::Invalid};
+        }
+        return static_cast<int>(row.int64(0));
+      });
+}
+
 }  // namespace impl
 
 }  // namespace mw

@@ -527,6 +527,126 @@ Status migrate_to_v7(sqlite3* db) {
   return {};
 }
 
+// Version 8: marker takes (issue 25). A take is a skeleton take (a skeleton and its motion) or a marker take (the
+// labelled marker tracks of an optical capture, in marker_track, with no skeleton and joint_count 0), told by
+// take.kind; a take derived from another (a skeleton solved from a marker take) is linked to its source in
+// take_derivation. take is rebuilt (SQLite cannot change a CHECK in place) as version 4 rebuilt it: the clip
+// triggers, which name take, are dropped and made again, the record_stamp triggers on take made again, and the
+// AUTOINCREMENT counter kept, so that the id of a take deleted before this version is not handed out again.
+constexpr std::string_view kSchemaV8 = R"sql(
+DROP TRIGGER clip_inside_take_insert;
+DROP TRIGGER clip_inside_take_update;
+
+CREATE TABLE take_v8 (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  dance_id INTEGER REFERENCES dance(id),
+  date TEXT NOT NULL DEFAULT '',
+  place TEXT NOT NULL DEFAULT '',
+  capture_system TEXT NOT NULL DEFAULT '',
+  licence TEXT NOT NULL DEFAULT '',
+  notes TEXT NOT NULL DEFAULT '',
+  frame_rate REAL NOT NULL CHECK (frame_rate > 0),
+  frame_count INTEGER NOT NULL CHECK (frame_count > 0),
+  joint_count INTEGER NOT NULL CHECK (joint_count >= 0),
+  height_m REAL NOT NULL,
+  source_name TEXT NOT NULL CHECK (source_name <> ''),
+  source_format TEXT NOT NULL,
+  original_size INTEGER NOT NULL CHECK (original_size >= 0),
+  sha256 TEXT NOT NULL CHECK (length(sha256) = 64 AND sha256 NOT GLOB '*[^0-9a-f]*'),
+  files_sha256 TEXT NOT NULL UNIQUE CHECK (length(files_sha256) = 64 AND files_sha256 NOT GLOB '*[^0-9a-f]*'),
+  unit_scale REAL NOT NULL CHECK (unit_scale > 0),
+  unit_source TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+  kind TEXT NOT NULL DEFAULT 'skeleton' CHECK (kind IN ('skeleton', 'marker')),
+  CHECK ((kind = 'skeleton') = (joint_count > 0))
+) STRICT;
+INSERT INTO take_v8 (id, dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count,
+  joint_count, height_m, source_name, source_format, original_size, sha256, files_sha256, unit_scale,
+  unit_source, created_at, kind)
+SELECT id, dance_id, date, place, capture_system, licence, notes, frame_rate, frame_count, joint_count, height_m,
+  source_name, source_format, original_size, sha256, files_sha256, unit_scale, unit_source, created_at, 'skeleton'
+  FROM take;
+-- The counter of the new table starts where the old one stood (above a deleted last take), not at the highest id.
+INSERT INTO sqlite_sequence (name, seq) SELECT 'take_v8', 0 WHERE NOT EXISTS
+  (SELECT 1 FROM sqlite_sequence WHERE name = 'take_v8');
+UPDATE sqlite_sequence SET seq = max(seq, ifnull((SELECT seq FROM sqlite_sequence WHERE name = 'take'), 0))
+  WHERE name = 'take_v8';
+DROP TABLE take;
+ALTER TABLE take_v8 RENAME TO take;
+CREATE INDEX take_by_dance ON take(dance_id);
+CREATE INDEX take_by_sha256 ON take(sha256);
+
+CREATE TRIGGER clip_inside_take_insert BEFORE INSERT ON clip
+WHEN NEW.end_frame > (SELECT frame_count FROM take WHERE id = NEW.take_id)
+BEGIN SELECT RAISE(ABORT, 'clip ends after the last frame of its take'); END;
+CREATE TRIGGER clip_inside_take_update BEFORE UPDATE OF take_id, begin_frame, end_frame ON clip
+WHEN NEW.end_frame > (SELECT frame_count FROM take WHERE id = NEW.take_id)
+BEGIN SELECT RAISE(ABORT, 'clip ends after the last frame of its take'); END;
+
+CREATE TRIGGER take_stamp_insert AFTER INSERT ON take BEGIN
+  INSERT INTO record_stamp (kind, record_id, changed_at) VALUES ('take', NEW.id, strftime('%Y-%m-%dT%H:%M:%SZ', 'now'))
+  ON CONFLICT DO UPDATE SET changed_at = excluded.changed_at, deleted = 0; END;
+CREATE TRIGGER take_stamp_update AFTER UPDATE ON take BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now') WHERE kind = 'take' AND record_id = NEW.id; END;
+CREATE TRIGGER take_stamp_delete AFTER DELETE ON take BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now'), deleted = 1
+  WHERE kind = 'take' AND record_id = OLD.id; END;
+
+-- A marker take's tracks: one row per marker take. `markers` is a JSON array of {"name", "description"} in the
+-- file's order; `data` the marker blob (positions, residuals, samples); `gap_fill` the settings gap filling ran
+-- with at import and what it filled.
+CREATE TABLE marker_track (
+  take_id INTEGER PRIMARY KEY REFERENCES take(id) ON DELETE CASCADE,
+  source_kind TEXT NOT NULL CHECK (source_kind <> ''),
+  format_version INTEGER NOT NULL,
+  frame_count INTEGER NOT NULL CHECK (frame_count > 0),
+  marker_count INTEGER NOT NULL CHECK (marker_count > 0),
+  markers TEXT NOT NULL CHECK (json_valid(markers) AND json_type(markers) = 'array'),
+  data BLOB NOT NULL,
+  events TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(events) AND json_type(events) = 'array'),
+  gap_fill TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(gap_fill) AND json_type(gap_fill) = 'object'),
+  system TEXT NOT NULL DEFAULT '',
+  source_up_axis TEXT NOT NULL DEFAULT '',
+  first_frame INTEGER NOT NULL DEFAULT 1,
+  analog_channel_count INTEGER NOT NULL DEFAULT 0 CHECK (analog_channel_count >= 0)
+) STRICT;
+
+-- A take derived from another: a skeleton solved from a marker take ("marker-solve"), with the parameters it ran
+-- with and its report. One source per derived take; a source may have several (solved again, other parameters).
+CREATE TABLE take_derivation (
+  take_id INTEGER PRIMARY KEY REFERENCES take(id) ON DELETE CASCADE,
+  source_take_id INTEGER NOT NULL REFERENCES take(id) ON DELETE CASCADE,
+  method TEXT NOT NULL CHECK (method <> ''),
+  parameters TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(parameters) AND json_type(parameters) = 'object'),
+  report TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(report) AND json_type(report) = 'object'),
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%SZ', 'now')),
+  CHECK (take_id <> source_take_id)
+) STRICT;
+CREATE INDEX take_derivation_by_source ON take_derivation(source_take_id, take_id);
+-- A link made or removed changes both takes' records (each lists the other).
+CREATE TRIGGER take_derivation_stamp_insert AFTER INSERT ON take_derivation BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now')
+  WHERE kind = 'take' AND record_id IN (NEW.take_id, NEW.source_take_id); END;
+CREATE TRIGGER take_derivation_stamp_delete AFTER DELETE ON take_derivation BEGIN
+  UPDATE record_stamp SET changed_at = strftime('%Y-%m-%dT%H:%M:%SZ', 'now')
+  WHERE kind = 'take' AND record_id IN (OLD.take_id, OLD.source_take_id); END;
+)sql";
+
+Status migrate_to_v8(sqlite3* db) {
+  MW_ASSIGN_OR_RETURN(const int64_t foreign_keys, query_int(db, "PRAGMA foreign_keys"));
+  if (foreign_keys != 0) return Error{"rebuilding tables needs foreign keys off"};
+  MW_TRY(exec(db, kSchemaV8));
+  for (const char* table : {"take", "take_performer", "original", "skeleton", "motion", "clip", "score", "take_tag",
+                            "take_field", "fixity_event", "composition_source", "performance_take"}) {
+    MW_ASSIGN_OR_RETURN(const int64_t broken,
+                        query_int(db, std::string("SELECT count(*) FROM pragma_foreign_key_check('") + table + "')"));
+    if (broken != 0) {
+      return Error{std::to_string(broken) + " rows of " + table + " refer to missing rows after rebuilding"};
+    }
+  }
+  return {};
+}
+
 constexpr Migration kMigrations[] = {
     {1, "catalogue, originals, skeletons, motions, clips, search index", &migrate_to_v1},
     {2, "Labanotation scores and their symbols; compositions", &migrate_to_v2},
@@ -535,6 +655,7 @@ constexpr Migration kMigrations[] = {
     {5, "a take's own tags in the search index", &migrate_to_v5},
     {6, "performances: takes recorded together, with each one's start", &migrate_to_v6},
     {7, "the archive: archive and local fields, sources, fixity checks, record change dates", &migrate_to_v7},
+    {8, "marker takes: take kinds, marker tracks, takes derived from takes", &migrate_to_v8},
 };
 
 }  // namespace

@@ -6,49 +6,14 @@
 #include <cstring>
 #include <limits>
 
+#include "db/impl/little_endian.h"
+
 namespace mw {
 namespace {
 
+using namespace impl;  // little-endian access (db/impl/little_endian.h)
+
 constexpr char kMagic[4] = {'M', 'W', 'M', 'O'};
-
-// Byte-wise little-endian access: correct on any host and never an unaligned load.
-void put_u32(std::string& out, uint32_t value) {
-  for (int i = 0; i < 4; ++i) out += static_cast<char>((value >> (8 * i)) & 0xFF);
-}
-void put_u64(std::string& out, uint64_t value) {
-  for (int i = 0; i < 8; ++i) out += static_cast<char>((value >> (8 * i)) & 0xFF);
-}
-uint32_t get_u32(const char* p) {
-  uint32_t value = 0;
-  for (int i = 0; i < 4; ++i) value |= static_cast<uint32_t>(static_cast<unsigned char>(p[i])) << (8 * i);
-  return value;
-}
-uint64_t get_u64(const char* p) {
-  uint64_t value = 0;
-  for (int i = 0; i < 8; ++i) value |= static_cast<uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
-  return value;
-}
-
-template <class T>
-void put_array(std::string& out, const std::vector<T>& values) {
-  static_assert(sizeof(T) == 4);
-  if constexpr (std::endian::native == std::endian::little) {
-    out.append(reinterpret_cast<const char*>(values.data()), values.size() * 4);
-  } else {
-    for (T value : values) put_u32(out, std::bit_cast<uint32_t>(value));
-  }
-}
-
-template <class T>
-void get_array(const char* p, size_t count, std::vector<T>& values) {
-  static_assert(sizeof(T) == 4);
-  values.resize(count);
-  if constexpr (std::endian::native == std::endian::little) {
-    if (count) std::memcpy(values.data(), p, count * 4);
-  } else {
-    for (size_t i = 0; i < count; ++i) values[i] = std::bit_cast<T>(get_u32(p + 4 * i));
-  }
-}
 
 std::array<uint32_t, 256> make_crc_table() {
   std::array<uint32_t, 256> table{};

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "laban/score.h"
+#include "motion/marker_capture.h"
 
 namespace mw {
 
@@ -81,8 +82,13 @@ struct TakeMetadata {
   std::string source_path{};          // where the original came from at import: its path or address
 };
 
+// What a take holds: a skeleton and its motion (BVH, ASF/AMC, or solved from markers), or the labelled marker
+// tracks of an optical capture (C3D, Qualisys TSV), which have no skeleton until they are solved.
+enum class TakeKind { Skeleton, Marker };
+
 struct TakeRecord {
   int64_t id = 0;
+  TakeKind kind = TakeKind::Skeleton;
   std::optional<int64_t> dance_id;
   std::string dance_title;  // empty without a dance
   std::vector<std::string> performers;
@@ -93,10 +99,12 @@ struct TakeRecord {
   std::string notes;
   double frame_rate = 0.0;  // frames per second
   int frame_count = 0;
-  int joint_count = 0;
-  double height_m = 0.0;                     // standing height over the motion (estimate_standing_height)
+  int joint_count = 0;                       // 0 for a marker take
+  int marker_count = 0;                      // a marker take's markers; 0 for a skeleton take
+  std::string marker_source_kind;            // a marker take's kind of file ("C3D", "Qualisys TSV"); "" otherwise
+  double height_m = 0.0;                     // standing height over the motion (estimate_standing_height); 0: markers
   std::string source_name;                   // the imported file's name
-  std::string source_format;                 // "bvh", "asf"
+  std::string source_format;                 // "bvh", "asf", "c3d", "tsv"
   int64_t original_size = 0;                 // bytes
   std::string sha256;                        // of the original bytes, lowercase hex
   std::vector<std::string> companion_files;  // names of the other files kept with it (an AMC's ASF)
@@ -130,6 +138,31 @@ struct CompanionFile {
 struct StoredFile {
   std::string name;
   std::string bytes;
+};
+
+// A marker take to import (Library::import_marker_take): what kind of file it was read from and what gap filling
+// did to its tracks.
+struct MarkerImport {
+  std::string source_kind;           // the format table's kind: "C3D", "Qualisys TSV"
+  std::string gap_fill_json = "{}";  // a JSON object: the settings gap filling ran with and what it filled
+};
+
+// A marker take's tracks as stored (Library::load_markers).
+struct StoredMarkers {
+  MarkerCapture capture;    // names, descriptions, positions, samples (Filled ones as filled), residuals, events
+  std::string source_kind;  // "C3D", "Qualisys TSV"
+  std::string gap_fill_json;
+};
+
+// How one take was derived from another (Library::add_derived_take): a skeleton solved from a marker take.
+inline constexpr std::string_view kMarkerSolveMethod = "marker-solve";
+struct TakeDerivation {
+  int64_t take_id = 0;          // the derived take
+  int64_t source_take_id = 0;   // the take it was derived from
+  std::string method;           // "marker-solve"
+  std::string parameters_json;  // a JSON object: what it ran with
+  std::string report_json;      // a JSON object: what it reported
+  std::string created_at;       // UTC
 };
 
 struct ImportOptions {

@@ -27,6 +27,8 @@ Result<std::vector<int64_t>> id_column(sqlite3* db, std::string_view sql, int64_
 Result<std::vector<std::string>> dance_tags(sqlite3* db, int64_t dance_id);
 Result<std::vector<std::string>> take_performers(sqlite3* db, int64_t take_id);
 Result<int> take_frame_count(sqlite3* db, int64_t take_id);  // and that the take exists
+// The same for a take that must have a skeleton: a marker take is refused (marker_take_refusal, Invalid).
+Result<int> skeleton_take_frame_count(sqlite3* db, int64_t take_id);
 
 // "no take with id 7": the NotFound message of every lookup of a take by id.
 std::string no_take_with_id(int64_t take_id);

@@ -17,9 +17,12 @@ mw_add_gtest(db_tests
     body_store_test.cpp
     library_performances_test.cpp
     library_archive_test.cpp
+    marker_blob_test.cpp
+    library_markers_test.cpp
+    migration_v8_test.cpp
     db_test_support.cpp
     fixture_source.cpp
-  LIBS mw_db SQLite::SQLite3 nlohmann_json::nlohmann_json)
+  LIBS mw_db mw_markers SQLite::SQLite3 nlohmann_json::nlohmann_json)
 
 # Writes the version-1 fixture (tests/db/fixtures/library-v1.sqlite); see make_fixture.cpp. Not run by the tests.
 add_executable(db_make_fixture make_fixture.cpp fixture_source.cpp)

@@ -8,6 +8,10 @@
 #include <random>
 #include <sstream>
 
+#include "fixture_source.h"
+#include "markers/marker_solve.h"
+#include "motion/bvh.h"
+
 namespace mw::test {
 
 std::filesystem::path temp_library_path(std::string_view suffix) {
@@ -23,6 +27,40 @@ std::filesystem::path temp_library_path(std::string_view suffix) {
     std::filesystem::remove(path.string() + extra);
   }
   return path;
+}
+
+MarkerCapture walk_markers(int frames) {
+  auto parsed = read_bvh(walk_bvh_prefix(MW_DATA_DIR, frames), "walk.bvh");
+  EXPECT_TRUE(parsed) << parsed.error().message;
+  if (!parsed) return {};
+  const Skeleton& skeleton = parsed->skeleton;
+  MarkerSet set;
+  set.name = "walk-test";
+  const struct {
+    const char* marker;
+    const char* joint;
+    Eigen::Vector3f offset;
+  } placed[] = {{"LFHD", "Head", {0.04f, 0.08f, 0.08f}},     {"LWRA", "LeftHand", {0.0f, 0.03f, 0.02f}},
+                {"RWRA", "RightHand", {0.0f, 0.03f, 0.02f}}, {"LKNE", "LeftLeg", {0.05f, 0.0f, 0.0f}},
+                {"RANK", "RightFoot", {-0.04f, 0.0f, 0.0f}}, {"STRN", "Spine1", {0.0f, 0.0f, 0.1f}}};
+  for (const auto& marker : placed) {
+    const int joint = skeleton.find_joint(marker.joint);
+    EXPECT_GE(joint, 0) << marker.joint;
+    set.markers.push_back({marker.marker, {}, std::max(joint, 0), marker.offset});
+  }
+  MarkerCapture capture = place_markers(skeleton, parsed->motion, set);
+  capture.descriptions = {"left front head", "", "", "left knee", "", "sternum"};
+  capture.system = "Vicon";
+  capture.source_up_axis = "Z";
+  capture.residuals_m.assign(capture.samples.size(), 0.0012f);
+  for (int frame = 10; frame < 16; ++frame) {
+    capture.sample(frame, 1) = MarkerSample::Missing;
+    std::fill_n(capture.position(frame, 1), 3, 0.0f);
+    capture.residuals_m[frame * capture.marker_count() + 1] = -1.0f;
+  }
+  for (int frame = 20; frame < 24; ++frame) capture.sample(frame, 4) = MarkerSample::Filled;
+  capture.events = {{"LHS", "Left", 0.1}};
+  return capture;
 }
 
 ParsedMotion synthetic_motion(int frames, int joints, uint32_t seed) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "db/library.h"
+#include "motion/marker_capture.h"
 #include "motion/motion_file.h"
 
 namespace mw::test {
@@ -18,6 +19,12 @@ std::filesystem::path temp_library_path(std::string_view suffix = "");
 // A chain of `joints` joints (the root with 6 channels, the others 3), `frames` frames of pseudo-random unit
 // rotations and root positions, 1.8 m tall, as a BVH reader in metres would return it.
 ParsedMotion synthetic_motion(int frames, int joints, uint32_t seed = 1);
+
+// Markers on a real take: the first `frames` (at least 30) frames of data/bvh/wspr/walk.bvh at 120 fps with six
+// markers placed on its joints by place_markers (markers/marker_solve.h): LFHD (Head), LWRA (LeftHand), RWRA
+// (RightHand), LKNE (LeftLeg), RANK (RightFoot), STRN (Spine1). LWRA is missing for frames [10, 16), RANK filled for
+// [20, 24) (its positions kept), and the capture has a residual per sample and one event ("LHS", "Left", 0.1 s).
+MarkerCapture walk_markers(int frames);
 
 // Metadata with every field set.
 TakeMetadata sample_metadata();

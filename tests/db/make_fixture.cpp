@@ -1,10 +1,12 @@
-// db_make_fixture OUT: writes the version-1 fixture library, tests/db/fixtures/library-v1.sqlite.
+// db_make_fixture OUT: writes the fixture library of this build's schema version, tests/db/fixtures/library-vN.sqlite
+// (run with MOTIONWAVE_BODIES_DIR pointing at an empty folder, so that it holds no bodies and stays small).
 //
 // Run it once per released schema version and commit the result; never regenerate an old version's fixture
 // with newer code (the fixture stands for files written by that release). Contents, checked by
 // migration_test.cpp: take 1 is the first 60 frames of data/bvh/wspr/walk.bvh with full metadata and three clips,
 // take 2 its first 5 frames with no metadata, take 3 the first 30 frames of data/amc/cmu86/86_01.amc with
-// 86.asf kept as its companion file.
+// 86.asf kept as its companion file. Since version 7 take 1 also has archive fields and a source path, and its
+// dance a field.
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -40,6 +42,9 @@ int main(int argc, char** argv) {
     mw::TakeMetadata metadata;
     metadata.dance = {"Walk study",       "pedestrian", "", "CMU motion capture", "Fixture of schema version 1.",
                       {"walk", "fixture"}};
+    metadata.dance.fields = {{"music_title", "Silence"}};
+    metadata.fields = {{"accession", "MW-FIX-1"}, {"roles", "Walker; Second walker"}};
+    metadata.source_path = "/archive/fixture/walk.bvh";
     metadata.performers = {"CMU subject", "Second performer"};
     metadata.date = "2003-06";
     metadata.place = "CMU Graphics Lab";
