@@ -45,6 +45,13 @@ struct Searchable {
 std::optional<Searchable> open_searchable(const Context& context, const QueryCommandOptions& options) {
   auto library = context.open_library(OpenMode::ReadOnly);
   if (!library) return std::nullopt;
+  // A marker take is never in the index (it has no motion until solved): say so before building anything.
+  if (const std::optional<int64_t> take_id = options.take.empty() ? std::nullopt : parse_id(options.take)) {
+    if (auto take = library->get_take(*take_id); take && take->kind == TakeKind::Marker) {
+      context.error(marker_take_refusal(take->id, take->marker_source_kind, take->marker_count));
+      return std::nullopt;
+    }
+  }
   auto view = workflow::pose_library_view(*library);
   if (!view) {
     context.error(view.error().message);

@@ -428,7 +428,7 @@ Result<ParsedMotion> Library::load_motion(int64_t take_id) const {
     const std::string where = "take " + std::to_string(take_id) + ": ";
     const auto decode = [&](const Statement& row) -> Result<ParsedMotion> {
       if (row.text(6) == "marker") {
-        return Error{marker_take_refusal(take_id, row.text(7), static_cast<int>(row.int64(8))), ErrorKind::Invalid};
+        return Error{marker_take_refusal(take_id, row.text(7), static_cast<int>(row.int64(8))), ErrorKind::Conflict};
       }
       if (row.is_null(4) || row.is_null(5)) return Error{where + "the skeleton or motion is missing"};
       ParsedMotion parsed;

@@ -80,7 +80,7 @@ class Library {
   Result<ImportResult> import_marker_take(const TakeMetadata& metadata, std::string_view source_name,
                                           std::string_view original_bytes, const MarkerCapture& capture,
                                           const MarkerImport& how, const ImportOptions& options = {});
-  // A marker take's tracks, verified (the blob's CRC, its sizes against the record). A skeleton take is Invalid.
+  // A marker take's tracks, verified (the blob's CRC, its sizes against the record). A skeleton take is a Conflict.
   Result<StoredMarkers> load_markers(int64_t take_id) const;
   // Adds a skeleton take derived from take `source_take_id` (a skeleton solved from its markers) in one write
   // transaction: the take inherits the source's catalogue record (dance, performers, date, place, capture system,
@@ -111,7 +111,7 @@ class Library {
   Result<std::vector<SearchHit>> search(std::string_view text, int limit = 50) const;
 
   // The skeleton and motion as imported (metres), and how the unit was decided. A marker take has none: it is
-  // refused (Invalid) with marker_take_refusal's line, so that every command that needs a motion says so.
+  // refused (Conflict) with marker_take_refusal's line, so that every command that needs a motion says so.
   Result<ParsedMotion> load_motion(int64_t take_id) const;
   // The imported file's bytes, exactly (verified against their SHA-256 first).
   Result<std::string> original_bytes(int64_t take_id) const;

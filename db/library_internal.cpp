@@ -95,7 +95,7 @@ Result<int> skeleton_take_frame_count(sqlite3* db, int64_t take_id) {
       "t LEFT JOIN marker_track m ON m.take_id = t.id WHERE t.id = ?1",
       take_id, no_take_with_id(take_id), [&](const Statement& row) -> Result<int> {
         if (row.text(1) == "marker") {
-          return Error{marker_take_refusal(take_id, row.text(2), static_cast<int>(row.int64(3))), ErrorKind::Invalid};
+          return Error{marker_take_refusal(take_id, row.text(2), static_cast<int>(row.int64(3))), ErrorKind::Conflict};
         }
         return static_cast<int>(row.int64(0));
       });

@@ -210,7 +210,7 @@ Result<StoredMarkers> Library::load_markers(int64_t take_id) const {
     const auto decode = [&](const Statement& row) -> Result<StoredMarkers> {
       if (row.text(0) != "marker") {
         return Error{"take " + std::to_string(take_id) + " is a skeleton take: it has no marker tracks",
-                     ErrorKind::Invalid};
+                     ErrorKind::Conflict};
       }
       if (row.is_null(3)) return Error{where + "the marker tracks are missing"};
       auto stored = decode_marker_row(row, row.int64(1), row.real(2));

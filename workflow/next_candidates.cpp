@@ -27,6 +27,7 @@ Result<std::vector<std::string>> list_next_candidates(const Library& library, co
   }
   for (const TakeRecord& take : takes) {
     if (take.clip_count != 0 || (own && take.id == own->take_id)) continue;  // a whole take overlaps any part of it
+    if (take.kind == TakeKind::Marker) continue;                             // no motion to join until it is solved
     refs.push_back("take:" + std::to_string(take.id));
   }
   return refs;

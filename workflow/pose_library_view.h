@@ -8,7 +8,8 @@
 
 namespace mw::workflow {
 
-// Its takes, clips and generation, and a loader that reads motions from `library`, which must outlive the view.
+// Its takes (marker takes left out: they have no motion until solved), clips and generation, and a loader that reads
+// motions from `library`, which must outlive the view.
 Result<PoseLibraryView> pose_library_view(const Library& library);
 
 }  // namespace mw::workflow

@@ -104,7 +104,7 @@ TEST(MarkerTakes, WhereASkeletonIsNeededAMarkerTakeIsRefusedWithOneLine) {
   const std::string line = "take 1 is a marker take (C3D, 6 markers): solve it first: motionwave solve take 1";
   auto motion = m.library.load_motion(m.take_id);
   ASSERT_FALSE(motion);
-  EXPECT_EQ(motion.error().kind, ErrorKind::Invalid);
+  EXPECT_EQ(motion.error().kind, ErrorKind::Conflict);
   EXPECT_EQ(motion.error().message, m.path.string() + ": " + line);
   const std::string before = m.library.dump().value();
   auto clip = m.library.add_clip(m.take_id, {.begin_frame = 0, .end_frame = 10});
