@@ -404,6 +404,12 @@ Result<Score> generate_file_score(const std::filesystem::path& path, const Gener
   // Any kind of motion file: a skeleton's motion, or joint positions (a Kinect CSV).
   MW_ASSIGN_OR_RETURN(const MotionFile file, read_motion_file(path));
   if (file.positions) return generate_score(*file.positions, options, warnings);
+  if (!file.motion) {
+    // Marker tracks (C3D, Qualisys TSV) give a score once a skeleton is solved from them.
+    return Error{path.string() + ": a " + std::string(file.kind) +
+                     " file holds marker tracks, no skeleton or joint positions to generate a score from",
+                 ErrorKind::Invalid};
+  }
   return generate_score(file.motion->skeleton, file.motion->motion, options, warnings);
 }
 

@@ -7,8 +7,10 @@
 
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
+#include "motion/c3d.h"
 #include "motion/file_io.h"
 #include "motion/kinect_csv.h"
+#include "motion/qualisys_tsv.h"
 #include "motion/text_scan.h"
 
 namespace mw {
@@ -75,11 +77,29 @@ Result<MotionFile> read_kinect_source(const std::filesystem::path& path, std::st
   return out;
 }
 
+Result<MotionFile> read_c3d_source(const std::filesystem::path& path, std::string bytes, const ReadOptions&,
+                                   const std::optional<std::filesystem::path>&) {
+  MotionFile out;
+  MW_ASSIGN_OR_RETURN(out.markers, read_c3d(bytes, path.string()));
+  out.files.push_back({path.filename().string(), std::move(bytes)});
+  return out;
+}
+
+Result<MotionFile> read_qualisys_source(const std::filesystem::path& path, std::string bytes, const ReadOptions&,
+                                        const std::optional<std::filesystem::path>&) {
+  MotionFile out;
+  MW_ASSIGN_OR_RETURN(out.markers, read_qualisys_tsv(bytes, path.string()));
+  out.files.push_back({path.filename().string(), std::move(bytes)});
+  return out;
+}
+
 // The table: a new format is one row here and its reader.
 constexpr MotionFormat kFormats[] = {
     {".bvh", "BVH", true, read_bvh_source},
     {".amc", "ASF/AMC", true, read_amc_source},
     {".csv", "Kinect CSV", false, read_kinect_source},
+    {".c3d", "C3D", false, read_c3d_source},
+    {".tsv", "Qualisys TSV", false, read_qualisys_source},
 };
 
 }  // namespace
@@ -131,8 +151,9 @@ Result<ParsedMotion> read_skeleton_motion(const std::filesystem::path& path, con
                                           const std::optional<std::filesystem::path>& asf_path) {
   MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_file(path, options, asf_path));
   if (!file.motion) {
-    return Error{path.string() + ": a " + std::string(file.kind) +
-                     " file holds joint positions only, no skeleton; a skeleton comes from " + motion_format_list(true),
+    const char* holds = file.markers ? " file holds marker tracks only" : " file holds joint positions only";
+    return Error{path.string() + ": a " + std::string(file.kind) + holds + ", no skeleton; a skeleton comes from " +
+                     motion_format_list(true),
                  ErrorKind::Invalid};
   }
   return std::move(*file.motion);

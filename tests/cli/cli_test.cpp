@@ -105,9 +105,9 @@ TEST_F(Cli, GoodFilesAreImportedBesideAFailingOne) {
 TEST_F(Cli, FilesOfUnknownKindsAreNamedAndAnEmptyFolderFails) {
   const std::filesystem::path folder = dir_ / "others";
   std::filesystem::create_directories(folder);
-  std::filesystem::copy_file(data_path("bvh/wspr/walk.bvh"), folder / "walk.tsv");
+  std::filesystem::copy_file(data_path("bvh/wspr/walk.bvh"), folder / "walk.trc");
   std::filesystem::copy_file(data_path("laban/labanotationsuite/kinect/Ges01_wavehand.csv"), folder / "wave.csv");
-  for (const char* name : {"walk.tsv", "wave.csv"}) {
+  for (const char* name : {"walk.trc", "wave.csv"}) {
     const RunResult single = run({"import", (folder / name).string()});
     EXPECT_EQ(single.status, 1) << name;
     EXPECT_EQ(single.err.find("HIERARCHY"), std::string::npos) << single.err;

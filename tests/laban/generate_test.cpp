@@ -235,5 +235,15 @@ TEST(Generate, KinectCaptureGivesAWholeBodyScore) {
   EXPECT_TRUE(score->turns.empty());
 }
 
+// A marker file reaches the generator through the front door; it has no skeleton yet, and is refused, not read.
+TEST(Generate, AMarkerFileIsRefusedNotRead) {
+  const std::string path = std::string(MW_DATA_DIR) + "/c3d/Qualisys.c3d";
+  const Result<Score> score = generate_file_score(path);
+  ASSERT_FALSE(score.ok());
+  EXPECT_EQ(score.error().kind, ErrorKind::Invalid);
+  EXPECT_EQ(score.error().message,
+            path + ": a C3D file holds marker tracks, no skeleton or joint positions to generate a score from");
+}
+
 }  // namespace
 }  // namespace mw

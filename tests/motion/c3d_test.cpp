@@ -14,6 +14,7 @@
 
 #include "common/test_data.h"
 #include "motion/c3d_support.h"
+#include "motion/motion_file.h"
 
 namespace mw::testing {
 namespace {
@@ -172,6 +173,22 @@ TEST(C3d, DecFloatsMatchKnownValues) {
   EXPECT_EQ(dec_float(minus_two_and_a_half), -2.5f);
   EXPECT_EQ(dec_float(tenth), 0.1f);
   EXPECT_EQ(dec_float(zero), 0.0f);
+}
+
+TEST(C3d, TheFrontDoorKeepsTheBytes) {
+  auto file = read_motion_file(data_path("c3d/Qualisys.c3d"));
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->kind, "C3D");
+  EXPECT_FALSE(file->motion);
+  ASSERT_TRUE(file->markers);
+  EXPECT_EQ(file->markers->marker_count(), 55);
+  ASSERT_EQ(file->files.size(), 1u);
+  EXPECT_EQ(file->files[0].name, "Qualisys.c3d");
+  EXPECT_TRUE(file->files[0].bytes == read_data_file("c3d/Qualisys.c3d"));
+  auto skeleton = read_skeleton_motion(data_path("c3d/Vicon.c3d"));
+  ASSERT_FALSE(skeleton.ok());
+  EXPECT_NE(skeleton.error().message.find("a C3D file holds marker tracks only, no skeleton"), std::string::npos)
+      << skeleton.error().message;
 }
 
 }  // namespace

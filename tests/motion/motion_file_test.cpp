@@ -12,11 +12,15 @@ namespace {
 TEST(MotionFile, OneTableOfKinds) {
   std::vector<std::string> extensions;
   for (const MotionFormat& format : motion_formats()) extensions.emplace_back(format.extension);
-  EXPECT_EQ(extensions, (std::vector<std::string>{".bvh", ".amc", ".csv"}));
+  EXPECT_EQ(extensions, (std::vector<std::string>{".bvh", ".amc", ".csv", ".c3d", ".tsv"}));
   ASSERT_NE(find_motion_format("a/B.BVH"), nullptr);
   EXPECT_EQ(find_motion_format("a/B.BVH")->kind, "BVH");
-  EXPECT_EQ(find_motion_format("take.c3d"), nullptr);
-  EXPECT_EQ(motion_format_list(), "BVH (.bvh), ASF/AMC (.amc) or Kinect CSV (.csv)");
+  ASSERT_NE(find_motion_format("take.C3D"), nullptr);
+  EXPECT_EQ(find_motion_format("take.C3D")->kind, "C3D");
+  EXPECT_FALSE(find_motion_format("take.c3d")->has_skeleton);
+  EXPECT_EQ(find_motion_format("session.tsv")->kind, "Qualisys TSV");
+  EXPECT_EQ(find_motion_format("take.trc"), nullptr);
+  EXPECT_EQ(motion_format_list(), "BVH (.bvh), ASF/AMC (.amc), Kinect CSV (.csv), C3D (.c3d) or Qualisys TSV (.tsv)");
   EXPECT_EQ(motion_format_list(true), "BVH (.bvh) or ASF/AMC (.amc)");
 }
 
@@ -58,16 +62,18 @@ TEST(MotionFile, JointPositionsAreNotASkeleton) {
 }
 
 TEST(MotionFile, UnknownKindsAreNamed) {
-  for (const char* name : {"session.tsv", "session.c3d", "session"}) {
+  for (const char* name : {"session.trc", "session.fbx", "session"}) {
     auto read = read_motion_file(name, std::string("HIERARCHY\n"));
     ASSERT_FALSE(read.ok()) << name;
     EXPECT_EQ(read.error().kind, ErrorKind::Invalid);
     const std::string& message = read.error().message;
     EXPECT_EQ(message.find("HIERARCHY"), std::string::npos) << message;  // not read as a BVH
     EXPECT_NE(message.find("no kind of motion file MotionWave reads"), std::string::npos) << message;
-    EXPECT_NE(message.find("BVH (.bvh), ASF/AMC (.amc) or Kinect CSV (.csv)"), std::string::npos) << message;
+    EXPECT_NE(message.find("BVH (.bvh), ASF/AMC (.amc), Kinect CSV (.csv), C3D (.c3d) or Qualisys TSV (.tsv)"),
+              std::string::npos)
+        << message;
   }
-  EXPECT_NE(read_motion_file("session.tsv", std::string()).error().message.find("'.tsv'"), std::string::npos);
+  EXPECT_NE(read_motion_file("session.trc", std::string()).error().message.find("'.trc'"), std::string::npos);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "common/test_data.h"
 #include "motion/c3d.h"
+#include "motion/motion_file.h"
 
 namespace mw::testing {
 namespace {
@@ -170,6 +171,18 @@ TEST(QualisysTsv, RefusesAFrameCountTheFileCannotHold) {
   EXPECT_EQ(message_of(text),
             "s.tsv:1: NO_OF_FRAMES gives 2000000000 frames of 2 markers, more than the 66 bytes after the header can "
             "hold");
+}
+
+TEST(QualisysTsv, TheFrontDoorReadsTsv) {
+  const std::filesystem::path path = std::filesystem::path(MW_TESTS_DIR) / "corpus/qualisys_tsv/qualisys_first40.tsv";
+  auto file = read_motion_file(path);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->kind, "Qualisys TSV");
+  ASSERT_TRUE(file->markers);
+  EXPECT_EQ(file->markers->frame_count, 40);
+  ASSERT_EQ(file->files.size(), 1u);
+  EXPECT_EQ(file->files[0].name, "qualisys_first40.tsv");
+  EXPECT_TRUE(file->files[0].bytes == corpus_file("qualisys_first40.tsv"));
 }
 
 }  // namespace
