@@ -13,6 +13,7 @@ add_library(mw_cli STATIC
   maintenance_commands.cpp
   archive_commands.cpp
   verify_command.cpp
+  solve_command.cpp
   export_archive.cpp
   segment_command.cpp
   segment_evaluate_command.cpp
@@ -25,7 +26,7 @@ add_library(mw_cli STATIC
   performance_commands.cpp
 )
 target_include_directories(mw_cli PUBLIC ${MW_INCLUDE_ROOT})
-target_link_libraries(mw_cli PUBLIC mw_workflow mw_db mw_segment mw_index mw_motion mw_compose mw_body mw_view PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(mw_cli PUBLIC mw_workflow mw_markers mw_db mw_segment mw_index mw_motion mw_compose mw_body mw_view PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(motionwave main.cpp)
 target_link_libraries(motionwave PRIVATE mw_cli)

@@ -154,6 +154,7 @@ int run(int argc, char** argv) {
   add_export_command(app, context, commands);
   add_check_command(app, context, commands);
   add_verify_command(app, context, commands);
+  add_solve_command(app, context, commands);
   add_delete_command(app, context, commands);
   add_edit_command(app, context, commands);
   add_segment_command(app, context, commands);

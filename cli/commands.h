@@ -32,6 +32,7 @@ void add_catalogue_commands(CLI::App& app, Context& context, Commands& commands)
 void add_export_command(CLI::App& app, Context& context, Commands& commands);
 void add_check_command(CLI::App& app, Context& context, Commands& commands);
 void add_verify_command(CLI::App& app, Context& context, Commands& commands);    // verify take ID... | --all
+void add_solve_command(CLI::App& app, Context& context, Commands& commands);     // solve take ID
 void add_delete_command(CLI::App& app, Context& context, Commands& commands);    // delete take|clip|score|composition
 void add_edit_command(CLI::App& app, Context& context, Commands& commands);      // edit take
 void add_segment_command(CLI::App& app, Context& context, Commands& commands);   // segment, segment evaluate

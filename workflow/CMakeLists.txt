@@ -27,6 +27,7 @@ add_library(mw_workflow STATIC
   bagit.cpp
   bag_export.cpp
   bag_restore.cpp
+  solve_take.cpp
 )
 mw_install_module(mw_workflow workflow)
 target_link_libraries(mw_workflow PUBLIC mw_db mw_segment mw_index mw_compose mw_markers mw_body mw_laban mw_motion
