@@ -489,16 +489,18 @@ MarkerCapture filtered_markers(const MarkerCapture& capture, double cutoff_hz) {
   return filtered;
 }
 
-// `count` frames spread over the take: in each of `count` equal windows, the frame with the most markers present,
-// among the frames of the calibration pass's stride.
+// `count` frames spread over the first ten minutes of the take (the body does not change; the seeding pass need
+// not run through an hour for them): in each of `count` equal windows, the frame with the most markers present,
+// among the frames of the seeding stride.
 std::vector<int> pick_calibration_frames(const MarkerCapture& capture, const std::vector<SolveMarker>& markers,
                                          int count) {
   std::vector<int> frames;
   const int stride = calibration_stride(capture);
-  count = std::clamp(count, 1, (capture.frame_count + stride - 1) / stride);
+  const int span = std::min(capture.frame_count, static_cast<int>(600.0 * capture.frame_rate));
+  count = std::clamp(count, 1, (span + stride - 1) / stride);
   for (int window = 0; window < count; ++window) {
-    const int begin = static_cast<int>(static_cast<int64_t>(window) * capture.frame_count / count);
-    const int end = static_cast<int>(static_cast<int64_t>(window + 1) * capture.frame_count / count);
+    const int begin = static_cast<int>(static_cast<int64_t>(window) * span / count);
+    const int end = static_cast<int>(static_cast<int64_t>(window + 1) * span / count);
     int best = -1;
     int best_present = -1;
     for (int frame = (begin + stride - 1) / stride * stride; frame < end; frame += stride) {
@@ -554,7 +556,7 @@ Seeds seed_pass(const SolveModel& model, const std::vector<SolveMarker>& markers
   Calibration set_calibration{std::vector<double>(model.scale_count, 1.0), {}};
   for (const SolveMarker& marker : markers) set_calibration.offsets.push_back(marker.offset);
   MarkerSolveOptions pass_options = options;
-  pass_options.max_iterations = 4 * options.max_iterations;
+  pass_options.max_iterations = 2 * options.max_iterations;
   FrameSolver solver(model, markers, set_calibration, pass_options);
   const int stride = calibration_stride(capture);
   Seeds seeds;
