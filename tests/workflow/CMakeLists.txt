@@ -1,7 +1,7 @@
 # The workflows under the command, one test file per workflow source: import, segmentation (atomic with its scores)
 # and its evaluation, library items, clip sources and scores, composition and its replay, next clips, motion
 # encoding and export, the catalogue listings and JSON records, the pose index's view and queries; and the manifest
-# reader; BagIt bags written, validated, and checked by tests/cli/bag_check.sh (SHA-512 from OpenSSL to compare).
+# reader; a marker take solved; BagIt bags written, validated, and checked by tests/cli/bag_check.sh (SHA-512 from OpenSSL to compare).
 # Suites that import share one library (suite_library.h).
 mw_add_gtest(workflow_tests
   SOURCES
@@ -23,5 +23,7 @@ mw_add_gtest(workflow_tests
     pose_query_test.cpp
     segment_evaluation_test.cpp
     bagit_test.cpp
+    solve_take_test.cpp
     ../db/db_test_support.cpp
+    ../db/fixture_source.cpp
   LIBS mw_workflow SQLite::SQLite3 OpenSSL::Crypto)
