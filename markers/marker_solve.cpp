@@ -489,14 +489,14 @@ MarkerCapture filtered_markers(const MarkerCapture& capture, double cutoff_hz) {
   return filtered;
 }
 
-// `count` frames spread over the first ten minutes of the take (the body does not change; the seeding pass need
+// `count` frames spread over the first two minutes of the take (the body does not change; the seeding pass need
 // not run through an hour for them): in each of `count` equal windows, the frame with the most markers present,
 // among the frames of the seeding stride.
 std::vector<int> pick_calibration_frames(const MarkerCapture& capture, const std::vector<SolveMarker>& markers,
                                          int count) {
   std::vector<int> frames;
   const int stride = calibration_stride(capture);
-  const int span = std::min(capture.frame_count, static_cast<int>(600.0 * capture.frame_rate));
+  const int span = std::min(capture.frame_count, static_cast<int>(120.0 * capture.frame_rate));
   count = std::clamp(count, 1, (span + stride - 1) / stride);
   for (int window = 0; window < count; ++window) {
     const int begin = static_cast<int>(static_cast<int64_t>(window) * span / count);
@@ -535,18 +535,13 @@ void choose_sparse_solver(ceres::Solver::Options& options) {
 constexpr double kOffsetPrior = 1.0;  // per metre an offset moves from the set's
 
 // Poses of chosen frames from one pass over the take at the seeding stride, each frame from the one before (the
-// first from scratch), with the set's skeleton: where calibration starts and where each thread's span starts.
+// first from scratch), with the set's skeleton: where calibration starts.
 // Inverse kinematics from scratch can settle in a wrong pose (a leg twisted) that the frames after it keep.
 struct Seeds {
   std::vector<int> frames;  // ascending, multiples of the stride
   std::vector<std::vector<double>> poses;
   std::vector<std::vector<double>> observed;
   std::vector<std::vector<double>> weights;
-
-  const std::vector<double>* pose_at(int frame) const {
-    const auto found = std::lower_bound(frames.begin(), frames.end(), frame);
-    return found != frames.end() && *found == frame ? &poses[found - frames.begin()] : nullptr;
-  }
 };
 
 Seeds seed_pass(const SolveModel& model, const std::vector<SolveMarker>& markers, const MarkerCapture& capture,
@@ -632,14 +627,10 @@ struct ResidualTally {
   std::vector<double> sum_squares;
   std::vector<double> max;
   std::vector<int> count;
-  std::vector<int> unconverged;
 };
 
-// The solved pose of one frame into the motion, and its residuals into the tally and the frame's worst marker.
-void record_frame(const SolveModel& model, const std::vector<SolveMarker>& markers, const Calibration& calibration,
-                  const FrameSolver& solver, int frame, Motion& motion, ResidualTally& tally,
-                  MarkerSolveReport& report) {
-  const std::vector<double>& pose = solver.pose();
+// A solved pose into the motion: the root's position and each slot's rotation.
+void write_pose(const SolveModel& model, const std::vector<double>& pose, int frame, Motion& motion) {
   motion.root_position(frame) = Eigen::Vector3d(pose[0], pose[1], pose[2]).cast<float>();
   for (size_t slot = 0; slot < model.slot_joint.size(); ++slot) {
     const Eigen::Vector3d vector(pose[3 + 3 * slot], pose[4 + 3 * slot], pose[5 + 3 * slot]);
@@ -648,24 +639,48 @@ void record_frame(const SolveModel& model, const std::vector<SolveMarker>& marke
         angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, vector / angle)) : Eigen::Quaterniond::Identity();
     motion.local_rotation(frame, model.slot_joint[slot]) = rotation.cast<float>();
   }
-  report.worst_marker[frame] = -1;
-  report.worst_mm[frame] = 0.0f;
-  std::vector<double> mutable_pose = pose;
-  for (size_t m = 0; m < markers.size(); ++m) {
-    if (solver.weights()[m] <= 0) continue;
-    const std::vector<double*> blocks = marker_blocks(model, markers[m].joint, mutable_pose.data(), nullptr, nullptr);
-    double solved[3];
-    marker_position<double, double>(model, markers[m].joint, blocks.data(), calibration.scales.data(),
-                                    calibration.offsets[m].data(), solved);
-    const double error =
-        (Eigen::Map<const Eigen::Vector3d>(solved) - Eigen::Map<const Eigen::Vector3d>(&solver.observed()[3 * m]))
-            .norm();
-    tally.sum_squares[m] += error * error;
-    tally.max[m] = std::max(tally.max[m], error);
-    ++tally.count[m];
-    if (error * 1000.0 > report.worst_mm[frame]) {
-      report.worst_mm[frame] = static_cast<float>(error * 1000.0);
-      report.worst_marker[frame] = static_cast<int>(m);
+}
+
+// The pose a frame of the motion holds, as the solver's parameters.
+std::vector<double> pose_of(const SolveModel& model, const Motion& motion, int frame) {
+  std::vector<double> pose(model.pose_size(), 0.0);
+  Eigen::Vector3d::Map(pose.data()) = motion.root_position(frame).cast<double>();
+  for (size_t slot = 0; slot < model.slot_joint.size(); ++slot) {
+    const Eigen::AngleAxisd rotation(motion.local_rotation(frame, model.slot_joint[slot]).cast<double>());
+    Eigen::Vector3d::Map(pose.data() + 3 + 3 * slot) = rotation.angle() * rotation.axis();
+  }
+  return pose;
+}
+
+// Every frame's residuals, from the motion as solved, into the tally and each frame's worst marker.
+void tally_residuals(const SolveModel& model, const std::vector<SolveMarker>& markers, const Calibration& calibration,
+                     const MarkerCapture& capture, const Motion& motion, ResidualTally& tally,
+                     MarkerSolveReport& report) {
+  tally.sum_squares.assign(markers.size(), 0.0);
+  tally.max.assign(markers.size(), 0.0);
+  tally.count.assign(markers.size(), 0);
+  std::vector<double> observed(3 * markers.size());
+  std::vector<double> weights(markers.size());
+  for (int frame = 0; frame < capture.frame_count; ++frame) {
+    read_frame(capture, markers, frame, observed.data(), weights.data());
+    std::vector<double> pose = pose_of(model, motion, frame);
+    report.worst_marker[frame] = -1;
+    report.worst_mm[frame] = 0.0f;
+    for (size_t m = 0; m < markers.size(); ++m) {
+      if (weights[m] <= 0) continue;
+      const std::vector<double*> blocks = marker_blocks(model, markers[m].joint, pose.data(), nullptr, nullptr);
+      double solved[3];
+      marker_position<double, double>(model, markers[m].joint, blocks.data(), calibration.scales.data(),
+                                      calibration.offsets[m].data(), solved);
+      const double error =
+          (Eigen::Map<const Eigen::Vector3d>(solved) - Eigen::Map<const Eigen::Vector3d>(&observed[3 * m])).norm();
+      tally.sum_squares[m] += error * error;
+      tally.max[m] = std::max(tally.max[m], error);
+      ++tally.count[m];
+      if (error * 1000.0 > report.worst_mm[frame]) {
+        report.worst_mm[frame] = static_cast<float>(error * 1000.0);
+        report.worst_marker[frame] = static_cast<int>(m);
+      }
     }
   }
 }
@@ -721,23 +736,43 @@ Skeleton calibrated_skeleton(const SolveModel& model, const Calibration& calibra
   return skeleton;
 }
 
-// Solves frames [begin, end) in order, each from the one before (the first from its seed, else from scratch).
+// Solves frames [begin, end) in order, each from the one before, the first from scratch.
 void solve_span(const SolveModel& model, const std::vector<SolveMarker>& markers, const Calibration& calibration,
-                const MarkerCapture& capture, const MarkerSolveOptions& options, int begin, int end,
-                const std::vector<double>* seed, Motion& motion, ResidualTally& tally, MarkerSolveReport& report,
-                std::atomic<int>& done) {
-  tally.sum_squares.assign(markers.size(), 0.0);
-  tally.max.assign(markers.size(), 0.0);
-  tally.count.assign(markers.size(), 0);
+                const MarkerCapture& capture, const MarkerSolveOptions& options, int begin, int end, Motion& motion,
+                std::vector<int>& unconverged, std::atomic<int>& done) {
   FrameSolver solver(model, markers, calibration, options);
   for (int frame = begin; frame < end; ++frame) {
-    const bool converged = frame > begin     ? solver.solve(capture, frame, true)
-                           : seed != nullptr ? solver.solve_from(capture, frame, *seed)
-                                             : solver.solve(capture, frame, false);
-    if (!converged) tally.unconverged.push_back(frame);
-    record_frame(model, markers, calibration, solver, frame, motion, tally, report);
+    if (!solver.solve(capture, frame, frame > begin)) unconverged.push_back(frame);
+    write_pose(model, solver.pose(), frame, motion);
     done.fetch_add(1, std::memory_order_relaxed);
   }
+}
+
+// Joins span `begin` to the one before it: from the last frame before it, the frames are solved again, each from
+// the one before, until three in a row agree with what the span solved from scratch (every rotation within 0.01
+// rad, the root within 2 mm); until then the frames solved from the span before replace them. A span started
+// from scratch can settle in a wrong pose (a leg twisted) that its next frames would keep. Returns the frames
+// replaced.
+int stitch(const SolveModel& model, const std::vector<SolveMarker>& markers, const Calibration& calibration,
+           const MarkerCapture& capture, const MarkerSolveOptions& options, int begin, int end, Motion& motion,
+           std::vector<int>& unconverged) {
+  FrameSolver solver(model, markers, calibration, options);
+  (void)solver.solve_from(capture, begin - 1, pose_of(model, motion, begin - 1));
+  int agreeing = 0;
+  int replaced = 0;
+  for (int frame = begin; frame < end && agreeing < 3; ++frame) {
+    const bool converged = solver.solve(capture, frame, true);
+    const std::vector<double> span = pose_of(model, motion, frame);
+    double rotation = 0.0;
+    for (size_t i = 3; i < span.size(); ++i) rotation = std::max(rotation, std::abs(span[i] - solver.pose()[i]));
+    const double root = (Eigen::Vector3d::Map(span.data()) - Eigen::Vector3d::Map(solver.pose().data())).norm();
+    agreeing = (rotation < 0.01 && root < 0.002) ? agreeing + 1 : 0;
+    write_pose(model, solver.pose(), frame, motion);
+    ++replaced;
+    std::erase(unconverged, frame);
+    if (!converged) unconverged.push_back(frame);
+  }
+  return replaced;
 }
 
 void summarise(const SolveModel& model, const std::vector<SolveMarker>& markers, const Calibration& calibration,
@@ -752,8 +787,6 @@ void summarise(const SolveModel& model, const std::vector<SolveMarker>& markers,
       squares += tally.sum_squares[m];
       stats.frames += tally.count[m];
       stats.max_mm = std::max(stats.max_mm, tally.max[m] * 1000.0);
-      report.unconverged_frames.insert(report.unconverged_frames.end(), tally.unconverged.begin(),
-                                       tally.unconverged.end());
     }
     stats.rms_mm = stats.frames > 0 ? std::sqrt(squares / stats.frames) * 1000.0 : 0.0;
     total_squares += squares;
@@ -788,31 +821,22 @@ Result<SolvedMotion> solve_markers(const MarkerCapture& measured, const MarkerSe
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   report.threads =
       std::clamp(options.threads > 0 ? options.threads : hardware, 1, std::max(1, capture.frame_count / 60));
-  const int stride = calibration_stride(capture);
-  std::vector<int> span_begins;  // each thread's first frame, on the seeding stride
-  for (int t = 0; t < report.threads; ++t) {
-    span_begins.push_back(static_cast<int>(static_cast<int64_t>(t) * capture.frame_count / report.threads) / stride *
-                          stride);
-  }
-  span_begins.push_back(capture.frame_count);
-  std::vector<int> wanted = report.calibration_frames;
-  wanted.insert(wanted.end(), span_begins.begin(), span_begins.end() - 1);
-  const Seeds seeds = seed_pass(model, markers, capture, options, wanted);
+  const Seeds seeds = seed_pass(model, markers, capture, options, report.calibration_frames);
   const Calibration calibration = calibrate(model, markers, seeds, report.calibration_frames, options);
   solved.skeleton = calibrated_skeleton(model, calibration);
   solved.motion.frame_rate = capture.frame_rate;
   solved.motion.allocate(capture.frame_count, kJoints);
-  report.worst_marker.assign(capture.frame_count, -1);
-  report.worst_mm.assign(capture.frame_count, 0.0f);
-  std::vector<ResidualTally> tallies(report.threads);
+  std::vector<int> span_begins;  // each thread's first frame
+  for (int t = 0; t <= report.threads; ++t) {
+    span_begins.push_back(static_cast<int>(static_cast<int64_t>(t) * capture.frame_count / report.threads));
+  }
+  std::vector<std::vector<int>> unconverged(report.threads);
   std::atomic<int> done{0};
   std::vector<std::thread> workers;
   for (int t = 0; t < report.threads; ++t) {
-    const int begin = span_begins[t];
-    const int end = span_begins[t + 1];
-    workers.emplace_back([&, t, begin, end] {
-      solve_span(model, markers, calibration, capture, options, begin, end, t > 0 ? seeds.pose_at(begin) : nullptr,
-                 solved.motion, tallies[t], report, done);
+    workers.emplace_back([&, t] {
+      solve_span(model, markers, calibration, capture, options, span_begins[t], span_begins[t + 1], solved.motion,
+                 unconverged[t], done);
     });
   }
   while (progress && done.load() < capture.frame_count) {
@@ -820,7 +844,18 @@ Result<SolvedMotion> solve_markers(const MarkerCapture& measured, const MarkerSe
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   for (std::thread& worker : workers) worker.join();
+  for (int t = 1; t < report.threads; ++t) {
+    report.stitched_frames += stitch(model, markers, calibration, capture, options, span_begins[t], span_begins[t + 1],
+                                     solved.motion, unconverged[t]);
+  }
   if (progress) progress(capture.frame_count, capture.frame_count);
+  for (const std::vector<int>& frames : unconverged) {
+    report.unconverged_frames.insert(report.unconverged_frames.end(), frames.begin(), frames.end());
+  }
+  report.worst_marker.assign(capture.frame_count, -1);
+  report.worst_mm.assign(capture.frame_count, 0.0f);
+  std::vector<ResidualTally> tallies(1);
+  tally_residuals(model, markers, calibration, capture, solved.motion, tallies[0], report);
   summarise(model, markers, calibration, tallies, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return solved;

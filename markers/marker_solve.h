@@ -48,6 +48,9 @@ struct MarkerSolveReport {
   std::vector<int> unconverged_frames;
   std::vector<BoneLength> bone_lengths;
   std::vector<int> calibration_frames;
+  // The threads solve spans of the take each from scratch at its start; the frames after a start solved again
+  // from the span before, until the two agree (markers/marker_solve.cpp, stitch).
+  int stitched_frames = 0;
   double rms_mm = 0.0;  // over every sample of every marker
   double seconds = 0.0;
   int threads = 1;
