@@ -12,6 +12,7 @@
 #include "workflow/catalogue.h"
 #include "workflow/composition.h"
 #include "workflow/json_records.h"
+#include "workflow/marker_import.h"
 #include "workflow/motion_credit.h"
 
 namespace mw::cli {
@@ -57,10 +58,19 @@ int list_takes(const Context& context, const ListOptions& options) {
   out << "  id  name                      frames    fps  duration  joints  height  dance\n";
   for (const TakeRecord& t : *takes) {
     char line[512];
-    std::snprintf(line, sizeof line, "%4lld  %-24.24s %7d %6.1f %8.1fs %7d %6.2fm  %s", static_cast<long long>(t.id),
-                  t.source_name.c_str(), t.frame_count, t.frame_rate, t.duration_s(), t.joint_count, t.height_m,
-                  t.dance_title.c_str());
-    out << line << (t.tags.empty() ? "" : "  tags: " + join_text(t.tags, ", ")) << '\n';
+    if (t.kind == TakeKind::Marker) {
+      // No skeleton: no joints, no height; the row says what it holds instead.
+      std::snprintf(line, sizeof line, "%4lld  %-24.24s %7d %6.1f %8.1fs %7s %7s  %s", static_cast<long long>(t.id),
+                    t.source_name.c_str(), t.frame_count, t.frame_rate, t.duration_s(), "-", "-",
+                    t.dance_title.c_str());
+      out << line << "  [marker take: " << t.marker_source_kind << ", " << plural(t.marker_count, "marker") << "]";
+    } else {
+      std::snprintf(line, sizeof line, "%4lld  %-24.24s %7d %6.1f %8.1fs %7d %6.2fm  %s", static_cast<long long>(t.id),
+                    t.source_name.c_str(), t.frame_count, t.frame_rate, t.duration_s(), t.joint_count, t.height_m,
+                    t.dance_title.c_str());
+      out << line;
+    }
+    out << (t.tags.empty() ? "" : "  tags: " + join_text(t.tags, ", ")) << '\n';
   }
   out << plural(takes->size(), "take") << '\n';
   return kExitOk;
@@ -166,15 +176,71 @@ void print_document(const Context& context, const nlohmann::ordered_json& docume
   }
 }
 
+// "solved from marker take 7", "solved as take 9": a derivation as a line, from the side of `take_id`.
+std::string derivation_line(const Library& library, const TakeDerivation& link, int64_t take_id) {
+  const bool solved = link.method == kMarkerSolveMethod;
+  if (link.take_id == take_id) {
+    auto source = library.get_take(link.source_take_id);
+    const bool from_markers = source && source->kind == TakeKind::Marker;
+    return (solved ? "solved from " : "derived (" + link.method + ") from ") +
+           std::string(from_markers ? "marker take " : "take ") + std::to_string(link.source_take_id);
+  }
+  return (solved ? "solved as take " : "derived (" + link.method + ") as take ") + std::to_string(link.take_id);
+}
+
+nlohmann::ordered_json derivation_json(const Library& library, const TakeDerivation& link, int64_t take_id) {
+  return {{"take", link.take_id == take_id ? link.source_take_id : link.take_id},
+          {"method", link.method},
+          {"created_at", link.created_at},
+          {"line", derivation_line(library, link, take_id)},
+          {"parameters", nlohmann::ordered_json::parse(link.parameters_json, nullptr, false)}};
+}
+
+// A marker take's tracks as show gives them: their format, events, how they were gap-filled, and each marker's gaps.
+Status add_marker_tracks(const Library& library, int64_t id, nlohmann::ordered_json& document) {
+  MW_ASSIGN_OR_RETURN(const StoredMarkers stored, library.load_markers(id));
+  document["gap_fill"] = nlohmann::ordered_json::parse(stored.gap_fill_json, nullptr, false);
+  document["events"] = nlohmann::ordered_json::array();
+  for (const MarkerEvent& event : stored.capture.events) {
+    document["events"].push_back({{"label", event.label}, {"context", event.context}, {"time_s", event.time_s}});
+  }
+  document["marker_list"] = nlohmann::ordered_json::array();
+  for (const workflow::MarkerGapSummary& marker : workflow::summarise_marker_gaps(stored.capture)) {
+    document["marker_list"].push_back({{"name", marker.name},
+                                       {"description", marker.description},
+                                       {"gaps", marker.gaps},
+                                       {"missing_frames", marker.missing_frames},
+                                       {"filled_frames", marker.filled_frames}});
+  }
+  return {};
+}
+
 Result<nlohmann::ordered_json> take_document(const Library& library, int64_t id) {
   MW_ASSIGN_OR_RETURN(const TakeRecord take, library.get_take(id));
   MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips(ClipFilter{id, {}, {}}));
   MW_ASSIGN_OR_RETURN(const std::vector<FixityEvent> checks, library.fixity_events(id));
+  MW_ASSIGN_OR_RETURN(const std::optional<TakeDerivation> from, library.derived_from(id));
+  MW_ASSIGN_OR_RETURN(const std::vector<TakeDerivation> derived, library.derivations_of(id));
   nlohmann::ordered_json document = to_json(take);
   document["fixity"] = last_fixity_json(take, checks);  // each original's last motionwave verify
+  document["derived_from"] = from ? derivation_json(library, *from, id) : nlohmann::ordered_json(nullptr);
+  document["derived_takes"] = nlohmann::ordered_json::array();
+  for (const TakeDerivation& link : derived) document["derived_takes"].push_back(derivation_json(library, link, id));
+  if (take.kind == TakeKind::Marker) MW_TRY(add_marker_tracks(library, id, document));
   document["clip_list"] = nlohmann::ordered_json::array();
   for (const ClipRecord& clip : clips) document["clip_list"].push_back(to_json(clip, take.frame_rate));
   return document;
+}
+
+// A take as text: its record, with the links to the takes it was derived from or into as one line each.
+void print_take_document(const Context& context, nlohmann::ordered_json document) {
+  std::vector<std::string> links;
+  if (!document["derived_from"].is_null()) links.push_back(document["derived_from"]["line"].get<std::string>());
+  for (const auto& link : document["derived_takes"]) links.push_back(link["line"].get<std::string>());
+  document.erase("derived_from");
+  document.erase("derived_takes");
+  print_document(context, document);
+  for (const std::string& line : links) *context.out << line << '\n';
 }
 
 Result<nlohmann::ordered_json> dance_document(const Library& library, int64_t id) {
@@ -228,6 +294,8 @@ int show(const Context& context, const std::string& kind, const std::string& id_
   if (failed(context, document)) return kExitFailure;
   if (context.json) {
     context.print_json(*document);
+  } else if (kind == "take") {
+    print_take_document(context, *document);
   } else {
     print_document(context, *document);
   }

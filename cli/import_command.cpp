@@ -31,6 +31,11 @@ struct ImportCommandOptions {
   std::vector<std::string> take_tags;
   std::string segment;                    // --segment METHOD: segment each imported take
   std::vector<std::string> local_fields;  // --field NAME=VALUE
+  // Marker takes: gap filling (workflow/marker_import.h).
+  bool no_fill = false;
+  double max_gap_s = 0.0;
+  CLI::Option* max_gap = nullptr;  // given: max_gap_s
+  std::string marker_set;
 };
 
 // What the import did, file by file, as the command reports it.
@@ -60,7 +65,20 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
   if (result->unit_in_doubt) {
     context.error("warning: " + path + ": check the length unit, or give it with --unit (" + result->unit + ")");
   }
+  if (result->fill) {
+    report.imported.push_back({{"take", result->take_id},
+                               {"kind", "marker"},
+                               {"name", result->name},
+                               {"path", path},
+                               {"format", result->marker_kind},
+                               {"markers", result->markers},
+                               {"frames", result->frames},
+                               {"frame_rate", result->frame_rate},
+                               {"gap_fill", nlohmann::ordered_json::parse(result->fill->json())}});
+    return;
+  }
   report.imported.push_back({{"take", result->take_id},
+                             {"kind", "skeleton"},
                              {"name", result->name},
                              {"path", path},
                              {"frames", result->frames},
@@ -75,6 +93,24 @@ void record(const Context& context, const workflow::ImportItem& item, const Resu
   }
 }
 
+// "imported marker take 3: Qualisys.c3d (C3D, 55 markers, 340 frames at 200 fps; gaps: 4 filled, 1 left, marker
+// set cast detected)"
+void print_marker_take(const Context& context, const nlohmann::ordered_json& take) {
+  const nlohmann::ordered_json& fill = take["gap_fill"];
+  std::string gaps = fill["filled"].get<bool>() ? std::to_string(fill["gaps_filled"].get<int>()) + " filled, " +
+                                                      std::to_string(fill["gaps_left"].get<int>()) + " left"
+                                                : std::to_string(fill["gaps"].get<int>()) + " kept (--no-fill)";
+  if (fill.contains("marker_set")) {
+    gaps += fill["marker_set"] == "" ? ", spline only (no marker set)"
+                                     : ", clusters of " + fill["marker_set"].get<std::string>() + " (" +
+                                           fill["marker_set_source"].get<std::string>() + ")";
+  }
+  *context.out << "imported marker take " << take["take"].get<int64_t>() << ": " << take["name"].get<std::string>()
+               << " (" << take["format"].get<std::string>() << ", " << take["markers"].get<int>() << " markers, "
+               << take["frames"].get<int>() << " frames at " << take["frame_rate"].get<double>()
+               << " fps; gaps: " << gaps << ")\n";
+}
+
 void print_report(const Context& context, const ImportReport& report, const std::string& segment, bool interrupted) {
   if (context.json) {
     nlohmann::ordered_json failures = nlohmann::ordered_json::array();
@@ -86,6 +122,10 @@ void print_report(const Context& context, const ImportReport& report, const std:
     return;
   }
   for (const auto& take : report.imported) {
+    if (take["kind"] == "marker") {
+      print_marker_take(context, take);
+      continue;
+    }
     *context.out << "imported take " << take["take"].get<int64_t>() << ": " << take["name"].get<std::string>() << " ("
                  << take["frames"].get<int>() << " frames at " << take["frame_rate"].get<double>() << " fps, "
                  << take["joints"].get<int>() << " joints; unit " << take["unit"].get<std::string>() << ")";
@@ -118,6 +158,11 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
     context.error("import: give files or folders to import, or --manifest FILE.csv");
     return kExitUsage;
   }
+  const bool max_gap_given = options.max_gap != nullptr && options.max_gap->count() > 0;
+  if (options.no_fill && (max_gap_given || !options.marker_set.empty())) {
+    context.error("import: --no-fill keeps every gap; --max-gap and --markerset apply to filling them");
+    return kExitUsage;
+  }
   const workflow::ImportRequest request{{options.paths.begin(), options.paths.end()},
                                         options.manifest,
                                         options.fields,
@@ -133,6 +178,9 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
   if (!library) return kExitFailure;
   if (!options.asf.empty()) file_options.asf = options.asf;
   if (!options.segment.empty()) file_options.segment = parse_segment_method(options.segment);
+  file_options.markers.fill = !options.no_fill;
+  if (max_gap_given) file_options.markers.max_gap_s = options.max_gap_s;
+  file_options.markers.marker_set = options.marker_set;
   file_options.keep_going = [](std::string_view) { return g_interrupted == 0; };
 
   g_interrupted = 0;
@@ -156,12 +204,49 @@ int run_import(const Context& context, const ImportCommandOptions& options) {
   return report.failed.empty() ? kExitOk : kExitFailure;
 }
 
+// What `help import` says after the options.
+constexpr const char* kImportFooter =
+    "Each file is one transaction: a file that fails leaves the library as it was, the others are still\n"
+    "imported (exit status 1 if any failed). The same bytes imported twice are skipped.\n"
+    "A C3D or Qualisys TSV file becomes a marker take: its gaps filled (every filled sample marked filled) unless\n"
+    "--no-fill; solve it into a skeleton take with 'motionwave solve take ID'.\n"
+    "Examples:\n"
+    "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --genre modern --performer \"CMU subject 5\"\n"
+    "  motionwave import data/amc/cmu86/86_01.amc --performer \"CMU subject 86\" --licence \"CMU terms\"\n"
+    "  motionwave import walk.bvh --unit cmu --tag walk --tag demo --take-tag rehearsal\n"
+    "  motionwave import --manifest catalogue.csv --json\n"
+    "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --performance \"study ensemble\"\n"
+    "  motionwave import data/amc/cmu86 --segment ppca\n"
+    "  motionwave import data/c3d/Qualisys.c3d --dance \"Gait study\" --max-gap 0.1\n"
+    "  motionwave import session.c3d --markerset cast --performer \"Dancer 2\"\n"
+    "  motionwave import data/c3d/Vicon.c3d --no-fill\n"
+    "  motionwave import bag bags/bean-setting     # a bag from export bag, validated first\n"
+    "  motionwave import solo.bvh --dance Bolero --music-title Bolero --music-composer \"Maurice Ravel\" \\\n"
+    "      --rights-holder \"Leeds University\" --accession LU-1998-004 --field collection=\"Spring gala\"";
+
+// The options of marker files (C3D, Qualisys TSV): how their gaps are filled (workflow/marker_import.h).
+void add_marker_options(CLI::App* import, ImportCommandOptions& options) {
+  options.max_gap = import->add_option(
+      "--max-gap", options.max_gap_s,
+      "Marker files: fill gaps up to this many seconds by a spline (default 0.25); longer ones from the "
+      "marker's rigid cluster when a marker set is known");
+  options.max_gap->check(CLI::NonNegativeNumber)->type_name("SECONDS");
+  import
+      ->add_option("--markerset", options.marker_set,
+                   "Marker files: the marker set whose clusters fill longer gaps, a shipped set's name or a JSON file "
+                   "(default: the shipped set the labels match, else spline only)")
+      ->type_name("NAME|FILE");
+  import->add_flag("--no-fill", options.no_fill, "Marker files: keep every gap as missing");
+}
+
 }  // namespace
 
 void add_import_command(CLI::App& app, Context& context, Commands& commands) {
   auto options = std::make_shared<ImportCommandOptions>();
-  CLI::App* import = app.add_subcommand("import", "Import BVH and ASF/AMC files or folders with their catalogue data");
-  import->add_option("paths", options->paths, "Files or folders (recursive: .bvh, .amc with its .asf)");
+  CLI::App* import = app.add_subcommand(
+      "import", "Import BVH, ASF/AMC, C3D and Qualisys TSV files or folders with their catalogue data");
+  import->add_option("paths", options->paths,
+                     "Files or folders (recursive: .bvh, .amc with its .asf, .c3d and .tsv marker files)");
   auto add_field = [&](const std::string& flag, const std::string& column, const std::string& help) {
     import->add_option(flag, options->fields[column], help);
   };
@@ -197,25 +282,14 @@ void add_import_command(CLI::App& app, Context& context, Commands& commands) {
       ->type_name("FILE.csv");
   import->add_option("--unit", options->unit, "Length unit of BVH files: m, cm, mm, inch or cmu (default: inferred)");
   import->add_option("--asf", options->asf, "The ASF skeleton for .amc files (default: the .asf beside them)");
+  add_marker_options(import, *options);
   import
       ->add_option("--segment", options->segment,
                    "Segment each imported take into clips with this method (energy, ppca or partition, default "
                    "parameters)")
       ->check(CLI::IsMember(segment_method_names()))
       ->type_name("METHOD");
-  import->footer(
-      "Each file is one transaction: a file that fails leaves the library as it was, the others are still\n"
-      "imported (exit status 1 if any failed). The same bytes imported twice are skipped.\n"
-      "Examples:\n"
-      "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --genre modern --performer \"CMU subject 5\"\n"
-      "  motionwave import data/amc/cmu86/86_01.amc --performer \"CMU subject 86\" --licence \"CMU terms\"\n"
-      "  motionwave import walk.bvh --unit cmu --tag walk --tag demo --take-tag rehearsal\n"
-      "  motionwave import --manifest catalogue.csv --json\n"
-      "  motionwave import data/bvh/cmu05 --dance \"Modern dance study\" --performance \"study ensemble\"\n"
-      "  motionwave import data/amc/cmu86 --segment ppca\n"
-      "  motionwave import bag bags/bean-setting     # a bag from export bag, validated first\n"
-      "  motionwave import solo.bvh --dance Bolero --music-title Bolero --music-composer \"Maurice Ravel\" \\\n"
-      "      --rights-holder \"Leeds University\" --accession LU-1998-004 --field collection=\"Spring gala\"");
+  import->footer(kImportFooter);
   commands.push_back({import, [&context, options] {
                         // Flags never given leave empty strings in the map; drop them so manifest rows see them unset.
                         ImportCommandOptions effective = *options;

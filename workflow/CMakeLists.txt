@@ -5,6 +5,7 @@
 add_library(mw_workflow STATIC
   manifest.cpp
   import_files.cpp
+  marker_import.cpp
   segment_take.cpp
   segment_evaluation.cpp
   library_item.cpp

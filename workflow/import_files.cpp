@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 
 #include "db/sha256.h"
 #include "motion/motion_file.h"
@@ -13,10 +14,27 @@
 namespace mw::workflow {
 namespace {
 
-// A file a folder's import takes: one of a kind that gives a skeleton (motion/motion_file.h's table).
+// The kinds of the format table whose reader gives marker tracks, imported as marker takes.
+bool gives_markers(const MotionFormat& format) { return format.kind == "C3D" || format.kind == "Qualisys TSV"; }
+
+// A file a folder's import takes: one of a kind that gives a skeleton or marker tracks (motion/motion_file.h's
+// table), not joint positions alone.
 bool is_motion_file(const std::filesystem::path& path) {
   const MotionFormat* format = find_motion_format(path);
-  return format != nullptr && format->has_skeleton;
+  return format != nullptr && (format->has_skeleton || gives_markers(*format));
+}
+
+// "BVH (.bvh), ASF/AMC (.amc), C3D (.c3d) or Qualisys TSV (.tsv)": what import reads.
+std::string importable_format_list() {
+  std::vector<std::string> names;
+  for (const MotionFormat& format : motion_formats()) {
+    if (format.has_skeleton || gives_markers(format)) {
+      names.push_back(std::string(format.kind) + " (" + std::string(format.extension) + ")");
+    }
+  }
+  std::string out;
+  for (size_t k = 0; k < names.size(); ++k) out += (k == 0 ? "" : k + 1 == names.size() ? " or " : ", ") + names[k];
+  return out;
 }
 
 std::string field(const ImportItem& item, const std::string& name) {
@@ -48,7 +66,7 @@ void expand(const ImportItem& item, ImportPlan& plan) {
                                               others.front().filename().string();
       plan.failures.push_back(
           {item.path.string(), with_origin(item, item.path.string() + ": no motion file to import (" + held +
-                                                     "); import reads " + motion_format_list(true))});
+                                                     "); import reads " + importable_format_list())});
       return;
     }
     for (const auto& path : found) {
@@ -76,10 +94,10 @@ Result<MotionFile> read_item(const ImportItem& item, std::string bytes, const Im
   if (const std::string a = field(item, "asf"); !a.empty()) companion = a;
   if (options.asf) companion = options.asf;
   MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_file(item.path, std::move(bytes), read, companion));
-  if (!file.motion) {
+  if (!file.motion && !file.markers) {
     return Error{item.path.string() + ": a " + std::string(file.kind) +
                      " file holds joint positions only, no skeleton, so it is not imported as a take; import " +
-                     motion_format_list(true),
+                     importable_format_list(),
                  ErrorKind::Invalid};
   }
   return file;
@@ -197,6 +215,33 @@ TakeMetadata import_metadata(const ImportItem& item) {
   return metadata;
 }
 
+namespace {
+
+// A marker file read: its gaps filled as the options say (the filled samples marked), stored as a marker take.
+Result<ImportedFile> import_markers(Library& library, const ImportItem& item, MotionFile& read,
+                                    const ImportOptions& import_options, const MarkerImportOptions& options,
+                                    ImportedFile& out,
+                                    const std::function<Result<ImportedFile>(int64_t take_id)>& skipped) {
+  MarkerCapture& capture = *read.markers;
+  MW_ASSIGN_OR_RETURN(const MarkerFill fill, fill_gaps_for_import(capture, options));
+  const MarkerImport how{std::string(read.kind), fill.json()};
+  MW_ASSIGN_OR_RETURN(const ImportResult result,
+                      library.import_marker_take(import_metadata(item), out.name, read.files.front().bytes, capture,
+                                                 how, import_options));
+  if (result.outcome == ImportOutcome::Skipped) return skipped(result.take_id);
+  out.outcome = result.outcome;
+  out.take_id = result.take_id;
+  out.frames = capture.frame_count;
+  out.frame_rate = capture.frame_rate;
+  out.marker_kind = read.kind;
+  out.markers = capture.marker_count();
+  out.fill = fill;
+  out.warnings = result.warnings;
+  return out;
+}
+
+}  // namespace
+
 Result<ImportedFile> import_file(Library& library, const ImportItem& item, const ImportFileOptions& options) {
   auto fail = [&](const Error& error) { return Error{with_origin(item, error.message), error.kind}; };
   ImportedFile out;
@@ -228,6 +273,11 @@ Result<ImportedFile> import_file(Library& library, const ImportItem& item, const
   for (size_t k = 1; k < read->files.size(); ++k) {
     import_options.companion_files.push_back(
         {read->files[k].name, read->files[k].bytes, companion_path(item, options, read->files[k].name)});
+  }
+  if (read->markers) {
+    auto imported = import_markers(library, item, *read, import_options, options.markers, out, skipped);
+    if (!imported) return fail(imported.error());
+    return imported;
   }
   const ParsedMotion& parsed = *read->motion;
   auto result = library.import_take(import_metadata(item), out.name, read->files.front().bytes, parsed, import_options);

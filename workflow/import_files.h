@@ -16,6 +16,7 @@
 #include "motion/motion_file.h"
 #include "motion/result.h"
 #include "segment/segment.h"
+#include "workflow/marker_import.h"
 
 namespace mw::workflow {
 
@@ -23,7 +24,7 @@ namespace mw::workflow {
 using CatalogueFields = std::map<std::string, std::string>;
 
 struct ImportRequest {
-  std::vector<std::filesystem::path> paths;  // files or folders (recursive: .bvh, .amc)
+  std::vector<std::filesystem::path> paths;  // files or folders (recursive: .bvh, .amc, .c3d, .tsv)
   std::filesystem::path manifest;            // a CSV with a `path` column, or empty
   CatalogueFields fields;                    // for every file; a manifest row's own values override them
   std::vector<std::string> performers;
@@ -61,7 +62,8 @@ TakeMetadata import_metadata(const ImportItem& item);
 struct ImportFileOptions {
   ReadOptions read;                                  // the length unit for every file (an item's "unit" overrides)
   std::optional<std::filesystem::path> asf;          // the ASF for every .amc (else the item's "asf", else beside it)
-  std::optional<SegmentMethod> segment;              // segment each imported take with the method's defaults
+  std::optional<SegmentMethod> segment;              // segment each imported skeleton take with the method's defaults
+  MarkerImportOptions markers;                       // gap filling of each marker take (C3D, Qualisys TSV)
   std::function<bool(std::string_view)> keep_going;  // ImportOptions::keep_going
 };
 
@@ -77,11 +79,16 @@ struct ImportedFile {
   std::vector<std::string> warnings;
   std::optional<size_t> clips;  // segmented: the clips written
   std::string segment_error;    // segmenting failed (the take stays imported without clips)
+  // A marker take (imported only): its kind of file, markers and what gap filling did; joints and unit are unset.
+  std::string marker_kind;  // "C3D", "Qualisys TSV"; "" for a skeleton take
+  int markers = 0;
+  std::optional<MarkerFill> fill;
 };
 
 // Imports one item in one transaction: reads its bytes, skips it without parsing when the same bytes are in the
 // library, reads it (.bvh, or .amc with its ASF, which is archived too) and imports it; then segments the take
-// when asked, in a second transaction. An error leaves the library as it was.
+// when asked, in a second transaction. A marker file (.c3d, .tsv) is gap-filled as options.markers says and stored
+// as a marker take (never segmented: it has no skeleton). An error leaves the library as it was.
 Result<ImportedFile> import_file(Library& library, const ImportItem& item, const ImportFileOptions& options);
 
 }  // namespace mw::workflow

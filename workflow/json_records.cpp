@@ -48,7 +48,11 @@ nlohmann::ordered_json to_json(const TakeRecord& take) {
       {"frames", take.frame_count},
       {"frame_rate", take.frame_rate},
       {"duration_s", take.duration_s()},
+      {"kind", take.kind == TakeKind::Marker ? "marker" : "skeleton"},
       {"joints", take.joint_count},
+      {"markers", take.marker_count},
+      {"marker_format", take.marker_source_kind.empty() ? nlohmann::ordered_json(nullptr)
+                                                        : nlohmann::ordered_json(take.marker_source_kind)},
       {"height_m", take.height_m},
       {"format", take.source_format},
       {"original_bytes", take.original_size},
