@@ -9,6 +9,7 @@
 
 #include "common/test_data.h"
 #include "motion/c3d.h"
+#include "motion/motion_file.h"
 
 namespace mw::testing {
 namespace {
@@ -148,6 +149,9 @@ TEST(QualisysTsv, MalformedFilesAreRefusedWithTheirPlace) {
             "s.tsv:12:5: HEAD X of frame 1: 1e+39 is outside the range of a 32-bit float (+-3.4e+38)");
   EXPECT_EQ(message_of(tiny("", "Frame\tTime\tHEAD X\tHEAD Z\tHEAD Y\tTOE X\tTOE Y\tTOE Z\n")),
             "s.tsv:11:19: expected the column 'HEAD Y', found 'HEAD Z'");
+  // A line of "Frame" alone (its second field once read past the end of the fields).
+  EXPECT_EQ(message_of(tiny(row2 + row2 + row3, "Frame\n")),
+            "s.tsv:11:1: expected the columns Frame and Time together, or neither");
   std::string names = tiny(row2);
   names.replace(names.find("\tTOE\n"), 5, "\n");
   EXPECT_EQ(message_of(names), "s.tsv:10: MARKER_NAMES gives 1 names for the 2 markers of NO_OF_MARKERS");
@@ -167,6 +171,18 @@ TEST(QualisysTsv, RefusesAFrameCountTheFileCannotHold) {
   EXPECT_EQ(message_of(text),
             "s.tsv:1: NO_OF_FRAMES gives 2000000000 frames of 2 markers, more than the 66 bytes after the header can "
             "hold");
+}
+
+TEST(QualisysTsv, TheFrontDoorReadsTsv) {
+  const std::filesystem::path path = std::filesystem::path(MW_TESTS_DIR) / "corpus/qualisys_tsv/qualisys_first40.tsv";
+  auto file = read_motion_file(path);
+  ASSERT_TRUE(file.ok()) << file.error().message;
+  EXPECT_EQ(file->kind, "Qualisys TSV");
+  ASSERT_TRUE(file->markers);
+  EXPECT_EQ(file->markers->frame_count, 40);
+  ASSERT_EQ(file->files.size(), 1u);
+  EXPECT_EQ(file->files[0].name, "qualisys_first40.tsv");
+  EXPECT_TRUE(file->files[0].bytes == corpus_file("qualisys_first40.tsv"));
 }
 
 }  // namespace
