@@ -4,7 +4,7 @@ mw_add_gtest(cli_tests
           archive_cli_test.cpp threejs_bvh_test.cpp saved_work_cli_test.cpp catalogue_cli_test.cpp
           usage_errors_test.cpp tags_cli_test.cpp compose_cli_test.cpp index_cli_test.cpp segment_cli_test.cpp
           performance_cli_test.cpp archival_cli_test.cpp marker_take_cli_test.cpp
-          marker_import_cli_test.cpp
+          marker_import_cli_test.cpp solve_cli_test.cpp
   LIBS mw_cli mw_db mw_laban mw_motion mw_body mw_compose mw_index mw_segment nlohmann_json::nlohmann_json
        SQLite::SQLite3)
 target_compile_definitions(cli_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:motionwave>"
