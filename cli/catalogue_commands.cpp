@@ -193,7 +193,8 @@ nlohmann::ordered_json derivation_json(const Library& library, const TakeDerivat
           {"method", link.method},
           {"created_at", link.created_at},
           {"line", derivation_line(library, link, take_id)},
-          {"parameters", nlohmann::ordered_json::parse(link.parameters_json, nullptr, false)}};
+          {"parameters", nlohmann::ordered_json::parse(link.parameters_json, nullptr, false)},
+          {"report", nlohmann::ordered_json::parse(link.report_json, nullptr, false)}};
 }
 
 // A marker take's tracks as show gives them: their format, events, how they were gap-filled, and each marker's gaps.

@@ -34,3 +34,6 @@ endif()
 add_library(mw_markers STATIC ${MW_MARKERS_SOURCES} ${mw_marker_sets_cpp})
 mw_install_module(mw_markers markers)
 target_link_libraries(mw_markers PUBLIC mw_body mw_motion PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+# The solver's automatic derivatives are templates that run thousands of times per frame: unoptimised (a Debug or
+# sanitizer build) they make the tests' solves fifty times slower. Optimised in every build; sanitizers still check.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/marker_solve.cpp PROPERTIES COMPILE_OPTIONS "-O2")

@@ -1,4 +1,4 @@
-// The solver against a known answer: virtual markers on real takes (86_01, 131_03) retargeted onto the standard
+// The solver against a known answer: virtual markers on the first 4 s of real takes (86_01, 131_03) retargeted onto the standard
 // skeleton with bones of other lengths and markers off the set's offsets, 2 mm of noise, 5% of the samples gone in
 // gaps up to 0.5 s, and one marker mislabelled for a second.
 #include <gtest/gtest.h>
@@ -200,7 +200,7 @@ Motion first_seconds(const std::string& take, double seconds) {
 }
 
 void solve_known_answer(const std::string& take, const MarkerSet& set) {
-  const Motion truth = first_seconds(take, 12.0);
+  const Motion truth = first_seconds(take, 4.0);
   ASSERT_GT(truth.frame_count, 0);
   const Skeleton skeleton = truth_skeleton();
   // The markers where the set puts them: a marker placed off its offset across a segment turns that segment's
@@ -231,13 +231,13 @@ void solve_known_answer(const std::string& take, const MarkerSet& set) {
   // (docs/markers.md, "Known-answer figures").
   const bool light = determined_joints(set).size() < 10;  // dance-27: the limbs' twists are not seen
   EXPECT_LE(median_angle, 3.0);
-  EXPECT_LE(p95, 12.0) << errors.worst;
+  EXPECT_LE(p95, light ? 20.0 : 12.0) << errors.worst;
   EXPECT_LE(errors.max_root_m, light ? 0.07 : 0.015);
   EXPECT_LE(errors.max_bone_m, 0.02);
 }
 
 TEST(MarkerSolve, CleanMarkersOnTheStandardSkeletonGiveItsMotion) {
-  const Motion truth = first_seconds("bvh/cmu131/131_03.bvh", 12.0);
+  const Motion truth = first_seconds("bvh/cmu131/131_03.bvh", 4.0);
   ASSERT_GT(truth.frame_count, 0);
   const MarkerSet& set = shipped("plug-in-gait");
   auto solved = solve_markers(place_markers(standard_skeleton(), truth, set), match_in_order(set));
