@@ -103,8 +103,14 @@ Status add_take(const Library& library, int64_t take_id, const std::vector<Store
   }
   MW_ASSIGN_OR_RETURN(DcRecord record, dublin_core_record(library, "take:" + std::to_string(take.id), {}));
   dc.push_back(std::move(record));
+  Json take_record = to_json(take);
+  if (take.kind == TakeKind::Marker) {
+    // How its tracks were gap-filled, so that a restore fills them again the same way.
+    MW_ASSIGN_OR_RETURN(const StoredMarkers markers, library.load_markers(take.id));
+    take_record["gap_fill"] = Json::parse(markers.gap_fill_json, nullptr, false);
+  }
   catalogue["takes"].push_back(
-      {{"record", to_json(take)}, {"dance", dance ? to_json(*dance) : Json(nullptr)}, {"files", files}});
+      {{"record", take_record}, {"dance", dance ? to_json(*dance) : Json(nullptr)}, {"files", files}});
   MW_ASSIGN_OR_RETURN(const std::vector<ClipRecord> clips, library.list_clips(ClipFilter{take.id, {}, {}}));
   std::vector<ScoreOwner> owners = {{ScoreOwner::Kind::Take, take.id}};
   for (const ClipRecord& clip : clips) {

@@ -5,8 +5,10 @@
 #include "laban/native_json.h"
 #include "motion/asf_amc.h"
 #include "motion/bvh.h"
+#include "motion/motion_file.h"
 #include "motion/units.h"
 #include "workflow/bag_export.h"
+#include "workflow/marker_import.h"
 
 namespace mw::workflow {
 namespace {
@@ -70,6 +72,21 @@ Result<ParsedMotion> read_originals(const Json& record, const std::vector<Stored
   return read_asf_amc(files[1].bytes, files[1].name, main.bytes, main.name, options);
 }
 
+// A marker take's tracks read again from its original and gap-filled as the source library filled them (the
+// record's gap_fill: whether it filled, the longest spline gap, the set it was given or detected).
+Result<MarkerImport> read_marker_original(const Json& record, const StoredFile& main, MarkerCapture& capture) {
+  MW_ASSIGN_OR_RETURN(MotionFile file, read_motion_file(main.name, main.bytes));
+  if (!file.markers) return bad_bag(main.name + ": the record says a marker take, the file holds no markers");
+  capture = std::move(*file.markers);
+  const Json fill = record.value("gap_fill", Json::object());
+  MarkerImportOptions options;
+  options.fill = fill.value("filled", false);
+  options.max_gap_s = fill.value("max_spline_gap_s", options.max_gap_s);
+  if (fill.value("marker_set_source", "") == "given") options.marker_set = fill.value("marker_set", "");
+  MW_ASSIGN_OR_RETURN(const MarkerFill filled, fill_gaps_for_import(capture, options));
+  return MarkerImport{std::string(file.kind), filled.json()};
+}
+
 // "clip:7" -> "clip:12", "take:3:0-240" -> "take:9:0-240" through the maps; a file reference is kept.
 Result<std::string> mapped_ref(const std::string& ref, const std::map<int64_t, int64_t>& takes,
                                const std::map<int64_t, int64_t>& clips) {
@@ -89,6 +106,19 @@ struct Restorer {
   BagRestore result;
   std::map<int64_t, int64_t> takes, clips;
 
+  // A skeleton take from its originals as the source library read them, a marker take from its file and gap filling.
+  Result<ImportResult> import_files_of(const Json& record, const Json& dance, const std::vector<StoredFile>& files,
+                                       const ImportOptions& options) {
+    const TakeMetadata metadata = metadata_of(record, dance);
+    if (record.value("kind", "skeleton") == "marker") {
+      MarkerCapture capture;
+      MW_ASSIGN_OR_RETURN(const MarkerImport how, read_marker_original(record, files.front(), capture));
+      return library.import_marker_take(metadata, files.front().name, files.front().bytes, capture, how, options);
+    }
+    MW_ASSIGN_OR_RETURN(const ParsedMotion parsed, read_originals(record, files));
+    return library.import_take(metadata, files.front().name, files.front().bytes, parsed, options);
+  }
+
   Status restore_take(const Json& entry) {
     const Json& record = entry.at("record");
     std::vector<StoredFile> files;
@@ -97,12 +127,9 @@ struct Restorer {
       files.push_back({path.get<std::string>().substr(path.get<std::string>().rfind('/') + 1), *bytes});
     }
     if (files.empty()) return bad_bag("a take without files");
-    MW_ASSIGN_OR_RETURN(const ParsedMotion parsed, read_originals(record, files));
     ImportOptions options;
     for (size_t k = 1; k < files.size(); ++k) options.companion_files.push_back({files[k].name, files[k].bytes});
-    MW_ASSIGN_OR_RETURN(const ImportResult imported,
-                        library.import_take(metadata_of(record, entry.at("dance")), files.front().name,
-                                            files.front().bytes, parsed, options));
+    MW_ASSIGN_OR_RETURN(const ImportResult imported, import_files_of(record, entry.at("dance"), files, options));
     const int64_t old_id = record.at("id");
     takes[old_id] = imported.take_id;
     const bool skipped = imported.outcome == ImportOutcome::Skipped;

@@ -123,6 +123,24 @@ TEST_F(MarkerImportCliTest, BadFilesAndOptionsAreRefusedWithOneLineAndChangeNoth
   EXPECT_EQ(dump(), before_);
 }
 
+TEST_F(MarkerImportCliTest, ABagKeepsAMarkerTakeAndItsGapFilling) {
+  ASSERT_EQ(run({"import", data_path("c3d/Vicon.c3d").string(), "--max-gap", "0.1"}).status, 0);
+  const nlohmann::json shown = run_json({"show", "take", "1"});
+  const RunResult exported = run({"export", "bag", "take", "1", "--out", (dir_ / "vicon-bag").string()});
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  library_ = (dir_ / "restored.db").string();
+  ASSERT_EQ(run_motionwave({"--library", library_, "init"}, dir_).status, 0);
+  const RunResult restored = run({"import", "bag", (dir_ / "vicon-bag").string()});
+  ASSERT_EQ(restored.status, 0) << restored.err;
+  const nlohmann::json again = run_json({"show", "take", "1"});
+  EXPECT_EQ(again["kind"], "marker");
+  EXPECT_EQ(again["sha256"], shown["sha256"]);
+  EXPECT_EQ(again["gap_fill"], shown["gap_fill"]);
+  EXPECT_EQ(again["gap_fill"]["max_spline_gap_s"], 0.1);
+  EXPECT_EQ(again["marker_list"], shown["marker_list"]);
+  EXPECT_EQ(run({"check"}).status, 0);
+}
+
 TEST_F(MarkerImportCliTest, ShowNamesTheDerivationEitherWay) {
   ASSERT_EQ(run({"init"}).status, 0);
   {

@@ -24,4 +24,5 @@ mw_add_gtest(workflow_tests
     segment_evaluation_test.cpp
     bagit_test.cpp
     ../db/db_test_support.cpp
+    ../db/fixture_source.cpp
   LIBS mw_workflow SQLite::SQLite3 OpenSSL::Crypto)
