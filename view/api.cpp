@@ -304,6 +304,17 @@ Reply LibraryApi::take(std::string_view id_text) {
   auto checks = library_.fixity_events(*id);
   if (!checks) return library_error(checks.error(), library_);
   document["fixity"] = last_fixity_json(*take, *checks);
+  // The take it was solved from (its markers are drawn over the body) and the takes solved from it.
+  auto from = library_.derived_from(*id);
+  auto derived = library_.derivations_of(*id);
+  if (!from) return library_error(from.error(), library_);
+  if (!derived) return library_error(derived.error(), library_);
+  const auto link = [](int64_t other, const TakeDerivation& d) {
+    return nlohmann::ordered_json{{"take", other}, {"method", d.method}, {"created_at", d.created_at}};
+  };
+  document["derived_from"] = *from ? link((*from)->source_take_id, **from) : nlohmann::ordered_json(nullptr);
+  document["derived_takes"] = nlohmann::ordered_json::array();
+  for (const TakeDerivation& d : *derived) document["derived_takes"].push_back(link(d.take_id, d));
   // Whose motion it is and under what licence, shown beside the body's credit.
   auto credit = workflow::credit_of_takes(library_, {*id});
   if (!credit) return library_error(credit.error(), library_);

@@ -1,7 +1,7 @@
 # The viewer: its HTTP API (GoogleTest, over a real server on a free port) and the page in a real browser.
 mw_add_gtest(view_tests
   SOURCES view_api_test.cpp view_command_test.cpp motion_cache_test.cpp server_guard_test.cpp
-          library_access_test.cpp performance_api_test.cpp
+          library_access_test.cpp performance_api_test.cpp marker_api_test.cpp
   LIBS mw_view nlohmann_json::nlohmann_json)
 target_compile_definitions(view_tests PRIVATE MW_MOTIONWAVE_BIN="$<TARGET_FILE:motionwave>"
                                               MW_VIEW_WEB_DIR="${PROJECT_SOURCE_DIR}/view/web")

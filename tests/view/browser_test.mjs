@@ -5,7 +5,8 @@
 // staff cursor moving up with time, URL state, the skeleton's credit line, the library browser's search, "find
 // moments like this pose" and Laban query (each result clicked: the page jumps to that take or clip and frame),
 // the compose panel composing two clip:IDs and playing the result, the page fitting a 1280x800 window, and no
-// console errors; then the API's errors and path traversal, sent raw. Screenshots go to $MW_SCREENSHOTS.
+// console errors; a marker take's points (their count, a label on hover, filled and missing samples); then the API's
+// errors and path traversal, sent raw. Screenshots go to $MW_SCREENSHOTS.
 import http from 'node:http';
 import path from 'node:path';
 
@@ -36,6 +37,9 @@ motionwave('import', path.join(data, 'bvh/cmu131/131_03.bvh'), '--dance', 'Start
 motionwave('laban', 'generate', 'take', '2', '--save');
 motionwave('segment', 'take', '1');
 motionwave('segment', 'take', '2');
+// Marker takes (issue 25): take 3 with every sample measured, take 4 with gaps filled and some left missing.
+motionwave('import', path.join(data, 'c3d/Qualisys.c3d'), '--dance', 'Gait study');
+motionwave('import', path.join(data, 'c3d/Vicon.c3d'));
 motionwave('index', 'build');
 const take = JSON.parse(motionwave('show', 'take', '1', '--json'));
 const fps = take.frame_rate ?? take.take?.frame_rate;
@@ -234,6 +238,41 @@ try {
   await page.waitForFunction(() => window.motionwave.kind === 'composition' && window.motionwave.ready, null, { timeout: 300000 });
   await page.waitForURL(/composition=1/, { timeout: 10000 }).catch(() => {});
   check(new URL(page.url()).searchParams.get('composition') === '1', 'Save stores it as composition 1', page.url());
+
+  // A marker take: its 55 markers drawn as points, no body, and a marker's label under the pointer; then one with
+  // gaps: at Vicon's frame 119 Daphnee:LASTC is filled (drawn in the filled colour) and what is still missing is not
+  // drawn.
+  await page.goto(url + '?take=3&body=stick&frame=0');
+  await page.waitForFunction(() => window.motionwave.ready && window.motionwave.kind === 'take' &&
+      window.motionwave.id === 3, null, { timeout: 180000 });
+  let drawn = await page.evaluate(() => window.motionwave.markerReport());
+  check(drawn.take === 3 && drawn.markers === 55 && drawn.measured === 55 && drawn.filled === 0 && drawn.missing === 0,
+        'a marker take draws its 55 markers as points at frame 0', JSON.stringify(drawn));
+  const spot = await page.evaluate(() => window.motionwave.markerScreenPoint('L_FM1'));
+  const box = await page.locator('#view3d').boundingBox();
+  check(spot && spot.x > box.x && spot.x < box.x + box.width && spot.y > box.y && spot.y < box.y + box.height,
+        'the marker is inside the canvas', JSON.stringify({ spot, box }));
+  if (spot) {
+    await page.mouse.move(spot.x, spot.y);
+    const label = page.locator('[data-role="marker-label"]');
+    await label.waitFor({ state: 'visible', timeout: 20000 }).catch(() => {});
+    const text = (await label.isVisible()) ? await label.textContent() : '';
+    check(/^L_FM1/.test(text), 'hovering a marker shows its label', text);
+    await page.screenshot({ path: path.join(shots, 'marker-take.png') });
+    await page.mouse.move(box.x + 5, box.y + 5);
+    await label.waitFor({ state: 'hidden', timeout: 20000 }).catch(() => {});
+    check(!(await label.isVisible()), 'the label goes when the pointer leaves the markers');
+  }
+  await page.goto(url + '?take=4&body=stick&frame=119');
+  await page.waitForFunction(() => window.motionwave.ready && window.motionwave.id === 4, null, { timeout: 180000 });
+  drawn = await page.evaluate(() => window.motionwave.markerReport());
+  const samples = await page.evaluate(async () => (await (await fetch('/api/takes/4/markers')).json()).samples);
+  const row = samples.slice(119 * 51, 120 * 51);
+  const count = (c) => row.split('').filter((x) => x === c).length;
+  check(drawn.frame === 119 && drawn.measured === count('1') && drawn.filled === count('2') && drawn.filled >= 1 &&
+        drawn.missing === count('0'), 'filled samples are drawn apart and missing ones not at all',
+        JSON.stringify(drawn) + ' for ' + row);
+  check(await page.evaluate(() => window.motionwave.figureCoverage()) === 0, 'a marker take shows no body');
 
   check(consoleErrors.length === 0, 'no console errors', consoleErrors.join(' | '));
 

@@ -6,6 +6,7 @@
 import { State, readUrl } from '/state.js';
 import { Player } from '/player.js';
 import { Staves } from '/staff.js';
+import { MarkerLayer } from '/markers.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -13,6 +14,9 @@ const state = new State();
 window.motionwave = state;
 
 const player = new Player($('view3d'));
+// A marker take's points, or a solved take's source markers over its body.
+const markers = new MarkerLayer(player, $('view3d'), $('marker-label'));
+player.layers.push(markers);
 const staffs = new Staves($('staff'), (t) => state.seek(t * state.fps));
 let bodies = [];
 let loadToken = 0;
@@ -25,6 +29,9 @@ state.staffCursorInView = () => staffs.cursorInView();
 state.figureFrames = () => player.figureTimes().map((t, k) => Math.round(t * figures[k].rate));
 // The body each figure is shown on.
 state.figureBodies = () => figures.map((_, k) => bodyOf(k));
+// The markers drawn now (markers.js report()) and where one of them is on the screen.
+state.markerReport = () => markers.report();
+state.markerScreenPoint = (name) => markers.screenPoint(name);
 
 // What the panels are given to reach the server and the player.
 const api = {
@@ -290,7 +297,8 @@ function shiftsOf() {
 async function loadFigure(placeCamera = false) {
   const token = ++loadToken;
   state.set({ ready: false, status: 'loading ' + state.kind + ' ' + state.id + ' on ' + state.body + '…' });
-  const buffers = await Promise.all(figures.map(async (f, k) => (await get(
+  // A marker take has no body to show until it is solved: its points alone.
+  const buffers = isMarkerTake() ? [] : await Promise.all(figures.map(async (f, k) => (await get(
       motionPath(f.kind, f.id) + '/motion.glb?body=' + encodeURIComponent(bodyOf(k)))).arrayBuffer()));
   if (token !== loadToken) return;
   await player.show(buffers, { offsets: figures.map((f) => f.offset), shifts: shiftsOf() });
@@ -303,11 +311,20 @@ async function loadFigure(placeCamera = false) {
   requestAnimationFrame(() => { if (token === loadToken) state.set({ ready: true }); });
 }
 
+function isMarkerTake() { return state.kind === 'take' && state.info && state.info.kind === 'marker'; }
+
+// The marker take whose points the open item shows: a marker take itself, or the one a take was solved from.
+async function loadMarkers(kind, id, info) {
+  const source = kind !== 'take' ? null : info.kind === 'marker' ? id : info.derived_from ? info.derived_from.take : null;
+  markers.load(source === null ? null : await api.json('/api/takes/' + source + '/markers'));
+}
+
 async function loadStaff() {
   const parts = await Promise.all(figures.map(async (f) => ({
     svg: f.hasScore ? await (await get(motionPath(f.kind, f.id) + '/score.svg')).text() : null,
     duration: f.duration, marks: f.marks, offset: f.offset, title: f.title,
-    missing: 'no score for ' + f.kind + ' ' + f.id + ' (motionwave laban generate ' + f.kind + ' ' + f.id + ' --save)',
+    missing: isMarkerTake() ? 'take ' + f.id + ' is a marker take: it has no score until it is solved (motionwave solve take ' + f.id + ')'
+        : 'no score for ' + f.kind + ' ' + f.id + ' (motionwave laban generate ' + f.kind + ' ' + f.id + ' --save)',
   })));
   staffs.show(parts);
   staffs.setTime(state.position / state.fps, { smooth: false });
@@ -327,8 +344,9 @@ async function open(kind, id, startFrame = 0) {
   $('side-by-side-box').hidden = kind !== 'performance';
   if (kind !== 'performance') state.set({ dancerBodies: [] });
   drawDancerBodies();
-  // The staff first, so that `ready` (set once the figure is drawn) means everything is in place.
+  // The staff and the markers first, so that `ready` (set once the figure is drawn) means everything is in place.
   await loadStaff();
+  await loadMarkers(kind, id, info);
   await loadFigure(true);
 }
 

@@ -1,6 +1,6 @@
 // The figures: a three.js scene with one GLB body and its animation per dancer on a floor grid, an orbit camera
 // that faces the dancer (front, side, top or follow views) and moves with the dancers' hips, and the measures tests
-// read (figureCoverage, cameraReport, fps). It knows nothing of the page's state:
+// read (figureCoverage, cameraReport, fps), and its layers (markers.js), posed with the figures. It knows nothing of the page's state:
 // main.js poses it at the playhead's time and draws it once per animation frame.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
@@ -27,6 +27,7 @@ export class Player {
     this.view = 'front';
     this.lastHips = null;
     this.frameTimes = [];
+    this.layers = [];  // posed with the figures, each with pose(t) and centre(out): a marker take's points
   }
 
   resize() {
@@ -64,6 +65,7 @@ export class Player {
 
   // Poses every figure at `timeSeconds` of the common time (each clamped to its own animation).
   pose(timeSeconds) {
+    for (const layer of this.layers) layer.pose(timeSeconds);
     for (const figure of this.figures || []) {
       if (!figure.action) continue;
       figure.action.time = Math.min(Math.max(0, timeSeconds - figure.offset), figure.action.getClip().duration);
@@ -86,7 +88,9 @@ export class Player {
       n++;
     }
     if (n) out.divideScalar(n);
-    return n > 0;
+    if (n > 0) return true;
+    // No body (a marker take): the camera follows its layers' points.
+    return this.layers.some((layer) => layer.centre(out));
   }
 
   // The first figure's facing now: the horizontal unit vector lateral x up, lateral running from the right hip and

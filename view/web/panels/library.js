@@ -15,9 +15,13 @@ export async function mount(root, state, api) {
   const addable = (li, ref) => { li.appendChild(adder(api, ref)); return li; };
   $('dances').replaceChildren(...dances.dances.map((d) =>
       line(d.title + (d.genre ? ' (' + d.genre + ')' : '') + ': ' + d.takes + ' take(s)')));
-  $('takes').replaceChildren(...takes.takes.map((t) => addable(item(
-      t.id + '. ' + t.name + (t.dance ? ' (' + t.dance + ')' : '') + ', ' + t.frames + ' frames', open('take', t.id),
-      { kind: 'take', id: t.id, frame: 0 }), 'take:' + t.id)));
+  // A marker take says so and cannot be added to a composition: it has no motion until it is solved.
+  $('takes').replaceChildren(...takes.takes.map((t) => {
+    const li = item(t.id + '. ' + t.name + (t.dance ? ' (' + t.dance + ')' : '') + ', ' + t.frames + ' frames' +
+        (t.kind === 'marker' ? ', marker take (' + t.markers + ' markers)' : ''), open('take', t.id),
+        { kind: 'take', id: t.id, frame: 0 });
+    return t.kind === 'marker' ? li : addable(li, 'take:' + t.id);
+  }));
   $('clips').replaceChildren(...clips.clips.map((c) => addable(item(
       c.id + '. take ' + c.take + ' ' + c.begin_frame + '-' + c.end_frame + (c.label ? ' ' + c.label : ''),
       open('clip', c.id), { kind: 'clip', id: c.id, frame: 0 }), 'clip:' + c.id)));
