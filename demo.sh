@@ -92,6 +92,14 @@ step verify --all
 step export catalogue --format dc-xml --out demo/catalogue.xml --force
 rm -rf demo/bag-dance-1
 step export bag dance 1 --out demo/bag-dance-1
+# A studio's marker capture (Qualisys, the CAST set, 200 Hz): a marker take whose original is kept, and the
+# standard skeleton solved from its markers as a take of its own, which plays on every body.
+step import data/c3d/Qualisys.c3d --dance "Gait trial" --licence "MIT (ezc3d test files)"
+newest_take() { "$mw" list takes --json | python3 -c 'import json,sys; print(max(t["id"] for t in json.load(sys.stdin)))'; }
+marker_take=$(newest_take)
+step show take "$marker_take"
+step solve take "$marker_take"
+step export take "$(newest_take)" --format glb --body female --out demo/qualisys-solved-female.glb --force
 step check
 printf '\nThe demo library is %s\n' "$MOTIONWAVE_LIBRARY"
 if [ "$serve" = 1 ]; then
