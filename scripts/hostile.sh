@@ -245,8 +245,8 @@ run_case "import CR-only line endings" fail "$(size cr_only.bvh)" -- mw import c
 run_case "import two joints of one name" fail 0 -- mw import two_names.bvh
 run_case "import a rotation of 1e300" fail 0 -- mw import rotation_1e300.bvh
 run_case "import a position of 1e39" fail 0 -- mw import position_1e39.bvh
-run_case "import a .tsv" fail 0 -- mw import table.tsv
-run_case "import a folder of unknown kinds" fail 0 -- mw import unknown
+run_case "import a .tsv that is no Qualisys export" fail 0 -- mw import table.tsv
+run_case "import a folder of malformed marker files" fail 0 -- mw import unknown
 run_case "import --json, a name not UTF-8" ok 0 -- mw --json import "$(printf 'name\xff.bvh')"
 run_case "compose, recipe frames 2^32 + 1" fail 0 -- mw compose --recipe recipe_frames_2_32.json --out r.bvh
 run_case "compose A too short (names A)" fail 0 -- mw compose take:1:0-20 take:2 --policy front --frames 30 \
