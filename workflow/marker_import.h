@@ -16,7 +16,7 @@ namespace mw::workflow {
 struct MarkerImportOptions {
   bool fill = true;                                      // false (--no-fill): every gap stays missing
   double max_gap_s = GapFillOptions{}.max_spline_gap_s;  // seconds: longer gaps go to the cluster, or stay open
-  std::string marker_set;  // a shipped set's name or a set file; "" to detect one from the labels
+  std::string marker_set{};  // a shipped set's name or a set file; "" to detect one from the labels
 };
 
 // What filling did to one capture.

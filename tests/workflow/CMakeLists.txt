@@ -23,6 +23,7 @@ mw_add_gtest(workflow_tests
     pose_query_test.cpp
     segment_evaluation_test.cpp
     bagit_test.cpp
+    marker_import_test.cpp
     ../db/db_test_support.cpp
     ../db/fixture_source.cpp
   LIBS mw_workflow SQLite::SQLite3 OpenSSL::Crypto)

@@ -59,12 +59,12 @@ int64_t JsonRecordsTest::bare_take_ = 0;
 TEST_F(JsonRecordsTest, ATakeHasEveryFieldInOrderAndReadsBackToItsRecord) {
   const TakeRecord take = library_->get_take(take_).value();
   const Json json = to_json(take);
-  EXPECT_EQ(keys_of(json),
-            (std::vector<std::string>{"id",         "name",       "dance",          "dance_id", "performers",
-                                      "date",       "place",      "capture_system", "licence",  "notes",
-                                      "tags",       "fields",     "source_path",    "frames",   "frame_rate",
-                                      "duration_s", "joints",     "height_m",       "format",   "original_bytes",
-                                      "sha256",     "unit_scale", "unit_source",    "clips",    "created_at"}));
+  EXPECT_EQ(keys_of(json), (std::vector<std::string>{
+                               "id",          "name",           "dance",      "dance_id",   "performers",     "date",
+                               "place",       "capture_system", "licence",    "notes",      "tags",           "fields",
+                               "source_path", "frames",         "frame_rate", "duration_s", "kind",           "joints",
+                               "markers",     "marker_format",  "height_m",   "format",     "original_bytes", "sha256",
+                               "unit_scale",  "unit_source",    "clips",      "created_at"}));
   const Json back = printed(json);
   EXPECT_EQ(back, json);
   EXPECT_EQ(back["id"].get<int64_t>(), take_);
@@ -82,7 +82,10 @@ TEST_F(JsonRecordsTest, ATakeHasEveryFieldInOrderAndReadsBackToItsRecord) {
   EXPECT_EQ(back["frames"].get<int>(), 562);
   EXPECT_EQ(back["frame_rate"].get<double>(), 60.0);
   EXPECT_DOUBLE_EQ(back["duration_s"].get<double>(), 562 / 60.0);
+  EXPECT_EQ(back["kind"], "skeleton");
   EXPECT_EQ(back["joints"].get<int>(), 100);
+  EXPECT_EQ(back["markers"].get<int>(), 0);
+  EXPECT_TRUE(back["marker_format"].is_null());
   EXPECT_EQ(back["height_m"].get<double>(), take.height_m);
   EXPECT_GT(take.height_m, 1.0);
   EXPECT_EQ(back["format"], "bvh");
