@@ -1,6 +1,6 @@
-// The solver against a known answer: virtual markers on the first 4 s of real takes (86_01, 131_03) retargeted onto the standard
-// skeleton with bones of other lengths and markers off the set's offsets, 2 mm of noise, 5% of the samples gone in
-// gaps up to 0.5 s, and one marker mislabelled for a second.
+// The solver against a known answer: virtual markers on the first 4 s of real takes (86_01, 131_03) retargeted onto the
+// standard skeleton with bones of other lengths and markers off the set's offsets, 2 mm of noise, 5% of the samples
+// gone in gaps up to 0.5 s, and one marker mislabelled for a second.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
