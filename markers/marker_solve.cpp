@@ -776,18 +776,15 @@ int stitch(const SolveModel& model, const std::vector<SolveMarker>& markers, con
 }
 
 void summarise(const SolveModel& model, const std::vector<SolveMarker>& markers, const Calibration& calibration,
-               const std::vector<ResidualTally>& tallies, MarkerSolveReport& report) {
+               const ResidualTally& tally, MarkerSolveReport& report) {
   double total_squares = 0.0;
   int total = 0;
   for (size_t m = 0; m < markers.size(); ++m) {
     MarkerResidualStats stats;
     stats.marker = markers[m].name;
-    double squares = 0.0;
-    for (const ResidualTally& tally : tallies) {
-      squares += tally.sum_squares[m];
-      stats.frames += tally.count[m];
-      stats.max_mm = std::max(stats.max_mm, tally.max[m] * 1000.0);
-    }
+    const double squares = tally.sum_squares[m];
+    stats.frames = tally.count[m];
+    stats.max_mm = tally.max[m] * 1000.0;
     stats.rms_mm = stats.frames > 0 ? std::sqrt(squares / stats.frames) * 1000.0 : 0.0;
     total_squares += squares;
     total += stats.frames;
@@ -854,9 +851,9 @@ Result<SolvedMotion> solve_markers(const MarkerCapture& measured, const MarkerSe
   }
   report.worst_marker.assign(capture.frame_count, -1);
   report.worst_mm.assign(capture.frame_count, 0.0f);
-  std::vector<ResidualTally> tallies(1);
-  tally_residuals(model, markers, calibration, capture, solved.motion, tallies[0], report);
-  summarise(model, markers, calibration, tallies, report);
+  ResidualTally tally;
+  tally_residuals(model, markers, calibration, capture, solved.motion, tally, report);
+  summarise(model, markers, calibration, tally, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return solved;
 }
